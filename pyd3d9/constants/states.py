@@ -1,0 +1,451 @@
+"""State ids and the values they take: render, sampler, texture-stage and transform states
+(d3d9types.h)."""
+
+from __future__ import annotations
+
+from enum import IntEnum, IntFlag
+
+from ._export import export
+
+
+class D3DRENDERSTATETYPE(IntEnum):
+    """SetRenderState ids.  The gaps (1-6, 10-13, ...) are states D3D9 removed."""
+    ZENABLE = 7
+    FILLMODE = 8
+    SHADEMODE = 9
+    ZWRITEENABLE = 14
+    ALPHATESTENABLE = 15
+    LASTPIXEL = 16
+    SRCBLEND = 19
+    DESTBLEND = 20
+    CULLMODE = 22
+    ZFUNC = 23
+    ALPHAREF = 24
+    ALPHAFUNC = 25
+    DITHERENABLE = 26
+    ALPHABLENDENABLE = 27
+    FOGENABLE = 28
+    SPECULARENABLE = 29
+    FOGCOLOR = 34
+    FOGTABLEMODE = 35
+    FOGSTART = 36
+    FOGEND = 37
+    FOGDENSITY = 38
+    RANGEFOGENABLE = 48
+    STENCILENABLE = 52
+    STENCILFAIL = 53
+    STENCILZFAIL = 54
+    STENCILPASS = 55
+    STENCILFUNC = 56
+    STENCILREF = 57
+    STENCILMASK = 58
+    STENCILWRITEMASK = 59
+    TEXTUREFACTOR = 60
+    WRAP0 = 128
+    WRAP1 = 129
+    WRAP2 = 130
+    WRAP3 = 131
+    WRAP4 = 132
+    WRAP5 = 133
+    WRAP6 = 134
+    WRAP7 = 135
+    CLIPPING = 136
+    LIGHTING = 137
+    AMBIENT = 139
+    FOGVERTEXMODE = 140
+    COLORVERTEX = 141
+    LOCALVIEWER = 142
+    NORMALIZENORMALS = 143
+    DIFFUSEMATERIALSOURCE = 145
+    SPECULARMATERIALSOURCE = 146
+    AMBIENTMATERIALSOURCE = 147
+    EMISSIVEMATERIALSOURCE = 148
+    VERTEXBLEND = 151
+    CLIPPLANEENABLE = 152
+    POINTSIZE = 154
+    POINTSIZE_MIN = 155
+    POINTSPRITEENABLE = 156
+    POINTSCALEENABLE = 157
+    POINTSCALE_A = 158
+    POINTSCALE_B = 159
+    POINTSCALE_C = 160
+    MULTISAMPLEANTIALIAS = 161
+    MULTISAMPLEMASK = 162
+    PATCHEDGESTYLE = 163
+    DEBUGMONITORTOKEN = 165
+    POINTSIZE_MAX = 166
+    INDEXEDVERTEXBLENDENABLE = 167
+    COLORWRITEENABLE = 168
+    TWEENFACTOR = 170
+    BLENDOP = 171
+    POSITIONDEGREE = 172
+    NORMALDEGREE = 173
+    SCISSORTESTENABLE = 174
+    SLOPESCALEDEPTHBIAS = 175
+    ANTIALIASEDLINEENABLE = 176
+    MINTESSELLATIONLEVEL = 178
+    MAXTESSELLATIONLEVEL = 179
+    ADAPTIVETESS_X = 180
+    ADAPTIVETESS_Y = 181
+    ADAPTIVETESS_Z = 182
+    ADAPTIVETESS_W = 183
+    ENABLEADAPTIVETESSELLATION = 184
+    TWOSIDEDSTENCILMODE = 185
+    CCW_STENCILFAIL = 186
+    CCW_STENCILZFAIL = 187
+    CCW_STENCILPASS = 188
+    CCW_STENCILFUNC = 189
+    COLORWRITEENABLE1 = 190
+    COLORWRITEENABLE2 = 191
+    COLORWRITEENABLE3 = 192
+    BLENDFACTOR = 193
+    SRGBWRITEENABLE = 194
+    DEPTHBIAS = 195
+    WRAP8 = 198
+    WRAP9 = 199
+    WRAP10 = 200
+    WRAP11 = 201
+    WRAP12 = 202
+    WRAP13 = 203
+    WRAP14 = 204
+    WRAP15 = 205
+    SEPARATEALPHABLENDENABLE = 206
+    SRCBLENDALPHA = 207
+    DESTBLENDALPHA = 208
+    BLENDOPALPHA = 209
+
+
+class D3DSAMPLERSTATETYPE(IntEnum):
+    """SetSamplerState ids."""
+    ADDRESSU = 1
+    ADDRESSV = 2
+    ADDRESSW = 3
+    BORDERCOLOR = 4
+    MAGFILTER = 5
+    MINFILTER = 6
+    MIPFILTER = 7
+    MIPMAPLODBIAS = 8
+    MAXMIPLEVEL = 9
+    MAXANISOTROPY = 10
+    SRGBTEXTURE = 11
+    ELEMENTINDEX = 12
+    DMAPOFFSET = 13
+
+
+class D3DTEXTURESTAGESTATETYPE(IntEnum):
+    """SetTextureStageState ids."""
+    COLOROP = 1
+    COLORARG1 = 2
+    COLORARG2 = 3
+    ALPHAOP = 4
+    ALPHAARG1 = 5
+    ALPHAARG2 = 6
+    BUMPENVMAT00 = 7
+    BUMPENVMAT01 = 8
+    BUMPENVMAT10 = 9
+    BUMPENVMAT11 = 10
+    TEXCOORDINDEX = 11
+    BUMPENVLSCALE = 22
+    BUMPENVLOFFSET = 23
+    TEXTURETRANSFORMFLAGS = 24
+    COLORARG0 = 26
+    ALPHAARG0 = 27
+    RESULTARG = 28
+    CONSTANT = 32
+
+
+class D3DTRANSFORMSTATETYPE(IntEnum):
+    """SetTransform ids.  WORLD..WORLD3 are D3DTS_WORLDMATRIX(0..3); other world matrices
+    (up to 255) exist as plain numbers only."""
+    VIEW = 2
+    PROJECTION = 3
+    TEXTURE0 = 16
+    TEXTURE1 = 17
+    TEXTURE2 = 18
+    TEXTURE3 = 19
+    TEXTURE4 = 20
+    TEXTURE5 = 21
+    TEXTURE6 = 22
+    TEXTURE7 = 23
+    WORLD = 256
+    WORLD1 = 257
+    WORLD2 = 258
+    WORLD3 = 259
+
+
+def D3DTS_WORLDMATRIX(index: int) -> int:
+    """The transform id of world matrix ``index`` (0-255), used by indexed vertex blending."""
+    return index + 256
+
+
+class D3DSHADEMODE(IntEnum):
+    FLAT = 1
+    GOURAUD = 2
+    PHONG = 3
+
+
+class D3DFILLMODE(IntEnum):
+    POINT = 1
+    WIREFRAME = 2
+    SOLID = 3
+
+
+class D3DBLEND(IntEnum):
+    """Blend factors; SRCCOLOR2/INVSRCCOLOR2 are 9Ex only."""
+    ZERO = 1
+    ONE = 2
+    SRCCOLOR = 3
+    INVSRCCOLOR = 4
+    SRCALPHA = 5
+    INVSRCALPHA = 6
+    DESTALPHA = 7
+    INVDESTALPHA = 8
+    DESTCOLOR = 9
+    INVDESTCOLOR = 10
+    SRCALPHASAT = 11
+    BOTHSRCALPHA = 12
+    BOTHINVSRCALPHA = 13
+    BLENDFACTOR = 14
+    INVBLENDFACTOR = 15
+    SRCCOLOR2 = 16
+    INVSRCCOLOR2 = 17
+
+
+class D3DBLENDOP(IntEnum):
+    ADD = 1
+    SUBTRACT = 2
+    REVSUBTRACT = 3
+    MIN = 4
+    MAX = 5
+
+
+class D3DTEXTUREADDRESS(IntEnum):
+    WRAP = 1
+    MIRROR = 2
+    CLAMP = 3
+    BORDER = 4
+    MIRRORONCE = 5
+
+
+class D3DCULL(IntEnum):
+    NONE = 1
+    CW = 2
+    CCW = 3
+
+
+class D3DCMPFUNC(IntEnum):
+    NEVER = 1
+    LESS = 2
+    EQUAL = 3
+    LESSEQUAL = 4
+    GREATER = 5
+    NOTEQUAL = 6
+    GREATEREQUAL = 7
+    ALWAYS = 8
+
+
+class D3DSTENCILOP(IntEnum):
+    KEEP = 1
+    ZERO = 2
+    REPLACE = 3
+    INCRSAT = 4
+    DECRSAT = 5
+    INVERT = 6
+    INCR = 7
+    DECR = 8
+
+
+class D3DFOGMODE(IntEnum):
+    NONE = 0
+    EXP = 1
+    EXP2 = 2
+    LINEAR = 3
+
+
+class D3DZBUFFERTYPE(IntEnum):
+    FALSE = 0
+    TRUE = 1
+    USEW = 2
+
+
+class D3DMATERIALCOLORSOURCE(IntEnum):
+    MATERIAL = 0
+    COLOR1 = 1
+    COLOR2 = 2
+
+
+class D3DLIGHTTYPE(IntEnum):
+    POINT = 1
+    SPOT = 2
+    DIRECTIONAL = 3
+
+
+class D3DVERTEXBLENDFLAGS(IntEnum):
+    """D3DRS_VERTEXBLEND values (C names D3DVBF_1WEIGHTS etc.)."""
+    DISABLE = 0
+    _1WEIGHTS = 1
+    _2WEIGHTS = 2
+    _3WEIGHTS = 3
+    TWEENING = 255
+    _0WEIGHTS = 256
+
+
+class D3DTEXTURETRANSFORMFLAGS(IntEnum):
+    """D3DTSS_TEXTURETRANSFORMFLAGS: a COUNTn, optionally OR PROJECTED."""
+    DISABLE = 0
+    COUNT1 = 1
+    COUNT2 = 2
+    COUNT3 = 3
+    COUNT4 = 4
+    PROJECTED = 256
+
+
+class D3DTSS_TCI(IntEnum):
+    """High bits of D3DTSS_TEXCOORDINDEX that generate coordinates; the low 16 bits pick the set."""
+    PASSTHRU = 0x00000
+    CAMERASPACENORMAL = 0x10000
+    CAMERASPACEPOSITION = 0x20000
+    CAMERASPACEREFLECTIONVECTOR = 0x30000
+    SPHEREMAP = 0x40000
+
+
+class D3DTEXTUREOP(IntEnum):
+    """COLOROP / ALPHAOP values."""
+    DISABLE = 1
+    SELECTARG1 = 2
+    SELECTARG2 = 3
+    MODULATE = 4
+    MODULATE2X = 5
+    MODULATE4X = 6
+    ADD = 7
+    ADDSIGNED = 8
+    ADDSIGNED2X = 9
+    SUBTRACT = 10
+    ADDSMOOTH = 11
+    BLENDDIFFUSEALPHA = 12
+    BLENDTEXTUREALPHA = 13
+    BLENDFACTORALPHA = 14
+    BLENDTEXTUREALPHAPM = 15
+    BLENDCURRENTALPHA = 16
+    PREMODULATE = 17
+    MODULATEALPHA_ADDCOLOR = 18
+    MODULATECOLOR_ADDALPHA = 19
+    MODULATEINVALPHA_ADDCOLOR = 20
+    MODULATEINVCOLOR_ADDALPHA = 21
+    BUMPENVMAP = 22
+    BUMPENVMAPLUMINANCE = 23
+    DOTPRODUCT3 = 24
+    MULTIPLYADD = 25
+    LERP = 26
+
+
+class D3DTA(IntEnum):
+    """Texture-stage argument selectors (low 4 bits, SELECTMASK) and modifiers (OR'ed in)."""
+    DIFFUSE = 0x0
+    CURRENT = 0x1
+    TEXTURE = 0x2
+    TFACTOR = 0x3
+    SPECULAR = 0x4
+    TEMP = 0x5
+    CONSTANT = 0x6
+    SELECTMASK = 0xF
+    COMPLEMENT = 0x10
+    ALPHAREPLICATE = 0x20
+
+
+class D3DTEXTUREFILTERTYPE(IntEnum):
+    """Sampler MAG/MIN/MIPFILTER values; CONVOLUTIONMONO is 9Ex only."""
+    NONE = 0
+    POINT = 1
+    LINEAR = 2
+    ANISOTROPIC = 3
+    PYRAMIDALQUAD = 6
+    GAUSSIANQUAD = 7
+    CONVOLUTIONMONO = 8
+
+
+class D3DWRAP(IntFlag):
+    """D3DRS_WRAPn bits by texture axis."""
+    U = 0x1
+    V = 0x2
+    W = 0x4
+
+
+class D3DWRAPCOORD(IntFlag):
+    """D3DRS_WRAPn bits by coordinate index (0-2 equal D3DWRAP_U/V/W)."""
+    _0 = 0x1
+    _1 = 0x2
+    _2 = 0x4
+    _3 = 0x8
+
+
+class D3DCOLORWRITEENABLE(IntFlag):
+    RED = 0x1
+    GREEN = 0x2
+    BLUE = 0x4
+    ALPHA = 0x8
+
+
+class D3DDEGREETYPE(IntEnum):
+    LINEAR = 1
+    QUADRATIC = 2
+    CUBIC = 3
+    QUINTIC = 5
+
+
+class D3DPATCHEDGESTYLE(IntEnum):
+    DISCRETE = 0
+    CONTINUOUS = 1
+
+
+class D3DBASISTYPE(IntEnum):
+    BEZIER = 0
+    BSPLINE = 1
+    CATMULL_ROM = 2
+
+
+class D3DDEBUGMONITORTOKENS(IntEnum):
+    ENABLE = 0
+    DISABLE = 1
+
+
+D3DRENDERSTATE_WRAPBIAS = 128
+D3DDMAPSAMPLER = 256
+D3DVERTEXTEXTURESAMPLER0 = D3DDMAPSAMPLER + 1
+D3DVERTEXTEXTURESAMPLER1 = D3DDMAPSAMPLER + 2
+D3DVERTEXTEXTURESAMPLER2 = D3DDMAPSAMPLER + 3
+D3DVERTEXTEXTURESAMPLER3 = D3DDMAPSAMPLER + 4
+
+__all__ = [
+    "D3DTS_WORLDMATRIX", "D3DRENDERSTATE_WRAPBIAS", "D3DDMAPSAMPLER", "D3DVERTEXTEXTURESAMPLER0",
+    "D3DVERTEXTEXTURESAMPLER1", "D3DVERTEXTEXTURESAMPLER2", "D3DVERTEXTEXTURESAMPLER3",
+]
+__all__ += export(globals(), D3DRENDERSTATETYPE, "D3DRS_")
+__all__ += export(globals(), D3DSAMPLERSTATETYPE, "D3DSAMP_")
+__all__ += export(globals(), D3DTEXTURESTAGESTATETYPE, "D3DTSS_")
+__all__ += export(globals(), D3DTRANSFORMSTATETYPE, "D3DTS_")
+__all__ += export(globals(), D3DSHADEMODE, "D3DSHADE_")
+__all__ += export(globals(), D3DFILLMODE, "D3DFILL_")
+__all__ += export(globals(), D3DBLEND, "D3DBLEND_")
+__all__ += export(globals(), D3DBLENDOP, "D3DBLENDOP_")
+__all__ += export(globals(), D3DTEXTUREADDRESS, "D3DTADDRESS_")
+__all__ += export(globals(), D3DCULL, "D3DCULL_")
+__all__ += export(globals(), D3DCMPFUNC, "D3DCMP_")
+__all__ += export(globals(), D3DSTENCILOP, "D3DSTENCILOP_")
+__all__ += export(globals(), D3DFOGMODE, "D3DFOG_")
+__all__ += export(globals(), D3DZBUFFERTYPE, "D3DZB_")
+__all__ += export(globals(), D3DMATERIALCOLORSOURCE, "D3DMCS_")
+__all__ += export(globals(), D3DLIGHTTYPE, "D3DLIGHT_")
+__all__ += export(globals(), D3DVERTEXBLENDFLAGS, "D3DVBF_")
+__all__ += export(globals(), D3DTEXTURETRANSFORMFLAGS, "D3DTTFF_")
+__all__ += export(globals(), D3DTSS_TCI, "D3DTSS_TCI_")
+__all__ += export(globals(), D3DTEXTUREOP, "D3DTOP_")
+__all__ += export(globals(), D3DTA, "D3DTA_")
+__all__ += export(globals(), D3DTEXTUREFILTERTYPE, "D3DTEXF_")
+__all__ += export(globals(), D3DWRAP, "D3DWRAP_")
+__all__ += export(globals(), D3DWRAPCOORD, "D3DWRAPCOORD_")
+__all__ += export(globals(), D3DCOLORWRITEENABLE, "D3DCOLORWRITEENABLE_")
+__all__ += export(globals(), D3DDEGREETYPE, "D3DDEGREE_")
+__all__ += export(globals(), D3DPATCHEDGESTYLE, "D3DPATCHEDGE_")
+__all__ += export(globals(), D3DBASISTYPE, "D3DBASIS_")
+__all__ += export(globals(), D3DDEBUGMONITORTOKENS, "D3DDMT_")
