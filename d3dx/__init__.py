@@ -1,1 +1,11 @@
-"""d3dx: the analogue of d3dx9.dll, built on pyd3d9."""
+"""d3dx: the analogue of d3dx9.dll, built on pyd3d9.
+
+`from d3dx import *` gives a tutorial port the D3DX names it uses. `__all__` is built from
+the submodules' own lists so that the star import never exports a submodule object (a
+submodule named `math` would otherwise shadow the standard library's `math`).
+"""
+
+from .math import *  # noqa: F401,F403
+from . import math as _math
+
+__all__ = list(_math.__all__)
