@@ -1,0 +1,431 @@
+"""The output merger, one fragment at a time in primitive order (spec §7 steps 5–9;
+pipeline contract §8), and Clear (spec §7 "Clear", §12.9).
+
+Per fragment: alpha test → stencil and depth tests (with their stencil ops) → occlusion
+count → blend → colour write mask → store. Each fragment reads and writes the surface
+memory itself (read-modify-write of one pixel), so what the next fragment sees is exactly
+the stored, packed value (colour packing is batched per primitive, see `_ColourTarget`,
+which changes nothing in what is stored).
+
+Layouts come from `pyd3d9.formats`: the colour conversions (`unpack_rgba` / `pack_rgba`,
+memoised per pixel value because they are pure), depth quantization (`depth_to_uint`) and
+the channel descriptors (`format_info`), from which depth and stencil fields are read and
+merged as little-endian integers.
+
+Choices where D3D9 and the contract are silent (REF/HAL decisions):
+- An unknown CMPFUNC behaves as ALWAYS, an unknown stencil op as KEEP, an unknown BLENDOP as
+  ADD, an unknown blend factor as the state's default (SRCBLEND ONE, DESTBLEND ZERO).
+- BOTHSRCALPHA / BOTHINVSRCALPHA given as a *destination* factor mean SRCALPHA /
+  INVSRCALPHA; as a source factor they override the destination factor (spec §7). The same
+  holds for the separate alpha pair.
+- SRCALPHASAT's `min(As, 1 − Ad)` and the MIN / MAX ops use NaN-propagating minimum /
+  maximum (np.minimum / np.maximum semantics); only float targets can hold NaN.
+- X bits of a colour format are written as `pack_rgba` writes them (all ones) whenever a
+  fragment is written; COLORWRITEENABLE masks only the r, g, b, a fields.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..formats import (depth_to_uint, format_info, linear_to_srgb, pack_d3dcolor_fill,
+                       pack_rgba, unpack_rgba)
+from ..memory import SurfaceMemory
+from ..state import StateSnapshot
+from ._ids import (D3DCLEAR_STENCIL, D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER,
+                   D3DRS_ALPHABLENDENABLE, D3DRS_ALPHAFUNC, D3DRS_ALPHAREF,
+                   D3DRS_ALPHATESTENABLE, D3DRS_BLENDFACTOR, D3DRS_BLENDOP, D3DRS_BLENDOPALPHA,
+                   D3DRS_CCW_STENCILFAIL, D3DRS_CCW_STENCILFUNC, D3DRS_CCW_STENCILPASS,
+                   D3DRS_CCW_STENCILZFAIL, D3DRS_DESTBLEND,
+                   D3DRS_DESTBLENDALPHA, D3DRS_SEPARATEALPHABLENDENABLE, D3DRS_SRCBLEND,
+                   D3DRS_SRCBLENDALPHA, D3DRS_SRGBWRITEENABLE, D3DRS_STENCILENABLE,
+                   D3DRS_STENCILFAIL, D3DRS_STENCILFUNC, D3DRS_STENCILMASK, D3DRS_STENCILPASS,
+                   D3DRS_STENCILREF, D3DRS_STENCILWRITEMASK, D3DRS_STENCILZFAIL,
+                   D3DRS_TWOSIDEDSTENCILMODE, D3DRS_ZENABLE, D3DRS_ZFUNC, D3DRS_ZWRITEENABLE,
+                   D3DZB_FALSE, D3DZB_USEW)
+from .vertex import sat
+
+F32 = np.float32
+_ZERO = F32(0.0)
+_ONE = F32(1.0)
+_HALF = F32(0.5)
+_255 = F32(255.0)
+
+
+def compare(func: int, a, b) -> bool:
+    """D3DCMPFUNC (spec §7 "Alpha test"): "incoming `a` op reference `b`"."""
+    if func == 1:
+        return False
+    if func == 2:
+        return a < b
+    if func == 3:
+        return a == b
+    if func == 4:
+        return a <= b
+    if func == 5:
+        return a > b
+    if func == 6:
+        return a != b
+    if func == 7:
+        return a >= b
+    return True                      # ALWAYS (8), and unknown values
+
+
+def stencil_op(op: int, s: int, ref: int, smax: int) -> int:
+    """D3DSTENCILOP (spec §7): the new stencil value before the write mask."""
+    if op == 2:                      # ZERO
+        return 0
+    if op == 3:                      # REPLACE
+        return ref
+    if op == 4:                      # INCRSAT
+        return min(s + 1, smax)
+    if op == 5:                      # DECRSAT
+        return max(s - 1, 0)
+    if op == 6:                      # INVERT
+        return ~s & smax
+    if op == 7:                      # INCR (wraps)
+        return (s + 1) & smax
+    if op == 8:                      # DECR (wraps)
+        return (s - 1) & smax
+    return s                         # KEEP (1), and unknown values
+
+
+def _d3dcolor_floats(c: int) -> tuple:
+    """D3DCOLOR → float32 (r, g, b, a), each byte / 255 (spec §3)."""
+    return (F32((c >> 16) & 255) / _255, F32((c >> 8) & 255) / _255,
+            F32(c & 255) / _255, F32((c >> 24) & 255) / _255)
+
+
+def blend_factor(factor: int, src, dst, constant, default: int) -> tuple:
+    """The 4 components of D3DBLEND `factor` (spec §7 "Blending"); BOTH* as SRC/INVSRCALPHA."""
+    rs, gs, bs, as_ = src
+    rd, gd, bd, ad = dst
+    if factor == 1:
+        return (_ZERO,) * 4
+    if factor == 2:
+        return (_ONE,) * 4
+    if factor == 3:
+        return src
+    if factor == 4:
+        return (_ONE - rs, _ONE - gs, _ONE - bs, _ONE - as_)
+    if factor in (5, 12):
+        return (as_,) * 4
+    if factor in (6, 13):
+        return (_ONE - as_,) * 4
+    if factor == 7:
+        return (ad,) * 4
+    if factor == 8:
+        return (_ONE - ad,) * 4
+    if factor == 9:
+        return dst
+    if factor == 10:
+        return (_ONE - rd, _ONE - gd, _ONE - bd, _ONE - ad)
+    if factor == 11:
+        f = np.minimum(as_, _ONE - ad)
+        return (f, f, f, _ONE)
+    if factor == 14:
+        return constant
+    if factor == 15:
+        return tuple(_ONE - c for c in constant)
+    return blend_factor(default, src, dst, constant, default)
+
+
+def _factor_pair(src_blend: int, dst_blend: int):
+    """Spec §7: BOTHSRCALPHA (12) as the source factor means (SRCALPHA, INVSRCALPHA) and
+    BOTHINVSRCALPHA (13) means (INVSRCALPHA, SRCALPHA), overriding the destination."""
+    if src_blend == 12:
+        return 5, 6
+    if src_blend == 13:
+        return 6, 5
+    return src_blend, dst_blend
+
+
+def blend_op(op: int, s, fs, d, fd):
+    """D3DBLENDOP on one channel (spec §7); MIN / MAX ignore the factors."""
+    if op == 2:
+        return s * fs - d * fd
+    if op == 3:
+        return d * fd - s * fs
+    if op == 4:
+        return np.minimum(s, d)
+    if op == 5:
+        return np.maximum(s, d)
+    return s * fs + d * fd
+
+
+class _ColourTarget:
+    """Read / write single pixels of a colour surface.
+
+    Packing is the costly part, so a fragment's result is held *pending* (its float value,
+    the bytes it replaces and the write mask) until something needs the stored bytes of that
+    pixel: a later fragment on the same pixel flushes it first, and `flush()` at the end of
+    the primitive packs all remaining ones in one `pack_rgba` call. Packing is a pure per-pixel
+    function, so this stores exactly what an immediate per-fragment write would.
+    """
+
+    def __init__(self, surface: SurfaceMemory):
+        self.surface = surface
+        self.info = format_info(surface.format)
+        self.bpp = self.info.bytes_per_pixel
+        self._unpacked = {}
+        self._pending = {}
+        # Bits of each maskable channel (COLORWRITEENABLE R 1, G 2, B 4, A 8).
+        self.channel_bits = {}
+        for bit, name in ((1, "r"), (2, "g"), (4, "b"), (8, "a")):
+            ch = self.info.channel(name)
+            if ch is not None:
+                self.channel_bits[bit] = ((1 << ch.bits) - 1) << ch.shift
+
+    def read_bytes(self, px: int, py: int) -> bytes:
+        if (px, py) in self._pending:
+            self._flush_one(px, py)
+        return self.surface.bits[py, px * self.bpp:(px + 1) * self.bpp].tobytes()
+
+    def unpack(self, raw: bytes) -> tuple:
+        """The stored pixel as float32 RGBA (a target without alpha reads a = 1, spec §12.11)."""
+        value = self._unpacked.get(raw)
+        if value is None:
+            arr = np.frombuffer(raw, dtype=np.uint8).reshape(1, self.bpp)
+            value = tuple(unpack_rgba(self.surface.format, arr, 1, 1)[0, 0])
+            self._unpacked[raw] = value
+        return value
+
+    def write(self, px: int, py: int, rgba, old: bytes, write_mask: int) -> None:
+        """Store float `rgba` over the stored bytes `old`, keeping channels not in `write_mask`."""
+        self._pending[(px, py)] = (rgba, old, write_mask)
+
+    def _store(self, px: int, py: int, raw: bytes, old: bytes, write_mask: int) -> None:
+        keep = 0
+        for bit, bits in self.channel_bits.items():
+            if not write_mask & bit:
+                keep |= bits
+        if keep:
+            new = int.from_bytes(raw, "little")
+            stored = int.from_bytes(old, "little")
+            raw = ((new & ~keep) | (stored & keep)).to_bytes(self.bpp, "little")
+        self.surface.bits[py, px * self.bpp:(px + 1) * self.bpp] = np.frombuffer(raw, dtype=np.uint8)
+
+    def _flush_one(self, px: int, py: int) -> None:
+        rgba, old, write_mask = self._pending.pop((px, py))
+        arr = np.array(rgba, dtype=np.float32).reshape(1, 1, 4)
+        self._store(px, py, pack_rgba(self.surface.format, arr).tobytes(), old, write_mask)
+
+    def flush(self) -> None:
+        """Pack and store every pending pixel."""
+        if not self._pending:
+            return
+        items = list(self._pending.items())
+        self._pending.clear()
+        arr = np.array([rgba for _, (rgba, _, _) in items], dtype=np.float32).reshape(1, len(items), 4)
+        packed = pack_rgba(self.surface.format, arr).reshape(-1).tobytes()
+        bpp = self.bpp
+        for i, ((px, py), (_, old, write_mask)) in enumerate(items):
+            self._store(px, py, packed[i * bpp:(i + 1) * bpp], old, write_mask)
+
+
+class _DepthStencil:
+    """Depth code and stencil value of single pixels, as fields of a little-endian integer."""
+
+    def __init__(self, surface: SurfaceMemory):
+        self.surface = surface
+        self.info = format_info(surface.format)
+        self.bpp = self.info.bytes_per_pixel
+        d, s = self.info.channel("d"), self.info.channel("s")
+        self.d = (d.shift, (1 << d.bits) - 1) if d is not None else None
+        self.s = (s.shift, (1 << s.bits) - 1) if s is not None else None
+        self.unorm_depth = d is not None and d.encoding not in ("float", "float24")
+
+    def quantize(self, z) -> int:
+        """The stored code of float32 depth `z` (contract §8.2), as `formats.depth_to_uint`.
+
+        UNORM depth is computed here in exact integers, `floor(z·(2^n − 1) + 1/2)` on the
+        float32 value after NaN → 0 and the clamp — the formats package's definition, done
+        without a numpy call per fragment; float depth formats go through `depth_to_uint`.
+        """
+        if not self.unorm_depth:
+            return int(depth_to_uint(self.surface.format, z))
+        zf = float(sat(z))
+        num, den = zf.as_integer_ratio()
+        return (2 * num * self.d[1] + den) // (2 * den)
+
+    def read(self, px: int, py: int) -> int:
+        return int.from_bytes(self.surface.bits[py, px * self.bpp:(px + 1) * self.bpp].tobytes(), "little")
+
+    @staticmethod
+    def field(word: int, f) -> int:
+        return (word >> f[0]) & f[1]
+
+    @staticmethod
+    def with_field(word: int, f, value: int) -> int:
+        return (word & ~(f[1] << f[0])) | ((value & f[1]) << f[0])
+
+    def write(self, px: int, py: int, word: int) -> None:
+        raw = word.to_bytes(self.bpp, "little")
+        self.surface.bits[py, px * self.bpp:(px + 1) * self.bpp] = np.frombuffer(raw, dtype=np.uint8)
+
+
+class OutputMerger:
+    """Contract §8 for one draw: `fragment(...)` per covered pixel; `count` = samples passed."""
+
+    def __init__(self, state: StateSnapshot, render_target: SurfaceMemory | None,
+                 depth_stencil: SurfaceMemory | None, write_mask: int):
+        rs = state.rs
+        self.count = 0
+        self.rt = _ColourTarget(render_target) if render_target is not None else None
+        self.write_mask = write_mask & 0xF
+        self.ds = _DepthStencil(depth_stencil) if depth_stencil is not None else None
+
+        self.alpha_test = bool(rs[D3DRS_ALPHATESTENABLE])
+        self.alpha_func = int(rs[D3DRS_ALPHAFUNC])
+        self.alpha_ref = int(rs[D3DRS_ALPHAREF]) & 0xFF          # spec §12.10
+
+        zenable = int(rs[D3DRS_ZENABLE])
+        self.depth = zenable != D3DZB_FALSE and self.ds is not None and self.ds.d is not None
+        self.use_w = zenable == D3DZB_USEW
+        self.z_func = int(rs[D3DRS_ZFUNC])
+        self.z_write = bool(rs[D3DRS_ZWRITEENABLE])
+        self.z_far = self._w_buffer_far(state.projection)
+
+        self.stencil = (bool(rs[D3DRS_STENCILENABLE]) and self.ds is not None
+                        and self.ds.s is not None)
+        smax = self.ds.s[1] if self.stencil else 0xFF
+        self.smax = smax
+        self.stencil_ref = int(rs[D3DRS_STENCILREF]) & 0xFF       # spec §12.10
+        self.stencil_mask = int(rs[D3DRS_STENCILMASK]) & 0xFF
+        self.stencil_wm = int(rs[D3DRS_STENCILWRITEMASK]) & 0xFF & smax
+        cw = (int(rs[D3DRS_STENCILFUNC]), int(rs[D3DRS_STENCILFAIL]),
+              int(rs[D3DRS_STENCILZFAIL]), int(rs[D3DRS_STENCILPASS]))
+        ccw = (int(rs[D3DRS_CCW_STENCILFUNC]), int(rs[D3DRS_CCW_STENCILFAIL]),
+               int(rs[D3DRS_CCW_STENCILZFAIL]), int(rs[D3DRS_CCW_STENCILPASS]))
+        self.stencil_cw = cw
+        self.stencil_ccw = ccw if bool(rs[D3DRS_TWOSIDEDSTENCILMODE]) else cw
+
+        self.blend = bool(rs[D3DRS_ALPHABLENDENABLE])
+        self.srgb = bool(rs[D3DRS_SRGBWRITEENABLE])
+        self.colour_pair = _factor_pair(int(rs[D3DRS_SRCBLEND]), int(rs[D3DRS_DESTBLEND]))
+        self.colour_op = int(rs[D3DRS_BLENDOP])
+        if bool(rs[D3DRS_SEPARATEALPHABLENDENABLE]):
+            self.alpha_pair = _factor_pair(int(rs[D3DRS_SRCBLENDALPHA]), int(rs[D3DRS_DESTBLENDALPHA]))
+            self.alpha_op = int(rs[D3DRS_BLENDOPALPHA])
+        else:
+            self.alpha_pair, self.alpha_op = self.colour_pair, self.colour_op
+        self.blend_constant = _d3dcolor_floats(int(rs[D3DRS_BLENDFACTOR]))
+
+    @staticmethod
+    def _w_buffer_far(proj) -> np.float32:
+        """Contract §8.2: `zfar = _43 / (1 − _33)` in float64, then float32; 1 if not finite."""
+        with np.errstate(all="ignore"):
+            zfar = F32(np.float64(proj[3][2]) / (np.float64(1.0) - np.float64(proj[2][2])))
+        return zfar if np.isfinite(zfar) else _ONE
+
+    @property
+    def uses_depth_surface(self) -> bool:
+        """True when the draw reads or writes the depth-stencil surface (limits the rect)."""
+        return self.depth or self.stencil
+
+    def fragment(self, px: int, py: int, z, w, colour, ccw: bool) -> None:
+        """Contract §8 steps 1–6 for one fragment."""
+        r, g, b, a = colour
+        # 1. Alpha test on the 8-bit scale.
+        if self.alpha_test:
+            a8 = int(sat(a) * _255 + _HALF)
+            if not compare(self.alpha_func, a8, self.alpha_ref):
+                return
+        # 2./3. Depth test, then stencil with its ops (contract §8 steps 2-3).
+        word = new_word = zq = None
+        depth_pass = stencil_pass = True
+        if self.depth or self.stencil:
+            word = new_word = self.ds.read(px, py)
+        if self.depth:
+            if self.use_w:
+                z = sat(w / self.z_far)
+            zq = self.ds.quantize(z)
+            depth_pass = compare(self.z_func, zq, self.ds.field(word, self.ds.d))
+        if self.stencil:
+            func, fail_op, zfail_op, pass_op = self.stencil_ccw if ccw else self.stencil_cw
+            s = self.ds.field(word, self.ds.s)
+            mask = self.stencil_mask
+            stencil_pass = compare(func, self.stencil_ref & mask, s & mask)
+            op = fail_op if not stencil_pass else (zfail_op if not depth_pass else pass_op)
+            new = stencil_op(op, s, self.stencil_ref, self.smax)
+            wm = self.stencil_wm
+            new_word = self.ds.with_field(word, self.ds.s, (s & ~wm) | (new & wm))
+        if stencil_pass and depth_pass and self.depth and self.z_write:
+            new_word = self.ds.with_field(new_word, self.ds.d, zq)
+        if new_word != word:
+            self.ds.write(px, py, new_word)
+        if not (stencil_pass and depth_pass):
+            return
+        # 4. Occlusion count.
+        self.count += 1
+        # 5./6. Blend and write.
+        if self.rt is None or self.write_mask == 0:
+            return
+        if self.srgb:
+            r, g, b = (F32(c) for c in linear_to_srgb(np.array([r, g, b], dtype=np.float32)))
+        old = self.rt.read_bytes(px, py)
+        if self.blend:
+            src = (r, g, b, a)
+            dst = self.rt.unpack(old)
+            fs_c = blend_factor(self.colour_pair[0], src, dst, self.blend_constant, 2)
+            fd_c = blend_factor(self.colour_pair[1], src, dst, self.blend_constant, 1)
+            if self.alpha_pair == self.colour_pair:
+                fs_a, fd_a = fs_c[3], fd_c[3]
+            else:
+                fs_a = blend_factor(self.alpha_pair[0], src, dst, self.blend_constant, 2)[3]
+                fd_a = blend_factor(self.alpha_pair[1], src, dst, self.blend_constant, 1)[3]
+            op = self.colour_op
+            r = blend_op(op, r, fs_c[0], dst[0], fd_c[0])
+            g = blend_op(op, g, fs_c[1], dst[1], fd_c[1])
+            b = blend_op(op, b, fs_c[2], dst[2], fd_c[2])
+            a = blend_op(self.alpha_op, a, fs_a, dst[3], fd_a)
+        self.rt.write(px, py, (r, g, b, a), old, self.write_mask)
+
+    def finish(self) -> None:
+        """Store the colour writes still pending (end of a primitive, end of the draw)."""
+        if self.rt is not None:
+            self.rt.flush()
+
+
+def clear(rects: list, flags: int, color: int, z: float, stencil: int,
+          render_targets: tuple, depth_stencil: SurfaceMemory | None) -> None:
+    """Backend.clear (spec §7 "Clear", §11.5): fill each half-open rect of every bound
+    render target with the D3DCOLOR converted to its format (`pack_d3dcolor_fill`), of the
+    depth with `depth_to_uint(z)`, of the stencil with the format's low bits of `stencil`.
+    Depth and stencil are separate fields: clearing one keeps the other. Rects are clamped to
+    each surface (they come clipped to viewport and scissor already).
+    """
+    def clamped(rect, surface):
+        x1, y1, x2, y2 = (int(v) for v in rect)
+        return max(0, x1), max(0, y1), min(surface.width, x2), min(surface.height, y2)
+
+    if flags & D3DCLEAR_TARGET:
+        for rt in render_targets:
+            if rt is None:
+                continue
+            pixel = np.frombuffer(pack_d3dcolor_fill(rt.format, color & 0xFFFFFFFF), dtype=np.uint8)
+            bpp = pixel.size
+            for rect in rects:
+                x1, y1, x2, y2 = clamped(rect, rt)
+                if x1 < x2 and y1 < y2:
+                    rt.bits[y1:y2, x1 * bpp:x2 * bpp] = np.tile(pixel, x2 - x1)
+    if depth_stencil is None or not flags & (D3DCLEAR_ZBUFFER | D3DCLEAR_STENCIL):
+        return
+    ds = _DepthStencil(depth_stencil)
+    word_mask, word_value = 0, 0
+    if flags & D3DCLEAR_ZBUFFER and ds.d is not None:
+        code = int(depth_to_uint(depth_stencil.format, F32(z)))
+        word_mask |= ds.d[1] << ds.d[0]
+        word_value |= (code & ds.d[1]) << ds.d[0]
+    if flags & D3DCLEAR_STENCIL and ds.s is not None:
+        word_mask |= ds.s[1] << ds.s[0]
+        word_value |= (int(stencil) & ds.s[1]) << ds.s[0]
+    if not word_mask:
+        return
+    keep = np.frombuffer((~word_mask & ((1 << 8 * ds.bpp) - 1)).to_bytes(ds.bpp, "little"), dtype=np.uint8)
+    value = np.frombuffer(word_value.to_bytes(ds.bpp, "little"), dtype=np.uint8)
+    for rect in rects:
+        x1, y1, x2, y2 = clamped(rect, depth_stencil)
+        if x1 < x2 and y1 < y2:
+            region = depth_stencil.bits[y1:y2, x1 * ds.bpp:x2 * ds.bpp]
+            region[...] = (region & np.tile(keep, x2 - x1)) | np.tile(value, x2 - x1)
