@@ -8,6 +8,8 @@ and `Direct3DCreate9`.
 from .constants import *  # noqa: F401,F403
 from .errors import *  # noqa: F401,F403
 from .structs import *  # noqa: F401,F403
+from .runtime.direct3d9 import Direct3DCreate9, IDirect3D9
 from . import constants as _constants, errors as _errors, structs as _structs
 
-__all__ = sorted(set(_constants.__all__) | set(_errors.__all__) | set(_structs.__all__))
+__all__ = sorted(set(_constants.__all__) | set(_errors.__all__) | set(_structs.__all__)
+                 | {"Direct3DCreate9", "IDirect3D9"})

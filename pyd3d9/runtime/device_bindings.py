@@ -1,0 +1,411 @@
+"""Bindings: textures, vertex input (FVF / declaration), streams, indices, shaders and their
+constant registers — and the internal references a binding holds.
+
+Binding never changes an object's public reference count (spec §1, §12.16), yet in D3D9 a
+bound object stays usable after the application releases it: the binding keeps it alive
+internally. `_hold`/`_unhold` implement that. While an object is held, reaching public
+count 0 does not free it: it becomes *pending* (its public count reads 0, and its reference
+on the device no longer counts in the device's public count, as in D3D9 where the device
+reference goes with the last public one). When the last binding goes, a pending object is
+freed. The hook is an instance attribute shadowing `_on_last_reference` /
+`_on_first_reference` while held, so the resource classes need no knowledge of it.
+Implicit objects (back buffers, auto depth) are owned by the device and are not held;
+texture levels are held through their texture (they share its count).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..com import _ComMeta, ImplicitMixin, IUnknown, SubObjectMixin
+from ..errors import D3D_OK, InvalidCallError
+from .device_states import dword_arg
+
+__all__ = ["DeviceBindingsMixin", "has_interface"]
+
+_INDEXEDDATA = 1 << 30
+_INSTANCEDATA = 2 << 30
+
+
+def has_interface(obj, iface: str) -> bool:
+    """True when `obj` is a COM object implementing `iface` (e.g. "IDirect3DBaseTexture9")."""
+    return isinstance(obj, IUnknown) and iface in type(obj)._all_interfaces()
+
+
+def _numbers(where: str, data, count: int, dtype) -> np.ndarray:
+    if data is None:
+        raise InvalidCallError(f"{where}: pConstantData is NULL")
+    try:
+        a = np.asarray(data, dtype=dtype).reshape(-1)
+    except OverflowError:
+        raise InvalidCallError(f"{where}: pConstantData holds a value outside the 32-bit range") from None
+    except (TypeError, ValueError):
+        try:
+            a = np.frombuffer(memoryview(data).cast("B"), dtype=dtype)
+        except (TypeError, ValueError):
+            raise InvalidCallError(f"{where}: pConstantData must be numbers or a buffer of whole "
+                                   f"32-bit values, got {type(data).__name__}") from None
+    if a.size < count:
+        raise InvalidCallError(f"{where}: pConstantData holds {a.size} values, {count} are needed")
+    return a[:count]
+
+
+class DeviceBindingsMixin(metaclass=_ComMeta):
+    """Object bindings of IDirect3DDevice9 (see the module docstring)."""
+
+    # -- internal references -------------------------------------------------------------
+    @staticmethod
+    def _hold_target(obj):
+        if obj is None:
+            return None
+        target = obj._container if isinstance(obj, SubObjectMixin) else obj
+        if isinstance(target, ImplicitMixin) or not isinstance(target, IUnknown):
+            return None
+        return target
+
+    def _hold(self, obj) -> None:
+        target = self._hold_target(obj)
+        if target is None:
+            return
+        entry = self._holds.get(id(target))
+        if entry is not None:
+            entry[1] += 1
+            return
+        self._holds[id(target)] = [target, 1]
+        device = self
+        target._on_last_reference = lambda: device._held_object_released(target)
+        target._on_first_reference = lambda: device._pending.pop(id(target), None)
+
+    def _unhold(self, obj) -> None:
+        target = self._hold_target(obj)
+        if target is None:
+            return
+        entry = self._holds[id(target)]
+        entry[1] -= 1
+        if entry[1]:
+            return
+        del self._holds[id(target)]
+        del target.__dict__["_on_last_reference"]
+        del target.__dict__["_on_first_reference"]
+        if self._pending.pop(id(target), None) is not None:
+            type(target)._on_last_reference(target)
+
+    def _held_object_released(self, target) -> None:
+        self._pending[id(target)] = target
+
+    def _release_all_bindings(self) -> None:
+        """Drop every internal reference (device destruction): pending objects are freed."""
+        for target, _count in list(self._holds.values()):
+            self._holds[id(target)][1] = 1
+            self._unhold(target)
+
+    def _check_child(self, where: str, name: str, obj, iface: str) -> None:
+        if obj is None:
+            return
+        if not has_interface(obj, iface):
+            raise InvalidCallError(f"{where}: {name} must be an {iface}, got {type(obj).__name__}")
+        if obj._freed:
+            raise InvalidCallError(f"{where}: {name} was released")
+        if obj._device is not self:
+            raise InvalidCallError(f"{where}: {name} belongs to another device")
+
+    def _rebind(self, old, new) -> None:
+        """Move a binding from `old` to `new`, holding the new object before letting go of the
+        old one (so rebinding the same object never frees it)."""
+        if new is not old:
+            self._hold(new)
+            self._unhold(old)
+
+    @staticmethod
+    def _addref(obj):
+        if obj is not None:
+            obj.AddRef()
+        return obj
+
+    # -- textures -----------------------------------------------------------------------------
+    def SetTexture(self, Stage, pTexture):
+        """Bind a texture to a sampler (0-15, D3DDMAPSAMPLER 256, vertex samplers 257-260).
+        SCRATCH textures are refused; the texture's public count does not change."""
+        where = "SetTexture"
+        sampler = self._sampler(where, Stage)
+        self._check_child(where, "pTexture", pTexture, "IDirect3DBaseTexture9")
+        if pTexture is not None:
+            if pTexture._pool == 3:
+                raise InvalidCallError(f"{where}: a D3DPOOL_SCRATCH texture can never be used by "
+                                       f"the device")
+            if pTexture._pool == 2 and not self._caps.DevCaps & 0x100:
+                raise InvalidCallError(f"{where}: D3DPOOL_SYSTEMMEM textures need "
+                                       f"D3DDEVCAPS_TEXTURESYSTEMMEMORY")
+        self._set("texture", sampler, pTexture)
+        return D3D_OK
+
+    def GetTexture(self, Stage):
+        sampler = self._sampler("GetTexture", Stage)
+        return self._addref(self._state.textures.get(sampler))
+
+    def _w_texture(self, sampler, texture):
+        textures = self._state.textures
+        self._rebind(textures.get(sampler), texture)
+        if texture is None:
+            textures.pop(sampler, None)
+        else:
+            textures[sampler] = texture
+
+    def _r_texture(self, sampler):
+        return self._state.textures.get(sampler)
+
+    # -- vertex input --------------------------------------------------------------------------
+    def SetFVF(self, FVF):
+        """Draw with an FVF; the declaration binding is cleared. SetFVF(0) does nothing (Wine)."""
+        from ..fvf import validate_fvf
+        fvf = dword_arg("SetFVF", "FVF", FVF)
+        if fvf == 0:
+            return D3D_OK
+        validate_fvf(fvf)
+        self._set("vdecl", 0, (None, fvf))
+        return D3D_OK
+
+    def GetFVF(self):
+        """The FVF set by SetFVF, or 0 after a declaration was set (spec §4)."""
+        return self._state.fvf
+
+    def SetVertexDeclaration(self, pDecl):
+        self._check_child("SetVertexDeclaration", "pDecl", pDecl, "IDirect3DVertexDeclaration9")
+        self._set("vdecl", 0, (pDecl, 0))
+        return D3D_OK
+
+    def GetVertexDeclaration(self):
+        """The declaration set by SetVertexDeclaration (AddRef'd), or None. After SetFVF, the
+        declaration D3D9 makes for that FVF: one object per FVF code, made on first request
+        and kept by the device like a binding (it survives the application's Release and
+        Reset, and goes with the device)."""
+        fvf = self._state.fvf
+        if self._state.vertex_declaration is None and fvf:
+            decl = self._fvf_declarations.get(fvf)
+            if decl is None:
+                from .vertexdeclaration9 import declaration_object_from_fvf
+                decl = declaration_object_from_fvf(self, fvf)
+                self._hold(decl)
+                self._fvf_declarations[fvf] = decl
+                return decl
+            return self._addref(decl)
+        return self._addref(self._state.vertex_declaration)
+
+    def _w_vdecl(self, _key, value):
+        decl, fvf = value
+        self._rebind(self._state.vertex_declaration, decl)
+        self._state.vertex_declaration = decl
+        self._state.fvf = fvf
+
+    def _r_vdecl(self, _key):
+        return (self._state.vertex_declaration, self._state.fvf)
+
+    # -- streams ----------------------------------------------------------------------------------
+    def _stream_number(self, where: str, StreamNumber) -> int:
+        n = dword_arg(where, "StreamNumber", StreamNumber)
+        if n >= self._caps.MaxStreams:
+            raise InvalidCallError(f"{where}: StreamNumber {n} is not below MaxStreams "
+                                   f"({self._caps.MaxStreams})")
+        return n
+
+    def SetStreamSource(self, StreamNumber, pStreamData, OffsetInBytes, Stride):
+        """Rules: StreamNumber < MaxStreams, Stride ≤ MaxStreamStride, OffsetInBytes a multiple
+        of 4 (D3DDEVCAPS2_STREAMOFFSET; without that cap it must be 0). Unbinding (NULL) keeps
+        the previous stride, which GetStreamSource then reports (spec §1)."""
+        where = "SetStreamSource"
+        n = self._stream_number(where, StreamNumber)
+        self._check_child(where, "pStreamData", pStreamData, "IDirect3DVertexBuffer9")
+        offset = dword_arg(where, "OffsetInBytes", OffsetInBytes)
+        stride = dword_arg(where, "Stride", Stride)
+        if stride > self._caps.MaxStreamStride:
+            raise InvalidCallError(f"{where}: Stride {stride} exceeds MaxStreamStride "
+                                   f"({self._caps.MaxStreamStride})")
+        if offset and not self._caps.DevCaps2 & 1:
+            raise InvalidCallError(f"{where}: OffsetInBytes must be 0 without D3DDEVCAPS2_STREAMOFFSET")
+        if offset % 4:
+            raise InvalidCallError(f"{where}: OffsetInBytes {offset} is not a multiple of 4")
+        if pStreamData is None:
+            self._set("stream", n, (None, 0, self._state.stream_strides[n]))
+        else:
+            self._set("stream", n, (pStreamData, offset, stride))
+        return D3D_OK
+
+    def GetStreamSource(self, StreamNumber):
+        """`(buffer AddRef'd or None, offset, stride)`."""
+        n = self._stream_number("GetStreamSource", StreamNumber)
+        vb, offset, stride = self._r_stream(n)
+        return self._addref(vb), offset, stride
+
+    def _w_stream(self, n, value):
+        vb, offset, stride = value
+        old = self._state.streams[n]
+        self._rebind(old[0] if old is not None else None, vb)
+        self._state.streams[n] = (vb, offset, stride) if vb is not None else None
+        self._state.stream_strides[n] = stride
+
+    def _r_stream(self, n):
+        binding = self._state.streams[n]
+        if binding is None:
+            return None, 0, self._state.stream_strides[n]
+        return binding
+
+    def SetStreamSourceFreq(self, StreamNumber, Setting):
+        """Instancing rules (spec §4): INDEXEDDATA and INSTANCEDATA exclude each other; stream 0
+        cannot be INSTANCEDATA; the count/divisor in the low 30 bits must not be 0."""
+        where = "SetStreamSourceFreq"
+        n = self._stream_number(where, StreamNumber)
+        setting = dword_arg(where, "Setting", Setting)
+        flags = setting & (_INDEXEDDATA | _INSTANCEDATA)
+        if flags == _INDEXEDDATA | _INSTANCEDATA:
+            raise InvalidCallError(f"{where}: D3DSTREAMSOURCE_INDEXEDDATA and INSTANCEDATA cannot "
+                                   f"both be set")
+        if n == 0 and flags == _INSTANCEDATA:
+            raise InvalidCallError(f"{where}: stream 0 cannot hold D3DSTREAMSOURCE_INSTANCEDATA")
+        if setting & 0x3FFFFFFF == 0:
+            raise InvalidCallError(f"{where}: Setting 0x{setting:X} has a zero frequency/count")
+        self._set("freq", n, setting)
+        return D3D_OK
+
+    def GetStreamSourceFreq(self, StreamNumber):
+        return self._state.stream_freq[self._stream_number("GetStreamSourceFreq", StreamNumber)]
+
+    def _w_freq(self, n, setting):
+        self._state.stream_freq[n] = setting
+
+    def _r_freq(self, n):
+        return self._state.stream_freq[n]
+
+    # -- indices -----------------------------------------------------------------------------------
+    def SetIndices(self, pIndexData):
+        self._check_child("SetIndices", "pIndexData", pIndexData, "IDirect3DIndexBuffer9")
+        self._set("indices", 0, pIndexData)
+        return D3D_OK
+
+    def GetIndices(self):
+        return self._addref(self._state.indices)
+
+    def _w_indices(self, _key, ib):
+        self._rebind(self._state.indices, ib)
+        self._state.indices = ib
+
+    def _r_indices(self, _key):
+        return self._state.indices
+
+    # -- shaders -------------------------------------------------------------------------------------
+    def SetVertexShader(self, pShader):
+        self._check_child("SetVertexShader", "pShader", pShader, "IDirect3DVertexShader9")
+        self._set("vs", 0, pShader)
+        return D3D_OK
+
+    def GetVertexShader(self):
+        return self._addref(self._state.vertex_shader)
+
+    def SetPixelShader(self, pShader):
+        self._check_child("SetPixelShader", "pShader", pShader, "IDirect3DPixelShader9")
+        self._set("ps", 0, pShader)
+        return D3D_OK
+
+    def GetPixelShader(self):
+        return self._addref(self._state.pixel_shader)
+
+    def _w_vs(self, _key, shader):
+        self._rebind(self._state.vertex_shader, shader)
+        self._state.vertex_shader = shader
+
+    def _r_vs(self, _key):
+        return self._state.vertex_shader
+
+    def _w_ps(self, _key, shader):
+        self._rebind(self._state.pixel_shader, shader)
+        self._state.pixel_shader = shader
+
+    def _r_ps(self, _key):
+        return self._state.pixel_shader
+
+    # -- shader constants --------------------------------------------------------------------------
+    def _const_limit(self, kind: str) -> int:
+        """Register counts (spec §2): VS float 256 (8192 with software vertex processing),
+        PS float 224 for ps_3_0 devices (32 below), int and bool 16."""
+        if kind == "vsf":
+            return 8192 if self._software_vp else self._caps.MaxVertexShaderConst
+        if kind == "psf":
+            return 224 if (self._caps.PixelShaderVersion >> 8) & 0xFF >= 3 else 32
+        return 16
+
+    def _const_range(self, where: str, kind: str, start, count) -> tuple[int, int]:
+        start = dword_arg(where, "StartRegister", start)
+        count = dword_arg(where, "Count", count)
+        limit = self._const_limit(kind)
+        if start + count > limit:
+            raise InvalidCallError(f"{where}: registers {start}..{start + count - 1} run past the "
+                                   f"last one ({limit - 1})")
+        return start, count
+
+    def _set_constants(self, where, kind, start, data, count, width, dtype):
+        start, count = self._const_range(where, kind, start, count)
+        values = _numbers(where, data, count * width, dtype)
+        if kind.endswith("b"):
+            values = (values != 0).astype(np.int32)
+        for i in range(count):
+            row = values[i * width:(i + 1) * width].copy()
+            self._set(kind, start + i, row if width > 1 else int(row[0]))
+        return D3D_OK
+
+    def _get_constants(self, where, kind, start, count):
+        start, count = self._const_range(where, kind, start, count)
+        table = self._const_table(kind)
+        return table[start:start + count].reshape(-1).tolist()
+
+    def _const_table(self, kind: str) -> np.ndarray:
+        s = self._state
+        return {"vsf": s.vs_const_f, "vsi": s.vs_const_i, "vsb": s.vs_const_b,
+                "psf": s.ps_const_f, "psi": s.ps_const_i, "psb": s.ps_const_b}[kind]
+
+    def SetVertexShaderConstantF(self, StartRegister, pConstantData, Vector4fCount):
+        return self._set_constants("SetVertexShaderConstantF", "vsf", StartRegister, pConstantData,
+                                   Vector4fCount, 4, np.float32)
+
+    def GetVertexShaderConstantF(self, StartRegister, Vector4fCount):
+        return self._get_constants("GetVertexShaderConstantF", "vsf", StartRegister, Vector4fCount)
+
+    def SetVertexShaderConstantI(self, StartRegister, pConstantData, Vector4iCount):
+        return self._set_constants("SetVertexShaderConstantI", "vsi", StartRegister, pConstantData,
+                                   Vector4iCount, 4, np.int32)
+
+    def GetVertexShaderConstantI(self, StartRegister, Vector4iCount):
+        return self._get_constants("GetVertexShaderConstantI", "vsi", StartRegister, Vector4iCount)
+
+    def SetVertexShaderConstantB(self, StartRegister, pConstantData, BoolCount):
+        return self._set_constants("SetVertexShaderConstantB", "vsb", StartRegister, pConstantData,
+                                   BoolCount, 1, np.int32)
+
+    def GetVertexShaderConstantB(self, StartRegister, BoolCount):
+        return self._get_constants("GetVertexShaderConstantB", "vsb", StartRegister, BoolCount)
+
+    def SetPixelShaderConstantF(self, StartRegister, pConstantData, Vector4fCount):
+        return self._set_constants("SetPixelShaderConstantF", "psf", StartRegister, pConstantData,
+                                   Vector4fCount, 4, np.float32)
+
+    def GetPixelShaderConstantF(self, StartRegister, Vector4fCount):
+        return self._get_constants("GetPixelShaderConstantF", "psf", StartRegister, Vector4fCount)
+
+    def SetPixelShaderConstantI(self, StartRegister, pConstantData, Vector4iCount):
+        return self._set_constants("SetPixelShaderConstantI", "psi", StartRegister, pConstantData,
+                                   Vector4iCount, 4, np.int32)
+
+    def GetPixelShaderConstantI(self, StartRegister, Vector4iCount):
+        return self._get_constants("GetPixelShaderConstantI", "psi", StartRegister, Vector4iCount)
+
+    def SetPixelShaderConstantB(self, StartRegister, pConstantData, BoolCount):
+        return self._set_constants("SetPixelShaderConstantB", "psb", StartRegister, pConstantData,
+                                   BoolCount, 1, np.int32)
+
+    def GetPixelShaderConstantB(self, StartRegister, BoolCount):
+        return self._get_constants("GetPixelShaderConstantB", "psb", StartRegister, BoolCount)
+
+    def _w_const(self, kind, reg, value):
+        self._const_table(kind)[reg] = value
+
+    def _r_const(self, kind, reg):
+        v = self._const_table(kind)[reg]
+        return v.copy() if isinstance(v, np.ndarray) else int(v)

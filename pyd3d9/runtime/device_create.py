@@ -1,0 +1,157 @@
+"""Creation and copy calls of IDirect3DDevice9, delegating to the resource modules.
+
+Each Create* keeps the C parameter list including `pSharedHandle`, which must be None
+(shared resources are Direct3D 9Ex; spec §1): anything else is INVALIDCALL. The objects are
+made by the resource modules' factory functions (they validate with D3D9's rules) and come
+back at refcount 1, each adding 1 to the device's count.
+
+CreateQuery follows C's "NULL ppQuery tests support": `CreateQuery(Type)` returns the new
+query (NOTAVAILABLE raises), while `CreateQuery(Type, None)` creates nothing and *returns*
+D3D_OK or D3DERR_NOTAVAILABLE, like the capability probes (DESIGN §3).
+"""
+
+from __future__ import annotations
+
+from ..com import _ComMeta
+from ..errors import (D3D_OK, D3DERR_NOTAVAILABLE, InvalidCallError, NotAvailableError,
+                      NotImplementedD3DError)
+from .device_states import dword_arg
+from .query9 import QUERY_DATA_SIZES, IDirect3DQuery9
+
+__all__ = ["DeviceCreateMixin"]
+
+_OUT = object()   # "ppQuery was given" (the default): return the object
+
+
+def _no_shared_handle(where: str, pSharedHandle) -> None:
+    if pSharedHandle is not None:
+        raise InvalidCallError(f"{where}: pSharedHandle must be NULL (shared resources are "
+                               f"Direct3D 9Ex only)")
+
+
+class DeviceCreateMixin(metaclass=_ComMeta):
+    """Resource creation, copies and queries of IDirect3DDevice9."""
+
+    def CreateTexture(self, Width, Height, Levels, Usage, Format, Pool, pSharedHandle=None):
+        from .texture9 import create_texture
+        _no_shared_handle("CreateTexture", pSharedHandle)
+        return create_texture(self, Width, Height, Levels, Usage, Format, Pool)
+
+    def CreateVolumeTexture(self, Width, Height, Depth, Levels, Usage, Format, Pool,
+                            pSharedHandle=None):
+        from .volumetexture9 import create_volume_texture
+        _no_shared_handle("CreateVolumeTexture", pSharedHandle)
+        return create_volume_texture(self, Width, Height, Depth, Levels, Usage, Format, Pool)
+
+    def CreateCubeTexture(self, EdgeLength, Levels, Usage, Format, Pool, pSharedHandle=None):
+        from .texture9 import create_cube_texture
+        _no_shared_handle("CreateCubeTexture", pSharedHandle)
+        return create_cube_texture(self, EdgeLength, Levels, Usage, Format, Pool)
+
+    def CreateVertexBuffer(self, Length, Usage, FVF, Pool, pSharedHandle=None):
+        from .buffer9 import create_vertex_buffer
+        _no_shared_handle("CreateVertexBuffer", pSharedHandle)
+        return create_vertex_buffer(self, Length, Usage, FVF, Pool)
+
+    def CreateIndexBuffer(self, Length, Usage, Format, Pool, pSharedHandle=None):
+        from .buffer9 import create_index_buffer
+        _no_shared_handle("CreateIndexBuffer", pSharedHandle)
+        return create_index_buffer(self, Length, Usage, Format, Pool)
+
+    def CreateRenderTarget(self, Width, Height, Format, MultiSample, MultisampleQuality, Lockable,
+                           pSharedHandle=None):
+        from .surface9 import create_render_target
+        _no_shared_handle("CreateRenderTarget", pSharedHandle)
+        return create_render_target(self, Width, Height, Format, MultiSample, MultisampleQuality,
+                                    Lockable)
+
+    def CreateDepthStencilSurface(self, Width, Height, Format, MultiSample, MultisampleQuality,
+                                  Discard, pSharedHandle=None):
+        from .surface9 import create_depth_stencil_surface
+        _no_shared_handle("CreateDepthStencilSurface", pSharedHandle)
+        return create_depth_stencil_surface(self, Width, Height, Format, MultiSample,
+                                            MultisampleQuality, Discard)
+
+    def CreateOffscreenPlainSurface(self, Width, Height, Format, Pool, pSharedHandle=None):
+        from .surface9 import create_offscreen_plain_surface
+        _no_shared_handle("CreateOffscreenPlainSurface", pSharedHandle)
+        return create_offscreen_plain_surface(self, Width, Height, Format, Pool)
+
+    def CreateVertexDeclaration(self, pVertexElements):
+        from .vertexdeclaration9 import create_vertex_declaration
+        return create_vertex_declaration(self, pVertexElements)
+
+    def CreateVertexShader(self, pFunction):
+        from .shader9 import create_vertex_shader
+        return create_vertex_shader(self, pFunction)
+
+    def CreatePixelShader(self, pFunction):
+        from .shader9 import create_pixel_shader
+        return create_pixel_shader(self, pFunction)
+
+    def CreateQuery(self, Type, ppQuery=_OUT):
+        """EVENT, OCCLUSION, TIMESTAMP, TIMESTAMPDISJOINT and TIMESTAMPFREQ are available; the
+        other D3DQUERYTYPEs (4-6, 13-18) are NOTAVAILABLE. See the module docstring for the
+        `CreateQuery(Type, None)` support test."""
+        qtype = dword_arg("CreateQuery", "Type", Type)
+        if qtype not in QUERY_DATA_SIZES:
+            if ppQuery is None:
+                return D3DERR_NOTAVAILABLE
+            raise NotAvailableError(f"CreateQuery: query type {qtype} is not available (EVENT 8, "
+                                    f"OCCLUSION 9, TIMESTAMP 10, TIMESTAMPDISJOINT 11 and "
+                                    f"TIMESTAMPFREQ 12 are)")
+        if ppQuery is None:
+            return D3D_OK
+        if ppQuery is not _OUT:
+            raise InvalidCallError("CreateQuery: ppQuery is an out-parameter; omit it to get the "
+                                   "query, or pass None to test support")
+        return IDirect3DQuery9(self, qtype)
+
+    # -- copies ----------------------------------------------------------------------------------
+    def UpdateSurface(self, pSourceSurface, pSourceRect, pDestinationSurface, pDestPoint):
+        from .blit import update_surface
+        if self._lost:
+            return D3D_OK
+        return update_surface(pSourceSurface, pSourceRect, pDestinationSurface, pDestPoint)
+
+    def UpdateTexture(self, pSourceTexture, pDestinationTexture):
+        from .blit import update_texture
+        if self._lost:
+            return D3D_OK
+        return update_texture(pSourceTexture, pDestinationTexture)
+
+    def GetRenderTargetData(self, pRenderTarget, pDestSurface):
+        from .blit import get_render_target_data
+        if self._lost:
+            return D3D_OK
+        return get_render_target_data(pRenderTarget, pDestSurface)
+
+    def StretchRect(self, pSourceSurface, pSourceRect, pDestSurface, pDestRect, Filter):
+        from .blit import stretch_rect
+        if self._lost:
+            return D3D_OK
+        return stretch_rect(pSourceSurface, pSourceRect, pDestSurface, pDestRect, Filter,
+                            in_scene=self._in_scene,
+                            can_stretch_from_textures=bool(self._caps.DevCaps2 & 0x10))
+
+    def ColorFill(self, pSurface, pRect, color):
+        from .blit import color_fill
+        if self._lost:
+            return D3D_OK
+        return color_fill(pSurface, pRect, color)
+
+    # -- not provided by these devices -----------------------------------------------------------
+    def ProcessVertices(self, SrcStartIndex, DestIndex, VertexCount, pDestBuffer,
+                        pVertexDecl, Flags):
+        raise NotImplementedD3DError("ProcessVertices: not implemented yet (software vertex "
+                                     "processing into a buffer arrives with the fixed-function "
+                                     "vertex pipeline)")
+
+    def DrawRectPatch(self, Handle, pNumSegs, pRectPatchInfo):
+        raise InvalidCallError("DrawRectPatch: the device reports no D3DDEVCAPS_RTPATCHES")
+
+    def DrawTriPatch(self, Handle, pNumSegs, pTriPatchInfo):
+        raise InvalidCallError("DrawTriPatch: the device reports no D3DDEVCAPS_RTPATCHES")
+
+    def DeletePatch(self, Handle):
+        raise InvalidCallError("DeletePatch: the device reports no D3DDEVCAPS_RTPATCHES")

@@ -1,0 +1,163 @@
+"""The Draw* calls of IDirect3DDevice9: validate (runtime/draw.py), build the DrawPacket,
+hand it to the backend, and count the samples into active occlusion queries.
+
+- Drawing outside BeginScene/EndScene is accepted and warns once per device (spec §11.5).
+- While the device is lost the calls succeed and draw nothing (spec §1).
+- A PrimitiveCount of 0 is a no-op returning D3D_OK.
+- DrawPrimitiveUP / DrawIndexedPrimitiveUP copy the user memory as stream 0 and leave
+  stream 0 (NULL, 0, 0) and the index buffer unset afterwards (spec §12.18); that unbinding
+  goes to the device directly and is not recorded into a state block being recorded.
+- pIndexData of DrawIndexedPrimitiveUP may also be a list of ints (DESIGN §3: arrays accept
+  sequences); the vertex data must be a buffer (bytes, numpy array …) in the declared layout.
+- Instancing applies to indexed draws only: stream 0 with D3DSTREAMSOURCE_INDEXEDDATA | n
+  draws n instances (spec §4).
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from ..com import _ComMeta
+from ..backend import vertex_count
+from ..errors import D3D_OK, InvalidCallError
+from .draw import (Nothing, as_vertex_bytes, check_features, check_primitive, make_packet,
+                   make_stream_bindings, read_indices, vertex_input)
+from .device_states import dword_arg
+
+__all__ = ["DeviceDrawMixin"]
+
+_INDEXEDDATA = 1 << 30
+
+
+class DeviceDrawMixin(metaclass=_ComMeta):
+    """Drawing calls of IDirect3DDevice9."""
+
+    def _draw_preamble(self, where: str, PrimitiveType, PrimitiveCount):
+        ptype, count = check_primitive(where, self._caps, PrimitiveType, PrimitiveCount)
+        if not self._in_scene and not self._warned_draw_outside_scene:
+            self._warned_draw_outside_scene = True
+            warnings.warn(f"{where}: drawing outside BeginScene/EndScene (accepted, as the retail "
+                          f"runtime does; the debug runtime reports it)", RuntimeWarning,
+                          stacklevel=4)
+        return ptype, count
+
+    def _submit(self, packet) -> None:
+        samples = self._backend.draw(packet)
+        for query in list(self._active_queries):
+            query._count_samples(samples)
+
+    def DrawPrimitive(self, PrimitiveType, StartVertex, PrimitiveCount):
+        where = "DrawPrimitive"
+        ptype, count = self._draw_preamble(where, PrimitiveType, PrimitiveCount)
+        start = dword_arg(where, "StartVertex", StartVertex)
+        if count == 0 or self._lost:
+            return D3D_OK
+        state = self._state
+        elements, pretransformed, fvf = vertex_input(where, state)
+        check_features(where, state, pretransformed)
+        n = vertex_count(ptype, count)
+        try:
+            streams = make_stream_bindings(where, state, elements, start, start + n - 1, 1)
+        except Nothing:
+            return D3D_OK
+        self._submit(make_packet(self, ptype, count, elements, streams, start, None, 0, 1,
+                                 pretransformed, fvf))
+        return D3D_OK
+
+    def DrawIndexedPrimitive(self, PrimitiveType, BaseVertexIndex, MinVertexIndex, NumVertices,
+                             StartIndex, PrimitiveCount):
+        where = "DrawIndexedPrimitive"
+        ptype, count = self._draw_preamble(where, PrimitiveType, PrimitiveCount)
+        if not isinstance(BaseVertexIndex, int) or isinstance(BaseVertexIndex, bool):
+            raise InvalidCallError(f"{where}: BaseVertexIndex must be an integer (an INT)")
+        min_index = dword_arg(where, "MinVertexIndex", MinVertexIndex)
+        num_vertices = dword_arg(where, "NumVertices", NumVertices)
+        start_index = dword_arg(where, "StartIndex", StartIndex)
+        if count == 0 or self._lost:
+            return D3D_OK
+        state = self._state
+        elements, pretransformed, fvf = vertex_input(where, state)
+        check_features(where, state, pretransformed)
+        ib = state.indices
+        if ib is None:
+            return D3D_OK
+        if ib._locked:
+            raise InvalidCallError(f"{where}: the index buffer is locked")
+        indices = read_indices(where, ib.memory.bits, ib._format, start_index,
+                               vertex_count(ptype, count), min_index, num_vertices)
+        freq0 = state.stream_freq[0]
+        instances = freq0 & 0x3FFFFFFF if freq0 & _INDEXEDDATA else 1
+        first = BaseVertexIndex + int(indices.min())
+        last = BaseVertexIndex + int(indices.max())
+        try:
+            streams = make_stream_bindings(where, state, elements, first, last, instances)
+        except Nothing:
+            return D3D_OK
+        self._submit(make_packet(self, ptype, count, elements, streams, 0, indices,
+                                 BaseVertexIndex, instances, pretransformed, fvf))
+        return D3D_OK
+
+    def _unbind_after_up(self) -> None:
+        self._w_stream(0, (None, 0, 0))
+        self._w_indices(0, None)
+
+    def DrawPrimitiveUP(self, PrimitiveType, PrimitiveCount, pVertexStreamZeroData,
+                        VertexStreamZeroStride):
+        where = "DrawPrimitiveUP"
+        ptype, count = self._draw_preamble(where, PrimitiveType, PrimitiveCount)
+        stride = dword_arg(where, "VertexStreamZeroStride", VertexStreamZeroStride)
+        if count == 0:
+            return D3D_OK
+        if stride == 0:
+            raise InvalidCallError(f"{where}: VertexStreamZeroStride is 0")
+        data = as_vertex_bytes(where, "pVertexStreamZeroData", pVertexStreamZeroData)
+        state = self._state
+        elements, pretransformed, fvf = vertex_input(where, state)
+        check_features(where, state, pretransformed)
+        n = vertex_count(ptype, count)
+        try:
+            if not self._lost:
+                streams = make_stream_bindings(where, state, elements, 0, n - 1, 1, (data, stride))
+                self._submit(make_packet(self, ptype, count, elements, streams, 0, None, 0, 1,
+                                         pretransformed, fvf))
+        except Nothing:
+            pass
+        self._unbind_after_up()
+        return D3D_OK
+
+    def DrawIndexedPrimitiveUP(self, PrimitiveType, MinVertexIndex, NumVertices, PrimitiveCount,
+                               pIndexData, IndexDataFormat, pVertexStreamZeroData,
+                               VertexStreamZeroStride):
+        where = "DrawIndexedPrimitiveUP"
+        ptype, count = self._draw_preamble(where, PrimitiveType, PrimitiveCount)
+        min_index = dword_arg(where, "MinVertexIndex", MinVertexIndex)
+        num_vertices = dword_arg(where, "NumVertices", NumVertices)
+        stride = dword_arg(where, "VertexStreamZeroStride", VertexStreamZeroStride)
+        if count == 0:
+            return D3D_OK
+        if stride == 0:
+            raise InvalidCallError(f"{where}: VertexStreamZeroStride is 0")
+        if IndexDataFormat not in (101, 102):
+            raise InvalidCallError(f"{where}: IndexDataFormat {IndexDataFormat!r} must be "
+                                   f"D3DFMT_INDEX16 or D3DFMT_INDEX32")
+        if isinstance(pIndexData, (list, tuple)):
+            pIndexData = np.array(pIndexData, "<u2" if IndexDataFormat == 101 else "<u4")
+        index_bytes = as_vertex_bytes(where, "pIndexData", pIndexData)
+        data = as_vertex_bytes(where, "pVertexStreamZeroData", pVertexStreamZeroData)
+        state = self._state
+        elements, pretransformed, fvf = vertex_input(where, state)
+        check_features(where, state, pretransformed)
+        try:
+            indices = read_indices(where, index_bytes, IndexDataFormat, 0,
+                                   vertex_count(ptype, count), min_index, num_vertices)
+            if not self._lost:
+                streams = make_stream_bindings(where, state, elements, int(indices.min()),
+                                               int(indices.max()), 1, (data, stride))
+                self._submit(make_packet(self, ptype, count, elements, streams, 0, indices, 0, 1,
+                                         pretransformed, fvf))
+        except Nothing:
+            pass
+        self._unbind_after_up()
+        return D3D_OK

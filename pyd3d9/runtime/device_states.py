@@ -1,0 +1,468 @@
+"""Device state calls: render, texture-stage and sampler states, transforms, viewport,
+scissor rect, clip planes, lights, material, clip status and N-patch mode.
+
+Every Set* validates its arguments, then goes through `_set(kind, key, value)`: while a
+state block is being recorded (BeginStateBlock) the value goes only into the block, never
+to the device (spec §1, Wine); otherwise `_write` stores it in `self._state`. Get* always
+reads the device. `_read`/`_write` are also what state blocks use to capture and apply, so
+the (kind, key) pairs here are the vocabulary of `stateblock9`.
+
+DWORD states (DESIGN §3): an int is stored as its 32-bit pattern (negative ints wrap, as a C
+cast to DWORD does); a Python float is accepted for the float states and stored as its
+IEEE bits (F2DW); BOOL states read back 1 or 0; every other state reads back exactly what
+was set. Unknown render-state and stage/sampler-state ids are ignored and read back as 0
+(spec §8.1). A stage number ≥ 8 or a sampler outside 0-15 / 256-260 is INVALIDCALL (the
+message names the valid range), as are transform ids that D3DTRANSFORMSTATETYPE lacks.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..com import _ComMeta
+from ..constants import F2DW
+from ..errors import D3D_OK, InvalidCallError
+from ..state import STAGE_COUNT, VALID_RENDER_STATES, sampler_slot
+from ..structs import (D3DCLIPSTATUS9, D3DCOLORVALUE, D3DLIGHT9, D3DMATERIAL9, D3DMATRIX,
+                       D3DVECTOR, D3DVIEWPORT9, as_color_value, as_matrix, as_vector)
+
+__all__ = ["DeviceStatesMixin", "FLOAT_RENDER_STATES", "BOOL_RENDER_STATES", "dword_arg",
+           "TRANSFORM_IDS", "CONST_KINDS"]
+
+FLOAT_RENDER_STATES = frozenset((36, 37, 38, 154, 155, 158, 159, 160, 166, 170, 175, 178, 179,
+                                 180, 181, 182, 183, 195))
+BOOL_RENDER_STATES = frozenset((14, 15, 16, 26, 27, 28, 29, 48, 52, 136, 137, 141, 142, 143, 156,
+                                157, 161, 167, 174, 176, 184, 185, 194, 206))
+FLOAT_STAGE_STATES = frozenset((7, 8, 9, 10, 22, 23))
+VALID_STAGE_STATES = frozenset((1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 22, 23, 24, 26, 27, 28, 32))
+FLOAT_SAMPLER_STATES = frozenset((8,))
+BOOL_SAMPLER_STATES = frozenset((11,))
+VALID_SAMPLER_STATES = frozenset(range(1, 14))
+#: D3DTRANSFORMSTATETYPE ids: VIEW, PROJECTION, TEXTURE0-7, WORLDMATRIX(0-255).
+TRANSFORM_IDS = frozenset([2, 3] + list(range(16, 24)) + list(range(256, 512)))
+
+#: State-block kinds of the shader constant registers (vs/ps × float/int/bool).
+CONST_KINDS = frozenset(("vsf", "vsi", "vsb", "psf", "psi", "psb"))
+_LIGHT_TYPES = {1: "D3DLIGHT_POINT", 2: "D3DLIGHT_SPOT", 3: "D3DLIGHT_DIRECTIONAL"}
+_MAX_RANGE = math.sqrt(3.4028234663852886e38)
+
+
+def dword_arg(where: str, name: str, value) -> int:
+    """An integer argument as a DWORD (bool → 0/1, negative ints wrap as a C cast does)."""
+    if isinstance(value, (bool, np.bool_)):
+        return int(value)
+    if isinstance(value, (int, np.integer)):
+        v = int(value)
+        if not -(1 << 31) <= v < (1 << 32):
+            raise InvalidCallError(f"{where}: {name} = {v} does not fit in a DWORD")
+        return v & 0xFFFFFFFF
+    raise InvalidCallError(f"{where}: {name} must be an integer (a DWORD), got {value!r}")
+
+
+def _state_value(where: str, value, is_float: bool, is_bool: bool) -> int:
+    if isinstance(value, (float, np.floating)):
+        if not is_float:
+            raise InvalidCallError(f"{where}: Value {value!r} is a float but this state is a DWORD "
+                                   f"(only float states accept Python floats)")
+        return F2DW(float(value))
+    v = dword_arg(where, "Value", value)
+    return (1 if v else 0) if is_bool else v
+
+
+def _float(where: str, name: str, value) -> float:
+    try:
+        return float(np.float32(value))
+    except (TypeError, ValueError):
+        raise InvalidCallError(f"{where}: {name} must be a number, got {value!r}") from None
+
+
+_LIGHT_FLOATS = ("Range", "Falloff", "Attenuation0", "Attenuation1", "Attenuation2", "Theta", "Phi")
+
+
+def _copy_light(light: D3DLIGHT9, where: str = "SetLight") -> D3DLIGHT9:
+    """A private copy with every field coerced (colours, vectors, float32 scalars)."""
+    scalars = {name: _float(where, f"pLight.{name}", getattr(light, name)) for name in _LIGHT_FLOATS}
+    return D3DLIGHT9(Type=dword_arg(where, "pLight.Type", light.Type),
+                     Diffuse=as_color_value(light.Diffuse, "pLight.Diffuse"),
+                     Specular=as_color_value(light.Specular, "pLight.Specular"),
+                     Ambient=as_color_value(light.Ambient, "pLight.Ambient"),
+                     Position=as_vector(light.Position, "pLight.Position"),
+                     Direction=as_vector(light.Direction, "pLight.Direction"), **scalars)
+
+
+def _copy_material(m: D3DMATERIAL9, where: str = "SetMaterial") -> D3DMATERIAL9:
+    return D3DMATERIAL9(Diffuse=as_color_value(m.Diffuse, "pMaterial.Diffuse"),
+                        Ambient=as_color_value(m.Ambient, "pMaterial.Ambient"),
+                        Specular=as_color_value(m.Specular, "pMaterial.Specular"),
+                        Emissive=as_color_value(m.Emissive, "pMaterial.Emissive"),
+                        Power=_float(where, "pMaterial.Power", m.Power))
+
+
+def default_light() -> D3DLIGHT9:
+    """What LightEnable creates for an index never set (spec §5)."""
+    return D3DLIGHT9(Type=3, Diffuse=D3DCOLORVALUE(1.0, 1.0, 1.0, 0.0),
+                     Direction=D3DVECTOR(0.0, 0.0, 1.0))
+
+
+class DeviceStatesMixin(metaclass=_ComMeta):
+    """Fixed-function state of IDirect3DDevice9 (see the module docstring)."""
+
+    def _init_misc_state(self) -> None:
+        self._clip_status = D3DCLIPSTATUS9()
+        self._recording = None
+
+    # -- routing -------------------------------------------------------------------------
+    def _set(self, kind: str, key, value) -> None:
+        if self._recording is not None:
+            self._recording.record(kind, key, value)
+        else:
+            self._write(kind, key, value)
+
+    def _write(self, kind: str, key, value) -> None:
+        if kind in CONST_KINDS:
+            self._w_const(kind, key, value)
+        else:
+            getattr(self, "_w_" + kind)(key, value)
+
+    def _read(self, kind: str, key):
+        if kind in CONST_KINDS:
+            return self._r_const(kind, key)
+        return getattr(self, "_r_" + kind)(key)
+
+    # -- render states ---------------------------------------------------------------------
+    def SetRenderState(self, State, Value):
+        state = dword_arg("SetRenderState", "State", State)
+        if state not in VALID_RENDER_STATES:
+            return D3D_OK
+        value = _state_value(f"SetRenderState({state})", Value, state in FLOAT_RENDER_STATES,
+                             state in BOOL_RENDER_STATES)
+        self._set("rs", state, value)
+        return D3D_OK
+
+    def GetRenderState(self, State):
+        state = dword_arg("GetRenderState", "State", State)
+        if state not in VALID_RENDER_STATES:
+            return 0
+        return int(self._state.rs[state])
+
+    def _w_rs(self, state, value):
+        self._state.rs[state] = value
+
+    def _r_rs(self, state):
+        return int(self._state.rs[state])
+
+    # -- texture stage states ------------------------------------------------------------------
+    def _stage(self, where: str, Stage) -> int:
+        stage = dword_arg(where, "Stage", Stage)
+        if stage >= STAGE_COUNT:
+            raise InvalidCallError(f"{where}: Stage {stage} is not a texture stage (0-{STAGE_COUNT - 1}; "
+                                   f"MaxTextureBlendStages is {self._caps.MaxTextureBlendStages})")
+        return stage
+
+    def SetTextureStageState(self, Stage, Type, Value):
+        where = "SetTextureStageState"
+        stage = self._stage(where, Stage)
+        tss = dword_arg(where, "Type", Type)
+        if tss not in VALID_STAGE_STATES:
+            return D3D_OK
+        value = _state_value(f"{where}({stage}, {tss})", Value, tss in FLOAT_STAGE_STATES, False)
+        self._set("tss", (stage, tss), value)
+        return D3D_OK
+
+    def GetTextureStageState(self, Stage, Type):
+        stage = self._stage("GetTextureStageState", Stage)
+        tss = dword_arg("GetTextureStageState", "Type", Type)
+        if tss not in VALID_STAGE_STATES:
+            return 0
+        return int(self._state.tss[stage, tss])
+
+    def _w_tss(self, key, value):
+        self._state.tss[key] = value
+
+    def _r_tss(self, key):
+        return int(self._state.tss[key])
+
+    # -- sampler states ----------------------------------------------------------------------
+    def _sampler(self, where: str, Sampler) -> int:
+        sampler = dword_arg(where, "Sampler", Sampler)
+        if sampler_slot(sampler) is None:
+            raise InvalidCallError(f"{where}: Sampler {sampler} is not a sampler (0-15, "
+                                   f"D3DDMAPSAMPLER 256, D3DVERTEXTEXTURESAMPLER0-3 257-260)")
+        return sampler
+
+    def SetSamplerState(self, Sampler, Type, Value):
+        where = "SetSamplerState"
+        sampler = self._sampler(where, Sampler)
+        ss = dword_arg(where, "Type", Type)
+        if ss not in VALID_SAMPLER_STATES:
+            return D3D_OK
+        value = _state_value(f"{where}({sampler}, {ss})", Value, ss in FLOAT_SAMPLER_STATES,
+                             ss in BOOL_SAMPLER_STATES)
+        self._set("ss", (sampler, ss), value)
+        return D3D_OK
+
+    def GetSamplerState(self, Sampler, Type):
+        sampler = self._sampler("GetSamplerState", Sampler)
+        ss = dword_arg("GetSamplerState", "Type", Type)
+        if ss not in VALID_SAMPLER_STATES:
+            return 0
+        return int(self._state.ss[sampler_slot(sampler), ss])
+
+    def _w_ss(self, key, value):
+        self._state.ss[sampler_slot(key[0]), key[1]] = value
+
+    def _r_ss(self, key):
+        return int(self._state.ss[sampler_slot(key[0]), key[1]])
+
+    # -- transforms ----------------------------------------------------------------------------
+    def _transform_id(self, where: str, State) -> int:
+        state = dword_arg(where, "State", State)
+        if state not in TRANSFORM_IDS:
+            raise InvalidCallError(f"{where}: State {state} is not a D3DTRANSFORMSTATETYPE (VIEW 2, "
+                                   f"PROJECTION 3, TEXTURE0-7 16-23, WORLDMATRIX(0-255) 256-511)")
+        return state
+
+    def SetTransform(self, State, pMatrix):
+        state = self._transform_id("SetTransform", State)
+        self._set("xform", state, as_matrix(pMatrix, "pMatrix"))
+        return D3D_OK
+
+    def GetTransform(self, State):
+        state = self._transform_id("GetTransform", State)
+        return D3DMATRIX.from_array(self._r_xform(state))
+
+    def MultiplyTransform(self, State, pMatrix):
+        """state = state · pMatrix (spec §1). While recording, the product is formed with the
+        value the block already holds for this state, else with the device's."""
+        state = self._transform_id("MultiplyTransform", State)
+        m = as_matrix(pMatrix, "pMatrix")
+        current = None
+        if self._recording is not None:
+            current = self._recording.recorded("xform", state)
+        if current is None:
+            current = self._r_xform(state)
+        product = (current.astype(np.float64) @ m.astype(np.float64)).astype(np.float32)
+        self._set("xform", state, product)
+        return D3D_OK
+
+    def _w_xform(self, state, m):
+        s = self._state
+        if state == 2:
+            s.view = m.copy()
+        elif state == 3:
+            s.projection = m.copy()
+        elif state < 256:
+            s.texture_transforms[state - 16] = m
+        else:
+            s.world[state - 256] = m
+
+    def _r_xform(self, state):
+        s = self._state
+        if state == 2:
+            return s.view.copy()
+        if state == 3:
+            return s.projection.copy()
+        if state < 256:
+            return s.texture_transforms[state - 16].copy()
+        return s.world[state - 256].copy()
+
+    # -- viewport and scissor ------------------------------------------------------------------
+    def SetViewport(self, pViewport):
+        """Rules of spec §12.8: a viewport larger than the target or offset past it is accepted
+        (drawing is clipped to the target); MinZ and MaxZ must lie in [0, 1] (MaxZ > 1 →
+        INVALIDCALL); MaxZ ≤ MinZ is accepted and behaves as MinZ + 0.001 when drawing."""
+        where = "SetViewport"
+        if not isinstance(pViewport, D3DVIEWPORT9):
+            raise InvalidCallError(f"{where}: pViewport must be a D3DVIEWPORT9, got "
+                                   f"{type(pViewport).__name__}")
+        sides = []
+        for n in ("X", "Y", "Width", "Height"):
+            v = getattr(pViewport, n)
+            if isinstance(v, (int, np.integer)) and v < 0:
+                raise InvalidCallError(f"{where}: pViewport.{n} = {int(v)} is negative (a DWORD)")
+            sides.append(dword_arg(where, f"pViewport.{n}", v))
+        x, y, w, h = sides
+        min_z = _float(where, "pViewport.MinZ", pViewport.MinZ)
+        max_z = _float(where, "pViewport.MaxZ", pViewport.MaxZ)
+        if not 0.0 <= min_z <= 1.0:
+            raise InvalidCallError(f"{where}: pViewport.MinZ = {min_z} is outside [0, 1]")
+        if not 0.0 <= max_z <= 1.0:
+            raise InvalidCallError(f"{where}: pViewport.MaxZ = {max_z} is outside [0, 1]")
+        self._set("viewport", 0, (x, y, w, h, min_z, max_z))
+        return D3D_OK
+
+    def GetViewport(self):
+        return D3DVIEWPORT9(*self._state.viewport)
+
+    def _w_viewport(self, _key, value):
+        self._state.viewport = tuple(value)
+
+    def _r_viewport(self, _key):
+        return self._state.viewport
+
+    def SetScissorRect(self, pRect):
+        where = "SetScissorRect"
+        if pRect is None:
+            raise InvalidCallError(f"{where}: pRect is NULL")
+        try:
+            rect = tuple(int(getattr(pRect, n)) for n in ("left", "top", "right", "bottom"))
+        except (AttributeError, TypeError, ValueError):
+            raise InvalidCallError(f"{where}: pRect must be a RECT, got {pRect!r}") from None
+        self._set("scissor", 0, rect)
+        return D3D_OK
+
+    def GetScissorRect(self):
+        from ..structs import RECT
+        return RECT(*self._state.scissor)
+
+    def _w_scissor(self, _key, value):
+        self._state.scissor = tuple(value)
+
+    def _r_scissor(self, _key):
+        return self._state.scissor
+
+    # -- clip planes -----------------------------------------------------------------------------
+    def _clip_index(self, where: str, Index) -> int:
+        index = dword_arg(where, "Index", Index)
+        if index >= self._caps.MaxUserClipPlanes:
+            raise InvalidCallError(f"{where}: Index {index} is not below MaxUserClipPlanes "
+                                   f"({self._caps.MaxUserClipPlanes})")
+        return index
+
+    def SetClipPlane(self, Index, pPlane):
+        where = "SetClipPlane"
+        index = self._clip_index(where, Index)
+        if pPlane is None:
+            raise InvalidCallError(f"{where}: pPlane is NULL")
+        if all(hasattr(pPlane, n) for n in "abcd"):
+            values = [pPlane.a, pPlane.b, pPlane.c, pPlane.d]
+        else:
+            values = pPlane
+        try:
+            plane = np.array(values, dtype=np.float32).reshape(-1)
+        except (TypeError, ValueError):
+            raise InvalidCallError(f"{where}: pPlane must be 4 floats (A, B, C, D)") from None
+        if plane.shape != (4,):
+            raise InvalidCallError(f"{where}: pPlane must be 4 floats (A, B, C, D), got {plane.size}")
+        self._set("clip", index, plane)
+        return D3D_OK
+
+    def GetClipPlane(self, Index):
+        index = self._clip_index("GetClipPlane", Index)
+        return [float(v) for v in self._state.clip_planes[index]]
+
+    def _w_clip(self, index, plane):
+        self._state.clip_planes[index] = plane
+
+    def _r_clip(self, index):
+        return self._state.clip_planes[index].copy()
+
+    # -- material ---------------------------------------------------------------------------------
+    def SetMaterial(self, pMaterial):
+        if not isinstance(pMaterial, D3DMATERIAL9):
+            raise InvalidCallError(f"SetMaterial: pMaterial must be a D3DMATERIAL9, got "
+                                   f"{type(pMaterial).__name__}")
+        self._set("material", 0, _copy_material(pMaterial))
+        return D3D_OK
+
+    def GetMaterial(self):
+        m = self._state.material
+        return _copy_material(m) if m is not None else D3DMATERIAL9()
+
+    def _w_material(self, _key, value):
+        self._state.material = _copy_material(value)
+
+    def _r_material(self, _key):
+        m = self._state.material
+        return _copy_material(m) if m is not None else D3DMATERIAL9()
+
+    # -- lights --------------------------------------------------------------------------------------
+    def SetLight(self, Index, pLight):
+        """Validation (spec §5): Type POINT/SPOT/DIRECTIONAL; point and spot lights need
+        0 ≤ Range ≤ sqrt(FLT_MAX); spot lights need 0 ≤ Theta ≤ Phi ≤ π. The index space grows
+        as needed."""
+        where = "SetLight"
+        index = dword_arg(where, "Index", Index)
+        if not isinstance(pLight, D3DLIGHT9):
+            raise InvalidCallError(f"{where}: pLight must be a D3DLIGHT9, got {type(pLight).__name__}")
+        light = _copy_light(pLight)
+        if light.Type not in _LIGHT_TYPES:
+            raise InvalidCallError(f"{where}: pLight.Type {light.Type} is not D3DLIGHT_POINT (1), "
+                                   f"SPOT (2) or DIRECTIONAL (3)")
+        if light.Type != 3 and not 0.0 <= light.Range <= _MAX_RANGE:
+            raise InvalidCallError(f"{where}: pLight.Range {light.Range} must lie in "
+                                   f"[0, sqrt(FLT_MAX)] for a {_LIGHT_TYPES[light.Type]}")
+        if light.Type == 2 and not 0.0 <= light.Theta <= light.Phi <= math.pi:
+            raise InvalidCallError(f"{where}: a spot light needs 0 ≤ Theta ≤ Phi ≤ π, got Theta "
+                                   f"{light.Theta}, Phi {light.Phi}")
+        self._set("light", index, light)
+        return D3D_OK
+
+    def GetLight(self, Index):
+        index = dword_arg("GetLight", "Index", Index)
+        if index not in self._state.lights:
+            raise InvalidCallError(f"GetLight: light {index} was never set")
+        return _copy_light(self._state.lights[index])
+
+    def LightEnable(self, Index, Enable):
+        """Enabling an index never set creates the default light first (spec §5)."""
+        index = dword_arg("LightEnable", "Index", Index)
+        self._set("light_enable", index, bool(Enable))
+        return D3D_OK
+
+    def GetLightEnable(self, Index):
+        """128 for enabled (as Windows returns), 0 for disabled; INVALIDCALL for an unset light."""
+        index = dword_arg("GetLightEnable", "Index", Index)
+        if index not in self._state.lights:
+            raise InvalidCallError(f"GetLightEnable: light {index} was never set")
+        return 128 if self._state.light_enable.get(index, False) else 0
+
+    def _w_light(self, index, light):
+        self._state.lights[index] = _copy_light(light)
+        self._state.light_enable.setdefault(index, False)
+
+    def _r_light(self, index):
+        light = self._state.lights.get(index)
+        return _copy_light(light) if light is not None else None
+
+    def _w_light_enable(self, index, enable):
+        if index not in self._state.lights:
+            self._state.lights[index] = default_light()
+        self._state.light_enable[index] = bool(enable)
+
+    def _r_light_enable(self, index):
+        if index not in self._state.lights:
+            return None
+        return self._state.light_enable.get(index, False)
+
+    # -- clip status, N-patches --------------------------------------------------------------------
+    def SetClipStatus(self, pClipStatus):
+        if not isinstance(pClipStatus, D3DCLIPSTATUS9):
+            raise InvalidCallError("SetClipStatus: pClipStatus must be a D3DCLIPSTATUS9")
+        self._clip_status = D3DCLIPSTATUS9(ClipUnion=dword_arg("SetClipStatus", "ClipUnion",
+                                                                pClipStatus.ClipUnion),
+                                           ClipIntersection=dword_arg("SetClipStatus",
+                                                                      "ClipIntersection",
+                                                                      pClipStatus.ClipIntersection))
+        return D3D_OK
+
+    def GetClipStatus(self):
+        return D3DCLIPSTATUS9(self._clip_status.ClipUnion, self._clip_status.ClipIntersection)
+
+    def SetNPatchMode(self, nSegments):
+        segments = _float("SetNPatchMode", "nSegments", nSegments)
+        if segments < 0.0:
+            raise InvalidCallError(f"SetNPatchMode: nSegments {segments} is negative")
+        self._set("npatch", 0, segments)
+        return D3D_OK
+
+    def GetNPatchMode(self):
+        return self._state.npatch_mode
+
+    def _w_npatch(self, _key, value):
+        self._state.npatch_mode = float(value)
+
+    def _r_npatch(self, _key):
+        return self._state.npatch_mode

@@ -1,0 +1,187 @@
+"""Draw-call validation and DrawPacket construction (the runtime's half of drawing).
+
+The checks are the debug runtime's (spec §1 "Scenes and draw calls", §4), all INVALIDCALL:
+a bad primitive type; PrimitiveCount above MaxPrimitiveCount; no declaration and no FVF;
+an UP call with stride 0; a stream stride smaller than the declared vertex; a vertex or
+index read past the end of its buffer; an index outside [MinVertexIndex, MinVertexIndex +
+NumVertices); a bound vertex or index buffer that is locked.
+
+What is *not* an error (Windows behaviour): a valid declaration whose position stream, or
+whose index buffer (for DrawIndexedPrimitive), is not bound draws nothing and returns
+D3D_OK; other unbound streams read as zeros (spec §12.5).
+
+Features whose pipeline stages have not landed yet are refused with a NotImplementedD3DError
+("not implemented yet: …", naming the feature) instead of drawing something wrong:
+fixed-function lighting, texturing, fog, vertex blending, vertex and pixel shaders.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..backend import DECLTYPE_SIZE, DrawPacket, StreamBinding
+from ..errors import InvalidCallError, NotImplementedD3DError
+from ..state import MAX_STREAMS
+from .snapshot import build_snapshot
+
+__all__ = ["check_primitive", "vertex_input", "check_features", "as_vertex_bytes",
+           "make_stream_bindings", "read_indices", "make_packet", "Nothing"]
+
+_PRIMITIVE_NAMES = {1: "POINTLIST", 2: "LINELIST", 3: "LINESTRIP", 4: "TRIANGLELIST",
+                    5: "TRIANGLESTRIP", 6: "TRIANGLEFAN"}
+_POSITION_USAGES = (0, 9)       # D3DDECLUSAGE_POSITION, POSITIONT
+_INDEXEDDATA = 1 << 30
+_INSTANCEDATA = 2 << 30
+
+
+class Nothing(Exception):
+    """Raised inside validation when the draw is valid but draws nothing (returns D3D_OK)."""
+
+
+def check_primitive(where: str, caps, PrimitiveType, PrimitiveCount) -> tuple[int, int]:
+    if not isinstance(PrimitiveType, int) or PrimitiveType not in _PRIMITIVE_NAMES:
+        raise InvalidCallError(f"{where}: PrimitiveType {PrimitiveType!r} is not a D3DPRIMITIVETYPE "
+                               f"(POINTLIST 1 … TRIANGLEFAN 6)")
+    if not isinstance(PrimitiveCount, int) or isinstance(PrimitiveCount, bool) or PrimitiveCount < 0:
+        raise InvalidCallError(f"{where}: PrimitiveCount must be a non-negative integer, got "
+                               f"{PrimitiveCount!r}")
+    if PrimitiveCount > caps.MaxPrimitiveCount:
+        raise InvalidCallError(f"{where}: PrimitiveCount {PrimitiveCount} exceeds MaxPrimitiveCount "
+                               f"({caps.MaxPrimitiveCount})")
+    return PrimitiveType, PrimitiveCount
+
+
+def vertex_input(where: str, state) -> tuple[tuple, bool, int]:
+    """(elements, pretransformed, fvf) of the current declaration or FVF."""
+    decl = state.vertex_declaration
+    if decl is not None:
+        return tuple(decl.elements), bool(decl.has_positiont), 0
+    if state.fvf:
+        from ..fvf import declaration_from_fvf
+        return declaration_from_fvf(state.fvf), (state.fvf & 0x400E) == 0x4, state.fvf
+    raise InvalidCallError(f"{where}: no vertex declaration and no FVF is set (SetFVF or "
+                           f"SetVertexDeclaration first)")
+
+
+def check_features(where: str, state, pretransformed: bool) -> None:
+    """Refuse the pipeline features that are not implemented yet, naming the one in use."""
+    def refuse(feature: str):
+        raise NotImplementedD3DError(f"{where}: not implemented yet: {feature}")
+    if state.vertex_shader is not None:
+        refuse("vertex shaders (a vertex shader is set)")
+    if state.pixel_shader is not None:
+        refuse("pixel shaders (a pixel shader is set)")
+    rs = state.rs
+    if not pretransformed and rs[137]:
+        refuse("fixed-function lighting (D3DRS_LIGHTING is TRUE and the vertices are not "
+               "pre-transformed; set it to FALSE or use XYZRHW/POSITIONT vertices)")
+    if not pretransformed and (rs[151] or rs[167]):
+        refuse("vertex blending (D3DRS_VERTEXBLEND / D3DRS_INDEXEDVERTEXBLENDENABLE)")
+    if rs[28]:
+        refuse("fog (D3DRS_FOGENABLE is TRUE)")
+    for stage in range(8):
+        if state.tss[stage, 1] == 1:            # D3DTOP_DISABLE ends the cascade
+            break
+        if state.textures.get(stage) is not None:
+            refuse(f"texturing (a texture is bound to sampler {stage}, which enabled texture "
+                   f"stage {stage} reads)")
+
+
+def as_vertex_bytes(where: str, name: str, data) -> np.ndarray:
+    """User memory for an UP call as a private read-only uint8 copy (the call copies it)."""
+    if data is None:
+        raise InvalidCallError(f"{where}: {name} is NULL")
+    if isinstance(data, np.ndarray):
+        raw = np.ascontiguousarray(data).view(np.uint8).reshape(-1)
+    else:
+        try:
+            raw = np.frombuffer(memoryview(data).cast("B"), dtype=np.uint8)
+        except TypeError:
+            raise InvalidCallError(f"{where}: {name} must be a buffer (bytes, bytearray, numpy "
+                                   f"array …), got {type(data).__name__}") from None
+    out = raw.copy()
+    out.flags.writeable = False
+    return out
+
+
+def _stream_extent(elements, stream: int) -> int:
+    return max((e.Offset + DECLTYPE_SIZE[e.Type] for e in elements if e.Stream == stream), default=0)
+
+
+def make_stream_bindings(where: str, state, elements, first: int, last: int,
+                         instances: int, stream0=None) -> tuple:
+    """The 16 StreamBindings of a draw touching vertices `first`..`last` (inclusive) in
+    `instances` instances. `stream0` = (data, stride) replaces stream 0 for UP calls. Raises
+    Nothing when the position stream is unbound."""
+    used = sorted({e.Stream for e in elements})
+    position_streams = {e.Stream for e in elements if e.Usage in _POSITION_USAGES and e.UsageIndex == 0}
+    bindings = [None] * MAX_STREAMS
+    for n in used:
+        if n == 0 and stream0 is not None:
+            data, offset, stride, freq = stream0[0], 0, stream0[1], 1
+            size = data.size
+        else:
+            binding = state.streams[n]
+            if binding is None:
+                if n in position_streams:
+                    raise Nothing()
+                continue
+            vb, offset, stride = binding
+            if vb._locked:
+                raise InvalidCallError(f"{where}: the vertex buffer on stream {n} is locked")
+            data = vb.memory.bits.view()
+            data.flags.writeable = False
+            size, freq = vb.memory.size, state.stream_freq[n]
+        extent = _stream_extent(elements, n)
+        if stride and stride < extent:
+            raise InvalidCallError(f"{where}: stream {n} has stride {stride}, smaller than the "
+                                   f"{extent} bytes the declaration reads from it")
+        if freq & _INSTANCEDATA:
+            top = (instances - 1) // (freq & 0x3FFFFFFF)
+        else:
+            top = last
+        if first < 0:
+            raise InvalidCallError(f"{where}: the draw reads vertex {first}, before the start of "
+                                   f"stream {n}")
+        need = offset + top * stride + extent
+        if need > size:
+            raise InvalidCallError(f"{where}: the draw reads {need} bytes of stream {n}, whose "
+                                   f"buffer holds {size} (vertex {top}, offset {offset}, stride "
+                                   f"{stride})")
+        bindings[n] = StreamBinding(data=data, offset=offset, stride=stride, frequency=freq)
+    return tuple(bindings)
+
+
+def read_indices(where: str, data: np.ndarray, fmt: int, start: int, count: int,
+                 min_index: int, num_vertices: int) -> np.ndarray:
+    """`count` indices from `data` (uint8 bytes, INDEX16 101 or INDEX32 102) from element
+    `start`, as int64, each checked to lie in [min_index, min_index + num_vertices)."""
+    if fmt not in (101, 102):
+        raise InvalidCallError(f"{where}: the index format {fmt} is not D3DFMT_INDEX16 or INDEX32")
+    width = 2 if fmt == 101 else 4
+    available = data.size // width
+    if start + count > available:
+        raise InvalidCallError(f"{where}: the draw reads indices {start}..{start + count - 1}, but "
+                               f"the index data holds {available}")
+    idx = data[start * width:(start + count) * width].view("<u2" if width == 2 else "<u4")
+    idx = idx.astype(np.int64)
+    if count:
+        lo, hi = int(idx.min()), int(idx.max())
+        if lo < min_index or hi >= min_index + num_vertices:
+            raise InvalidCallError(f"{where}: indices span [{lo}, {hi}], outside the declared range "
+                                   f"[MinVertexIndex {min_index}, MinVertexIndex + NumVertices "
+                                   f"{min_index + num_vertices})")
+    idx.flags.writeable = False
+    return idx
+
+
+def make_packet(device, ptype: int, count: int, elements, streams, start_vertex: int,
+                indices, base_vertex_index: int, instances: int, pretransformed: bool,
+                fvf: int) -> DrawPacket:
+    rts = tuple(rt.memory if rt is not None else None for rt in device._render_targets)
+    ds = device._depth_stencil
+    return DrawPacket(primitive_type=ptype, primitive_count=count, elements=tuple(elements),
+                      streams=streams, start_vertex=start_vertex, indices=indices,
+                      base_vertex_index=base_vertex_index, instance_count=instances,
+                      pretransformed=pretransformed, fvf=fvf, state=build_snapshot(device._state),
+                      render_targets=rts, depth_stencil=ds.memory if ds is not None else None)
