@@ -1,0 +1,168 @@
+"""Input assembly, vectorized: vertex streams → float32 attribute arrays, and primitives.
+
+Every declared element is decoded for *all* vertices of the draw in one numpy pass: the
+byte address of each vertex's element is computed as an array, the bytes are gathered into
+an ``(n, size)`` uint8 block and reinterpreted by spec §4's table (contract §1).
+
+Decisions where the contract leaves room (reported to the lead):
+  - An element whose bytes ``[addr, addr + size)`` are not all inside its stream's buffer
+    reads as zero bytes (the check is per element, not per whole stride).
+  - Instancing is active only for indexed draws whose stream 0 has INDEXEDDATA (spec §4:
+    "instancing only applies to indexed draws"); then an INSTANCEDATA stream with divisor d
+    reads element ``instance // d``.  Otherwise every stream is indexed by the vertex number.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..backend import DECLTYPE_SIZE, DrawPacket, vertex_count
+from ..formats.half import half_bits_to_float
+
+INDEXEDDATA = 1 << 30
+INSTANCEDATA = 2 << 30
+
+_F32 = np.float32
+_DEFAULT = np.array([0.0, 0.0, 0.0, 1.0], dtype=np.float32)
+
+
+def _gather_bytes(data: np.ndarray, base: int, index: np.ndarray, stride: int, size: int) -> np.ndarray:
+    """``(n, size)`` bytes at ``base + index·stride``; elements that would leave the buffer
+    read zero.  The buffer is viewed as strided rows so the gather copies whole rows."""
+    n = index.shape[0]
+    out = np.zeros((n, size), dtype=np.uint8)
+    room = data.shape[0] - base - size
+    if base < 0 or room < 0:
+        return out
+    rows = 1 if stride == 0 else room // stride + 1
+    view = np.lib.stride_tricks.as_strided(data[base:], shape=(rows, size), strides=(stride, 1),
+                                           writeable=False)
+    row = np.zeros_like(index) if stride == 0 else index
+    ok = (row >= 0) & (row < rows)
+    if ok.all():
+        return view[row]
+    out[ok] = view[row[ok]]
+    return out
+
+
+def _normalized(values: np.ndarray, scale: float) -> np.ndarray:
+    """float32 division by `scale` (contract §1: `s / 32767`, `u / 65535`, `b / 255`)."""
+    return values.astype(np.float32) / np.float32(scale)
+
+
+def decode_element(raw: np.ndarray, decltype: int) -> np.ndarray:
+    """Decode ``(n, size)`` bytes of one D3DDECLTYPE to float32 ``(n, 4)`` (spec §4)."""
+    n = raw.shape[0]
+    out = np.tile(_DEFAULT, (n, 1))
+    raw = np.ascontiguousarray(raw)
+    if decltype <= 3:                                  # FLOAT1-4
+        k = decltype + 1
+        out[:, :k] = raw.view("<f4").reshape(n, k)
+    elif decltype == 4:                                # D3DCOLOR: bytes B, G, R, A
+        out[:] = _normalized(raw[:, [2, 1, 0, 3]], 255.0)
+    elif decltype == 5:                                # UBYTE4
+        out[:] = raw.astype(np.float32)
+    elif decltype == 8:                                # UBYTE4N
+        out[:] = _normalized(raw, 255.0)
+    elif decltype in (6, 7, 9, 10):                    # SHORT2/4, SHORT2N/4N
+        k = 2 if decltype in (6, 9) else 4
+        s = raw.view("<i2").reshape(n, k)
+        out[:, :k] = _normalized(s, 32767.0) if decltype in (9, 10) else s.astype(np.float32)
+    elif decltype in (11, 12):                         # USHORT2N/4N
+        k = 2 if decltype == 11 else 4
+        out[:, :k] = _normalized(raw.view("<u2").reshape(n, k), 65535.0)
+    elif decltype in (13, 14):                         # UDEC3, DEC3N
+        word = raw.view("<u4").reshape(n).astype(np.int64)
+        fields = np.stack([(word >> s) & 0x3FF for s in (0, 10, 20)], axis=1)
+        if decltype == 13:
+            out[:, :3] = fields.astype(np.float32)
+        else:
+            signed = np.where(fields >= 512, fields - 1024, fields)
+            out[:, :3] = _normalized(signed, 511.0)
+    elif decltype in (15, 16):                         # FLOAT16_2/4
+        k = 2 if decltype == 15 else 4
+        out[:, :k] = half_bits_to_float(raw.view("<u2").reshape(n, k))
+    return out
+
+
+@dataclass
+class Assembled:
+    """The draw's vertices and primitives.
+
+    `attrs` maps (usage, usage_index) → float32 ``(N, 4)`` for the N processed vertices
+    (``instance_count × vertex_count``, instance-major); `prims` is int64 ``(P, k)`` of
+    vertex rows (k = 1, 2 or 3), in drawing order; `provoking` the row of the vertex whose
+    colours FLAT shading uses; `prim_id` the primitive's number across instances.
+    """
+
+    attrs: dict
+    prims: np.ndarray
+    provoking: np.ndarray
+    prim_id: np.ndarray
+    n_vertices: int
+
+
+def primitive_vertices(primitive_type: int, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """(local vertex numbers ``(count, k)``, column of the provoking vertex) for one instance.
+
+    Strips: odd triangle k is (k+1, k, k+2); fans: (0, k+1, k+2); the provoking vertex is
+    3k / k / k+1 (spec §11.6), i.e. the first vertex of a strip triangle in stream order.
+    """
+    k = np.arange(count, dtype=np.int64)
+    if primitive_type == 1:
+        return k[:, None], np.zeros(count, np.int64)
+    if primitive_type == 2:
+        return np.stack([2 * k, 2 * k + 1], 1), np.zeros(count, np.int64)
+    if primitive_type == 3:
+        return np.stack([k, k + 1], 1), np.zeros(count, np.int64)
+    if primitive_type == 4:
+        return np.stack([3 * k, 3 * k + 1, 3 * k + 2], 1), np.zeros(count, np.int64)
+    if primitive_type == 5:
+        odd = (k & 1) == 1
+        tri = np.stack([np.where(odd, k + 1, k), np.where(odd, k, k + 1), k + 2], 1)
+        return tri, np.where(odd, 1, 0).astype(np.int64)
+    if primitive_type == 6:
+        tri = np.stack([np.zeros_like(k), k + 1, k + 2], 1)
+        return tri, np.ones(count, np.int64)
+    raise ValueError(f"primitive type {primitive_type}")
+
+
+def assemble(packet: DrawPacket) -> Assembled:
+    """Decode every element of every vertex of the packet and list its primitives."""
+    nv = vertex_count(packet.primitive_type, packet.primitive_count)
+    if packet.indices is not None:
+        local = packet.base_vertex_index + np.asarray(packet.indices, dtype=np.int64)[:nv]
+    else:
+        local = packet.start_vertex + np.arange(nv, dtype=np.int64)
+    s0 = packet.streams[0]
+    instancing = (packet.indices is not None and s0 is not None
+                  and (s0.frequency & INDEXEDDATA) != 0)
+    n_inst = max(1, int(packet.instance_count)) if instancing else 1
+    vert = np.tile(local, n_inst)
+    instance = np.repeat(np.arange(n_inst, dtype=np.int64), nv)
+    attrs: dict = {}
+    for el in packet.elements:
+        size = DECLTYPE_SIZE.get(el.Type, 0)
+        if size == 0:
+            continue
+        stream = packet.streams[el.Stream] if el.Stream < len(packet.streams) else None
+        if stream is None:                     # declared on an unbound stream: reads 0 (§12.5)
+            attrs[(el.Usage, el.UsageIndex)] = np.zeros((vert.shape[0], 4), np.float32)
+            continue
+        if instancing and (stream.frequency & INSTANCEDATA):
+            divisor = max(1, stream.frequency & 0x3FFFFFFF)
+            index = instance // divisor
+        else:
+            index = vert
+        data = np.asarray(stream.data).reshape(-1)
+        raw = _gather_bytes(data, stream.offset + el.Offset, index, stream.stride, size)
+        attrs[(el.Usage, el.UsageIndex)] = decode_element(raw, el.Type)
+    local_prims, prov_col = primitive_vertices(packet.primitive_type, packet.primitive_count)
+    offsets = (np.arange(n_inst, dtype=np.int64) * nv)[:, None, None]
+    prims = (local_prims[None] + offsets).reshape(-1, local_prims.shape[1])
+    prov_col = np.tile(prov_col, n_inst)
+    provoking = prims[np.arange(prims.shape[0]), prov_col]
+    prim_id = np.arange(prims.shape[0], dtype=np.int64)
+    return Assembled(attrs, prims, provoking, prim_id, nv * n_inst)

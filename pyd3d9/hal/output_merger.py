@@ -1,0 +1,400 @@
+"""The output merger for a whole draw, in primitive order, without a per-pixel loop (§8).
+
+Fragments are sorted by (pixel, sequence number).  The k-th fragment of every pixel forms
+*layer k*; inside one layer every pixel appears once, so a layer is one vectorized
+read-modify-write of the working arrays, and layers run in order — exactly the sequential
+result.  The work is split in phases that do not feed each other:
+
+1. alpha test (needs colours: only then are all fragments shaded);
+2. depth and stencil.  Without stencil, and with a ZFUNC whose running state is a prefix
+   minimum/maximum (LESS, LESSEQUAL, GREATER, GREATEREQUAL with writes) or constant (no
+   writes, EQUAL, ALWAYS, NEVER), the pass flags of all fragments come from one segmented
+   prefix-min scan — no layers at all.  Otherwise (stencil, or NOTEQUAL with writes) depth
+   and stencil run layer by layer;
+3. colour, for the fragments that passed only (hidden fragments are never shaded).  Without
+   blending only the last passing fragment of each pixel can show, so one vectorized write
+   suffices; with blending the passing fragments are layered again and each layer blends
+   against the *stored* value (packed words unpacked), then is packed and stored — the same
+   bits as a per-fragment pack/unpack.
+
+Decisions (reported to the lead):
+  - Stencil: REPLACE writes ``ref & (2^bits − 1)``; INCRSAT/DECRSAT saturate and INCR/DECR
+    wrap within the format's stencil bits; INVERT flips those bits.  The comparison uses
+    ``ref & mask`` and ``s & mask`` with 8-bit ref and mask, as the contract writes.
+  - BOTHSRCALPHA / BOTHINVSRCALPHA as a *source* factor override the destination factor;
+    given as a destination factor (not documented) they mean (1 − As) and As respectively.
+  - SRGBWRITEENABLE uses `pyd3d9.formats.linear_to_srgb` (float64 formula, rounded once).
+  - MIN/MAX use numpy's NaN-propagating minimum/maximum (the packer then writes NaN as 0).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..formats import d3dcolor_to_rgba, linear_to_srgb
+from .keys import ALPHAREF, BLENDFACTOR, STENCILMASK, STENCILREF, STENCILWRITEMASK
+
+_F32 = np.float32
+_F0, _F1 = _F32(0.0), _F32(1.0)
+_SENTINEL = np.int64(1 << 33)
+
+
+def compare(func: int, a, b) -> np.ndarray:
+    """D3DCMPFUNC: "incoming a op reference b"."""
+    shape = np.broadcast_shapes(np.shape(a), np.shape(b))
+    if func == 1:
+        return np.zeros(shape, dtype=bool)
+    if func == 2:
+        return a < b
+    if func == 3:
+        return a == b
+    if func == 4:
+        return a <= b
+    if func == 5:
+        return a > b
+    if func == 6:
+        return a != b
+    if func == 7:
+        return a >= b
+    return np.ones(np.shape(a), dtype=bool)
+
+
+def alpha_byte(alpha: np.ndarray) -> np.ndarray:
+    """Contract §8.1 ``unorm8(x) = trunc(sat(x)·255 + 0.5)`` in float32."""
+    a = np.where(np.isnan(alpha), _F0, np.minimum(np.maximum(alpha, _F0), _F1))
+    return np.trunc(a * _F32(255.0) + _F32(0.5)).astype(np.int64)
+
+
+def stencil_op(op: int, s: np.ndarray, ref: int, bits: int) -> np.ndarray:
+    """The new stencil value of D3DSTENCILOP `op` (before the write mask)."""
+    top = (1 << bits) - 1
+    s = s.astype(np.int64)
+    if op == 2:
+        return np.zeros_like(s)
+    if op == 3:
+        return np.full_like(s, ref & top)
+    if op == 4:
+        return np.minimum(s + 1, top)
+    if op == 5:
+        return np.maximum(s - 1, 0)
+    if op == 6:
+        return ~s & top
+    if op == 7:
+        return (s + 1) & top
+    if op == 8:
+        return (s - 1) & top
+    return s
+
+
+@dataclass
+class MergeValues:
+    """The numbers of the state that the key leaves out."""
+
+    alpha_ref: int
+    stencil_ref: int
+    stencil_mask: int
+    stencil_write_mask: int
+    blend_factor: np.ndarray
+
+
+def merge_values(rs: np.ndarray) -> MergeValues:
+    """ALPHAREF, STENCILREF and the masks cut to 8 bits (spec §12.10), BLENDFACTOR / 255."""
+    return MergeValues(int(rs[ALPHAREF]) & 0xFF, int(rs[STENCILREF]) & 0xFF,
+                       int(rs[STENCILMASK]) & 0xFF, int(rs[STENCILWRITEMASK]) & 0xFF,
+                       d3dcolor_to_rgba(int(rs[BLENDFACTOR])).astype(_F32))
+
+
+# ----------------------------------------------------------------------------- blending
+
+def _factor(kind: int, src: np.ndarray, dst: np.ndarray, bf: np.ndarray, dest_side: bool) -> np.ndarray:
+    """Blend factor (n, 4) for D3DBLEND `kind`."""
+    n = src.shape[0]
+    As = src[:, 3:4]
+    Ad = dst[:, 3:4]
+    if kind == 1:
+        return np.zeros((n, 4), _F32)
+    if kind == 3:
+        return src
+    if kind == 4:
+        return _F1 - src
+    if kind == 5:
+        return np.broadcast_to(As, (n, 4))
+    if kind == 6 or (kind == 12 and dest_side):
+        return np.broadcast_to(_F1 - As, (n, 4))
+    if kind == 7:
+        return np.broadcast_to(Ad, (n, 4))
+    if kind == 8:
+        return np.broadcast_to(_F1 - Ad, (n, 4))
+    if kind == 9:
+        return dst
+    if kind == 10:
+        return _F1 - dst
+    if kind == 11:
+        f = np.minimum(As, _F1 - Ad)
+        out = np.broadcast_to(f, (n, 4)).copy()
+        out[:, 3] = _F1
+        return out
+    if kind == 12:
+        return np.broadcast_to(As, (n, 4))
+    if kind == 13:
+        return np.broadcast_to(As if dest_side else _F1 - As, (n, 4))
+    if kind == 14:
+        return np.broadcast_to(bf, (n, 4))
+    if kind == 15:
+        return np.broadcast_to(_F1 - bf, (n, 4))
+    return np.ones((n, 4), _F32)
+
+
+def _apply_op(op: int, src, fs, dst, fd):
+    if op == 2:
+        return src * fs - dst * fd
+    if op == 3:
+        return dst * fd - src * fs
+    if op == 4:
+        return np.minimum(src, dst)
+    if op == 5:
+        return np.maximum(src, dst)
+    return src * fs + dst * fd
+
+
+def _pair(src_kind: int, dst_kind: int) -> tuple[int, int]:
+    """BOTHSRCALPHA / BOTHINVSRCALPHA as the source factor override the destination."""
+    if src_kind == 12:
+        return 5, 6
+    if src_kind == 13:
+        return 6, 5
+    return src_kind, dst_kind
+
+
+def make_blender(blend: tuple):
+    """A function ``(src, dst, blend_factor) -> result`` (n, 4) specialised for the key."""
+    s_rgb, d_rgb = _pair(blend[0], blend[1])
+    s_a, d_a = _pair(blend[3], blend[4])
+    op_rgb, op_a = blend[2], blend[5]
+    same = (s_rgb, d_rgb, op_rgb) == (s_a, d_a, op_a)
+
+    def blender(src, dst, bf):
+        with np.errstate(all="ignore"):
+            out = _apply_op(op_rgb, src, _factor(s_rgb, src, dst, bf, False), dst,
+                            _factor(d_rgb, src, dst, bf, True))
+            if not same:
+                alpha = _apply_op(op_a, src, _factor(s_a, src, dst, bf, False), dst,
+                                  _factor(d_a, src, dst, bf, True))
+                out = out.copy()
+                out[:, 3] = alpha[:, 3]
+        return out.astype(_F32)
+    return blender
+
+
+# ----------------------------------------------------------------------------- ordering
+
+def _ranks(sorted_pix: np.ndarray, unique: bool = False):
+    """Rank of each element within its run of equal pixels, the run starts and run numbers.
+
+    `unique`: the caller knows no pixel repeats (every run has one element)."""
+    n = sorted_pix.shape[0]
+    if unique:
+        return np.zeros(n, dtype=np.int64), np.ones(n, dtype=bool), np.arange(n)
+    start = np.ones(n, dtype=bool)
+    if n:
+        start[1:] = sorted_pix[1:] != sorted_pix[:-1]
+    first = np.flatnonzero(start)
+    group = np.cumsum(start) - 1
+    rank = np.arange(n, dtype=np.int64) - first[group]
+    return rank, start, group
+
+
+def _layers(rank: np.ndarray):
+    """Index arrays (into the ranked array) of layer 0, 1, ... in order."""
+    if rank.size == 0:
+        return []
+    top = int(rank.max())
+    if top == 0:                       # one layer: every fragment, no gather needed
+        return [slice(None)]
+    order = np.argsort(rank.astype(np.uint16 if top < 65536 else np.int64), kind="stable")
+    counts = np.bincount(rank, minlength=top + 1)
+    return np.split(order, np.cumsum(counts)[:-1])
+
+
+def _last_of_runs(start: np.ndarray) -> np.ndarray:
+    n = start.shape[0]
+    last = np.zeros(n, dtype=bool)
+    if n:
+        last[:-1] = start[1:]
+        last[-1] = True
+    return last
+
+
+def _pixel_order(pix: np.ndarray, seq: np.ndarray):
+    """Fragment order by (pixel, sequence), as an index array — or ``slice(None)`` when no
+    pixel is hit twice (a quad, a mesh without overdraw): then every fragment is its own
+    run, any order will do, and the identity costs neither a sort nor gathers."""
+    if np.bincount(pix).max() <= 1:
+        return slice(None)
+    return np.argsort(pix * (int(seq.max()) + 1) + seq)
+
+
+def _select(order, mask: np.ndarray):
+    """``order[mask]`` where `order` may be the identity ``slice(None)``."""
+    if isinstance(order, slice):
+        return order if mask.all() else np.flatnonzero(mask)
+    return order[mask]
+
+
+# ----------------------------------------------------------------------------- the merger
+
+class OutputMerger:
+    """The merger specialised for one `PipelineKey` (built once per key by the cache)."""
+
+    def __init__(self, key):
+        self.key = key
+        self.depth = key.depth is not None
+        self.stencil = key.stencil
+        zf = key.zfunc
+        self.prefix = (self.depth and self.stencil is None
+                       and (not key.zwrite or zf in (1, 2, 3, 4, 5, 7, 8)))
+        self.blender = make_blender(key.blend) if key.blend is not None else None
+
+    # -- depth / stencil -------------------------------------------------------------
+    def _prefix_depth(self, pix, zq, initial, unique):
+        """Pass flags for the sorted fragments when depth has no order dependency beyond a
+        running minimum (or maximum)."""
+        key = self.key
+        func = key.zfunc
+        z = zq.astype(np.int64)
+        init = initial[pix].astype(np.int64)
+        if unique or not key.zwrite or func in (1, 3, 8):
+            return compare(func, z, init)
+        if func in (5, 7):                      # running maximum: mirror the codes
+            z = 0xFFFFFFFF - z
+            init = 0xFFFFFFFF - init
+            func = 2 if func == 5 else 4
+        rank, start, group = _ranks(pix)
+        offset = (group[-1] - group) * _SENTINEL if group.size else group
+        incl = np.minimum.accumulate(z + offset) - offset
+        excl = np.empty_like(incl)
+        excl[1:] = incl[:-1]
+        if excl.size:
+            excl[start] = _SENTINEL
+        running = np.minimum(init, excl)
+        return compare(func, z, running)
+
+    def _layered_depth_stencil(self, pix, zq, ccw, ds, values, unique):
+        key = self.key
+        n = pix.shape[0]
+        passed = np.zeros(n, dtype=bool)
+        rank, _start, _group = _ranks(pix, unique)
+        bits = ds.stencil_bits
+        top = (1 << bits) - 1
+        wm = values.stencil_write_mask & top
+        ref, mask = values.stencil_ref, values.stencil_mask
+        for layer in _layers(rank):
+            p = pix[layer]
+            ok = np.ones(p.shape[0], dtype=bool)
+            if self.depth:
+                dpass = compare(key.zfunc, zq[layer].astype(np.int64), ds.depth[p].astype(np.int64))
+            else:
+                dpass = ok
+            if self.stencil is not None:
+                s = ds.stencil[p].astype(np.int64)
+                new = self._stencil_new(self.stencil[:4], s, dpass, ref, mask, bits)
+                spass = compare(self.stencil[0], ref & mask, s & mask)
+                ccw_ops = self.stencil[4]
+                if ccw_ops is not None and ccw is not None:
+                    c = ccw[layer]
+                    if c.any():
+                        new_c = self._stencil_new(ccw_ops, s, dpass, ref, mask, bits)
+                        new = np.where(c, new_c, new)
+                        spass = np.where(c, compare(ccw_ops[0], ref & mask, s & mask), spass)
+                ds.stencil[p] = ((s & ~wm) | (new & wm)).astype(np.uint8)
+                ds.stencil_dirty = True
+                ok = spass & dpass
+            else:
+                ok = dpass
+            if key.zwrite:
+                w = p[ok]
+                if w.size:
+                    ds.depth[w] = zq[layer][ok]
+                    ds.depth_dirty = True
+            passed[layer] = ok
+        return passed
+
+    @staticmethod
+    def _stencil_new(ops, s, dpass, ref, mask, bits):
+        func, fail, zfail, zpass = ops
+        spass = compare(func, ref & mask, s & mask)
+        out = stencil_op(fail, s, ref, bits)
+        out = np.where(spass & ~dpass, stencil_op(zfail, s, ref, bits), out)
+        return np.where(spass & dpass, stencil_op(zpass, s, ref, bits), out)
+
+    # -- colour ------------------------------------------------------------------------
+    def _write_colour(self, pix, rgba, target, values, unique):
+        """Write colours of passing fragments (sorted by pixel, then order); without
+        blending `pix` holds only the last fragment of each pixel."""
+        key = self.key
+        mask = target.write_mask_words(key.colour_write)
+        if key.srgb:
+            rgba = rgba.copy()
+            rgba[:, 0:3] = linear_to_srgb(rgba[:, 0:3])
+        if self.blender is None:
+            target.store(pix, target.pack(rgba), mask)
+            return
+        rank = _ranks(pix, unique)[0]
+        for layer in _layers(rank):
+            p = pix[layer]
+            dst = target.unpack(target.words[p])
+            out = self.blender(rgba[layer], dst, values.blend_factor)
+            target.store(p, target.pack(out), mask)
+
+    # -- everything --------------------------------------------------------------------
+    def run(self, frags, shade, colour_target, ds, values) -> int:
+        """Merge fragments (`frags`: pix, seq, z, ccw; `shade(sel)` gives colours).
+
+        Returns the occlusion count (fragments passing alpha, depth and stencil tests).
+        """
+        key = self.key
+        n = frags.pix.shape[0]
+        if n == 0:
+            return 0
+        order = _pixel_order(frags.pix, frags.seq)
+        unique = isinstance(order, slice)      # no pixel is hit twice in this batch
+        rgba = None
+        if key.alpha_func is not None:
+            rgba = shade(order)
+            a8 = alpha_byte(rgba[:, 3])
+            keep = compare(key.alpha_func, a8, values.alpha_ref)
+            order, rgba = _select(order, keep), rgba[keep]
+        pix = frags.pix[order]
+        if self.depth or self.stencil is not None:
+            zq = frags.zq[order] if self.depth else None
+            if self.prefix:
+                passed = self._prefix_depth(pix, zq, ds.depth, unique)
+                if key.zwrite and passed.any():
+                    pp, zp = pix[passed], zq[passed]
+                    last = _last_of_runs(_ranks(pp, unique)[1])
+                    ds.depth[pp[last]] = zp[last]
+                    ds.depth_dirty = True
+            else:
+                ccw = frags.ccw[order] if frags.ccw is not None else None
+                passed = self._layered_depth_stencil(pix, zq, ccw, ds, values, unique)
+        else:
+            passed = np.ones(pix.shape[0], dtype=bool)
+        count = int(passed.sum())
+        if colour_target is None or key.colour_write == 0 or count == 0:
+            return count
+        every = passed.all()
+        sel = _select(order, passed)
+        ppix = pix if every else pix[passed]
+        colours = rgba if rgba is None or every else rgba[passed]
+        if self.blender is None:               # only the last passing fragment can show
+            last = _last_of_runs(_ranks(ppix, unique)[1])
+            if not last.all():
+                sel = _select(sel, last)
+                ppix = ppix[last]
+                colours = colours[last] if colours is not None else None
+        if colours is None:
+            colours = shade(sel)
+        self._write_colour(ppix, colours, colour_target, values, unique)
+        return count

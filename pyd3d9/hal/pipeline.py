@@ -1,0 +1,258 @@
+"""One specialised HAL pipeline: the stages a `PipelineKey` selects, composed once.
+
+`Pipeline.draw` runs input assembly → vertex stage → clipping → viewport/snap → setup and
+rasterization → depth → output merger for a whole draw, every stage vectorized over the
+draw's vertices, primitives or fragments.  What the key switches off is never called (no
+clipper for pretransformed input, no bias, no w, no stencil, no blender, no shading of
+hidden fragments).
+
+Decisions (reported to the lead):
+  - The allowed rect also includes the depth-stencil surface when only the stencil test is
+    on (the stencil buffer has to exist under every pixel written).
+  - LINES with SHADEMODE FLAT take the first vertex's colours; WIREFRAME and POINT fill of
+    a FLAT triangle take the triangle's provoking colours, and two-sided stencil uses the
+    triangle's winding for its edges and points too.
+  - Wireframe of a clipped triangle draws the edges of each fan piece.
+  - Depth of lines and points is `sat`-ed like triangle depth.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..backend import DrawPacket
+from .clip import ClipResult, clip, clip_planes, drop_unclippable
+from .input_assembler import assemble
+from .keys import (DEPTHBIAS, LINES, POINTS, SCISSORTESTENABLE, SLOPESCALEDEPTHBIAS,
+                   PipelineKey)
+from .output_merger import OutputMerger, merge_values
+from .pixel import ShadingSource, shade
+from .raster import (rasterize_lines, rasterize_points, rasterize_triangles, setup_triangles,
+                     to_screen, triangle_depth_bias)
+from .target import ColourTarget, DepthStencilTarget
+from .vertex import COLOURS, PSIZE, process_vertices, saturate
+
+_F32 = np.float32
+#: Upper bound (estimated from bounding boxes) of the fragments rasterized and merged at once.
+FRAGMENT_BATCH = 1 << 22
+
+
+@dataclass
+class FragmentArrays:
+    """What the output merger needs of every fragment (shading stays lazy)."""
+
+    pix: np.ndarray
+    seq: np.ndarray
+    zq: np.ndarray | None
+    ccw: np.ndarray | None
+
+
+def _intersect(a, b):
+    return (max(a[0], b[0]), max(a[1], b[1]), min(a[2], b[2]), min(a[3], b[3]))
+
+
+def allowed_rect(packet: DrawPacket, key: PipelineKey):
+    """Viewport ∩ render target ∩ depth surface (when tested) ∩ scissor (when enabled)."""
+    st = packet.state
+    vx, vy, vw, vh = (int(v) for v in st.viewport[:4])
+    rect = (vx, vy, vx + vw, vy + vh)
+    rt = packet.render_targets[0]
+    ds = packet.depth_stencil
+    if rt is not None:
+        rect = _intersect(rect, (0, 0, rt.width, rt.height))
+    if ds is not None and (key.depth is not None or key.stencil is not None or rt is None):
+        rect = _intersect(rect, (0, 0, ds.width, ds.height))
+    if rt is None and ds is None:
+        return None
+    if st.rs[SCISSORTESTENABLE]:
+        rect = _intersect(rect, tuple(int(v) for v in st.scissor))
+    if rect[0] >= rect[2] or rect[1] >= rect[3]:
+        return None
+    return rect
+
+
+def w_buffer_far(projection: np.ndarray) -> np.float32:
+    """``zfar = _43 / (1 − _33)`` in float64, then float32; 1 if not finite (contract §8.2)."""
+    with np.errstate(all="ignore"):
+        zfar = np.float64(projection[3, 2]) / (1.0 - np.float64(projection[2, 2]))
+    return _F32(zfar) if np.isfinite(_F32(zfar)) else _F32(1.0)
+
+
+class Pipeline:
+    """The stages for one key; `draw` returns the occlusion count."""
+
+    def __init__(self, key: PipelineKey, max_point_size: float):
+        self.key = key
+        self.max_point_size = max_point_size
+        self.merger = OutputMerger(key)
+
+    # -- geometry ---------------------------------------------------------------------
+    def _geometry(self, packet: DrawPacket):
+        key = self.key
+        st = packet.state
+        asm = assemble(packet)
+        table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
+                                 self.max_point_size)
+        if key.transform == "clip":
+            res = clip(table, asm.prims, asm.prim_id,
+                       clip_planes(st, int(st.viewport[2]), int(st.viewport[3])))
+        elif key.transform == "noclip":
+            res = drop_unclippable(table, asm.prims, asm.prim_id)
+        else:
+            res = ClipResult(table, asm.prims, asm.prim_id)
+        flat = table[asm.provoking, COLOURS] if key.flat else None
+        return res, flat
+
+    # -- rasterization per primitive class ---------------------------------------------
+    def _triangles(self, packet, res, scr, flat, rect):
+        key = self.key
+        rows = res.prims
+        ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect)
+        rows = rows[ts.keep]
+        ccw_tri = np.asarray(ts.area < 0, dtype=bool)
+        flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
+        zs = scr.zs[rows]
+        z_k = [np.ascontiguousarray(zs[:, i]) for i in range(3)]
+        bias = None
+        if key.depth_bias and key.depth == "z":
+            st = packet.state
+            bias = triangle_depth_bias(scr.xf[rows], scr.yf[rows], zs, st.rsf(DEPTHBIAS),
+                                       st.rsf(SLOPESCALEDEPTHBIAS))
+        if key.fill == 3:
+            fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge)
+            owner, l = fr.owner, fr.bary
+            src = ShadingSource(owner, l, res.table, rows, scr.rhw[rows], flat_tri)
+            z = None
+            if key.depth == "z":
+                z0, z1, z2 = (zk[owner] for zk in z_k)
+                with np.errstate(all="ignore"):
+                    z = (l[0] * z0 + l[1] * z1) + l[2] * z2
+                    if bias is not None:
+                        z = z + bias[owner]
+            w = None
+            if key.depth == "w":
+                r0, r1, r2 = (r[owner] for r in src.rhw_per_vertex)
+                with np.errstate(all="ignore"):
+                    w = _F32(1.0) / ((l[0] * r0 + l[1] * r1) + l[2] * r2)
+            return fr.x, fr.y, owner, z, w, src, ccw_tri[owner]
+        edges = np.stack([rows[:, [0, 1]], rows[:, [1, 2]], rows[:, [2, 0]]], axis=1).reshape(-1, 2)
+        tri_of = np.repeat(np.arange(rows.shape[0], dtype=np.int64), 3)
+        flat_e = flat_tri[tri_of] if flat_tri is not None else None
+        if key.fill == 2:
+            x, y, owner, z, w, src = self._line_fragments(edges, scr, res.table, flat_e, rect)
+            if z is not None and bias is not None:
+                with np.errstate(all="ignore"):
+                    z = z + bias[tri_of[owner]]
+            return x, y, owner, z, w, src, ccw_tri[tri_of[owner]]
+        verts = rows.reshape(-1, 1)
+        x, y, owner, z, w, src = self._point_fragments(verts, scr, res.table, flat_e, rect)
+        return x, y, owner, z, w, src, ccw_tri[tri_of[owner]]
+
+    def _line_fragments(self, rows, scr, table, flat, rect):
+        key = self.key
+        ok = scr.valid[rows].all(axis=1)[:, None]
+        xf, yf = np.where(ok, scr.xf[rows], 0), np.where(ok, scr.yf[rows], 0)  # invalid: empty
+        fr = rasterize_lines(xf[:, 0], yf[:, 0], xf[:, 1], yf[:, 1], key.lastpixel, rect)
+        owner = fr.owner
+        l = np.stack([_F32(1.0) - fr.t, fr.t])
+        src = ShadingSource(owner, l, table, rows, scr.rhw[rows], flat)
+        z = w = None
+        if key.depth == "z":
+            z0, z1 = scr.zs[rows[owner, 0]], scr.zs[rows[owner, 1]]
+            with np.errstate(all="ignore"):
+                z = l[0] * z0 + l[1] * z1
+        elif key.depth == "w":
+            r0, r1 = (r[owner] for r in src.rhw_per_vertex)
+            with np.errstate(all="ignore"):
+                w = _F32(1.0) / (l[0] * r0 + l[1] * r1)
+        return fr.x, fr.y, owner, z, w, src
+
+    def _point_fragments(self, rows, scr, table, flat, rect):
+        key = self.key
+        ok = scr.valid[rows[:, 0]]
+        v = rows[:, 0]
+        owner, x, y = rasterize_points(np.where(ok, scr.xf[v], 0), np.where(ok, scr.yf[v], 0),
+                                       np.where(ok, table[v, PSIZE], np.nan), rect)
+        src = ShadingSource(owner, None, table, rows, scr.rhw[rows], flat)
+        z = scr.zs[v][owner] if key.depth == "z" else None
+        w = None
+        if key.depth == "w":
+            with np.errstate(all="ignore"):
+                w = _F32(1.0) / scr.rhw[v][owner]
+        return x, y, owner, z, w, src
+
+    # -- batching -----------------------------------------------------------------------
+    def _batches(self, res: ClipResult, scr, rect):
+        """Consecutive runs of primitives whose estimated fragment count (clamped bbox area)
+        stays under `FRAGMENT_BATCH`, so memory stays bounded whatever the overdraw.  Runs are
+        merged one after another into the same working arrays, which is the in-order result."""
+        prims = res.prims
+        n = prims.shape[0]
+        if n == 0:
+            return
+        xf, yf = scr.xf[prims], scr.yf[prims]
+        if prims.shape[1] == 1:
+            size = res.table[prims[:, 0], PSIZE].astype(np.float64)
+            size = np.where(np.isfinite(size), np.abs(size), 0)
+            side = np.minimum(size + 2, max(rect[2] - rect[0], rect[3] - rect[1]))
+            weight = side * side
+        else:
+            x0 = np.clip(xf.min(axis=1) // 256, rect[0], rect[2])
+            x1 = np.clip(xf.max(axis=1) // 256 + 1, rect[0], rect[2])
+            y0 = np.clip(yf.min(axis=1) // 256, rect[1], rect[3])
+            y1 = np.clip(yf.max(axis=1) // 256 + 1, rect[1], rect[3])
+            if prims.shape[1] == 2:
+                weight = np.maximum(x1 - x0, y1 - y0) + 1
+            else:
+                weight = (x1 - x0 + 1) * (y1 - y0 + 1)
+        cum = np.cumsum(weight.astype(np.float64))
+        cuts = np.unique(np.searchsorted(cum, np.arange(FRAGMENT_BATCH, cum[-1], FRAGMENT_BATCH)))
+        edges = [0] + [int(c) for c in cuts if 0 < c < n] + [n]
+        for a, b in zip(edges[:-1], edges[1:]):
+            yield ClipResult(res.table, prims[a:b], res.prim_id[a:b])
+
+    def _fragments(self, packet, res, scr, flat, rect):
+        key = self.key
+        if key.primitive == POINTS:
+            x, y, owner, z, w, src = self._point_fragments(res.prims, scr, res.table, None, rect)
+            return x, y, owner, z, w, src, None
+        if key.primitive == LINES:
+            fl = flat[res.prim_id] if flat is not None else None
+            x, y, owner, z, w, src = self._line_fragments(res.prims, scr, res.table, fl, rect)
+            return x, y, owner, z, w, src, None
+        return self._triangles(packet, res, scr, flat, rect)
+
+    # -- the draw ---------------------------------------------------------------------
+    def draw(self, packet: DrawPacket) -> int:
+        key = self.key
+        rect = allowed_rect(packet, key)
+        if rect is None or packet.primitive_count <= 0:
+            return 0
+        st = packet.state
+        res, flat = self._geometry(packet)
+        scr = to_screen(res.table, st.viewport, packet.pretransformed)
+        rt_mem = packet.render_targets[0]
+        ds = DepthStencilTarget(packet.depth_stencil, rect) if (key.depth or key.stencil) else None
+        colour = ColourTarget(rt_mem, rect) if (rt_mem is not None and key.colour_write) else None
+        values = merge_values(st.rs)
+        zfar = w_buffer_far(st.projection) if key.depth == "w" else None
+        count = 0
+        for batch in self._batches(res, scr, rect):
+            x, y, owner, z, w, src, ccw = self._fragments(packet, batch, scr, flat, rect)
+            zq = None
+            with np.errstate(all="ignore"):
+                if key.depth == "z":
+                    zq = ds.quantize(saturate(z))
+                elif key.depth == "w":
+                    zq = ds.quantize(saturate(w / zfar))
+            pix = (y - rect[1]) * (rect[2] - rect[0]) + (x - rect[0])
+            frags = FragmentArrays(pix, owner, zq, ccw)
+            count += self.merger.run(frags, lambda sel, src=src: shade(src, sel, key.specular),
+                                     colour, ds, values)
+        if colour is not None:
+            colour.write_back()
+        if ds is not None:
+            ds.write_back()
+        return count

@@ -1,0 +1,341 @@
+"""Viewport, snapping, setup and rasterization for a whole draw at once (contract §4–§6).
+
+Triangles are never walked one by one.  Each triangle's bounding box is clamped to the
+allowed rect *before* anything is allocated; then all rows of all boxes are handled in one
+numpy pass: per row and edge, the integer edge value at the row start and its step per
+pixel give, by exact floor division, the span of samples that edge accepts; the three
+spans intersect to the row's covered run, and runs expand to fragments.  The cost is per
+row and per covered sample, never per pixel of a bounding box, so slivers, big triangles
+and 100k tiny ones all cost what they cover.  The top-left rule is folded into the edge
+value: ``c = sign(A)·E − (0 if the oriented edge is top/left else 1)`` is accepted iff
+``c >= 0``.
+
+Exactness: snapped coordinates of clipped vertices stay inside the guard band, so edge
+products fit int64 with room to spare.  Only pretransformed (or unclipped) vertices can
+reach |x| > 2²¹ pixels; triangles and lines with such a vertex are evaluated with Python
+integers (numpy object arrays), which is slow but exact — the rare extreme case.
+
+Lines follow contract §6 with the row per column in exact integer floor division; points
+are squares of half-side ``h = floor(S·128 + 0.5)`` in fixed point.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..backend import SUBPIXEL_SCALE
+
+_F32 = np.float32
+_HUGE = 1 << 29           # snapped |coordinate| from which int64 edge products could overflow
+_LIMIT = np.float32(2.0 ** 24)
+
+
+@dataclass
+class Screen:
+    """Per-vertex screen values: float32 zs and rhw, snapped 16.8 int64 xf and yf, and whether
+    the vertex is usable (finite, within 2^24 pixels)."""
+
+    zs: np.ndarray
+    rhw: np.ndarray
+    xf: np.ndarray
+    yf: np.ndarray
+    valid: np.ndarray
+
+
+def to_screen(table: np.ndarray, viewport: tuple, pretransformed: bool) -> Screen:
+    """Contract §4: viewport transform (unless pretransformed) and 16.8 snapping."""
+    x, y, z, w = (table[:, i] for i in range(4))
+    with np.errstate(all="ignore"):
+        if pretransformed:
+            xs, ys, zs, rhw = x, y, z, w
+        else:
+            vx, vy, vw, vh, minz, maxz = viewport
+            minz, maxz = _F32(minz), _F32(maxz)
+            if not maxz > minz:
+                maxz = minz + _F32(0.001)
+            rhw = _F32(1.0) / w
+            xs = (x * rhw + _F32(1.0)) * (_F32(vw) * _F32(0.5)) + _F32(vx)
+            ys = (_F32(1.0) - y * rhw) * (_F32(vh) * _F32(0.5)) + _F32(vy)
+            zs = (z * rhw) * (maxz - minz) + minz
+        valid = (np.isfinite(xs) & np.isfinite(ys) & np.isfinite(zs) & np.isfinite(rhw)
+                 & (np.abs(xs) <= _LIMIT) & (np.abs(ys) <= _LIMIT))
+        xf = np.where(valid, np.floor(xs.astype(np.float64) * SUBPIXEL_SCALE + 0.5), 0).astype(np.int64)
+        yf = np.where(valid, np.floor(ys.astype(np.float64) * SUBPIXEL_SCALE + 0.5), 0).astype(np.int64)
+    return Screen(zs.astype(_F32), rhw.astype(_F32), xf, yf, valid)
+
+
+def _ceil256(v):
+    return -((-v) // SUBPIXEL_SCALE)
+
+
+def _min3(a: np.ndarray) -> np.ndarray:
+    """Row minimum of an (n, 3) array (column-wise: much faster than ``min(axis=1)``)."""
+    return np.minimum(np.minimum(a[:, 0], a[:, 1]), a[:, 2])
+
+
+def _max3(a: np.ndarray) -> np.ndarray:
+    return np.maximum(np.maximum(a[:, 0], a[:, 1]), a[:, 2])
+
+
+# ----------------------------------------------------------------------------- triangles
+
+@dataclass
+class TriangleSetup:
+    """Triangles that survive setup: rows into the clipped primitive list, area, bbox."""
+
+    keep: np.ndarray          # indices into the candidate triangles
+    area: np.ndarray          # int64 or object (huge triangles)
+    bbox: np.ndarray          # int64 (n, 4): px0, py0, px1, py1 inclusive
+
+
+def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int,
+                    rect: tuple) -> tuple[TriangleSetup, np.ndarray]:
+    """Area, culling and clamped bbox for triangles with vertex coordinates ``(T, 3)``.
+
+    Returns the setup and the `huge` flag per surviving triangle.
+    """
+    ok = valid[:, 0] & valid[:, 1] & valid[:, 2]
+    xmin, xmax = _min3(xf), _max3(xf)
+    ymin, ymax = _min3(yf), _max3(yf)
+    big = (np.maximum(-xmin, xmax) >= _HUGE) | (np.maximum(-ymin, ymax) >= _HUGE)
+    area = np.zeros(xf.shape[0], dtype=np.int64)
+    small = ok & ~big
+    x0, x1, x2 = xf[:, 0], xf[:, 1], xf[:, 2]
+    y0, y1, y2 = yf[:, 0], yf[:, 1], yf[:, 2]
+    area[small] = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))[small]
+    huge_rows = np.nonzero(ok & big)[0]
+    huge_area = {}
+    for r in huge_rows:
+        ax = [int(v) for v in xf[r]]
+        ay = [int(v) for v in yf[r]]
+        huge_area[r] = (ax[1] - ax[0]) * (ay[2] - ay[0]) - (ax[2] - ax[0]) * (ay[1] - ay[0])
+        area[r] = 1 if huge_area[r] > 0 else (-1 if huge_area[r] < 0 else 0)
+    keep = ok & (area != 0)
+    if cull == 3:
+        keep &= area > 0
+    elif cull == 2:
+        keep &= area < 0
+    rx0, ry0, rx1, ry1 = rect
+    bbox = np.stack([np.maximum(_ceil256(xmin), rx0), np.maximum(_ceil256(ymin), ry0),
+                     np.minimum(xmax // SUBPIXEL_SCALE, rx1 - 1),
+                     np.minimum(ymax // SUBPIXEL_SCALE, ry1 - 1)], axis=1)
+    keep &= (bbox[:, 0] <= bbox[:, 2]) & (bbox[:, 1] <= bbox[:, 3])
+    idx = np.nonzero(keep)[0]
+    huge = big[idx]
+    out_area = area[idx].astype(object) if huge.any() else area[idx]
+    if huge.any():
+        for k in np.nonzero(huge)[0]:
+            out_area[k] = huge_area[idx[k]]
+    return TriangleSetup(idx, out_area, bbox[idx]), huge
+
+
+def _edge_coefficients(xf, yf, area):
+    """Per triangle and edge i (e0 = v1→v2, e1 = v2→v0, e2 = v0→v1) of the original order:
+    (ax, ay, s·ex, s·ey, nb) with nb = 0 for a top/left edge of the clockwise orientation."""
+    s = np.where(area > 0, 1, -1)
+    if area.dtype == object:
+        s = s.astype(object)
+    coeffs = []
+    for i in range(3):
+        a, b = (i + 1) % 3, (i + 2) % 3
+        ax, ay = xf[:, a], yf[:, a]
+        sex, sey = s * (xf[:, b] - ax), s * (yf[:, b] - ay)
+        top_left = ((sey == 0) & (sex > 0)) | (sey < 0)
+        nb = np.where(top_left, 0, 1)
+        coeffs.append((ax, ay, sex, sey, nb))
+    return s, coeffs
+
+
+def _repeat_ranges(counts: np.ndarray):
+    """(owner, k) for ``k in range(counts[owner])`` of every owner, flattened in order."""
+    owner = np.repeat(np.arange(counts.shape[0], dtype=np.int64), counts)
+    k = np.arange(owner.shape[0], dtype=np.int64) - np.repeat(np.cumsum(counts) - counts, counts)
+    return owner, k
+
+
+@dataclass
+class TriangleFragments:
+    """Covered samples: owner triangle (index into the setup), pixel, barycentrics."""
+
+    owner: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    bary: np.ndarray          # float32 (3, F): one contiguous row per vertex weight
+
+
+def _spans(sx, sy, area, bbox):
+    """Covered samples of triangles as exact per-row spans.
+
+    Every (triangle, row) of the clamped bbox gets, per edge, the value ``c0`` at the row's
+    first pixel and the step ``d`` per pixel to the right (``c = sign(A)·E − nb``); the edge
+    keeps ``c0 + d·i >= 0``, i.e. ``i >= -(c0 // d)`` for d > 0, ``i <= c0 // -d`` for d < 0,
+    everything or nothing for d = 0 — exact integer floor divisions, so the span is exactly
+    the set of samples the top-left rule accepts.  Work is per row and per covered sample,
+    never per pixel of the bounding box.
+    """
+    s, coeffs = _edge_coefficients(sx, sy, area)
+    nrows = bbox[:, 3] - bbox[:, 1] + 1
+    tri, j = _repeat_ranges(nrows)
+    obj = sx.dtype == object
+    X0 = bbox[:, 0] * SUBPIXEL_SCALE
+    Y0 = bbox[:, 1] * SUBPIXEL_SCALE
+    if obj:
+        X0, Y0 = X0.astype(object), Y0.astype(object)
+    lo = np.zeros(tri.shape[0], dtype=np.int64)
+    hi = (bbox[:, 2] - bbox[:, 0])[tri]
+    rows = []
+    for ax, ay, sex, sey, nb in coeffs:
+        corner = sex * (Y0 - ay) - sey * (X0 - ax) - nb      # c at the bbox's first sample
+        c0 = corner[tri] + (sex * SUBPIXEL_SCALE)[tri] * j     # c at each row's first sample
+        d = (-sey * SUBPIXEL_SCALE)[tri]                       # c step per pixel to the right
+        q = c0 // np.where(d == 0, 1, np.abs(d))
+        lo = np.where(d > 0, np.maximum(lo, -q), lo)
+        hi = np.where(d < 0, np.minimum(hi, q), hi)
+        hi = np.where((d == 0) & (c0 < 0), -1, hi)
+        st = s[tri]
+        rows.append((st * (c0 + nb[tri]), st * d))           # E at the row start, E step
+    lo = lo.astype(np.int64)
+    count = np.maximum(hi.astype(np.int64) - lo + 1, 0)
+    frow, k = _repeat_ranges(count)
+    i = lo[frow] + k
+    owner = tri[frow]
+    es = [e0[frow] + de[frow] * i for e0, de in rows[:2]]
+    es.append(area[owner] - es[0] - es[1])          # e0 + e1 + e2 = A exactly
+    return owner, bbox[owner, 0] + i, bbox[owner, 1] + j[frow], es
+
+
+def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
+                        huge: np.ndarray) -> TriangleFragments:
+    """All covered samples of the set-up triangles (vertex coordinates ``(T, 3)``)."""
+    xs, ys = xf[ts.keep], yf[ts.keep]
+    parts = []
+    for flag in (False, True):
+        sel = np.nonzero(huge == flag)[0]
+        if sel.size == 0:
+            continue
+        if flag:
+            sx, sy, area = xs[sel].astype(object), ys[sel].astype(object), ts.area[sel]
+        else:
+            sx, sy, area = xs[sel], ys[sel], ts.area[sel].astype(np.int64)
+        owner, px, py, es = _spans(sx, sy, area, ts.bbox[sel])
+        af = area[owner].astype(np.float64)
+        bary = np.empty((3, owner.shape[0]), dtype=_F32)
+        for c, e in enumerate(es):
+            bary[c] = e.astype(np.float64) / af
+        parts.append((sel[owner], px.astype(np.int64), py.astype(np.int64), bary))
+    if not parts:
+        e = np.zeros(0, np.int64)
+        return TriangleFragments(e, e, e, np.zeros((3, 0), _F32))
+    if len(parts) == 1:
+        return TriangleFragments(*parts[0])
+    return TriangleFragments(*(np.concatenate([p[i] for p in parts]) for i in range(3)),
+                             np.concatenate([p[3] for p in parts], axis=1))
+
+
+def triangle_depth_bias(xf, yf, zs, depth_bias: float, slope_bias: float) -> np.ndarray:
+    """Per-triangle bias term ``DEPTHBIAS + SLOPESCALEDEPTHBIAS·max(|dz/dx|, |dz/dy|)``.
+
+    Pixel coordinates ``Xi = float32(xf/256)``; the slope term is left out when
+    SLOPESCALEDEPTHBIAS is 0 (so a degenerate float area cannot turn 0·inf into NaN).
+    """
+    db = _F32(depth_bias)
+    if slope_bias == 0.0:
+        return np.full(xf.shape[0], db, dtype=_F32)
+    X = (xf / 256.0).astype(_F32)
+    Y = (yf / 256.0).astype(_F32)
+    z0, z1, z2 = zs[:, 0], zs[:, 1], zs[:, 2]
+    with np.errstate(all="ignore"):
+        a = (X[:, 1] - X[:, 0]) * (Y[:, 2] - Y[:, 0]) - (X[:, 2] - X[:, 0]) * (Y[:, 1] - Y[:, 0])
+        dzdx = ((z1 - z0) * (Y[:, 2] - Y[:, 0]) - (z2 - z0) * (Y[:, 1] - Y[:, 0])) / a
+        dzdy = ((z2 - z0) * (X[:, 1] - X[:, 0]) - (z1 - z0) * (X[:, 2] - X[:, 0])) / a
+        return db + _F32(slope_bias) * np.maximum(np.abs(dzdx), np.abs(dzdy))
+
+
+# ----------------------------------------------------------------------------- lines
+
+@dataclass
+class LineFragments:
+    owner: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    t: np.ndarray             # float32 parameter from the first endpoint
+
+
+def _walk(a0, a1, b0, b1, lastpixel, lo, hi, mlo, mhi):
+    """Pixels of lines along their major axis a (minor axis b), clamped to [lo, hi) × [mlo, mhi)."""
+    da = a1 - a0
+    db = b1 - b0
+    pos = da > 0
+    if lastpixel:
+        start = np.where(pos, _ceil256(a0), _ceil256(a1))
+        end = np.where(pos, a1 // SUBPIXEL_SCALE, a0 // SUBPIXEL_SCALE)
+    else:
+        start = np.where(pos, _ceil256(a0), a1 // SUBPIXEL_SCALE + 1)
+        end = np.where(pos, _ceil256(a1) - 1, a0 // SUBPIXEL_SCALE)
+    start = np.maximum(start, lo)
+    end = np.minimum(end, hi - 1)
+    count = np.maximum(end - start + 1, 0).astype(np.int64)
+    owner = np.repeat(np.arange(count.shape[0], dtype=np.int64), count)
+    k = np.arange(owner.shape[0], dtype=np.int64) - np.repeat(np.cumsum(count) - count, count)
+    p = start[owner] + k
+    a0o, b0o, dao, dbo = a0[owner], b0[owner], da[owner], db[owner]
+    num = b0o * dao + (p * SUBPIXEL_SCALE - a0o) * dbo + 128 * dao
+    den = SUBPIXEL_SCALE * dao
+    neg = dao < 0
+    num = np.where(neg, -num, num)
+    den = np.where(neg, -den, den)
+    minor = num // den
+    t = ((p * SUBPIXEL_SCALE - a0o).astype(np.float64) / dao.astype(np.float64)).astype(_F32)
+    keep = (minor >= mlo) & (minor < mhi)
+    return owner[keep], p[keep].astype(np.int64), minor[keep].astype(np.int64), t[keep]
+
+
+def rasterize_lines(x0, y0, x1, y1, lastpixel: bool, rect: tuple) -> LineFragments:
+    """Contract §6 lines for endpoint arrays (int64 snapped)."""
+    rx0, ry0, rx1, ry1 = rect
+    parts = []
+    big = np.maximum.reduce([np.abs(x0), np.abs(y0), np.abs(x1), np.abs(y1)]) >= _HUGE
+    for flag in (False, True):
+        sel = np.nonzero(big == flag)[0]
+        if sel.size == 0:
+            continue
+        cast = (lambda v: v[sel].astype(object)) if flag else (lambda v: v[sel])
+        a0, b0, a1, b1 = cast(x0), cast(y0), cast(x1), cast(y1)
+        dx, dy = a1 - a0, b1 - b0
+        xmajor = (np.abs(dx) >= np.abs(dy)) & (dx != 0)
+        ymajor = ~xmajor & (dy != 0)
+        m = np.nonzero(xmajor)[0]
+        if m.size:
+            o, px, py, t = _walk(a0[m], a1[m], b0[m], b1[m], lastpixel, rx0, rx1, ry0, ry1)
+            parts.append((sel[m[o]], px, py, t))
+        m = np.nonzero(ymajor)[0]
+        if m.size:
+            o, py, px, t = _walk(b0[m], b1[m], a0[m], a1[m], lastpixel, ry0, ry1, rx0, rx1)
+            parts.append((sel[m[o]], px, py, t))
+    if not parts:
+        e = np.zeros(0, np.int64)
+        return LineFragments(e, e, e, np.zeros(0, _F32))
+    return LineFragments(*(np.concatenate([p[i] for p in parts]) for i in range(4)))
+
+
+# ----------------------------------------------------------------------------- points
+
+def rasterize_points(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tuple):
+    """Squares ``xf − h ≤ px·256 < xf + h`` (same for y): (owner, x, y)."""
+    rx0, ry0, rx1, ry1 = rect
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(size)
+        h = np.where(ok, np.floor(np.where(ok, size, 0).astype(np.float64) * 128.0 + 0.5), 0).astype(np.int64)
+    px0 = np.maximum(_ceil256(xf - h), rx0)
+    px1 = np.minimum(_ceil256(xf + h) - 1, rx1 - 1)
+    py0 = np.maximum(_ceil256(yf - h), ry0)
+    py1 = np.minimum(_ceil256(yf + h) - 1, ry1 - 1)
+    nx = np.where(ok, np.maximum(px1 - px0 + 1, 0), 0)
+    ny = np.where(ok, np.maximum(py1 - py0 + 1, 0), 0)
+    count = nx * ny
+    owner = np.repeat(np.arange(count.shape[0], dtype=np.int64), count)
+    k = np.arange(owner.shape[0], dtype=np.int64) - np.repeat(np.cumsum(count) - count, count)
+    nxo = nx[owner]
+    return owner, px0[owner] + k % np.maximum(nxo, 1), py0[owner] + k // np.maximum(nxo, 1)

@@ -1,0 +1,163 @@
+"""The render target and depth-stencil region a draw works on, held as working arrays.
+
+A draw touches only pixels inside its allowed rect (viewport ∩ targets ∩ scissor).  That
+rect is copied out once into flat per-pixel arrays, the output merger reads and writes those
+with fancy indexing, and the result is written back once at the end.
+
+Colour pixels are held as little-endian 64-bit words ``(n, ceil(bpp/8))`` so that every
+format up to A32B32G32R32F is a handful of integer fields; unpacking and packing go through
+:mod:`pyd3d9.formats`' number conversions (UNORM rule, float16, float32), channel by channel,
+following the format descriptor — the same conversions `pack_rgba` / `unpack_rgba` use, so a
+pixel written here reads back exactly as the formats package would write it.  As in
+`pack_rgba`, X bits are written as ones with every colour write.
+
+Depth is held as the format's stored codes (uint32, compared as integers, see
+:mod:`pyd3d9.formats.depth`) and stencil as uint8.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..formats import (depth_to_uint, float_to_half_bits, float_to_unorm, format_info,
+                       half_bits_to_float, read_depth_stencil, unorm_to_float,
+                       write_depth_stencil)
+from ..memory import SurfaceMemory
+
+_CHANNEL_BIT = {"r": 1, "g": 2, "b": 4, "a": 8}
+_U64 = np.uint64
+
+
+def float_to_unorm_fast(x: np.ndarray, bits: int) -> np.ndarray:
+    """The §11.10 UNORM rule, equal to `formats.float_to_unorm` bit for bit, but in float64.
+
+    For a float32 x in [0, 1] (24-bit significand) and M = 2ⁿ − 1 with n ≤ 24, ``x·M`` and
+    ``x·M + 0.5`` are exact in float64 (at most 48 significant bits, on a grid no finer than
+    the float64 ulp at that magnitude), so ``floor`` gives the exact result.  Wider fields
+    (D32) go through the formats package's integer algorithm.
+    """
+    if bits > 24:
+        return float_to_unorm(x, bits)
+    x = np.asarray(x, dtype=np.float32)
+    x = np.where(np.isnan(x), np.float32(0), np.minimum(np.maximum(x, np.float32(0)), np.float32(1)))
+    return np.floor(x.astype(np.float64) * float((1 << bits) - 1) + 0.5).astype(np.uint32)
+
+
+class ColourTarget:
+    """Pixels ``rect = (x0, y0, x1, y1)`` of a colour surface as words ``(n, nwords)``."""
+
+    def __init__(self, mem: SurfaceMemory, rect: tuple):
+        self.mem = mem
+        self.rect = rect
+        info = format_info(mem.format)
+        self.info = info
+        self.bpp = info.bytes_per_pixel
+        self.nwords = -(-self.bpp // 8)
+        x0, y0, x1, y1 = rect
+        self.w, self.h = x1 - x0, y1 - y0
+        region = mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp].reshape(self.h * self.w, self.bpp)
+        raw = np.zeros((self.h * self.w, self.nwords * 8), dtype=np.uint8)
+        raw[:, :self.bpp] = region
+        self.words = raw.view("<u8")
+        self.dirty = False
+        # (component index into rgba or None for X, word, shift, bits, encoding)
+        comp_of = {s: i for i, s in enumerate(info.swizzle) if isinstance(s, str)}
+        self.fields = [(comp_of.get(ch.name) if ch.name != "x" else None, ch.shift // 64,
+                        ch.shift % 64, ch.bits, ch.encoding, ch.name) for ch in info.channels]
+        self.has_alpha = info.has_alpha
+
+    def write_mask_words(self, colorwrite: int) -> np.ndarray:
+        """The bits a write with COLORWRITEENABLE `colorwrite` replaces (X bits included)."""
+        mask = np.zeros(self.nwords, dtype=_U64)
+        for comp, word, shift, bits, _enc, name in self.fields:
+            if name == "x" or colorwrite & _CHANNEL_BIT.get(name, 0):
+                mask[word] |= _U64(((1 << bits) - 1) << shift)
+        return mask
+
+    def unpack(self, words: np.ndarray) -> np.ndarray:
+        """float32 (n, 4) RGBA of stored words; components the format lacks read 1."""
+        out = np.ones((words.shape[0], 4), dtype=np.float32)
+        for comp, word, shift, bits, enc, _name in self.fields:
+            if comp is None:
+                continue
+            raw = (words[:, word] >> _U64(shift)) & _U64((1 << bits) - 1)
+            if enc == "unorm":
+                out[:, comp] = unorm_to_float(raw, bits)
+            elif bits == 16:
+                out[:, comp] = half_bits_to_float(raw)
+            else:
+                out[:, comp] = raw.astype(np.uint32).view(np.float32)
+        return out
+
+    def pack(self, rgba: np.ndarray) -> np.ndarray:
+        """Words of float32 RGBA (n, 4), every field written (X as ones)."""
+        words = np.zeros((rgba.shape[0], self.nwords), dtype=_U64)
+        for comp, word, shift, bits, enc, _name in self.fields:
+            if comp is None:
+                v = np.full(rgba.shape[0], (1 << bits) - 1, dtype=_U64)
+            elif enc == "unorm":
+                v = float_to_unorm_fast(rgba[:, comp], bits).astype(_U64)
+            elif bits == 16:
+                v = float_to_half_bits(rgba[:, comp]).astype(_U64)
+            else:
+                v = np.ascontiguousarray(rgba[:, comp], dtype=np.float32).view(np.uint32).astype(_U64)
+            words[:, word] |= v << _U64(shift)
+        return words
+
+    def store(self, pix: np.ndarray, words: np.ndarray, mask: np.ndarray) -> None:
+        """Replace the `mask` bits of pixels `pix` (unique) by `words`."""
+        self.words[pix] = (self.words[pix] & ~mask) | (words & mask)
+        self.dirty = True
+
+    def write_back(self) -> None:
+        if not self.dirty:
+            return
+        x0, y0, x1, y1 = self.rect
+        raw = self.words.view(np.uint8)[:, :self.bpp]
+        self.mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp] = raw.reshape(self.h, self.w * self.bpp)
+
+
+class DepthStencilTarget:
+    """Pixels `rect` of a depth-stencil surface: codes (uint32) and stencil (uint8), flat."""
+
+    def __init__(self, mem: SurfaceMemory, rect: tuple):
+        self.mem = mem
+        self.rect = rect
+        info = format_info(mem.format)
+        self.format = mem.format
+        self.bpp = info.bytes_per_pixel
+        self.stencil_bits = info.stencil_bits
+        self.has_depth = info.depth_bits > 0
+        ch = info.channel("d")
+        self._unorm_bits = ch.bits if ch is not None and ch.encoding == "raw" else 0
+        x0, y0, x1, y1 = rect
+        self.w, self.h = x1 - x0, y1 - y0
+        depth, stencil = read_depth_stencil(mem.format, self._region(), self.w, self.h)
+        self.depth = depth.reshape(-1).copy()
+        self.stencil = stencil.reshape(-1).copy()
+        self.depth_dirty = False
+        self.stencil_dirty = False
+
+    def _region(self) -> np.ndarray:
+        x0, y0, x1, y1 = self.rect
+        return self.mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp]
+
+    def quantize(self, z: np.ndarray) -> np.ndarray:
+        """Stored codes of float32 depths in [0, 1]."""
+        if self._unorm_bits > 24:
+            # contract §8.2 writes the UNORM quantization in float64; for 32 bits that is not
+            # always the exact rule of `formats.depth_to_uint`, and the contract wins here
+            zz = np.asarray(z, dtype=np.float32).astype(np.float64)
+            return np.floor(zz * float((1 << self._unorm_bits) - 1) + 0.5).astype(np.uint32)
+        if self._unorm_bits:
+            return float_to_unorm_fast(z, self._unorm_bits)
+        return depth_to_uint(self.format, z).astype(np.uint32)
+
+    def write_back(self) -> None:
+        if not (self.depth_dirty or self.stencil_dirty):
+            return
+        write_depth_stencil(
+            self.format, self._region(), self.w, self.h,
+            depth_stored=self.depth.reshape(self.h, self.w) if self.depth_dirty and self.has_depth else None,
+            stencil=self.stencil.reshape(self.h, self.w) if self.stencil_dirty and self.stencil_bits else None,
+            stencil_write_mask=0xFF)
