@@ -1,0 +1,270 @@
+"""The benchmark's named scenes (issue 4, item 10), built in code with fixed seeds.
+
+Each scene is built once for a target size (pure numpy: the geometry does not depend on the
+device) and then *prepared* on each device: vertex and index buffers created and filled
+through `Lock`, as an application would, so that the timed part of a frame is only Clear,
+BeginScene, the state and draw calls, and EndScene.
+
+- `sphere`: a 20 000-triangle Gouraud sphere (100 slices × 101 stacks, indexed, 16-bit),
+  transformed by world/view/projection, back faces culled, depth-tested; its colours are
+  lighting baked into the vertices (fixed-function lighting is a later issue).
+- `soup100k`: 100 000 small pre-transformed triangles (about 3 px across at 640×480,
+  scaled with the target) at random places, depths and colours, depth-tested, no culling.
+- `blend8`: eight full-screen quads, each alpha-blended (SRCALPHA, INVSRCALPHA) over the
+  last, with per-corner colours and alphas: 8 shaded layers per pixel.
+- `depth50`: 50 opaque quads covering 60–100 % of each side, at random depths, drawn in
+  random order with ZFUNC LESS: a depth-complex scene where most fragments are hidden.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..constants import (D3DBLEND_INVSRCALPHA, D3DBLEND_SRCALPHA, D3DCMP_LESS, D3DCULL_CCW,
+                         D3DCULL_NONE, D3DFMT_INDEX16, D3DFVF_DIFFUSE, D3DFVF_XYZ, D3DFVF_XYZRHW,
+                         D3DPOOL_MANAGED, D3DPT_TRIANGLELIST, D3DRS_ALPHABLENDENABLE,
+                         D3DRS_CULLMODE, D3DRS_DESTBLEND, D3DRS_LIGHTING, D3DRS_SRCBLEND,
+                         D3DRS_ZENABLE, D3DRS_ZFUNC, D3DTS_PROJECTION, D3DTS_VIEW, D3DTS_WORLD,
+                         D3DUSAGE_WRITEONLY, D3DZB_FALSE, D3DZB_TRUE)
+from ..testing.matrices import identity, look_at_lh, perspective_fov_lh
+from ..testing.vertices import fvf_dtype
+
+XYZRHW_DIFFUSE = D3DFVF_XYZRHW | D3DFVF_DIFFUSE
+XYZ_DIFFUSE = D3DFVF_XYZ | D3DFVF_DIFFUSE
+
+
+@dataclass
+class Prepared:
+    """A scene made ready on one device: `draw(device)` renders a frame's content."""
+
+    draw: Callable
+    resources: list = field(default_factory=list)
+
+    def release(self) -> None:
+        for resource in self.resources:
+            resource.Release()
+        self.resources.clear()
+
+
+def _d3dcolor(rgba: np.ndarray) -> np.ndarray:
+    """uint32 0xAARRGGBB of float RGBA rows in [0, 1]."""
+    c = np.clip(np.round(np.asarray(rgba, dtype=np.float64) * 255.0), 0, 255).astype(np.uint32)
+    return (c[:, 3] << 24) | (c[:, 0] << 16) | (c[:, 1] << 8) | c[:, 2]
+
+
+def _vertex_buffer(device, verts: np.ndarray, fvf: int):
+    vb = device.CreateVertexBuffer(verts.nbytes, D3DUSAGE_WRITEONLY, fvf, D3DPOOL_MANAGED, None)
+    view = vb.Lock(0, 0, 0)
+    view[:] = verts.view(np.uint8).reshape(-1)
+    vb.Unlock()
+    return vb
+
+
+def _index_buffer(device, indices: np.ndarray):
+    data = np.ascontiguousarray(indices, dtype=np.uint16)
+    ib = device.CreateIndexBuffer(data.nbytes, D3DUSAGE_WRITEONLY, D3DFMT_INDEX16, D3DPOOL_MANAGED, None)
+    view = ib.Lock(0, 0, 0)
+    view[:] = data.view(np.uint8)
+    ib.Unlock()
+    return ib
+
+
+def _screen_vertices(xy: np.ndarray, z: np.ndarray, colours: np.ndarray) -> np.ndarray:
+    verts = np.zeros(len(xy), dtype=fvf_dtype(XYZRHW_DIFFUSE))
+    verts["position"][:, :2] = xy
+    verts["position"][:, 2] = z
+    verts["position"][:, 3] = 1.0
+    verts["diffuse"] = colours
+    return verts
+
+
+class BenchScene(ABC):
+    """A named scene for a `width` × `height` target; `triangles` is what a frame submits."""
+
+    name = ""
+    description = ""
+    triangles = 0
+
+    def __init__(self, width: int, height: int):
+        self.width, self.height = width, height
+
+    @abstractmethod
+    def prepare(self, device) -> Prepared:
+        """Create and fill this scene's buffers on `device`."""
+
+
+class Sphere(BenchScene):
+    name = "sphere"
+    description = "20k-triangle Gouraud sphere, indexed, culled, depth-tested"
+    slices, stacks = 100, 101
+
+    def __init__(self, width: int, height: int):
+        super().__init__(width, height)
+        slices, stacks = self.slices, self.stacks
+        theta = np.pi * np.arange(1, stacks) / stacks            # the rings between the poles
+        phi = 2 * np.pi * np.arange(slices) / slices
+        st, ct = np.sin(theta)[:, None], np.cos(theta)[:, None]
+        ring = np.stack([st * np.cos(phi), np.broadcast_to(ct, (stacks - 1, slices)),
+                         st * np.sin(phi)], axis=-1).reshape(-1, 3)
+        normals = np.concatenate([[[0.0, 1.0, 0.0]], ring, [[0.0, -1.0, 0.0]]])
+        top, bottom = 0, len(normals) - 1
+
+        def at(r, s):
+            return 1 + r * slices + (s % slices)
+
+        tris = []
+        for s in range(slices):
+            tris.append((top, at(0, s), at(0, s + 1)))
+            tris.append((bottom, at(stacks - 2, s + 1), at(stacks - 2, s)))
+            for r in range(stacks - 2):
+                tris.append((at(r, s), at(r + 1, s), at(r + 1, s + 1)))
+                tris.append((at(r, s), at(r + 1, s + 1), at(r, s + 1)))
+        tris = np.array(tris, dtype=np.int64)
+        # Clockwise seen from outside is a front face under the default CULL_CCW: orient
+        # every triangle so that (b − a) × (c − a) points outwards.
+        a, b, c = (normals[tris[:, i]] for i in range(3))
+        inward = np.einsum("ij,ij->i", np.cross(b - a, c - a), a + b + c) < 0
+        tris[inward, 1], tris[inward, 2] = tris[inward, 2].copy(), tris[inward, 1].copy()
+        self.indices = tris.reshape(-1)
+        self.triangles = len(tris)
+
+        light = np.array([-1.0, 1.0, -1.0]) / math.sqrt(3.0)
+        shade = 0.15 + 0.85 * np.clip(normals @ light, 0.0, None)
+        base = np.stack([0.55 + 0.45 * normals[:, 0], 0.55 + 0.45 * normals[:, 1],
+                         0.55 - 0.45 * normals[:, 2], np.ones(len(normals))], axis=-1)
+        base[:, :3] *= shade[:, None]
+        self.vertices = np.zeros(len(normals), dtype=fvf_dtype(XYZ_DIFFUSE))
+        self.vertices["position"] = normals
+        self.vertices["diffuse"] = _d3dcolor(base)
+        self.view = look_at_lh((0.0, 0.0, -3.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+        self.projection = perspective_fov_lh(math.pi / 4, width / height, 1.0, 10.0)
+
+    def prepare(self, device) -> Prepared:
+        vb = _vertex_buffer(device, self.vertices, XYZ_DIFFUSE)
+        ib = _index_buffer(device, self.indices)
+        nverts, ntris = len(self.vertices), self.triangles
+
+        def draw(dev):
+            dev.SetRenderState(D3DRS_LIGHTING, 0)
+            dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_CCW)
+            dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
+            dev.SetTransform(D3DTS_WORLD, identity())
+            dev.SetTransform(D3DTS_VIEW, self.view)
+            dev.SetTransform(D3DTS_PROJECTION, self.projection)
+            dev.SetFVF(XYZ_DIFFUSE)
+            dev.SetStreamSource(0, vb, 0, self.vertices.dtype.itemsize)
+            dev.SetIndices(ib)
+            dev.DrawIndexedPrimitive(D3DPT_TRIANGLELIST, 0, 0, nverts, 0, ntris)
+        return Prepared(draw, [vb, ib])
+
+
+class _ScreenScene(BenchScene):
+    """A scene of pre-transformed XYZRHW|DIFFUSE triangles drawn as one triangle list."""
+
+    @abstractmethod
+    def _states(self, dev) -> None:
+        """Set the render states the scene draws with."""
+
+    def prepare(self, device) -> Prepared:
+        vb = _vertex_buffer(device, self.vertices, XYZRHW_DIFFUSE)
+        stride, ntris = self.vertices.dtype.itemsize, self.triangles
+
+        def draw(dev):
+            self._states(dev)
+            dev.SetFVF(XYZRHW_DIFFUSE)
+            dev.SetStreamSource(0, vb, 0, stride)
+            dev.DrawPrimitive(D3DPT_TRIANGLELIST, 0, ntris)
+        return Prepared(draw, [vb])
+
+
+def _quads(x0, y0, x1, y1, z, corner_colours) -> np.ndarray:
+    """Two triangles per rectangle (clockwise), as XYZRHW|DIFFUSE vertices; corner colours
+    are (n, 4) uint32 D3DCOLORs for the corners (x0,y0), (x1,y0), (x0,y1), (x1,y1)."""
+    corners = np.stack([np.stack([x0, y0], -1), np.stack([x1, y0], -1),
+                        np.stack([x0, y1], -1), np.stack([x1, y1], -1)], axis=1)   # (n, 4, 2)
+    order = np.array([0, 1, 2, 2, 1, 3])
+    xy = corners[:, order].reshape(-1, 2)
+    colours = corner_colours[:, order].reshape(-1)
+    return _screen_vertices(xy, np.repeat(z, 6), colours)
+
+
+class Soup100k(_ScreenScene):
+    name = "soup100k"
+    description = "100k small random pre-transformed triangles, depth-tested, no culling"
+    triangles = 100_000
+    seed = 20261213
+
+    def __init__(self, width: int, height: int):
+        super().__init__(width, height)
+        rng = np.random.default_rng(self.seed)
+        n = self.triangles
+        half = 3.0 * width / 640.0
+        centres = rng.uniform((0.0, 0.0), (width, height), size=(n, 1, 2))
+        xy = (centres + rng.uniform(-half, half, size=(n, 3, 2))).reshape(-1, 2)
+        z = np.repeat(rng.uniform(0.0, 1.0, size=n), 3)
+        colours = _d3dcolor(np.concatenate([rng.uniform(0.0, 1.0, size=(3 * n, 3)),
+                                            np.ones((3 * n, 1))], axis=1))
+        self.vertices = _screen_vertices(xy, z, colours)
+
+    def _states(self, dev) -> None:
+        dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+        dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
+
+
+class Blend8(_ScreenScene):
+    name = "blend8"
+    description = "full-screen quad, 8 alpha-blended layers"
+    layers = 8
+    triangles = 2 * layers
+
+    def __init__(self, width: int, height: int):
+        super().__init__(width, height)
+        k = np.arange(self.layers, dtype=np.float64)
+        corner = np.arange(4, dtype=np.float64)
+        rgba = np.stack([0.5 + 0.5 * np.cos(k[:, None] * 0.9 + corner * 1.7),
+                         0.5 + 0.5 * np.sin(k[:, None] * 1.3 + corner * 0.8),
+                         0.5 + 0.5 * np.cos(k[:, None] * 0.4 - corner * 2.1),
+                         0.25 + 0.05 * k[:, None] + 0.05 * corner], axis=-1)
+        colours = _d3dcolor(rgba.reshape(-1, 4)).reshape(self.layers, 4)
+        full = np.full(self.layers, -0.5)
+        self.vertices = _quads(full, full, np.full(self.layers, width - 0.5),
+                               np.full(self.layers, height - 0.5), np.full(self.layers, 0.5), colours)
+
+    def _states(self, dev) -> None:
+        dev.SetRenderState(D3DRS_ZENABLE, D3DZB_FALSE)
+        dev.SetRenderState(D3DRS_ALPHABLENDENABLE, 1)
+        dev.SetRenderState(D3DRS_SRCBLEND, D3DBLEND_SRCALPHA)
+        dev.SetRenderState(D3DRS_DESTBLEND, D3DBLEND_INVSRCALPHA)
+
+
+class Depth50(_ScreenScene):
+    name = "depth50"
+    description = "50 overlapping opaque quads at random depths, ZFUNC LESS"
+    quads = 50
+    triangles = 2 * quads
+    seed = 50
+
+    def __init__(self, width: int, height: int):
+        super().__init__(width, height)
+        rng = np.random.default_rng(self.seed)
+        n = self.quads
+        w = rng.uniform(0.6, 1.0, n) * width
+        h = rng.uniform(0.6, 1.0, n) * height
+        x0 = rng.uniform(0.0, 1.0, n) * (width - w) - 0.5
+        y0 = rng.uniform(0.0, 1.0, n) * (height - h) - 0.5
+        rgba = np.concatenate([rng.uniform(0.1, 1.0, (n * 4, 3)), np.ones((n * 4, 1))], axis=1)
+        self.vertices = _quads(x0, y0, x0 + w, y0 + h, rng.uniform(0.05, 0.95, n),
+                               _d3dcolor(rgba).reshape(n, 4))
+
+    def _states(self, dev) -> None:
+        dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+        dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
+        dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_LESS)
+
+
+SCENES = {cls.name: cls for cls in (Sphere, Soup100k, Blend8, Depth50)}

@@ -1,0 +1,120 @@
+"""Tutorial 1: CreateDevice — create a device, clear the window to blue, present.
+
+A line-for-line port of the DirectX SDK's first tutorial. Differences, all because there is
+no window: `hWnd` is None, the back buffer is given the size of the tutorial's 300×300
+window (a windowless device has no client area to measure), the message loop renders one
+frame, and the presented frame is read back with GetFrontBufferData and written as a PNG.
+
+    python samples/tut01_createdevice.py [--out gallery] [--device HAL|REF] [--size 300x300]
+"""
+
+import argparse
+import os
+
+from pyd3d9 import *
+from pyd3d9.formats import save_png
+
+g_pD3D = None          # Used to create the D3DDevice
+g_pd3dDevice = None    # Our rendering device
+
+
+def InitD3D(hWnd, DeviceType, Width, Height):
+    """Initializes Direct3D."""
+    global g_pD3D, g_pd3dDevice
+    # Create the D3D object, which is needed to create the D3DDevice.
+    g_pD3D = Direct3DCreate9(D3D_SDK_VERSION)
+    if g_pD3D is None:
+        return E_FAIL
+
+    # Set up the structure used to create the D3DDevice. Most parameters are zeroed out. We
+    # set Windowed to TRUE, since we want to do D3D in a window, and then set the SwapEffect
+    # to "discard", which is the most efficient method of presenting the back buffer to the
+    # display. And we request a back buffer format that matches the current desktop display
+    # format.
+    d3dpp = D3DPRESENT_PARAMETERS()
+    d3dpp.Windowed = TRUE
+    d3dpp.SwapEffect = D3DSWAPEFFECT_DISCARD
+    d3dpp.BackBufferFormat = D3DFMT_UNKNOWN
+    d3dpp.BackBufferWidth, d3dpp.BackBufferHeight = Width, Height   # headless: no client area
+
+    # Create the Direct3D device.
+    try:
+        g_pd3dDevice = g_pD3D.CreateDevice(D3DADAPTER_DEFAULT, DeviceType, hWnd,
+                                           D3DCREATE_SOFTWARE_VERTEXPROCESSING, d3dpp)
+    except D3DError:
+        return E_FAIL
+
+    # Device state would normally be set here
+    return S_OK
+
+
+def Cleanup():
+    """Releases all previously initialized objects."""
+    global g_pD3D, g_pd3dDevice
+    if g_pd3dDevice is not None:
+        g_pd3dDevice.Release()
+        g_pd3dDevice = None
+    if g_pD3D is not None:
+        g_pD3D.Release()
+        g_pD3D = None
+
+
+def Render():
+    """Draws the scene."""
+    if g_pd3dDevice is None:
+        return
+
+    # Clear the backbuffer to a blue color
+    g_pd3dDevice.Clear(0, None, D3DCLEAR_TARGET, D3DCOLOR_XRGB(0, 0, 255), 1.0, 0)
+
+    # Begin the scene
+    if SUCCEEDED(g_pd3dDevice.BeginScene()):
+        # Rendering of scene objects can happen here
+
+        # End the scene
+        g_pd3dDevice.EndScene()
+
+    # Present the backbuffer contents to the display
+    g_pd3dDevice.Present(None, None, None, None)
+
+
+def SaveFrontBuffer(path, Width, Height):
+    """The headless stand-in for looking at the window: the presented frame as a PNG."""
+    surface = g_pd3dDevice.CreateOffscreenPlainSurface(Width, Height, D3DFMT_A8R8G8B8, D3DPOOL_SYSTEMMEM, None)
+    g_pd3dDevice.GetFrontBufferData(0, surface)
+    locked = surface.LockRect(None, D3DLOCK_READONLY)
+    save_png(path, D3DFMT_A8R8G8B8, locked.pBits, Width, Height)
+    surface.UnlockRect()
+    surface.Release()
+    return path
+
+
+def parse_args(argv, default_size=(300, 300)):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="gallery", help="output folder for the PNGs (default gallery/)")
+    parser.add_argument("--device", choices=["HAL", "REF"], default="HAL", type=str.upper,
+                        help="D3DDEVTYPE to render with (default HAL)")
+    parser.add_argument("--size", default="%dx%d" % default_size, help="back buffer WxH (default 300x300)")
+    args = parser.parse_args(argv)
+    args.width, args.height = (int(v) for v in args.size.lower().split("x"))
+    args.devtype = D3DDEVTYPE_HAL if args.device == "HAL" else D3DDEVTYPE_REF
+    return args
+
+
+def main(argv=None):
+    """Run the tutorial headless; return the paths of the PNGs written."""
+    args = parse_args(argv)
+    os.makedirs(args.out, exist_ok=True)
+    if FAILED(InitD3D(None, args.devtype, args.width, args.height)):
+        raise SystemExit("tut01: could not create the Direct3D device")
+    try:
+        Render()
+        path = os.path.join(args.out, "tut01_createdevice_%s.png" % args.device.lower())
+        return [SaveFrontBuffer(path, args.width, args.height)]
+    finally:
+        Cleanup()
+
+
+if __name__ == "__main__":
+    for written in main():
+        print(written)

@@ -1,0 +1,28 @@
+"""`python -m pyd3d9 gallery`: every sample runs and the index lists every image."""
+
+import re
+
+from pyd3d9.cli import main
+from pyd3d9.cli.gallery import DEFAULT_SAMPLES, find_samples
+
+
+def test_gallery_writes_images_and_index(tmp_path, capsys):
+    assert main(["gallery", "--out", str(tmp_path), "--size", "40x30"]) == 0
+    pngs = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert {"tut01_createdevice_hal.png", "tut02_vertices_hal.png"} <= set(pngs)
+    assert sum(name.startswith("tut03_matrices_hal_") for name in pngs) == 4
+    index = (tmp_path / "index.html").read_text(encoding="utf-8")
+    assert sorted(re.findall(r"<img src='([^']+)'", index)) == pngs
+    assert "Tutorial 2: Vertices" in index
+    assert f"wrote {len(pngs)} image(s)" in capsys.readouterr().out
+
+
+def test_gallery_finds_the_samples_but_not_itself():
+    names = [p.stem for p in find_samples(DEFAULT_SAMPLES)]
+    assert names[:3] == ["tut01_createdevice", "tut02_vertices", "tut03_matrices"]
+    assert "gallery" not in names
+
+
+def test_gallery_without_samples_folder(tmp_path, capsys):
+    assert main(["gallery", "--out", str(tmp_path / "g"), "--samples", str(tmp_path / "missing")]) == 2
+    assert "no samples folder" in capsys.readouterr().err
