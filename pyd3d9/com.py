@@ -12,8 +12,19 @@ Three kinds of objects, following spec §1 and §12.16:
 - *sub-objects* (texture levels, cube faces, volume levels) share their container's count:
   AddRef/Release forward to the container.
 
+Besides the public count, every object has an internal *bind count* (`_bind`/`_unbind`):
+the references the runtime itself holds while the object is bound (SetTexture,
+SetStreamSource, a state block's values …). Binding never changes the public count
+(spec §1, §12.16), yet in D3D9 a bound object stays usable after the application released
+it. So an object is freed only when both counts are 0. A device child whose public count
+reaches 0 while it is still bound gives its device reference back at that moment (in D3D9
+the device reference goes with the last public one) and takes it again if it is AddRef'd
+from 0 (e.g. returned by GetTexture).
+
 Every public method of a COM class (a name starting with an upper-case letter) is wrapped
 so that calling it on a freed object raises `D3DError` instead of working on dead state.
+`ComMeta` is that wrapping; mixins that contribute C-named methods to a COM class (the
+device's `device_*` modules) use it as their metaclass so their methods are guarded too.
 """
 
 from __future__ import annotations
@@ -38,8 +49,12 @@ def _guard(name, fn):
     return method
 
 
-class _ComMeta(type):
-    """Wraps the C-named methods of every COM class with the released-object check."""
+class ComMeta(type):
+    """Wraps the C-named methods of every COM class with the released-object check.
+
+    IUnknown uses it; a mixin whose methods end up on a COM class must use it too
+    (`class DeviceStatesMixin(metaclass=ComMeta)`), since the wrapping happens when each
+    class body is created."""
 
     def __new__(mcls, name, bases, ns):
         for key, value in list(ns.items()):
@@ -48,7 +63,7 @@ class _ComMeta(type):
         return super().__new__(mcls, name, bases, ns)
 
 
-class IUnknown(metaclass=_ComMeta):
+class IUnknown(metaclass=ComMeta):
     """Base of every COM object.
 
     `_interfaces` lists the interface names (IID strings such as "IID_IDirect3DTexture9" or
@@ -59,6 +74,7 @@ class IUnknown(metaclass=_ComMeta):
 
     def __init__(self, initial_refcount: int = 1):
         self._refcount = initial_refcount
+        self._bind_count = 0
         self._freed = False
 
     # -- IUnknown -----------------------------------------------------------------------
@@ -87,14 +103,39 @@ class IUnknown(metaclass=_ComMeta):
         raise NoInterfaceError(f"{type(self).__name__}.QueryInterface: {name} is not implemented "
                                f"by this object (E_NOINTERFACE)")
 
+    # -- internal references (bindings) ---------------------------------------------------
+    def _bind(self) -> None:
+        """Take an internal reference: the object stays alive while it is bound, whatever its
+        public count. The public `refcount` does not change."""
+        self._bind_count += 1
+
+    def _unbind(self) -> None:
+        """Drop an internal reference; the object is freed when this was the last one and its
+        public count is 0."""
+        if self._bind_count <= 0:
+            raise InvalidCallError(f"{type(self).__name__}: internal reference released while "
+                                   f"not bound (a runtime bug)")
+        self._bind_count -= 1
+        if self._bind_count == 0 and self._refcount == 0:
+            self._on_unbound()
+
     # -- lifetime hooks -----------------------------------------------------------------
     def _on_first_reference(self) -> None:
-        """0 → 1: only implicit objects get here (see ImplicitMixin)."""
+        """Public count 0 → 1: implicit objects and bound objects released earlier get here."""
 
     def _on_last_reference(self) -> None:
-        """1 → 0: free the object."""
-        self._freed = True
-        self._free()
+        """Public count 1 → 0: free the object unless it is still bound."""
+        if self._bind_count == 0:
+            self._free_object()
+
+    def _on_unbound(self) -> None:
+        """Bind count → 0 while the public count is 0: free the object."""
+        self._free_object()
+
+    def _free_object(self) -> None:
+        if not self._freed:
+            self._freed = True
+            self._free()
 
     def _free(self) -> None:
         """Drop resources and references. Subclasses extend it."""
@@ -117,22 +158,45 @@ class IUnknown(metaclass=_ComMeta):
 class DeviceChild(IUnknown):
     """An object created by a device: it holds a reference to the device while alive.
 
-    Creation AddRefs the device; freeing releases it (spec §1). The device keeps a registry
-    of live children so that releasing it with children alive can report each leak.
+    Creation AddRefs the device; freeing releases it (spec §1). While the public count is 0
+    (an implicit object, or a bound object the application released) the child holds no
+    device reference (`_holds_device` False). The device keeps a registry of live children so
+    that releasing it with children alive can report each leak.
     """
 
     def __init__(self, device, initial_refcount: int = 1):
         super().__init__(initial_refcount)
         self._device = device
-        if initial_refcount > 0:
+        self._holds_device = initial_refcount > 0
+        if self._holds_device:
             device.AddRef()
         device._register_child(self)
+
+    def _on_first_reference(self) -> None:
+        if not self._holds_device:
+            self._holds_device = True
+            self._device.AddRef()
+
+    def _on_last_reference(self) -> None:
+        if self._bind_count:
+            self._drop_device_reference()
+        else:
+            super()._on_last_reference()
+
+    def _drop_device_reference(self) -> None:
+        """Give the device reference back (it may destroy the device, which unbinds and so
+        frees this object: the flag is cleared first so that nothing is released twice)."""
+        if self._holds_device:
+            self._holds_device = False
+            self._device.Release()
 
     def _free(self) -> None:
         super()._free()
         device, self._device = self._device, None
         device._unregister_child(self)
-        device.Release()
+        if self._holds_device:
+            self._holds_device = False
+            device.Release()
 
     def _describe_leak(self) -> str:
         """One line for the device's leak report: type, size, count."""
@@ -142,15 +206,32 @@ class DeviceChild(IUnknown):
 class ImplicitMixin:
     """For implicit objects: they live at refcount 0 and lend their count to the device.
 
-    Put it before the concrete base in the class list and construct with
-    `initial_refcount=0`. The device frees implicit objects itself (`_destroy_implicit`).
+    Put it before the concrete base (a DeviceChild) in the class list and construct with
+    `initial_refcount=0`. Going 0 → 1 AddRefs the device (DeviceChild), 1 → 0 releases it;
+    neither Release nor unbinding frees them: their owner does, with `_orphan()` (the device
+    for its own objects, an additional swap chain for its back buffers). An object still
+    referenced (public or bind count above 0) when its owner goes lives on until both counts
+    are 0, as the back buffer of a released swap chain does in D3D9.
     """
 
-    def _on_first_reference(self) -> None:
-        self._device.AddRef()
+    _orphaned = False
 
     def _on_last_reference(self) -> None:
-        self._device.Release()
+        self._drop_device_reference()
+        if self._orphaned and self._bind_count == 0:
+            self._destroy_implicit()
+
+    def _on_unbound(self) -> None:
+        if self._orphaned:
+            self._destroy_implicit()
+
+    def _orphan(self) -> None:
+        """The owner is going: destroy the object now if nothing references it, else when
+        the last reference goes."""
+        if self._refcount == 0 and self._bind_count == 0:
+            self._destroy_implicit()
+        else:
+            self._orphaned = True
 
     def _destroy_implicit(self) -> None:
         if not self._freed:
@@ -160,11 +241,12 @@ class ImplicitMixin:
             self._release_memory()
 
     def _release_memory(self) -> None:
-        """Drop the object's memory when its device destroys it."""
+        """Drop the object's memory when it is destroyed."""
 
 
 class SubObjectMixin:
-    """For texture levels and cube faces: the refcount is the container's (spec §1)."""
+    """For texture levels and cube faces: the refcount, public and internal, is the
+    container's (spec §1): binding a level keeps its texture alive."""
 
     _container = None
 
@@ -174,10 +256,16 @@ class SubObjectMixin:
     def Release(self) -> int:
         return self._container.Release()
 
+    def _bind(self) -> None:
+        self._container._bind()
+
+    def _unbind(self) -> None:
+        self._container._unbind()
+
     @property
     def refcount(self) -> int:
         return self._container.refcount
 
 
-__all__ = ["IUnknown", "DeviceChild", "ImplicitMixin", "SubObjectMixin", "ReleasedObjectError",
+__all__ = ["ComMeta", "IUnknown", "DeviceChild", "ImplicitMixin", "SubObjectMixin", "ReleasedObjectError",
            "D3DError", "E_NOINTERFACE"]

@@ -6,3 +6,13 @@ Installed copies register the harness through the ``pytest11`` entry point named
 """
 
 pytest_plugins = ["pyd3d9.testing", "pytester"]
+
+import os
+
+from hypothesis import settings
+
+# CI runs the same hypothesis examples every time (a landing must not depend on luck);
+# local runs keep exploring new ones and remember failures in .hypothesis/.
+settings.register_profile("ci", derandomize=True, database=None, deadline=None)
+settings.register_profile("dev", deadline=None)
+settings.load_profile("ci" if os.environ.get("CI") else "dev")

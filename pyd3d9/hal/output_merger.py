@@ -190,13 +190,9 @@ def make_blender(blend: tuple):
 
 # ----------------------------------------------------------------------------- ordering
 
-def _ranks(sorted_pix: np.ndarray, unique: bool = False):
-    """Rank of each element within its run of equal pixels, the run starts and run numbers.
-
-    `unique`: the caller knows no pixel repeats (every run has one element)."""
+def _ranks(sorted_pix: np.ndarray):
+    """Rank of each element within its run of equal pixels, the run starts and run numbers."""
     n = sorted_pix.shape[0]
-    if unique:
-        return np.zeros(n, dtype=np.int64), np.ones(n, dtype=bool), np.arange(n)
     start = np.ones(n, dtype=bool)
     if n:
         start[1:] = sorted_pix[1:] != sorted_pix[:-1]
@@ -227,13 +223,85 @@ def _last_of_runs(start: np.ndarray) -> np.ndarray:
     return last
 
 
-def _pixel_order(pix: np.ndarray, seq: np.ndarray):
-    """Fragment order by (pixel, sequence), as an index array — or ``slice(None)`` when no
-    pixel is hit twice (a quad, a mesh without overdraw): then every fragment is its own
-    run, any order will do, and the identity costs neither a sort nor gathers."""
-    if np.bincount(pix).max() <= 1:
+#: Mean fragments per primitive from which a batch is merged primitive by primitive (a
+#: Python step per primitive costs about as much as sorting a few thousand fragments).
+PRIMITIVE_LAYER_MIN = 4096
+
+UNIQUE, BY_PIXEL, BY_PRIMITIVE = "unique", "pixel", "primitive"
+
+
+def _sequence_order(seq: np.ndarray):
+    """The fragments in sequence order: ``slice(None)`` when `seq` is already non-decreasing
+    (as the rasterizers emit it, except for mixed line classes), else a stable argsort."""
+    if seq.shape[0] < 2 or not (seq[1:] < seq[:-1]).any():
         return slice(None)
-    return np.argsort(pix * (int(seq.max()) + 1) + seq)
+    return np.argsort(seq, kind="stable")
+
+
+def _stable_argsort(keys: np.ndarray) -> np.ndarray:
+    """Stable argsort of non-negative integer keys: two 16-bit passes for keys below 2³²
+    (numpy sorts 16-bit keys stably by radix, in linear time — several times faster than
+    a comparison sort of 64-bit keys), numpy's stable sort beyond."""
+    top = int(keys.max())
+    if top >= 1 << 32:
+        return np.argsort(keys, kind="stable")
+    order = np.argsort((keys & 0xFFFF).astype(np.uint16), kind="stable")
+    if top < 1 << 16:
+        return order
+    high = (keys >> 16).astype(np.uint16)[order]
+    return order[np.argsort(high, kind="stable")]
+
+
+def fragment_order(pix: np.ndarray, seq: np.ndarray):
+    """How a batch is merged: ``(order, mode)`` with `order` an index array (or
+    ``slice(None)``) giving the working order of the fragments.
+
+    - UNIQUE: no pixel is hit twice (a quad, a mesh without overdraw); every fragment is its
+      own run, any order will do, and the identity costs neither a sort nor gathers.
+    - BY_PRIMITIVE: few big primitives (full-screen layers, depth-complex quads): fragments
+      in sequence order, and each primitive is one layer — a primitive covers a pixel at
+      most once — so nothing is sorted at all.
+    - BY_PIXEL: many small primitives: stable radix sort by pixel of the sequence-ordered
+      fragments, i.e. order by (pixel, sequence); layer k is every pixel's k-th fragment.
+    """
+    if np.bincount(pix).max() <= 1:
+        return slice(None), UNIQUE
+    by_seq = _sequence_order(seq)
+    seq_sorted = seq[by_seq]
+    if pix.shape[0] >= PRIMITIVE_LAYER_MIN * (int(seq_sorted[-1]) - int(seq_sorted[0]) + 1):
+        return by_seq, BY_PRIMITIVE
+    if isinstance(by_seq, slice):
+        return _stable_argsort(pix), BY_PIXEL
+    return by_seq[_stable_argsort(pix[by_seq])], BY_PIXEL
+
+
+def merge_layers(mode: str, pix: np.ndarray, seq: np.ndarray | None) -> list:
+    """Index arrays or slices (into the working arrays) of the layers, in order; every
+    pixel appears at most once in a layer."""
+    if pix.shape[0] == 0:
+        return []
+    if mode == UNIQUE:
+        return [slice(None)]
+    if mode == BY_PIXEL:
+        return _layers(_ranks(pix)[0])
+    cuts = [0, *(np.flatnonzero(seq[1:] != seq[:-1]) + 1).tolist(), seq.shape[0]]
+    return [slice(a, b) for a, b in zip(cuts[:-1], cuts[1:])]
+
+
+def last_writers(mode: str, pix: np.ndarray, seq: np.ndarray | None) -> np.ndarray | None:
+    """Mask of the last fragment of each pixel in the working arrays (None: all of them)."""
+    if mode == UNIQUE:
+        return None
+    if mode == BY_PIXEL:
+        last = _last_of_runs(_ranks(pix)[1])
+        return None if last.all() else last
+    winner = np.full(int(pix.max()) + 1, -1, dtype=np.int64)
+    position = np.arange(pix.shape[0], dtype=np.int64)
+    for layer in merge_layers(mode, pix, seq):     # layers in order: the last one wins
+        winner[pix[layer]] = position[layer]
+    last = np.zeros(pix.shape[0], dtype=bool)
+    last[winner[winner >= 0]] = True
+    return None if last.all() else last
 
 
 def _select(order, mask: np.ndarray):
@@ -281,22 +349,20 @@ class OutputMerger:
         running = np.minimum(init, excl)
         return compare(func, z, running)
 
-    def _layered_depth_stencil(self, pix, zq, ccw, ds, values, unique):
+    def _layered_depth_stencil(self, pix, zq, ccw, ds, values, layers):
         key = self.key
         n = pix.shape[0]
         passed = np.zeros(n, dtype=bool)
-        rank, _start, _group = _ranks(pix, unique)
         bits = ds.stencil_bits
         top = (1 << bits) - 1
         wm = values.stencil_write_mask & top
         ref, mask = values.stencil_ref, values.stencil_mask
-        for layer in _layers(rank):
+        for layer in layers:
             p = pix[layer]
-            ok = np.ones(p.shape[0], dtype=bool)
             if self.depth:
-                dpass = compare(key.zfunc, zq[layer].astype(np.int64), ds.depth[p].astype(np.int64))
+                dpass = compare(key.zfunc, zq[layer], ds.depth[p])
             else:
-                dpass = ok
+                dpass = np.ones(p.shape[0], dtype=bool)
             if self.stencil is not None:
                 s = ds.stencil[p].astype(np.int64)
                 new = self._stencil_new(self.stencil[:4], s, dpass, ref, mask, bits)
@@ -330,9 +396,9 @@ class OutputMerger:
         return np.where(spass & dpass, stencil_op(zpass, s, ref, bits), out)
 
     # -- colour ------------------------------------------------------------------------
-    def _write_colour(self, pix, rgba, target, values, unique):
-        """Write colours of passing fragments (sorted by pixel, then order); without
-        blending `pix` holds only the last fragment of each pixel."""
+    def _write_colour(self, pix, rgba, target, values, layers):
+        """Write colours of passing fragments in working order; without blending `pix` holds
+        only the last fragment of each pixel, with blending `layers()` gives the layers."""
         key = self.key
         mask = target.write_mask_words(key.colour_write)
         if key.srgb:
@@ -341,8 +407,7 @@ class OutputMerger:
         if self.blender is None:
             target.store(pix, target.pack(rgba), mask)
             return
-        rank = _ranks(pix, unique)[0]
-        for layer in _layers(rank):
+        for layer in layers():
             p = pix[layer]
             dst = target.unpack(target.words[p])
             out = self.blender(rgba[layer], dst, values.blend_factor)
@@ -358,8 +423,7 @@ class OutputMerger:
         n = frags.pix.shape[0]
         if n == 0:
             return 0
-        order = _pixel_order(frags.pix, frags.seq)
-        unique = isinstance(order, slice)      # no pixel is hit twice in this batch
+        order, mode = fragment_order(frags.pix, frags.seq)
         rgba = None
         if key.alpha_func is not None:
             rgba = shade(order)
@@ -367,18 +431,22 @@ class OutputMerger:
             keep = compare(key.alpha_func, a8, values.alpha_ref)
             order, rgba = _select(order, keep), rgba[keep]
         pix = frags.pix[order]
+        seq = frags.seq[order] if mode == BY_PRIMITIVE else None
         if self.depth or self.stencil is not None:
             zq = frags.zq[order] if self.depth else None
-            if self.prefix:
-                passed = self._prefix_depth(pix, zq, ds.depth, unique)
+            if self.prefix and mode != BY_PRIMITIVE:
+                passed = self._prefix_depth(pix, zq, ds.depth, mode == UNIQUE)
                 if key.zwrite and passed.any():
                     pp, zp = pix[passed], zq[passed]
-                    last = _last_of_runs(_ranks(pp, unique)[1])
-                    ds.depth[pp[last]] = zp[last]
+                    last = last_writers(mode, pp, None)
+                    if last is not None:
+                        pp, zp = pp[last], zp[last]
+                    ds.depth[pp] = zp
                     ds.depth_dirty = True
             else:
                 ccw = frags.ccw[order] if frags.ccw is not None else None
-                passed = self._layered_depth_stencil(pix, zq, ccw, ds, values, unique)
+                passed = self._layered_depth_stencil(pix, zq, ccw, ds, values,
+                                                     merge_layers(mode, pix, seq))
         else:
             passed = np.ones(pix.shape[0], dtype=bool)
         count = int(passed.sum())
@@ -387,14 +455,16 @@ class OutputMerger:
         every = passed.all()
         sel = _select(order, passed)
         ppix = pix if every else pix[passed]
+        pseq = seq if seq is None or every else seq[passed]
         colours = rgba if rgba is None or every else rgba[passed]
         if self.blender is None:               # only the last passing fragment can show
-            last = _last_of_runs(_ranks(ppix, unique)[1])
-            if not last.all():
+            last = last_writers(mode, ppix, pseq)
+            if last is not None:
                 sel = _select(sel, last)
                 ppix = ppix[last]
                 colours = colours[last] if colours is not None else None
         if colours is None:
             colours = shade(sel)
-        self._write_colour(ppix, colours, colour_target, values, unique)
+        self._write_colour(ppix, colours, colour_target, values,
+                           lambda: merge_layers(mode, ppix, pseq))
         return count

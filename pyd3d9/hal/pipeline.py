@@ -29,7 +29,7 @@ from .keys import (DEPTHBIAS, LINES, POINTS, SCISSORTESTENABLE, SLOPESCALEDEPTHB
                    PipelineKey)
 from .output_merger import OutputMerger, merge_values
 from .pixel import ShadingSource, shade
-from .raster import (rasterize_lines, rasterize_points, rasterize_triangles, setup_triangles,
+from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points, rasterize_triangles, setup_triangles,
                      to_screen, triangle_depth_bias)
 from .target import ColourTarget, DepthStencilTarget
 from .vertex import COLOURS, PSIZE, process_vertices, saturate
@@ -109,7 +109,8 @@ class Pipeline:
     def _triangles(self, packet, res, scr, flat, rect):
         key = self.key
         rows = res.prims
-        ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect)
+        ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect,
+                                   solid=key.fill == 3)
         rows = rows[ts.keep]
         ccw_tri = np.asarray(ts.area < 0, dtype=bool)
         flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
@@ -199,15 +200,19 @@ class Pipeline:
             side = np.minimum(size + 2, max(rect[2] - rect[0], rect[3] - rect[1]))
             weight = side * side
         else:
-            x0 = np.clip(xf.min(axis=1) // 256, rect[0], rect[2])
-            x1 = np.clip(xf.max(axis=1) // 256 + 1, rect[0], rect[2])
-            y0 = np.clip(yf.min(axis=1) // 256, rect[1], rect[3])
-            y1 = np.clip(yf.max(axis=1) // 256 + 1, rect[1], rect[3])
+            lo, hi = (min_columns, max_columns) if prims.shape[1] == 3 else (np.min, np.max)
+            x0 = np.clip(lo(xf, axis=1) // 256, rect[0], rect[2])
+            x1 = np.clip(hi(xf, axis=1) // 256 + 1, rect[0], rect[2])
+            y0 = np.clip(lo(yf, axis=1) // 256, rect[1], rect[3])
+            y1 = np.clip(hi(yf, axis=1) // 256 + 1, rect[1], rect[3])
             if prims.shape[1] == 2:
                 weight = np.maximum(x1 - x0, y1 - y0) + 1
             else:
                 weight = (x1 - x0 + 1) * (y1 - y0 + 1)
         cum = np.cumsum(weight.astype(np.float64))
+        if cum[-1] <= FRAGMENT_BATCH:
+            yield res
+            return
         cuts = np.unique(np.searchsorted(cum, np.arange(FRAGMENT_BATCH, cum[-1], FRAGMENT_BATCH)))
         edges = [0] + [int(c) for c in cuts if 0 < c < n] + [n]
         for a, b in zip(edges[:-1], edges[1:]):

@@ -70,12 +70,13 @@ def _ceil256(v):
     return -((-v) // SUBPIXEL_SCALE)
 
 
-def _min3(a: np.ndarray) -> np.ndarray:
+def min_columns(a: np.ndarray, axis: int = 1) -> np.ndarray:
     """Row minimum of an (n, 3) array (column-wise: much faster than ``min(axis=1)``)."""
     return np.minimum(np.minimum(a[:, 0], a[:, 1]), a[:, 2])
 
 
-def _max3(a: np.ndarray) -> np.ndarray:
+def max_columns(a: np.ndarray, axis: int = 1) -> np.ndarray:
+    """Row maximum of an (n, 3) array, like `min_columns`."""
     return np.maximum(np.maximum(a[:, 0], a[:, 1]), a[:, 2])
 
 
@@ -91,14 +92,18 @@ class TriangleSetup:
 
 
 def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int,
-                    rect: tuple) -> tuple[TriangleSetup, np.ndarray]:
+                    rect: tuple, solid: bool = True) -> tuple[TriangleSetup, np.ndarray]:
     """Area, culling and clamped bbox for triangles with vertex coordinates ``(T, 3)``.
 
+    `solid` (FILLMODE SOLID) also drops triangles whose clamped bbox holds no pixel centre:
+    they cover nothing.  Wireframe and point fill keep them — a sliver between two pixel
+    centres still draws its edges by the line rule (contract §9), whose pixels need not lie
+    inside the triangle's bbox of centres.
     Returns the setup and the `huge` flag per surviving triangle.
     """
     ok = valid[:, 0] & valid[:, 1] & valid[:, 2]
-    xmin, xmax = _min3(xf), _max3(xf)
-    ymin, ymax = _min3(yf), _max3(yf)
+    xmin, xmax = min_columns(xf), max_columns(xf)
+    ymin, ymax = min_columns(yf), max_columns(yf)
     big = (np.maximum(-xmin, xmax) >= _HUGE) | (np.maximum(-ymin, ymax) >= _HUGE)
     area = np.zeros(xf.shape[0], dtype=np.int64)
     small = ok & ~big
@@ -121,7 +126,8 @@ def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int
     bbox = np.stack([np.maximum(_ceil256(xmin), rx0), np.maximum(_ceil256(ymin), ry0),
                      np.minimum(xmax // SUBPIXEL_SCALE, rx1 - 1),
                      np.minimum(ymax // SUBPIXEL_SCALE, ry1 - 1)], axis=1)
-    keep &= (bbox[:, 0] <= bbox[:, 2]) & (bbox[:, 1] <= bbox[:, 3])
+    if solid:
+        keep &= (bbox[:, 0] <= bbox[:, 2]) & (bbox[:, 1] <= bbox[:, 3])
     idx = np.nonzero(keep)[0]
     huge = big[idx]
     out_area = area[idx].astype(object) if huge.any() else area[idx]
@@ -129,23 +135,6 @@ def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int
         for k in np.nonzero(huge)[0]:
             out_area[k] = huge_area[idx[k]]
     return TriangleSetup(idx, out_area, bbox[idx]), huge
-
-
-def _edge_coefficients(xf, yf, area):
-    """Per triangle and edge i (e0 = v1→v2, e1 = v2→v0, e2 = v0→v1) of the original order:
-    (ax, ay, s·ex, s·ey, nb) with nb = 0 for a top/left edge of the clockwise orientation."""
-    s = np.where(area > 0, 1, -1)
-    if area.dtype == object:
-        s = s.astype(object)
-    coeffs = []
-    for i in range(3):
-        a, b = (i + 1) % 3, (i + 2) % 3
-        ax, ay = xf[:, a], yf[:, a]
-        sex, sey = s * (xf[:, b] - ax), s * (yf[:, b] - ay)
-        top_left = ((sey == 0) & (sex > 0)) | (sey < 0)
-        nb = np.where(top_left, 0, 1)
-        coeffs.append((ax, ay, sex, sey, nb))
-    return s, coeffs
 
 
 def _repeat_ranges(counts: np.ndarray):
@@ -165,50 +154,104 @@ class TriangleFragments:
     bary: np.ndarray          # float32 (3, F): one contiguous row per vertex weight
 
 
+#: Per-triangle parameter rows of `_spans` (one row per name, per edge where it has a k).
+_CORNER, _RSTEP, _DABS, _MLO, _HOFF, _NB, _DE = 0, 3, 6, 9, 12, 15, 18
+_SIGN, _LAST, _PX0, _PY0, _ROWS = 21, 22, 23, 24, 25
+#: Triangles whose snapped extent stays below this (32 pixels) have every edge value of
+#: their clamped bbox below 2²⁹ (|c| ≤ 4·ext² + 512·ext + 2), so they run in int32: the row
+#: and sample passes are memory-bound, and half-width integers halve their traffic.
+_INT32_EXTENT = 1 << 13
+
+
+def _triangle_parameters(sx, sy, area, bbox):
+    """Per triangle, the integers the row pass needs, as rows of one ``(26, T)`` array.
+
+    For edge k (e0 = v1→v2, e1 = v2→v0, e2 = v0→v1 of the original order) with the
+    clockwise-oriented value ``c = sign(A)·E − nb`` (nb = 0 for a top/left edge, so the
+    sample is inside iff c ≥ 0 on every edge): `corner` is c at the bbox's first sample,
+    `rstep` its step per row, and the per-pixel step d is folded into three numbers that
+    turn the span update into branch-free arithmetic (see `_spans`): ``dabs = |d|`` (a
+    number beyond every |c| when d = 0, so that ``c // dabs`` is 0 or −1), ``mlo`` (−1 when
+    d > 0 bounds the span from the left, −BIG for d = 0, else 0) and ``hoff`` (0 when d < 0
+    bounds it from the right, else BIG).  `de` is the step of the *unoriented* E per pixel.
+    The dtype is int32 for small triangles (see `_INT32_EXTENT`), int64 for the others and
+    Python integers (object) for huge ones.
+    """
+    if sx.dtype == object:
+        dt, big, zero_div = object, 1 << 40, 1 << 200
+    else:
+        small = (np.maximum(max_columns(sx) - min_columns(sx), max_columns(sy) - min_columns(sy)).max(initial=0)
+                 < _INT32_EXTENT)
+        dt, big, zero_div = (np.int32, 1 << 30, 1 << 30) if small else (np.int64, 1 << 40, 1 << 62)
+    n = sx.shape[0]
+    sx, sy = np.ascontiguousarray(sx.T, dtype=dt), np.ascontiguousarray(sy.T, dtype=dt)
+    s = np.where(area > 0, 1, -1).astype(dt)
+    X0 = (bbox[:, 0] * SUBPIXEL_SCALE).astype(dt)
+    Y0 = (bbox[:, 1] * SUBPIXEL_SCALE).astype(dt)
+    params = np.empty((26, n), dtype=dt)
+    for k in range(3):
+        a, b = (k + 1) % 3, (k + 2) % 3
+        ax, ay = sx[a], sy[a]
+        ex, ey = sx[b] - ax, sy[b] - ay
+        sex, sey = s * ex, s * ey
+        nb = ~(((sey == 0) & (sex > 0)) | (sey < 0))
+        d = -sey * SUBPIXEL_SCALE
+        params[_CORNER + k] = sex * (Y0 - ay) - sey * (X0 - ax) - nb
+        params[_RSTEP + k] = sex * SUBPIXEL_SCALE
+        params[_DABS + k] = np.where(d == 0, zero_div, np.abs(d))
+        params[_MLO + k] = np.where(d > 0, -1, 0) - np.where(d == 0, big, 0)
+        params[_HOFF + k] = np.where(d < 0, 0, big)
+        params[_NB + k] = nb
+        params[_DE + k] = -ey * SUBPIXEL_SCALE
+    params[_SIGN] = s
+    params[_LAST] = bbox[:, 2] - bbox[:, 0]
+    params[_PX0], params[_PY0] = bbox[:, 0], bbox[:, 1]
+    params[_ROWS] = bbox[:, 3] - bbox[:, 1] + 1
+    return params
+
+
 def _spans(sx, sy, area, bbox):
     """Covered samples of triangles as exact per-row spans.
 
     Every (triangle, row) of the clamped bbox gets, per edge, the value ``c0`` at the row's
-    first pixel and the step ``d`` per pixel to the right (``c = sign(A)·E − nb``); the edge
-    keeps ``c0 + d·i >= 0``, i.e. ``i >= -(c0 // d)`` for d > 0, ``i <= c0 // -d`` for d < 0,
-    everything or nothing for d = 0 — exact integer floor divisions, so the span is exactly
-    the set of samples the top-left rule accepts.  Work is per row and per covered sample,
-    never per pixel of the bounding box.
+    first pixel and the step ``d`` per pixel to the right; the edge keeps ``c0 + d·i >= 0``,
+    i.e. ``i >= -(c0 // d)`` for d > 0, ``i <= c0 // -d`` for d < 0, everything or nothing
+    for d = 0 — exact integer floor divisions, so the span is exactly the set of samples
+    the top-left rule accepts.  With ``q = c0 // dabs`` all three cases are
+    ``lo = max(lo, q·mlo)``, ``hi = min(hi, q + hoff)`` (see `_triangle_parameters`).  Work
+    is per row and per covered sample, never per pixel of the bounding box; it runs in
+    int32 when every edge value fits, else int64 (or Python integers for huge triangles).
+    Returns owner, x, y and the unoriented edge values e0, e1, e2 of every sample.
     """
-    s, coeffs = _edge_coefficients(sx, sy, area)
-    nrows = bbox[:, 3] - bbox[:, 1] + 1
-    tri, j = _repeat_ranges(nrows)
-    obj = sx.dtype == object
-    X0 = bbox[:, 0] * SUBPIXEL_SCALE
-    Y0 = bbox[:, 1] * SUBPIXEL_SCALE
-    if obj:
-        X0, Y0 = X0.astype(object), Y0.astype(object)
-    lo = np.zeros(tri.shape[0], dtype=np.int64)
-    hi = (bbox[:, 2] - bbox[:, 0])[tri]
-    rows = []
-    for ax, ay, sex, sey, nb in coeffs:
-        corner = sex * (Y0 - ay) - sey * (X0 - ax) - nb      # c at the bbox's first sample
-        c0 = corner[tri] + (sex * SUBPIXEL_SCALE)[tri] * j     # c at each row's first sample
-        d = (-sey * SUBPIXEL_SCALE)[tri]                       # c step per pixel to the right
-        q = c0 // np.where(d == 0, 1, np.abs(d))
-        lo = np.where(d > 0, np.maximum(lo, -q), lo)
-        hi = np.where(d < 0, np.minimum(hi, q), hi)
-        hi = np.where((d == 0) & (c0 < 0), -1, hi)
-        st = s[tri]
-        rows.append((st * (c0 + nb[tri]), st * d))           # E at the row start, E step
-    lo = lo.astype(np.int64)
-    count = np.maximum(hi.astype(np.int64) - lo + 1, 0)
-    frow, k = _repeat_ranges(count)
-    i = lo[frow] + k
+    params = _triangle_parameters(sx, sy, area, bbox)
+    tri, j = _repeat_ranges(np.asarray(params[_ROWS], dtype=np.int64))
+    per_row = np.take(params, tri, axis=1)
+    j = j.astype(params.dtype)
+    lo = np.zeros(tri.shape[0], dtype=params.dtype)
+    hi = per_row[_LAST]
+    starts = []
+    for k in range(3):
+        c0 = per_row[_CORNER + k] + per_row[_RSTEP + k] * j     # c at each row's first sample
+        q = c0 // per_row[_DABS + k]
+        lo = np.maximum(lo, q * per_row[_MLO + k])
+        hi = np.minimum(hi, q + per_row[_HOFF + k])
+        if k < 2:
+            starts.append(per_row[_SIGN] * (c0 + per_row[_NB + k]))   # E at the row start
+    count = np.maximum(hi - lo + 1, 0)
+    frow, kk = _repeat_ranges(np.asarray(count, dtype=np.int64))
+    i = lo[frow] + kk.astype(params.dtype)
     owner = tri[frow]
-    es = [e0[frow] + de[frow] * i for e0, de in rows[:2]]
-    es.append(area[owner] - es[0] - es[1])          # e0 + e1 + e2 = A exactly
-    return owner, bbox[owner, 0] + i, bbox[owner, 1] + j[frow], es
+    per_tri = np.take(params[[_DE, _DE + 1, _PX0, _PY0]], owner, axis=1)
+    e0 = starts[0][frow] + per_tri[0] * i
+    e1 = starts[1][frow] + per_tri[1] * i
+    e2 = area[owner].astype(params.dtype) - e0 - e1          # e0 + e1 + e2 = A exactly
+    return owner, per_tri[2] + i, per_tri[3] + j[frow], (e0, e1, e2)
 
 
 def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
                         huge: np.ndarray) -> TriangleFragments:
-    """All covered samples of the set-up triangles (vertex coordinates ``(T, 3)``)."""
+    """All covered samples of the set-up triangles (vertex coordinates ``(T, 3)``), in
+    triangle order (the output merger relies on fragments coming in sequence order)."""
     xs, ys = xf[ts.keep], yf[ts.keep]
     parts = []
     for flag in (False, True):
@@ -223,15 +266,18 @@ def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
         af = area[owner].astype(np.float64)
         bary = np.empty((3, owner.shape[0]), dtype=_F32)
         for c, e in enumerate(es):
-            bary[c] = e.astype(np.float64) / af
+            np.divide(e.astype(np.float64), af, out=bary[c], casting="same_kind")
         parts.append((sel[owner], px.astype(np.int64), py.astype(np.int64), bary))
     if not parts:
         e = np.zeros(0, np.int64)
         return TriangleFragments(e, e, e, np.zeros((3, 0), _F32))
     if len(parts) == 1:
         return TriangleFragments(*parts[0])
-    return TriangleFragments(*(np.concatenate([p[i] for p in parts]) for i in range(3)),
-                             np.concatenate([p[3] for p in parts], axis=1))
+    owner = np.concatenate([p[0] for p in parts])
+    order = np.argsort(owner, kind="stable")
+    return TriangleFragments(owner[order], *(np.concatenate([p[i] for p in parts])[order]
+                                             for i in (1, 2)),
+                             np.concatenate([p[3] for p in parts], axis=1)[:, order])
 
 
 def triangle_depth_bias(xf, yf, zs, depth_bias: float, slope_bias: float) -> np.ndarray:

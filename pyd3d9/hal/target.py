@@ -143,13 +143,9 @@ class DepthStencilTarget:
         return self.mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp]
 
     def quantize(self, z: np.ndarray) -> np.ndarray:
-        """Stored codes of float32 depths in [0, 1]."""
-        if self._unorm_bits > 24:
-            # contract §8.2 writes the UNORM quantization in float64; for 32 bits that is not
-            # always the exact rule of `formats.depth_to_uint`, and the contract wins here
-            zz = np.asarray(z, dtype=np.float32).astype(np.float64)
-            return np.floor(zz * float((1 << self._unorm_bits) - 1) + 0.5).astype(np.uint32)
-        if self._unorm_bits:
+        """Stored codes of float32 depths in [0, 1] (contract §8.2, exact for every format:
+        the float64 shortcut up to 24 bits, the formats package's integer rule for D32)."""
+        if 0 < self._unorm_bits <= 24:
             return float_to_unorm_fast(z, self._unorm_bits)
         return depth_to_uint(self.format, z).astype(np.uint32)
 

@@ -42,9 +42,9 @@ def user_planes_to_clip(view, projection, planes, enable_mask: int) -> list:
 
     Spec §6: for the FFP the plane is given in *world* space. A world-space point p_w
     reaches clip space as `p_w · View · Proj`, so the clip-space plane is
-    `plane_world · inverse(View·Proj)ᵀ`, computed in float64 and rounded to float32.
-    (The contract's §3.4 writes inverse(World·View·Proj), which would put the plane in
-    object space; REF follows the spec — reported to the lead for reconciliation.)
+    `plane_world · inverse(View·Proj)ᵀ`, computed in float64 and rounded to float32
+    (contract §3.4). World is deliberately not part of it: the plane stays fixed in the
+    world when the object moves.
 
     If View·Proj cannot be inverted (singular, or an inverse that is not finite), the user
     planes are not applied: every vertex of such a draw collapses onto a plane or line

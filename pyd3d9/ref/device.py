@@ -14,7 +14,7 @@ Choices made here where the contract is silent (REF/HAL decisions, reported to t
   drop, culling, two-sided stencil face): the pieces keep the original vertex order, so they
   have the original winding wherever that is defined.
 - With CLIPPING FALSE, transformed positions beyond 2^24 pixels are dropped as
-  pretransformed ones are (nothing else bounds them).
+  pretransformed ones are (contract §4: nothing else bounds them).
 - The covered-pixel rect includes the depth-stencil surface when depth *or* stencil is
   active (both read that surface).
 - The fragments of wireframe and point fill belong to their triangle: they take its FLAT

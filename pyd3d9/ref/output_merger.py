@@ -15,9 +15,9 @@ merged as little-endian integers.
 Choices where D3D9 and the contract are silent (REF/HAL decisions):
 - An unknown CMPFUNC behaves as ALWAYS, an unknown stencil op as KEEP, an unknown BLENDOP as
   ADD, an unknown blend factor as the state's default (SRCBLEND ONE, DESTBLEND ZERO).
-- BOTHSRCALPHA / BOTHINVSRCALPHA given as a *destination* factor mean SRCALPHA /
-  INVSRCALPHA; as a source factor they override the destination factor (spec §7). The same
-  holds for the separate alpha pair.
+- BOTHSRCALPHA / BOTHINVSRCALPHA given as a *destination* factor mean INVSRCALPHA /
+  SRCALPHA (their destination half, contract §9); as a source factor they override the
+  destination factor (spec §7). The same holds for the separate alpha pair.
 - SRCALPHASAT's `min(As, 1 − Ad)` and the MIN / MAX ops use NaN-propagating minimum /
   maximum (np.minimum / np.maximum semantics); only float targets can hold NaN.
 - X bits of a colour format are written as `pack_rgba` writes them (all ones) whenever a
@@ -132,12 +132,14 @@ def blend_factor(factor: int, src, dst, constant, default: int) -> tuple:
 
 def _factor_pair(src_blend: int, dst_blend: int):
     """Spec §7: BOTHSRCALPHA (12) as the source factor means (SRCALPHA, INVSRCALPHA) and
-    BOTHINVSRCALPHA (13) means (INVSRCALPHA, SRCALPHA), overriding the destination."""
+    BOTHINVSRCALPHA (13) means (INVSRCALPHA, SRCALPHA), overriding the destination.
+    Set as the destination factor (D3D9 defines them only for SRCBLEND) they keep their
+    destination meaning: 12 gives INVSRCALPHA, 13 gives SRCALPHA (contract §9)."""
     if src_blend == 12:
         return 5, 6
     if src_blend == 13:
         return 6, 5
-    return src_blend, dst_blend
+    return src_blend, {12: 6, 13: 5}.get(dst_blend, dst_blend)
 
 
 def blend_op(op: int, s, fs, d, fd):

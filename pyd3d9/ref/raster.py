@@ -25,7 +25,9 @@ _ZERO = F32(0.0)
 _ONE = F32(1.0)
 _HALF = F32(0.5)
 _MIN_DEPTH_RANGE = F32(0.001)
-# Contract §4: pretransformed (and unclipped) positions beyond this many pixels are dropped.
+# Contract §4: pretransformed (and CLIPPING FALSE) positions with |xs| or |ys| above 2^24
+# pixels drop their primitive (guard-band-clipped ones never get there). REF's fixed point
+# is Python integers, so the edge products below that limit are exact.
 MAX_UNCLIPPED_COORD = float(1 << 24)
 S = SUBPIXEL_SCALE                      # 256: one pixel in fixed point
 HALF_PIXEL = SUBPIXEL_SCALE // 2        # 128

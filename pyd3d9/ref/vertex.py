@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..caps import device_caps
+from ..constants import D3DDEVTYPE_REF
 from ..state import StateSnapshot
 from ._ids import (D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT,
                    D3DDECLUSAGE_PSIZE, D3DDECLUSAGE_TEXCOORD, D3DRS_POINTSCALE_A,
@@ -26,8 +28,8 @@ from ._ids import (D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSIT
 F32 = np.float32
 _ZERO = F32(0.0)
 _ONE = F32(1.0)
-# REF's D3DCAPS9.MaxPointSize (spec §2, suggested caps, REF column).
-MAX_POINT_SIZE = F32(64.0)
+# REF's D3DCAPS9.MaxPointSize, read from the caps profile so the two cannot drift apart.
+MAX_POINT_SIZE = F32(device_caps(D3DDEVTYPE_REF).MaxPointSize)
 # Missing FFP colour inputs (contract §1, spec §11.4): white diffuse, black specular with alpha 1.
 DEFAULT_DIFFUSE = (_ONE, _ONE, _ONE, _ONE)
 DEFAULT_SPECULAR = (_ZERO, _ZERO, _ZERO, _ONE)
@@ -35,10 +37,12 @@ DEFAULT_POSITION = (_ZERO, _ZERO, _ZERO, _ONE)
 
 
 def sat(x):
-    """Contract `sat`: 0 for NaN, else clamp to [0, 1] (float32 in, float32 out)."""
-    if x != x:
-        return _ZERO
-    if x < _ZERO:
+    """Contract `sat`: 0 for NaN, else clamp to [0, 1] (float32 in, float32 out).
+
+    −0 becomes +0, as `pyd3d9.formats.saturate` defines it, so that a float render target
+    never stores a negative zero from a saturated colour (REF/HAL choice, reported).
+    """
+    if x != x or x <= _ZERO:
         return _ZERO
     if x > _ONE:
         return _ONE

@@ -14,8 +14,8 @@ COM lifetime (spec §1, §12.16):
 - every live child adds 1 (DeviceChild), implicit objects add 1 while their public count
   is above 0 (ImplicitMixin);
 - an object whose public count reached 0 while it was still bound (SetTexture, …) is kept
-  alive by the binding, as in D3D9 (see `device_bindings`); its device reference no longer
-  counts in the device's public count;
+  alive by the binding, as in D3D9 (`com`'s bind count, see `device_bindings`); it gives
+  its device reference back meanwhile, so it no longer counts in the device's count;
 - when the user's last reference to the device goes (the public count equals what the live
   children hold), each leaked child is reported once with `warnings.warn`, as the debug
   runtime prints them; the device is destroyed when its public count reaches 0.
@@ -26,7 +26,7 @@ from __future__ import annotations
 import warnings
 
 from ..caps import device_caps
-from ..com import ImplicitMixin, IUnknown
+from ..com import IUnknown
 from ..constants import D3DCREATE_MIXED_VERTEXPROCESSING, D3DCREATE_SOFTWARE_VERTEXPROCESSING
 from ..errors import (D3D_OK, D3DERR_DEVICELOST, D3DERR_DEVICENOTRESET, InvalidCallError)
 from ..structs import D3DDEVICE_CREATION_PARAMETERS, D3DGAMMARAMP, D3DRASTER_STATUS
@@ -75,10 +75,8 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         self._focus_window = focus_window
         self._behavior_flags = behavior_flags
         self._children: dict = {}          # id -> child, in creation order
-        self._pending: dict = {}           # id -> object at public count 0 kept by a binding
         self._holds: dict = {}             # id -> [object, count] (see device_bindings)
         self._fvf_declarations: dict = {}  # FVF -> the declaration GetVertexDeclaration returns
-        self._destroying = False
         self._leak_warned = False
         self._lost = DEVICE_OK
         self._backend_obj = None
@@ -109,32 +107,16 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
 
     def _live_children(self) -> list:
         """The children that hold a reference on the device: ordinary children not yet freed
-        (and not pending, see device_bindings), implicit objects whose public count is above 0."""
-        live = []
-        for child in self._children.values():
-            if id(child) in self._pending:
-                continue
-            if child._refcount > 0 if isinstance(child, ImplicitMixin) else not child._freed:
-                live.append(child)
-        return live
+        and still referenced by the application, implicit objects whose public count is
+        above 0 (objects kept only by a binding do not count, see `com.DeviceChild`)."""
+        return [child for child in self._children.values() if child._holds_device]
 
     # -- IUnknown --------------------------------------------------------------------------
-    @property
-    def refcount(self) -> int:
-        return self._refcount - len(self._pending)
-
-    def AddRef(self) -> int:
-        self._refcount += 1
-        return self.refcount
-
     def Release(self) -> int:
-        if self._destroying:
-            self._refcount -= 1
-            return 0
-        if self.refcount <= 0:
+        if self._refcount <= 0:
             raise InvalidCallError("IDirect3DDevice9.Release: the reference count is already 0")
         self._refcount -= 1
-        public = self.refcount
+        public = self._refcount
         if public == 0:
             self._destroy()
             return 0
@@ -152,7 +134,6 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
     def _destroy(self) -> None:
         """The public count reached 0: unbind everything, free implicit objects, release the
         IDirect3D9."""
-        self._destroying = True
         self._release_all_bindings()
         self._destroy_implicit_objects()
         self._freed = True

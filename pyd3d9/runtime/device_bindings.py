@@ -2,22 +2,20 @@
 constant registers — and the internal references a binding holds.
 
 Binding never changes an object's public reference count (spec §1, §12.16), yet in D3D9 a
-bound object stays usable after the application releases it: the binding keeps it alive
-internally. `_hold`/`_unhold` implement that. While an object is held, reaching public
-count 0 does not free it: it becomes *pending* (its public count reads 0, and its reference
-on the device no longer counts in the device's public count, as in D3D9 where the device
-reference goes with the last public one). When the last binding goes, a pending object is
-freed. The hook is an instance attribute shadowing `_on_last_reference` /
-`_on_first_reference` while held, so the resource classes need no knowledge of it.
-Implicit objects (back buffers, auto depth) are owned by the device and are not held;
-texture levels are held through their texture (they share its count).
+bound object stays usable after the application releases it. Each binding therefore takes
+an internal reference through `com`'s bind count (`_hold` → `obj._bind()`, `_unhold` →
+`obj._unbind()`): an object at public count 0 that is still bound stays alive (its device
+reference no longer counts in the device's public count) and is freed when the last binding
+goes. The device also keeps `_holds` (id → [object, count]) so that destroying the device
+can drop every internal reference it still holds. Texture levels bind their texture (they
+share its counts); implicit objects (back buffers, auto depth) are never freed by unbinding.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..com import _ComMeta, ImplicitMixin, IUnknown, SubObjectMixin
+from ..com import ComMeta, IUnknown
 from ..errors import D3D_OK, InvalidCallError
 from .device_states import dword_arg
 
@@ -50,54 +48,35 @@ def _numbers(where: str, data, count: int, dtype) -> np.ndarray:
     return a[:count]
 
 
-class DeviceBindingsMixin(metaclass=_ComMeta):
+class DeviceBindingsMixin(metaclass=ComMeta):
     """Object bindings of IDirect3DDevice9 (see the module docstring)."""
 
     # -- internal references -------------------------------------------------------------
-    @staticmethod
-    def _hold_target(obj):
-        if obj is None:
-            return None
-        target = obj._container if isinstance(obj, SubObjectMixin) else obj
-        if isinstance(target, ImplicitMixin) or not isinstance(target, IUnknown):
-            return None
-        return target
-
     def _hold(self, obj) -> None:
-        target = self._hold_target(obj)
-        if target is None:
+        """Take an internal reference on a bound object (None and non-COM values: nothing)."""
+        if not isinstance(obj, IUnknown):
             return
-        entry = self._holds.get(id(target))
-        if entry is not None:
-            entry[1] += 1
-            return
-        self._holds[id(target)] = [target, 1]
-        device = self
-        target._on_last_reference = lambda: device._held_object_released(target)
-        target._on_first_reference = lambda: device._pending.pop(id(target), None)
+        obj._bind()
+        entry = self._holds.setdefault(id(obj), [obj, 0])
+        entry[1] += 1
 
     def _unhold(self, obj) -> None:
-        target = self._hold_target(obj)
-        if target is None:
+        """Drop one internal reference taken by `_hold` (this may free the object)."""
+        if not isinstance(obj, IUnknown):
             return
-        entry = self._holds[id(target)]
+        entry = self._holds[id(obj)]
         entry[1] -= 1
-        if entry[1]:
-            return
-        del self._holds[id(target)]
-        del target.__dict__["_on_last_reference"]
-        del target.__dict__["_on_first_reference"]
-        if self._pending.pop(id(target), None) is not None:
-            type(target)._on_last_reference(target)
-
-    def _held_object_released(self, target) -> None:
-        self._pending[id(target)] = target
+        if not entry[1]:
+            del self._holds[id(obj)]
+        obj._unbind()
 
     def _release_all_bindings(self) -> None:
-        """Drop every internal reference (device destruction): pending objects are freed."""
-        for target, _count in list(self._holds.values()):
-            self._holds[id(target)][1] = 1
-            self._unhold(target)
+        """Drop every internal reference (device destruction): objects only bindings kept
+        alive are freed."""
+        holds, self._holds = self._holds, {}
+        for obj, count in holds.values():
+            for _ in range(count):
+                obj._unbind()
 
     def _check_child(self, where: str, name: str, obj, iface: str) -> None:
         if obj is None:

@@ -12,7 +12,7 @@ D3D_OK or D3DERR_NOTAVAILABLE, like the capability probes (DESIGN §3).
 
 from __future__ import annotations
 
-from ..com import _ComMeta
+from ..com import ComMeta, IUnknown
 from ..errors import (D3D_OK, D3DERR_NOTAVAILABLE, InvalidCallError, NotAvailableError,
                       NotImplementedD3DError)
 from .device_states import dword_arg
@@ -29,7 +29,15 @@ def _no_shared_handle(where: str, pSharedHandle) -> None:
                                f"Direct3D 9Ex only)")
 
 
-class DeviceCreateMixin(metaclass=_ComMeta):
+def _same_device(device, where: str, **objects) -> None:
+    """Copies only work between objects of the calling device: one made by another device is
+    INVALIDCALL (type and NULL checks are the copy functions' job)."""
+    for name, obj in objects.items():
+        if isinstance(obj, IUnknown) and not obj._freed and getattr(obj, "_device", None) is not device:
+            raise InvalidCallError(f"{where}: {name} belongs to another device")
+
+
+class DeviceCreateMixin(metaclass=ComMeta):
     """Resource creation, copies and queries of IDirect3DDevice9."""
 
     def CreateTexture(self, Width, Height, Levels, Usage, Format, Pool, pSharedHandle=None):
@@ -110,24 +118,31 @@ class DeviceCreateMixin(metaclass=_ComMeta):
     # -- copies ----------------------------------------------------------------------------------
     def UpdateSurface(self, pSourceSurface, pSourceRect, pDestinationSurface, pDestPoint):
         from .blit import update_surface
+        _same_device(self, "UpdateSurface", pSourceSurface=pSourceSurface,
+                     pDestinationSurface=pDestinationSurface)
         if self._lost:
             return D3D_OK
         return update_surface(pSourceSurface, pSourceRect, pDestinationSurface, pDestPoint)
 
     def UpdateTexture(self, pSourceTexture, pDestinationTexture):
         from .blit import update_texture
+        _same_device(self, "UpdateTexture", pSourceTexture=pSourceTexture,
+                     pDestinationTexture=pDestinationTexture)
         if self._lost:
             return D3D_OK
         return update_texture(pSourceTexture, pDestinationTexture)
 
     def GetRenderTargetData(self, pRenderTarget, pDestSurface):
         from .blit import get_render_target_data
+        _same_device(self, "GetRenderTargetData", pRenderTarget=pRenderTarget,
+                     pDestSurface=pDestSurface)
         if self._lost:
             return D3D_OK
         return get_render_target_data(pRenderTarget, pDestSurface)
 
     def StretchRect(self, pSourceSurface, pSourceRect, pDestSurface, pDestRect, Filter):
         from .blit import stretch_rect
+        _same_device(self, "StretchRect", pSourceSurface=pSourceSurface, pDestSurface=pDestSurface)
         if self._lost:
             return D3D_OK
         return stretch_rect(pSourceSurface, pSourceRect, pDestSurface, pDestRect, Filter,
@@ -136,6 +151,7 @@ class DeviceCreateMixin(metaclass=_ComMeta):
 
     def ColorFill(self, pSurface, pRect, color):
         from .blit import color_fill
+        _same_device(self, "ColorFill", pSurface=pSurface)
         if self._lost:
             return D3D_OK
         return color_fill(pSurface, pRect, color)

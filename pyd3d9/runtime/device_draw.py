@@ -19,7 +19,7 @@ import warnings
 
 import numpy as np
 
-from ..com import _ComMeta
+from ..com import ComMeta
 from ..backend import vertex_count
 from ..errors import D3D_OK, InvalidCallError
 from .draw import (Nothing, as_vertex_bytes, check_features, check_primitive, make_packet,
@@ -31,11 +31,12 @@ __all__ = ["DeviceDrawMixin"]
 _INDEXEDDATA = 1 << 30
 
 
-class DeviceDrawMixin(metaclass=_ComMeta):
+class DeviceDrawMixin(metaclass=ComMeta):
     """Drawing calls of IDirect3DDevice9."""
 
-    def _draw_preamble(self, where: str, PrimitiveType, PrimitiveCount):
-        ptype, count = check_primitive(where, self._caps, PrimitiveType, PrimitiveCount)
+    def _draw_preamble(self, where: str, PrimitiveType, PrimitiveCount,
+                       count_name: str = "PrimitiveCount"):
+        ptype, count = check_primitive(where, self._caps, PrimitiveType, PrimitiveCount, count_name)
         if not self._in_scene and not self._warned_draw_outside_scene:
             self._warned_draw_outside_scene = True
             warnings.warn(f"{where}: drawing outside BeginScene/EndScene (accepted, as the retail "
@@ -67,14 +68,15 @@ class DeviceDrawMixin(metaclass=_ComMeta):
         return D3D_OK
 
     def DrawIndexedPrimitive(self, PrimitiveType, BaseVertexIndex, MinVertexIndex, NumVertices,
-                             StartIndex, PrimitiveCount):
+                             startIndex, primCount):
+        """Parameter names as in d3d9.h (`startIndex`, `primCount`; the first is unnamed there)."""
         where = "DrawIndexedPrimitive"
-        ptype, count = self._draw_preamble(where, PrimitiveType, PrimitiveCount)
+        ptype, count = self._draw_preamble(where, PrimitiveType, primCount, "primCount")
         if not isinstance(BaseVertexIndex, int) or isinstance(BaseVertexIndex, bool):
             raise InvalidCallError(f"{where}: BaseVertexIndex must be an integer (an INT)")
         min_index = dword_arg(where, "MinVertexIndex", MinVertexIndex)
         num_vertices = dword_arg(where, "NumVertices", NumVertices)
-        start_index = dword_arg(where, "StartIndex", StartIndex)
+        start_index = dword_arg(where, "startIndex", startIndex)
         if count == 0 or self._lost:
             return D3D_OK
         state = self._state

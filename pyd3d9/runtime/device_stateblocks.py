@@ -8,7 +8,7 @@ recording (the values recorded so far are dropped).
 
 from __future__ import annotations
 
-from ..com import _ComMeta
+from ..com import ComMeta
 from ..errors import D3D_OK, InvalidCallError
 from .device_states import dword_arg
 from .stateblock9 import IDirect3DStateBlock9, StateRecording, state_keys
@@ -16,7 +16,7 @@ from .stateblock9 import IDirect3DStateBlock9, StateRecording, state_keys
 __all__ = ["DeviceStateBlocksMixin"]
 
 
-class DeviceStateBlocksMixin(metaclass=_ComMeta):
+class DeviceStateBlocksMixin(metaclass=ComMeta):
     """State blocks of IDirect3DDevice9."""
 
     def CreateStateBlock(self, Type):

@@ -13,6 +13,10 @@ IEEE bits (F2DW); BOOL states read back 1 or 0; every other state reads back exa
 was set. Unknown render-state and stage/sampler-state ids are ignored and read back as 0
 (spec §8.1). A stage number ≥ 8 or a sampler outside 0-15 / 256-260 is INVALIDCALL (the
 message names the valid range), as are transform ids that D3DTRANSFORMSTATETYPE lacks.
+
+A D3DCREATE_PUREDEVICE device refuses GetRenderState, GetTextureStageState, GetSamplerState
+and Set/GetClipStatus (INVALIDCALL), as the D3D9 documentation says; the other Get* calls
+still answer (the documentation is silent on them).
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ import math
 
 import numpy as np
 
-from ..com import _ComMeta
+from ..com import ComMeta
 from ..constants import F2DW
 from ..errors import D3D_OK, InvalidCallError
 from ..state import STAGE_COUNT, VALID_RENDER_STATES, sampler_slot
@@ -85,18 +89,18 @@ def _copy_light(light: D3DLIGHT9, where: str = "SetLight") -> D3DLIGHT9:
     """A private copy with every field coerced (colours, vectors, float32 scalars)."""
     scalars = {name: _float(where, f"pLight.{name}", getattr(light, name)) for name in _LIGHT_FLOATS}
     return D3DLIGHT9(Type=dword_arg(where, "pLight.Type", light.Type),
-                     Diffuse=as_color_value(light.Diffuse, "pLight.Diffuse"),
-                     Specular=as_color_value(light.Specular, "pLight.Specular"),
-                     Ambient=as_color_value(light.Ambient, "pLight.Ambient"),
-                     Position=as_vector(light.Position, "pLight.Position"),
-                     Direction=as_vector(light.Direction, "pLight.Direction"), **scalars)
+                     Diffuse=as_color_value(light.Diffuse, f"{where}: pLight.Diffuse"),
+                     Specular=as_color_value(light.Specular, f"{where}: pLight.Specular"),
+                     Ambient=as_color_value(light.Ambient, f"{where}: pLight.Ambient"),
+                     Position=as_vector(light.Position, f"{where}: pLight.Position"),
+                     Direction=as_vector(light.Direction, f"{where}: pLight.Direction"), **scalars)
 
 
 def _copy_material(m: D3DMATERIAL9, where: str = "SetMaterial") -> D3DMATERIAL9:
-    return D3DMATERIAL9(Diffuse=as_color_value(m.Diffuse, "pMaterial.Diffuse"),
-                        Ambient=as_color_value(m.Ambient, "pMaterial.Ambient"),
-                        Specular=as_color_value(m.Specular, "pMaterial.Specular"),
-                        Emissive=as_color_value(m.Emissive, "pMaterial.Emissive"),
+    return D3DMATERIAL9(Diffuse=as_color_value(m.Diffuse, f"{where}: pMaterial.Diffuse"),
+                        Ambient=as_color_value(m.Ambient, f"{where}: pMaterial.Ambient"),
+                        Specular=as_color_value(m.Specular, f"{where}: pMaterial.Specular"),
+                        Emissive=as_color_value(m.Emissive, f"{where}: pMaterial.Emissive"),
                         Power=_float(where, "pMaterial.Power", m.Power))
 
 
@@ -106,12 +110,20 @@ def default_light() -> D3DLIGHT9:
                      Direction=D3DVECTOR(0.0, 0.0, 1.0))
 
 
-class DeviceStatesMixin(metaclass=_ComMeta):
+class DeviceStatesMixin(metaclass=ComMeta):
     """Fixed-function state of IDirect3DDevice9 (see the module docstring)."""
 
     def _init_misc_state(self) -> None:
         self._clip_status = D3DCLIPSTATUS9()
         self._recording = None
+
+    def _not_pure(self, where: str) -> None:
+        """A D3DCREATE_PUREDEVICE device does not return state-block state through
+        GetRenderState / GetTextureStageState / GetSamplerState, nor support Set/GetClipStatus
+        (D3D9 documentation: "Pure Devices", and those methods' remarks)."""
+        if self._behavior_flags & 0x10:
+            raise InvalidCallError(f"{where}: not available on a device created with "
+                                   f"D3DCREATE_PUREDEVICE (a pure device returns no state)")
 
     # -- routing -------------------------------------------------------------------------
     def _set(self, kind: str, key, value) -> None:
@@ -142,6 +154,7 @@ class DeviceStatesMixin(metaclass=_ComMeta):
         return D3D_OK
 
     def GetRenderState(self, State):
+        self._not_pure("GetRenderState")
         state = dword_arg("GetRenderState", "State", State)
         if state not in VALID_RENDER_STATES:
             return 0
@@ -172,6 +185,7 @@ class DeviceStatesMixin(metaclass=_ComMeta):
         return D3D_OK
 
     def GetTextureStageState(self, Stage, Type):
+        self._not_pure("GetTextureStageState")
         stage = self._stage("GetTextureStageState", Stage)
         tss = dword_arg("GetTextureStageState", "Type", Type)
         if tss not in VALID_STAGE_STATES:
@@ -204,6 +218,7 @@ class DeviceStatesMixin(metaclass=_ComMeta):
         return D3D_OK
 
     def GetSamplerState(self, Sampler, Type):
+        self._not_pure("GetSamplerState")
         sampler = self._sampler("GetSamplerState", Sampler)
         ss = dword_arg("GetSamplerState", "Type", Type)
         if ss not in VALID_SAMPLER_STATES:
@@ -226,7 +241,7 @@ class DeviceStatesMixin(metaclass=_ComMeta):
 
     def SetTransform(self, State, pMatrix):
         state = self._transform_id("SetTransform", State)
-        self._set("xform", state, as_matrix(pMatrix, "pMatrix"))
+        self._set("xform", state, as_matrix(pMatrix, "SetTransform: pMatrix"))
         return D3D_OK
 
     def GetTransform(self, State):
@@ -237,7 +252,7 @@ class DeviceStatesMixin(metaclass=_ComMeta):
         """state = state · pMatrix (spec §1). While recording, the product is formed with the
         value the block already holds for this state, else with the device's."""
         state = self._transform_id("MultiplyTransform", State)
-        m = as_matrix(pMatrix, "pMatrix")
+        m = as_matrix(pMatrix, "MultiplyTransform: pMatrix")
         current = None
         if self._recording is not None:
             current = self._recording.recorded("xform", state)
@@ -439,6 +454,7 @@ class DeviceStatesMixin(metaclass=_ComMeta):
 
     # -- clip status, N-patches --------------------------------------------------------------------
     def SetClipStatus(self, pClipStatus):
+        self._not_pure("SetClipStatus")
         if not isinstance(pClipStatus, D3DCLIPSTATUS9):
             raise InvalidCallError("SetClipStatus: pClipStatus must be a D3DCLIPSTATUS9")
         self._clip_status = D3DCLIPSTATUS9(ClipUnion=dword_arg("SetClipStatus", "ClipUnion",
@@ -449,6 +465,7 @@ class DeviceStatesMixin(metaclass=_ComMeta):
         return D3D_OK
 
     def GetClipStatus(self):
+        self._not_pure("GetClipStatus")
         return D3DCLIPSTATUS9(self._clip_status.ClipUnion, self._clip_status.ClipIntersection)
 
     def SetNPatchMode(self, nSegments):

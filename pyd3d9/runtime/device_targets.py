@@ -17,7 +17,7 @@ import contextlib
 
 import numpy as np
 
-from ..com import _ComMeta, ImplicitMixin
+from ..com import ComMeta, ImplicitMixin
 from ..constants import (D3DCREATE_MIXED_VERTEXPROCESSING, D3DCREATE_SOFTWARE_VERTEXPROCESSING,
                          D3DUSAGE_DEPTHSTENCIL, D3DUSAGE_RENDERTARGET)
 from ..errors import (D3D_OK, DeviceLostError, InvalidCallError, NotFoundError)
@@ -68,7 +68,7 @@ def _rect_sides(where: str, i: int, rect) -> tuple:
                                f"got {rect!r}") from None
 
 
-class DeviceTargetsMixin(metaclass=_ComMeta):
+class DeviceTargetsMixin(metaclass=ComMeta):
     """Targets and presentation of IDirect3DDevice9."""
 
     # -- creation and reset of the implicit objects ------------------------------------------
@@ -84,6 +84,8 @@ class DeviceTargetsMixin(metaclass=_ComMeta):
         self._state = self._new_state()
         self._render_targets = [self._swapchains[0]._back_buffers[0]] + [None] * (MAX_RENDER_TARGETS - 1)
         self._depth_stencil = self._auto_depth
+        self._hold(self._render_targets[0])
+        self._hold(self._depth_stencil)
         self._in_scene = False
 
     def _new_state(self) -> DeviceState:
@@ -154,6 +156,9 @@ class DeviceTargetsMixin(metaclass=_ComMeta):
         return self._swapchain(iSwapChain, "GetBackBuffer").GetBackBuffer(iBackBuffer, Type)
 
     def GetFrontBufferData(self, iSwapChain, pDestSurface):
+        if (has_interface(pDestSurface, "IDirect3DSurface9") and not pDestSurface._freed
+                and pDestSurface._device is not self):
+            raise InvalidCallError("GetFrontBufferData: pDestSurface belongs to another device")
         return self._swapchain(iSwapChain, "GetFrontBufferData").GetFrontBufferData(pDestSurface)
 
     def Present(self, pSourceRect, pDestRect, hDestWindowOverride, pDirtyRegion):
@@ -306,16 +311,12 @@ class DeviceTargetsMixin(metaclass=_ComMeta):
 
     # -- Reset -------------------------------------------------------------------------------------
     def _reset_blockers(self) -> list:
-        blockers = []
-        for child in self._children.values():
-            if id(child) in self._pending:
-                continue
-            if isinstance(child, ImplicitMixin):
-                if child._refcount > 0:
-                    blockers.append(child)
-            elif isinstance(child, IDirect3DSwapChain9) or getattr(child, "_pool", None) == 0:
-                blockers.append(child)
-        return blockers
+        """Live DEFAULT-pool resources, extra swap chains and referenced implicit objects.
+        Children kept only by a binding (public count 0) are not counted: Reset unbinds and
+        so frees them."""
+        return [child for child in self._children.values()
+                if child._holds_device and (isinstance(child, (ImplicitMixin, IDirect3DSwapChain9))
+                                            or getattr(child, "_pool", None) == 0)]
 
     def Reset(self, pPresentationParameters):
         """Rebuild the swap chain and auto depth-stencil, reset all state to the defaults, end

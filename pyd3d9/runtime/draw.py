@@ -38,15 +38,18 @@ class Nothing(Exception):
     """Raised inside validation when the draw is valid but draws nothing (returns D3D_OK)."""
 
 
-def check_primitive(where: str, caps, PrimitiveType, PrimitiveCount) -> tuple[int, int]:
+def check_primitive(where: str, caps, PrimitiveType, PrimitiveCount,
+                    count_name: str = "PrimitiveCount") -> tuple[int, int]:
+    """The primitive type and count, validated; `count_name` is the count's C name in the
+    calling method (DrawIndexedPrimitive calls it primCount)."""
     if not isinstance(PrimitiveType, int) or PrimitiveType not in _PRIMITIVE_NAMES:
         raise InvalidCallError(f"{where}: PrimitiveType {PrimitiveType!r} is not a D3DPRIMITIVETYPE "
                                f"(POINTLIST 1 … TRIANGLEFAN 6)")
     if not isinstance(PrimitiveCount, int) or isinstance(PrimitiveCount, bool) or PrimitiveCount < 0:
-        raise InvalidCallError(f"{where}: PrimitiveCount must be a non-negative integer, got "
+        raise InvalidCallError(f"{where}: {count_name} must be a non-negative integer, got "
                                f"{PrimitiveCount!r}")
     if PrimitiveCount > caps.MaxPrimitiveCount:
-        raise InvalidCallError(f"{where}: PrimitiveCount {PrimitiveCount} exceeds MaxPrimitiveCount "
+        raise InvalidCallError(f"{where}: {count_name} {PrimitiveCount} exceeds MaxPrimitiveCount "
                                f"({caps.MaxPrimitiveCount})")
     return PrimitiveType, PrimitiveCount
 

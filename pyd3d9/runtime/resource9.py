@@ -66,7 +66,7 @@ def check_lock_flags(where: str, flags, *, dynamic: bool, buffer: bool) -> int:
         raise InvalidCallError(f"{where}: D3DLOCK_READONLY and D3DLOCK_DISCARD contradict each other")
     if flags & D3DLOCK_DISCARD and not dynamic:
         warnings.warn(f"{where}: D3DLOCK_DISCARD is only meaningful for D3DUSAGE_DYNAMIC "
-                      f"resources; ignored (as the retail D3D9 runtime does)", stacklevel=3)
+                      f"resources; ignored (as the retail D3D9 runtime does)", stacklevel=4)
     return flags
 
 

@@ -254,7 +254,26 @@ class SurfaceDC:
 
 
 class _ImplicitSurface(ImplicitMixin, IDirect3DSurface9):
-    """A back buffer or auto depth-stencil surface: refcount 0, owned by the device."""
+    """A back buffer or auto depth-stencil surface: refcount 0, owned by the device (or by
+    its swap chain). A bound back buffer binds its swap chain too, so that releasing an
+    additional swap chain whose back buffer is still a render target keeps both alive until
+    the binding goes (the device's own swap chain is implicit and unaffected)."""
+
+    def _chain(self):
+        """The swap chain owning this back buffer, or None (auto depth-stencil: the device)."""
+        c = self._container
+        return c if "IDirect3DSwapChain9" in type(c)._all_interfaces() else None
+
+    def _bind(self) -> None:
+        super()._bind()
+        if self._chain() is not None:
+            self._chain()._bind()
+
+    def _unbind(self) -> None:
+        chain = self._chain()
+        super()._unbind()
+        if chain is not None:
+            chain._unbind()
 
     def _release_memory(self) -> None:
         self._free_private()

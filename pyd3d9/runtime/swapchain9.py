@@ -120,8 +120,9 @@ class IDirect3DSwapChain9(DeviceChild):
 
     # -- lifetime ----------------------------------------------------------------------------
     def _destroy_back_buffers(self) -> None:
+        """Back buffers the application still references outlive the chain (com.ImplicitMixin)."""
         for surface in self._back_buffers:
-            surface._destroy_implicit()
+            surface._orphan()
 
     def _free(self) -> None:
         self._destroy_back_buffers()

@@ -60,11 +60,9 @@ def test_src_blend(d3d9_compare, src):
 
 
 # D3D9 defines BOTHSRCALPHA / BOTHINVSRCALPHA only as SRCBLEND ("supported only for the
-# D3DRS_SRCBLEND render state"); as DESTBLEND neither the spec digest nor the pipeline
-# contract says what happens, and REF and HAL chose differently.
-_DEST_UNDEFINED = pytest.mark.xfail(strict=True, reason="BOTH*SRCALPHA as DESTBLEND is not in the "
-                                                        "pipeline contract; REF and HAL disagree")
-DEST_BLENDS = [pytest.param(b, marks=_DEST_UNDEFINED) if b.startswith("BOTH") else b for b in BLENDS]
+# D3DRS_SRCBLEND render state"); as DESTBLEND the pipeline contract (§9) gives them their
+# destination half: BOTHSRCALPHA = 1 - As, BOTHINVSRCALPHA = As.
+DEST_BLENDS = BLENDS
 
 
 @pytest.mark.parametrize("dest", DEST_BLENDS)

@@ -215,8 +215,7 @@ def test_perspective_correct_interpolation(d3d9_compare):
     d3d9_compare(scene, **SIZE)
 
 
-@pytest.mark.xfail(strict=True, reason="HAL draws no wireframe edges for a sliver that covers no pixel "
-                                       "centre (REF draws its 8 edge pixels); found by the random soups")
+# Found by the random soups: a sliver covering no pixel centre still draws its edges.
 def test_wireframe_sliver_without_covered_centres(d3d9_compare):
     sliver = vertices(RHW_DIFFUSE, [(8.128549, 4.9269247, 0.7870969, 3.8592246, 0xE2B174C9),
                                     (8.987918, 10.213465, 0.19161625, 0.7082837, 0x12C2B186),

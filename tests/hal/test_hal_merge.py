@@ -283,12 +283,19 @@ def test_stencil_in_narrow_formats(fmt, op, initial, result):
     assert n == 64 and (depth_codes(ds)[1] == result).all()
 
 
-def test_d32_quantizes_in_float64():
+@pytest.mark.parametrize("z, code", [(0.3, None), (0.5 + 2.0 ** -24, (1 << 31) + 255)])
+def test_d32_quantizes_exactly(z, code):
+    """D32 codes are ``floor(z·(2³² − 1) + 0.5)`` in exact arithmetic; for z = 0.5 + 2⁻²⁴
+    float64 rounds ``2³¹ + 256 − 2⁻²⁴`` up to the next integer and would be one too high."""
+    from fractions import Fraction
     rt, ds = surface(21, W, H), surface(71, W, H)
     clear(rt, ds, z=1.0)
-    z = np.float32(0.3)
+    z = np.float32(z)
     draw(packet(4, 2, state(W, H), rt, ds, verts=quad(1, float(z))))
-    assert depth_codes(ds)[0][0, 0] == int(np.floor(np.float64(z) * 4294967295.0 + 0.5))
+    exact = int(Fraction(float(z)) * 4294967295 + Fraction(1, 2))
+    assert depth_codes(ds)[0][0, 0] == exact
+    if code is not None:
+        assert exact == code
 
 
 def _factor_oracle(kind, s, d, bf, dest_side):

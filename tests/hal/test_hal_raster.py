@@ -195,6 +195,19 @@ def test_wireframe_edges_and_point_fill():
     assert draw(packet(4, 1, s, rt, verts=[v(2, 2), v(12, 2), v(2, 12)])) == 3
 
 
+def test_sliver_without_covered_centre_still_draws_edges_and_points():
+    """Contract §9: the sliver's bbox holds no pixel centre (y in 0.2–0.4), yet its edges
+    (rows rounded to 0) and its vertices as points draw pixels."""
+    sliver = [v(0.6, 0.2), v(3.4, 0.3), v(0.6, 0.4)]
+    rt = surface(21, 8, 8)
+    assert draw(packet(4, 1, state(8, 8, {7: 0, 8: 3}), rt, verts=sliver)) == 0
+    assert draw(packet(4, 1, state(8, 8, {7: 0, 8: 2, 16: 0}), rt, verts=sliver)) == 6
+    assert covered(rt)[0, 1:4].all() and covered(rt).sum() == 3
+    rt = surface(21, 8, 8)
+    assert draw(packet(4, 1, state(8, 8, {7: 0, 8: 1}), rt, verts=sliver)) == 3
+    assert covered(rt)[0, 1] and covered(rt)[0, 3] and covered(rt).sum() == 2
+
+
 def test_wireframe_is_culled_first():
     rt = surface(21, 16, 16)
     s = state(16, 16, {7: 0, 8: 2, 22: 2})

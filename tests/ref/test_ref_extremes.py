@@ -164,10 +164,10 @@ def test_missing_colours_default_white_and_black():
 
 
 def test_huge_pretransformed_triangle_costs_only_the_target():
-    big = 1.6e7                                       # just under the 2^24 limit
+    big = 1.6e7                                       # just under the 2^24 limit (contract §4)
     rt, n = draw_tl([(-big, -big, 0.5, 1, WHITE), (big, -big, 0.5, 1, WHITE), (0, big, 0.5, 1, WHITE)])
     assert n == 256
-    rt, n = draw_tl([(1e6, 1e6, 0.5, 1, WHITE), (2e6, 1e6, 0.5, 1, WHITE), (1e6, 2e6, 0.5, 1, WHITE)])
+    rt, n = draw_tl([(5e5, 5e5, 0.5, 1, WHITE), (9e5, 5e5, 0.5, 1, WHITE), (5e5, 9e5, 0.5, 1, WHITE)])
     assert n == 0
 
 
