@@ -82,6 +82,7 @@ class Window:
 
     @property
     def closed(self) -> bool:
+        """True once the window was closed (by the user or by `close`)."""
         return self._closed
 
     def show_frame(self, rgba) -> None:

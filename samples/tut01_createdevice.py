@@ -4,8 +4,10 @@ A line-for-line port of the DirectX SDK's first tutorial. Differences, all becau
 no window: `hWnd` is None, the back buffer is given the size of the tutorial's 300×300
 window (a windowless device has no client area to measure), the message loop renders one
 frame, and the presented frame is read back with GetFrontBufferData and written as a PNG.
+With --window the tutorial runs as in the SDK: a window (pyd3d9.window) is hWnd, Present
+shows the frame in it, and the message loop runs until the window is closed.
 
-    python samples/tut01_createdevice.py [--out gallery] [--device HAL|REF] [--size 300x300]
+    python samples/tut01_createdevice.py [--out gallery] [--device HAL|REF] [--size 300x300] [--window]
 """
 
 import argparse
@@ -13,6 +15,7 @@ import os
 
 from pyd3d9 import *
 from pyd3d9.formats import save_png
+from pyd3d9.window import CreateWindow, NoDisplayError
 
 g_pD3D = None          # Used to create the D3DDevice
 g_pd3dDevice = None    # Our rendering device
@@ -95,15 +98,43 @@ def parse_args(argv, default_size=(300, 300)):
     parser.add_argument("--device", choices=["HAL", "REF"], default="HAL", type=str.upper,
                         help="D3DDEVTYPE to render with (default HAL)")
     parser.add_argument("--size", default="%dx%d" % default_size, help="back buffer WxH (default 300x300)")
+    parser.add_argument("--window", action="store_true",
+                        help="show the tutorial in a window until it is closed (no PNG)")
     args = parser.parse_args(argv)
     args.width, args.height = (int(v) for v in args.size.lower().split("x"))
     args.devtype = D3DDEVTYPE_HAL if args.device == "HAL" else D3DDEVTYPE_REF
     return args
 
 
+def wWinMain(args):
+    """The tutorial in a window: create it, initialize Direct3D, run the message loop."""
+    # Create the application's window (its client area is the back buffer's size)
+    try:
+        hWnd = CreateWindow("D3D Tutorial 01: CreateDevice", args.width, args.height)
+    except NoDisplayError as exc:
+        raise SystemExit("tut01: %s" % exc)
+
+    # Initialize Direct3D
+    try:
+        if FAILED(InitD3D(hWnd, args.devtype, args.width, args.height)):
+            raise SystemExit("tut01: could not create the Direct3D device")
+        # The SDK renders on WM_PAINT; the window keeps the last presented frame on screen
+        # (scaled when resized), so one Render() before the GetMessage loop is the same.
+        Render()
+        while hWnd.pump(wait=True):
+            pass
+    finally:
+        Cleanup()       # WM_DESTROY
+        hWnd.close()
+
+
 def main(argv=None):
-    """Run the tutorial headless; return the paths of the PNGs written."""
+    """Run the tutorial headless and return the paths of the PNGs written; with --window,
+    run it in a window until that is closed and return []."""
     args = parse_args(argv)
+    if args.window:
+        wWinMain(args)
+        return []
     os.makedirs(args.out, exist_ok=True)
     if FAILED(InitD3D(None, args.devtype, args.width, args.height)):
         raise SystemExit("tut01: could not create the Direct3D device")

@@ -3,9 +3,11 @@
 A line-for-line port of the DirectX SDK's second tutorial: a vertex buffer is created,
 filled through Lock / memcpy / Unlock with three XYZRHW|DIFFUSE vertices, and drawn with
 SetStreamSource, SetFVF and DrawPrimitive. Headless, as tutorial 1: the back buffer has the
-tutorial window's 300×300 size and the presented frame is written as a PNG.
+tutorial window's 300×300 size and the presented frame is written as a PNG. With --window it
+runs as in the SDK: a window (pyd3d9.window) is hWnd and the PeekMessage loop renders until
+the window is closed.
 
-    python samples/tut02_vertices.py [--out gallery] [--device HAL|REF] [--size 300x300]
+    python samples/tut02_vertices.py [--out gallery] [--device HAL|REF] [--size 300x300] [--window]
 """
 
 import argparse
@@ -15,6 +17,7 @@ import numpy as np
 
 from pyd3d9 import *
 from pyd3d9.formats import save_png
+from pyd3d9.window import CreateWindow, NoDisplayError
 
 g_pD3D = None          # Used to create the D3DDevice
 g_pd3dDevice = None    # Our rendering device
@@ -146,15 +149,44 @@ def parse_args(argv, default_size=(300, 300)):
     parser.add_argument("--device", choices=["HAL", "REF"], default="HAL", type=str.upper,
                         help="D3DDEVTYPE to render with (default HAL)")
     parser.add_argument("--size", default="%dx%d" % default_size, help="back buffer WxH (default 300x300)")
+    parser.add_argument("--window", action="store_true",
+                        help="show the tutorial in a window until it is closed (no PNG)")
     args = parser.parse_args(argv)
     args.width, args.height = (int(v) for v in args.size.lower().split("x"))
     args.devtype = D3DDEVTYPE_HAL if args.device == "HAL" else D3DDEVTYPE_REF
     return args
 
 
+def wWinMain(args):
+    """The tutorial in a window: create it, initialize Direct3D, run the message loop."""
+    # Create the application's window (its client area is the back buffer's size)
+    try:
+        hWnd = CreateWindow("D3D Tutorial 02: Vertices", args.width, args.height)
+    except NoDisplayError as exc:
+        raise SystemExit("tut02: %s" % exc)
+
+    # Initialize Direct3D
+    try:
+        if FAILED(InitD3D(hWnd, args.devtype, args.width, args.height)):
+            raise SystemExit("tut02: could not create the Direct3D device")
+        # Create the scene geometry
+        if FAILED(InitVB(args.width, args.height)):
+            raise SystemExit("tut02: could not create the vertex buffer")
+        # Enter the message loop: handle the pending messages, else render a frame
+        while hWnd.pump():
+            Render()
+    finally:
+        Cleanup()       # WM_DESTROY
+        hWnd.close()
+
+
 def main(argv=None):
-    """Run the tutorial headless; return the paths of the PNGs written."""
+    """Run the tutorial headless and return the paths of the PNGs written; with --window,
+    run it in a window until that is closed and return []."""
     args = parse_args(argv)
+    if args.window:
+        wWinMain(args)
+        return []
     os.makedirs(args.out, exist_ok=True)
     if FAILED(InitD3D(None, args.devtype, args.width, args.height)):
         raise SystemExit("tut02: could not create the Direct3D device")

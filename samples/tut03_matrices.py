@@ -5,19 +5,23 @@ vertices, a world matrix that turns with the time (D3DXMatrixRotationY), a view 
 D3DXMatrixLookAtLH and a projection from D3DXMatrixPerspectiveFovLH; culling and lighting
 are off. Headless: instead of timeGetTime() the frames are taken at `--frames` evenly spaced
 times of the one-second turn (the middles of `--frames` equal slices, so that none is
-edge-on), each presented and written as a PNG.
+edge-on), each presented and written as a PNG. With --window it runs as in the SDK: a window
+(pyd3d9.window) is hWnd and the PeekMessage loop renders, turning with timeGetTime(), until
+the window is closed.
 
-    python samples/tut03_matrices.py [--out gallery] [--device HAL|REF] [--size 300x300] [--frames 4]
+    python samples/tut03_matrices.py [--out gallery] [--device HAL|REF] [--size 300x300] [--frames 4] [--window]
 """
 
 import argparse
 import os
+import time
 
 import numpy as np
 
 from d3dx import *
 from pyd3d9 import *
 from pyd3d9.formats import save_png
+from pyd3d9.window import CreateWindow, NoDisplayError
 
 g_pD3D = None          # Used to create the D3DDevice
 g_pd3dDevice = None    # Our rendering device
@@ -174,15 +178,49 @@ def parse_args(argv, default_size=(300, 300)):
                         help="D3DDEVTYPE to render with (default HAL)")
     parser.add_argument("--size", default="%dx%d" % default_size, help="back buffer WxH (default 300x300)")
     parser.add_argument("--frames", type=int, default=4, help="frames over the one-second turn (default 4)")
+    parser.add_argument("--window", action="store_true",
+                        help="show the tutorial in a window until it is closed (no PNG)")
     args = parser.parse_args(argv)
     args.width, args.height = (int(v) for v in args.size.lower().split("x"))
     args.devtype = D3DDEVTYPE_HAL if args.device == "HAL" else D3DDEVTYPE_REF
     return args
 
 
+def timeGetTime():
+    """winmm's millisecond clock, which the SDK tutorial turns the triangle by."""
+    return int(time.monotonic() * 1000)
+
+
+def wWinMain(args):
+    """The tutorial in a window: create it, initialize Direct3D, run the message loop."""
+    # Create the application's window (its client area is the back buffer's size)
+    try:
+        hWnd = CreateWindow("D3D Tutorial 03: Matrices", args.width, args.height)
+    except NoDisplayError as exc:
+        raise SystemExit("tut03: %s" % exc)
+
+    # Initialize Direct3D
+    try:
+        if FAILED(InitD3D(hWnd, args.devtype, args.width, args.height)):
+            raise SystemExit("tut03: could not create the Direct3D device")
+        # Create the scene geometry
+        if FAILED(InitGeometry()):
+            raise SystemExit("tut03: could not create the vertex buffer")
+        # Enter the message loop: handle the pending messages, else render a frame
+        while hWnd.pump():
+            Render(timeGetTime() % 1000)
+    finally:
+        Cleanup()       # WM_DESTROY
+        hWnd.close()
+
+
 def main(argv=None):
-    """Run the tutorial headless; return the paths of the PNGs written."""
+    """Run the tutorial headless and return the paths of the PNGs written; with --window,
+    run it in a window until that is closed and return []."""
     args = parse_args(argv)
+    if args.window:
+        wWinMain(args)
+        return []
     os.makedirs(args.out, exist_ok=True)
     if FAILED(InitD3D(None, args.devtype, args.width, args.height)):
         raise SystemExit("tut03: could not create the Direct3D device")

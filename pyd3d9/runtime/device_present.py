@@ -4,9 +4,9 @@ D3D9 validates D3DPRESENT_PARAMETERS the same way in both calls (spec §1) and w
 values it actually used back into the caller's structure. `resolve_present_parameters`
 returns a new, completed structure and never touches the caller's; `write_back` copies it.
 
-The runtime is headless: it never measures a window. A windowed zero width or height is
-what D3D9 replaces by the window's client size; here it becomes 640 × 480 (each side on its
-own), which is documented as the size of the "client area" of the missing window.
+A windowed zero width or height is what D3D9 replaces by the window's client size: the size
+of a `pyd3d9.window.Window` given as hDeviceWindow (or focus window), and 640 × 480 (each
+side on its own) when there is no window, as the client area of the missing window.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from ..constants import (D3DFMT_A1R5G5B5, D3DFMT_A2R10G10B10, D3DFMT_A8R8G8B8, D
                          D3DSWAPEFFECT_FLIP)
 from ..errors import InvalidCallError
 from ..structs import D3DDISPLAYMODE, D3DPRESENT_PARAMETERS
+from ..window import client_size_of
 
 #: The desktop the headless adapter pretends to show.
 DESKTOP_MODE = (1920, 1080, 60, D3DFMT_X8R8G8B8)
@@ -70,7 +71,8 @@ def _int(where: str, name: str, value) -> int:
     return value.__index__()
 
 
-def resolve_present_parameters(where: str, pp, caps, depth_match) -> D3DPRESENT_PARAMETERS:
+def resolve_present_parameters(where: str, pp, caps, depth_match,
+                               focus_window=None) -> D3DPRESENT_PARAMETERS:
     """Validate `pp` by D3D9's rules and return the completed parameters actually used.
 
     `depth_match(adapter_fmt, backbuffer_fmt, depth_fmt) -> bool` is the device type's
@@ -115,10 +117,12 @@ def resolve_present_parameters(where: str, pp, caps, depth_match) -> D3DPRESENT_
         if p.FullScreen_RefreshRateInHz != 0:
             raise InvalidCallError(f"{where}: a windowed device needs FullScreen_RefreshRateInHz 0, "
                                    f"got {p.FullScreen_RefreshRateInHz}")
+        window = p.hDeviceWindow if p.hDeviceWindow is not None else focus_window
+        client_width, client_height = client_size_of(window, HEADLESS_CLIENT_SIZE)
         if p.BackBufferWidth == 0:
-            p.BackBufferWidth = HEADLESS_CLIENT_SIZE[0]
+            p.BackBufferWidth = client_width
         if p.BackBufferHeight == 0:
-            p.BackBufferHeight = HEADLESS_CLIENT_SIZE[1]
+            p.BackBufferHeight = client_height
         if p.BackBufferFormat == D3DFMT_UNKNOWN:
             p.BackBufferFormat = DESKTOP_MODE[3]
         adapter_fmt = adapter_format_for(p.BackBufferFormat)

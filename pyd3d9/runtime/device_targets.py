@@ -145,7 +145,8 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         """A windowed swap chain at refcount 1; the values used are written back."""
         where = "CreateAdditionalSwapChain"
         used = resolve_present_parameters(where, pPresentationParameters, self._caps,
-                                          self._d3d9._depth_matcher(self._devtype))
+                                          self._d3d9._depth_matcher(self._devtype),
+                                          self._focus_window)
         if not used.Windowed:
             raise InvalidCallError(f"{where}: additional swap chains must be windowed")
         chain = IDirect3DSwapChain9(self, used)
@@ -328,7 +329,8 @@ class DeviceTargetsMixin(metaclass=ComMeta):
             raise DeviceLostError(f"{where}: the device is lost and cannot be reset yet")
         try:
             used = resolve_present_parameters(where, pPresentationParameters, self._caps,
-                                              self._d3d9._depth_matcher(self._devtype))
+                                              self._d3d9._depth_matcher(self._devtype),
+                                              self._focus_window)
         except InvalidCallError:
             self._lost = DEVICE_NOTRESET
             raise

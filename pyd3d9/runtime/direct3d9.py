@@ -232,7 +232,7 @@ class IDirect3D9(IUnknown):
             raise InvalidCallError(f"{where}: D3DCREATE_PUREDEVICE is not supported by this device "
                                    f"type (no D3DDEVCAPS_PUREDEVICE)")
         used = resolve_present_parameters(where, pPresentationParameters, caps,
-                                          self._depth_matcher(DeviceType))
+                                          self._depth_matcher(DeviceType), hFocusWindow)
         device = IDirect3DDevice9(self, DeviceType, hFocusWindow, flags, used)
         write_back(used, pPresentationParameters)
         return device

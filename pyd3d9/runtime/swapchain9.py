@@ -1,8 +1,9 @@
-"""IDirect3DSwapChain9: back buffers and a headless front buffer.
+"""IDirect3DSwapChain9: back buffers and a front buffer in memory.
 
-There is no window: `Present` moves the image into the swap chain's front buffer (plain
-memory in the back-buffer format), which `GetFrontBufferData` reads back, and the sample
-gallery saves as PNG. With several back buffers (FLIP, or DISCARD) the contents rotate:
+`Present` moves the image into the swap chain's front buffer (plain memory in the
+back-buffer format), which `GetFrontBufferData` reads back and the sample gallery saves as
+PNG. Headless is the default; when the destination window is a `pyd3d9.window.Window`
+(anything with `show_frame`), the presented frame is also shown in it. With several back buffers (FLIP, or DISCARD) the contents rotate:
 front ← back 0, back i ← back i+1, last back ← old front. COPY (one back buffer) and DISCARD
 with one buffer copy back 0 to the front and keep it.
 
@@ -22,6 +23,7 @@ from ..com import DeviceChild, ImplicitMixin
 from ..constants import D3DSWAPEFFECT_COPY, D3DUSAGE_RENDERTARGET
 from ..errors import D3D_OK, DeviceLostError, InvalidCallError, NotImplementedD3DError
 from ..structs import D3DDISPLAYMODE, D3DRASTER_STATUS
+from ..window import present_to_window
 from .device_present import DESKTOP_MODE
 from .surface9 import allocate_surface_memory, create_implicit_surface, rect_arg
 
@@ -66,7 +68,16 @@ class IDirect3DSwapChain9(DeviceChild):
                 np.copyto(bbs[i].bits, bbs[i + 1].bits)
             np.copyto(bbs[-1].bits, old_front)
         self.present_count += 1
+        present_to_window(self._destination_window(hDestWindowOverride), self.front)
         return D3D_OK
+
+    def _destination_window(self, hDestWindowOverride):
+        """The window a Present shows on, in D3D9's order: the override, else the swap
+        chain's hDeviceWindow, else the device's focus window (None when headless)."""
+        for window in (hDestWindowOverride, self._pp.hDeviceWindow, self._device._focus_window):
+            if window is not None:
+                return window
+        return None
 
     def _present_rects(self, where, bb, pSourceRect, pDestRect) -> None:
         from ..formats import format_info
