@@ -10,12 +10,16 @@ shows the frame in it, and the message loop runs until the window is closed.
     python samples/tut01_createdevice.py [--out gallery] [--device HAL|REF] [--size 300x300] [--window]
 """
 
-import argparse
 import os
+import sys
 
 from pyd3d9 import *
-from pyd3d9.formats import save_png
-from pyd3d9.window import CreateWindow, NoDisplayError
+from pyd3d9.window import CreateWindow
+
+SAMPLES = os.path.dirname(os.path.abspath(__file__))
+if SAMPLES not in sys.path:
+    sys.path.insert(0, SAMPLES)     # the gallery imports this file by path: find _sample_app
+from _sample_app import parse_args, save_front_buffer, startup
 
 g_pD3D = None          # Used to create the D3DDevice
 g_pd3dDevice = None    # Our rendering device
@@ -81,69 +85,21 @@ def Render():
     g_pd3dDevice.Present(None, None, None, None)
 
 
-def SaveFrontBuffer(path, Width, Height):
-    """The headless stand-in for looking at the window: the presented frame as a PNG."""
-    surface = g_pd3dDevice.CreateOffscreenPlainSurface(Width, Height, D3DFMT_A8R8G8B8, D3DPOOL_SYSTEMMEM, None)
-    g_pd3dDevice.GetFrontBufferData(0, surface)
-    locked = surface.LockRect(None, D3DLOCK_READONLY)
-    save_png(path, D3DFMT_A8R8G8B8, locked.pBits, Width, Height)
-    surface.UnlockRect()
-    surface.Release()
-    return path
-
-
-def parse_args(argv, default_size=(300, 300)):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default="gallery", help="output folder for the PNGs (default gallery/)")
-    parser.add_argument("--device", choices=["HAL", "REF"], default="HAL", type=str.upper,
-                        help="D3DDEVTYPE to render with (default HAL)")
-    parser.add_argument("--size", default="%dx%d" % default_size, help="back buffer WxH (default 300x300)")
-    parser.add_argument("--window", action="store_true",
-                        help="show the tutorial in a window until it is closed (no PNG)")
-    args = parser.parse_args(argv)
-    args.width, args.height = (int(v) for v in args.size.lower().split("x"))
-    args.devtype = D3DDEVTYPE_HAL if args.device == "HAL" else D3DDEVTYPE_REF
-    return args
-
-
-def wWinMain(args):
-    """The tutorial in a window: create it, initialize Direct3D, run the message loop."""
-    # Create the application's window (its client area is the back buffer's size)
-    try:
-        hWnd = CreateWindow("D3D Tutorial 01: CreateDevice", args.width, args.height)
-    except NoDisplayError as exc:
-        raise SystemExit("tut01: %s" % exc)
-
-    # Initialize Direct3D
-    try:
-        if FAILED(InitD3D(hWnd, args.devtype, args.width, args.height)):
-            raise SystemExit("tut01: could not create the Direct3D device")
+def main(argv=None):
+    """wWinMain: run the tutorial headless and return the paths of the PNGs written; with
+    --window, run it in a window until that is closed and return []."""
+    args = parse_args(argv, __doc__)
+    # Create the application's window (headless: none) and initialize Direct3D
+    with startup(args, "tut01", "D3D Tutorial 01: CreateDevice", CreateWindow, InitD3D, Cleanup) as hWnd:
         # The SDK renders on WM_PAINT; the window keeps the last presented frame on screen
         # (scaled when resized), so one Render() before the GetMessage loop is the same.
         Render()
+        if hWnd is None:
+            path = os.path.join(args.out, "tut01_createdevice_%s.png" % args.device.lower())
+            return [save_front_buffer(g_pd3dDevice, path, args.width, args.height)]
         while hWnd.pump(wait=True):
             pass
-    finally:
-        Cleanup()       # WM_DESTROY
-        hWnd.close()
-
-
-def main(argv=None):
-    """Run the tutorial headless and return the paths of the PNGs written; with --window,
-    run it in a window until that is closed and return []."""
-    args = parse_args(argv)
-    if args.window:
-        wWinMain(args)
         return []
-    os.makedirs(args.out, exist_ok=True)
-    if FAILED(InitD3D(None, args.devtype, args.width, args.height)):
-        raise SystemExit("tut01: could not create the Direct3D device")
-    try:
-        Render()
-        path = os.path.join(args.out, "tut01_createdevice_%s.png" % args.device.lower())
-        return [SaveFrontBuffer(path, args.width, args.height)]
-    finally:
-        Cleanup()
 
 
 if __name__ == "__main__":

@@ -1,0 +1,83 @@
+"""The tutorials' shared application code — what DXUT is to the SDK samples.
+
+The SDK tutorials are whole Win32 programs; here the part that is not the tutorial (the
+command line, the window-or-headless start-up and shutdown, reading the presented frame back
+as a PNG) lives once, in this module, so each tutorial file keeps only the SDK's own functions
+(InitD3D, InitVB / InitGeometry, SetupMatrices, Render, Cleanup) and its wWinMain-shaped
+`main`. The leading underscore keeps the gallery from taking this module for a sample.
+
+The tutorials import it by name, so they put their own folder on sys.path first: a script run
+(`python samples/tut02_vertices.py`) has it there already, the gallery's import by file path
+does not.
+"""
+
+import argparse
+import os
+from contextlib import contextmanager
+
+from pyd3d9 import (D3DDEVTYPE_HAL, D3DDEVTYPE_REF, D3DFMT_A8R8G8B8, D3DLOCK_READONLY, D3DPOOL_SYSTEMMEM,
+                    FAILED)
+from pyd3d9.formats import save_png
+from pyd3d9.window import NoDisplayError
+
+__all__ = ["parse_args", "save_front_buffer", "startup"]
+
+
+def parse_args(argv, doc, default_size=(300, 300), frames=None):
+    """The tutorials' command line; `doc` is the tutorial's docstring (its first line is the
+    --help description). `frames`, when given, adds --frames with that default: the headless
+    stand-in for a tutorial that animates with the clock."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("--out", default="gallery", help="output folder for the PNGs (default gallery/)")
+    parser.add_argument("--device", choices=["HAL", "REF"], default="HAL", type=str.upper,
+                        help="D3DDEVTYPE to render with (default HAL)")
+    parser.add_argument("--size", default="%dx%d" % default_size,
+                        help="back buffer WxH (default %dx%d)" % default_size)
+    if frames is not None:
+        parser.add_argument("--frames", type=int, default=frames,
+                            help="frames over the one-second turn (default %d)" % frames)
+    parser.add_argument("--window", action="store_true",
+                        help="show the tutorial in a window until it is closed (no PNG)")
+    args = parser.parse_args(argv)
+    args.width, args.height = (int(v) for v in args.size.lower().split("x"))
+    args.devtype = D3DDEVTYPE_HAL if args.device == "HAL" else D3DDEVTYPE_REF
+    return args
+
+
+def save_front_buffer(device, path, width, height):
+    """The headless stand-in for looking at the window: the presented frame as a PNG."""
+    surface = device.CreateOffscreenPlainSurface(width, height, D3DFMT_A8R8G8B8, D3DPOOL_SYSTEMMEM, None)
+    device.GetFrontBufferData(0, surface)
+    locked = surface.LockRect(None, D3DLOCK_READONLY)
+    save_png(path, D3DFMT_A8R8G8B8, locked.pBits, width, height)
+    surface.UnlockRect()
+    surface.Release()
+    return path
+
+
+@contextmanager
+def startup(args, prog, title, CreateWindow, InitD3D, Cleanup):
+    """wWinMain's frame around a tutorial: with --window, create the window `title` (its client
+    area the back buffer's size) and yield it as hWnd; headless, create the --out folder and
+    yield None. In between Direct3D is initialized with the tutorial's InitD3D; on the way out
+    the tutorial's Cleanup runs (WM_DESTROY) and the window closes. Failures leave through
+    SystemExit with a message starting "`prog`: ".
+
+    CreateWindow is passed in, not imported here, so that the tutorial's module-level name is
+    the one used (the window tests replace it with a fake)."""
+    hWnd = None
+    if args.window:
+        try:
+            hWnd = CreateWindow(title, args.width, args.height)
+        except NoDisplayError as exc:
+            raise SystemExit("%s: %s" % (prog, exc))
+    else:
+        os.makedirs(args.out, exist_ok=True)
+    try:
+        if FAILED(InitD3D(hWnd, args.devtype, args.width, args.height)):
+            raise SystemExit("%s: could not create the Direct3D device" % prog)
+        yield hWnd
+    finally:
+        Cleanup()
+        if hWnd is not None:
+            hWnd.close()
