@@ -30,8 +30,43 @@ device's `device_*` modules) use it as their metaclass so their methods are guar
 from __future__ import annotations
 
 import functools
+import re
+import uuid
 
+from .constants.iids import INTERFACE_NAMES
 from .errors import D3DError, E_NOINTERFACE, InvalidCallError, NoInterfaceError
+
+
+_HEX = "[0-9A-Fa-f]"
+_GUID_TEXT = re.compile(rf"(\{{)?{_HEX}{{8}}-{_HEX}{{4}}-{_HEX}{{4}}-{_HEX}{{4}}-{_HEX}{{12}}(?(1)\}})")
+
+
+def interface_name(riid, where: str = "riid") -> str:
+    """The interface name ("IDirect3DTexture9") that a `riid` argument asks for.
+
+    Code ported from C passes the header's IIDs, Python code likes names, so all of these are
+    accepted: a ``uuid.UUID`` (the ``IID_*`` constants of :mod:`pyd3d9.constants`), a GUID
+    string "{85C31227-3DE5-4f00-9B3A-F11AC38C18B5}" (any case, braces optional), 16 bytes
+    in GUID memory layout (as the private-data calls take GUIDs), the C constant's name
+    "IID_IDirect3DTexture9", the bare interface name, or a pyd3d9 COM class.
+
+    A well-formed IID that d3d9.h does not define gives its "{...}" text: no object
+    implements it, so QueryInterface answers E_NOINTERFACE, as D3D9 does for a foreign IID.
+    Anything else cannot name an interface and raises E_NOINTERFACE itself.
+    """
+    if isinstance(riid, str):
+        if _GUID_TEXT.fullmatch(riid):
+            riid = uuid.UUID(riid)
+        else:
+            return riid[4:] if riid.startswith("IID_") else riid
+    elif isinstance(riid, (bytes, bytearray)) and len(riid) == 16:
+        riid = uuid.UUID(bytes_le=bytes(riid))
+    elif isinstance(riid, type):
+        return riid.__name__
+    if isinstance(riid, uuid.UUID):
+        return INTERFACE_NAMES.get(riid, "{" + str(riid).upper() + "}")
+    raise NoInterfaceError(f"{where}: riid {riid!r} is not an interface ID (expected a uuid.UUID, "
+                           f"a GUID string, 16 GUID bytes or an interface name)")
 
 
 class ReleasedObjectError(InvalidCallError):
@@ -66,8 +101,8 @@ class ComMeta(type):
 class IUnknown(metaclass=ComMeta):
     """Base of every COM object.
 
-    `_interfaces` lists the interface names (IID strings such as "IID_IDirect3DTexture9" or
-    the bare interface name) QueryInterface answers for; subclasses extend it.
+    `_interfaces` lists the bare interface names ("IDirect3DTexture9") QueryInterface answers
+    for; subclasses extend it. `interface_name` turns every accepted riid form into one.
     """
 
     _interfaces: tuple = ("IUnknown",)
@@ -93,15 +128,14 @@ class IUnknown(metaclass=ComMeta):
         return self._refcount
 
     def QueryInterface(self, riid):
-        """Return this object (AddRef'd) when it implements `riid`, else raise E_NOINTERFACE."""
-        name = riid if isinstance(riid, str) else getattr(riid, "__name__", str(riid))
-        bare = name[4:] if name.startswith("IID_") else name
-        for iface in self._all_interfaces():
-            if bare == iface:
-                self.AddRef()
-                return self
-        raise NoInterfaceError(f"{type(self).__name__}.QueryInterface: {name} is not implemented "
-                               f"by this object (E_NOINTERFACE)")
+        """Return this object (AddRef'd) when it implements `riid` (any form `interface_name`
+        takes), else raise E_NOINTERFACE."""
+        where = f"{type(self).__name__}.QueryInterface"
+        name = interface_name(riid, where)
+        if name in self._all_interfaces():
+            self.AddRef()
+            return self
+        raise NoInterfaceError(f"{where}: {name} is not implemented by this object (E_NOINTERFACE)")
 
     # -- internal references (bindings) ---------------------------------------------------
     def _bind(self) -> None:
@@ -267,5 +301,5 @@ class SubObjectMixin:
         return self._container.refcount
 
 
-__all__ = ["ComMeta", "IUnknown", "DeviceChild", "ImplicitMixin", "SubObjectMixin", "ReleasedObjectError",
-           "D3DError", "E_NOINTERFACE"]
+__all__ = ["ComMeta", "IUnknown", "interface_name", "DeviceChild", "ImplicitMixin", "SubObjectMixin",
+           "ReleasedObjectError", "D3DError", "E_NOINTERFACE"]

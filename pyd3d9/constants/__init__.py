@@ -13,6 +13,7 @@ from __future__ import annotations
 from .. import errors as _errors
 from . import caps as _caps
 from . import device as _device
+from . import iids as _iids
 from . import macros as _macros
 from . import resources as _resources
 from . import states as _states
@@ -20,6 +21,7 @@ from . import vertex as _vertex
 from ._export import c_name
 from .caps import *          # noqa: F401,F403
 from .device import *        # noqa: F401,F403
+from .iids import *          # noqa: F401,F403
 from .macros import *        # noqa: F401,F403
 from .resources import *     # noqa: F401,F403
 from .states import *        # noqa: F401,F403
@@ -32,7 +34,7 @@ globals().update({name: getattr(_errors, name) for name in _HRESULT_EXPORTS})
 def _collect() -> list[str]:
     """__all__ of the submodules, refusing a name that two tables define differently."""
     names: dict[str, object] = {}
-    for module in (_resources, _states, _vertex, _caps, _device, _macros, _errors):
+    for module in (_resources, _states, _vertex, _caps, _device, _macros, _iids, _errors):
         exported = module.__all__ if module is not _errors else _HRESULT_EXPORTS
         for name in exported:
             value = getattr(module, name)
