@@ -9,8 +9,9 @@ on whole draws at once instead of one vertex or pixel at a time:
   raster           viewport + 16.8 snap, setup and culling, coverage as exact integer
                    spans per row (edge functions, top-left rule), lines and points
   pixel            lazy shading: colours only for fragments that can still show
-  output_merger    fragments sorted by (pixel, order) and merged layer by layer, with
-                   prefix-scan and last-writer shortcuts where order cannot matter
+  output_merger    fragments merged layer by layer (layers by primitive, or by pixel
+                   rank after a radix sort), with prefix-scan and last-writer shortcuts
+                   where order cannot matter
   target           the draw's rect of colour / depth-stencil memory as working arrays
   keys, cache      the state key that selects code, and the pipelines built per key
   pipeline         the stages composed for one key

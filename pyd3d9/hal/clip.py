@@ -148,7 +148,9 @@ def clip(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray, planes: list
         d = _distances(planes, table)                       # (N, planes)
         # per vertex: inside every plane; bit p set when outside plane p
         all_in = (d >= 0).all(axis=1)
-        out_bits = ((d < 0).astype(np.int64) << np.arange(d.shape[1], dtype=np.int64)).sum(axis=1)
+        out_bits = np.zeros(d.shape[0], dtype=np.int32)
+        for p in range(d.shape[1]):                          # at most 12 planes
+            out_bits |= (d[:, p] < 0).astype(np.int32) << p
         nan_prim = nan_vertex[prims[:, 0]]
         accept = all_in[prims[:, 0]]
         rejected_by = out_bits[prims[:, 0]]

@@ -16,6 +16,7 @@ from ..formats import depth_to_uint, format_info, pack_d3dcolor_fill, write_dept
 from ..memory import SurfaceMemory
 from .cache import PipelineCache
 from .keys import make_key
+from .target import merge_field, pixel_words
 
 D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3DCLEAR_STENCIL = 1, 2, 4
 
@@ -73,6 +74,15 @@ def _fill_depth_stencil(mem: SurfaceMemory, rect: tuple, flags: int, z: float, s
     sten = None
     if flags & D3DCLEAR_STENCIL and info.stencil_bits:
         sten = int(stencil) & ((1 << info.stencil_bits) - 1)
-    if depth is not None or sten is not None:
+    if depth is None and sten is None:
+        return
+    words = pixel_words(region, info.bytes_per_pixel)
+    if words is None:
         write_depth_stencil(mem.format, region, x2 - x1, y2 - y1, depth_stored=depth,
                             stencil=sten, stencil_write_mask=0xFF)
+        return
+    new = words.astype(np.uint32)
+    for ch, value in ((info.channel("d"), depth), (info.channel("s"), sten)):
+        if value is not None:
+            new = merge_field(new, ch.shift, ch.bits, value)
+    words[...] = new

@@ -25,6 +25,9 @@ INDEXEDDATA = 1 << 30
 INSTANCEDATA = 2 << 30
 
 _F32 = np.float32
+#: Declaration types whose decoded components always lie in [0, 1] (no NaN): D3DCOLOR,
+#: UBYTE4N, USHORT2N, USHORT4N; colours read from them need no saturation.
+UNIT_RANGE_TYPES = frozenset((4, 8, 11, 12))
 _DEFAULT = np.array([0.0, 0.0, 0.0, 1.0], dtype=np.float32)
 
 
@@ -40,6 +43,9 @@ def _gather_bytes(data: np.ndarray, base: int, index: np.ndarray, stride: int, s
     view = np.lib.stride_tricks.as_strided(data[base:], shape=(rows, size), strides=(stride, 1),
                                            writeable=False)
     row = np.zeros_like(index) if stride == 0 else index
+    if n and stride and int(row[0]) >= 0 and int(row[0]) + n <= rows \
+            and not (row[1:] - row[:-1] != 1).any():
+        return view[int(row[0]):int(row[0]) + n].copy()    # consecutive vertices: one slice
     ok = (row >= 0) & (row < rows)
     if ok.all():
         return view[row]
@@ -94,7 +100,9 @@ class Assembled:
     `attrs` maps (usage, usage_index) → float32 ``(N, 4)`` for the N processed vertices
     (``instance_count × vertex_count``, instance-major); `prims` is int64 ``(P, k)`` of
     vertex rows (k = 1, 2 or 3), in drawing order; `provoking` the row of the vertex whose
-    colours FLAT shading uses; `prim_id` the primitive's number across instances.
+    colours FLAT shading uses; `prim_id` the primitive's number across instances;
+    `unit_range` the attrs keys whose values are known to lie in [0, 1] (decoded from
+    `UNIT_RANGE_TYPES`, or zeros from an unbound stream).
     """
 
     attrs: dict
@@ -102,6 +110,7 @@ class Assembled:
     provoking: np.ndarray
     prim_id: np.ndarray
     n_vertices: int
+    unit_range: frozenset = frozenset()
 
 
 def primitive_vertices(primitive_type: int, count: int) -> tuple[np.ndarray, np.ndarray]:
@@ -143,6 +152,7 @@ def assemble(packet: DrawPacket) -> Assembled:
     vert = np.tile(local, n_inst)
     instance = np.repeat(np.arange(n_inst, dtype=np.int64), nv)
     attrs: dict = {}
+    unit_range = set()
     for el in packet.elements:
         size = DECLTYPE_SIZE.get(el.Type, 0)
         if size == 0:
@@ -150,6 +160,7 @@ def assemble(packet: DrawPacket) -> Assembled:
         stream = packet.streams[el.Stream] if el.Stream < len(packet.streams) else None
         if stream is None:                     # declared on an unbound stream: reads 0 (§12.5)
             attrs[(el.Usage, el.UsageIndex)] = np.zeros((vert.shape[0], 4), np.float32)
+            unit_range.add((el.Usage, el.UsageIndex))
             continue
         if instancing and (stream.frequency & INSTANCEDATA):
             divisor = max(1, stream.frequency & 0x3FFFFFFF)
@@ -159,10 +170,14 @@ def assemble(packet: DrawPacket) -> Assembled:
         data = np.asarray(stream.data).reshape(-1)
         raw = _gather_bytes(data, stream.offset + el.Offset, index, stream.stride, size)
         attrs[(el.Usage, el.UsageIndex)] = decode_element(raw, el.Type)
+        if el.Type in UNIT_RANGE_TYPES:
+            unit_range.add((el.Usage, el.UsageIndex))
+        else:
+            unit_range.discard((el.Usage, el.UsageIndex))
     local_prims, prov_col = primitive_vertices(packet.primitive_type, packet.primitive_count)
     offsets = (np.arange(n_inst, dtype=np.int64) * nv)[:, None, None]
     prims = (local_prims[None] + offsets).reshape(-1, local_prims.shape[1])
     prov_col = np.tile(prov_col, n_inst)
     provoking = prims[np.arange(prims.shape[0]), prov_col]
     prim_id = np.arange(prims.shape[0], dtype=np.int64)
-    return Assembled(attrs, prims, provoking, prim_id, nv * n_inst)
+    return Assembled(attrs, prims, provoking, prim_id, nv * n_inst, frozenset(unit_range))

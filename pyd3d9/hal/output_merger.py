@@ -1,16 +1,20 @@
 """The output merger for a whole draw, in primitive order, without a per-pixel loop (§8).
 
-Fragments are sorted by (pixel, sequence number).  The k-th fragment of every pixel forms
-*layer k*; inside one layer every pixel appears once, so a layer is one vectorized
-read-modify-write of the working arrays, and layers run in order — exactly the sequential
-result.  The work is split in phases that do not feed each other:
+Fragments arrive in primitive order and are cut into *layers*: sets in which every pixel
+appears at most once, so a layer is one vectorized read-modify-write of the working arrays,
+and layers run in an order that keeps every pixel's fragments in primitive order — exactly
+the sequential result.  `fragment_order` picks the layering per batch: one layer when no
+pixel repeats; one layer per primitive when a few big primitives make the batch (no sort at
+all); otherwise a stable radix sort by pixel, layer k being every pixel's k-th fragment.
+The work is split in phases that do not feed each other:
 
 1. alpha test (needs colours: only then are all fragments shaded);
 2. depth and stencil.  Without stencil, and with a ZFUNC whose running state is a prefix
    minimum/maximum (LESS, LESSEQUAL, GREATER, GREATEREQUAL with writes) or constant (no
    writes, EQUAL, ALWAYS, NEVER), the pass flags of all fragments come from one segmented
-   prefix-min scan — no layers at all.  Otherwise (stencil, or NOTEQUAL with writes) depth
-   and stencil run layer by layer;
+   prefix-min scan over the pixel-sorted fragments — no layers at all.  Otherwise
+   (stencil, NOTEQUAL with writes, or primitive layers) depth and stencil run layer by
+   layer;
 3. colour, for the fragments that passed only (hidden fragments are never shaded).  Without
    blending only the last passing fragment of each pixel can show, so one vectorized write
    suffices; with blending the passing fragments are layered again and each layer blends
@@ -184,7 +188,7 @@ def make_blender(blend: tuple):
                                   _factor(d_a, src, dst, bf, True))
                 out = out.copy()
                 out[:, 3] = alpha[:, 3]
-        return out.astype(_F32)
+        return out.astype(_F32, copy=False)
     return blender
 
 
@@ -230,14 +234,6 @@ PRIMITIVE_LAYER_MIN = 4096
 UNIQUE, BY_PIXEL, BY_PRIMITIVE = "unique", "pixel", "primitive"
 
 
-def _sequence_order(seq: np.ndarray):
-    """The fragments in sequence order: ``slice(None)`` when `seq` is already non-decreasing
-    (as the rasterizers emit it, except for mixed line classes), else a stable argsort."""
-    if seq.shape[0] < 2 or not (seq[1:] < seq[:-1]).any():
-        return slice(None)
-    return np.argsort(seq, kind="stable")
-
-
 def _stable_argsort(keys: np.ndarray) -> np.ndarray:
     """Stable argsort of non-negative integer keys: two 16-bit passes for keys below 2³²
     (numpy sorts 16-bit keys stably by radix, in linear time — several times faster than
@@ -254,25 +250,22 @@ def _stable_argsort(keys: np.ndarray) -> np.ndarray:
 
 def fragment_order(pix: np.ndarray, seq: np.ndarray):
     """How a batch is merged: ``(order, mode)`` with `order` an index array (or
-    ``slice(None)``) giving the working order of the fragments.
+    ``slice(None)``) giving the working order of the fragments.  `seq` must be
+    non-decreasing: the rasterizers emit fragments in primitive order.
 
-    - UNIQUE: no pixel is hit twice (a quad, a mesh without overdraw); every fragment is its
-      own run, any order will do, and the identity costs neither a sort nor gathers.
     - BY_PRIMITIVE: few big primitives (full-screen layers, depth-complex quads): fragments
-      in sequence order, and each primitive is one layer — a primitive covers a pixel at
-      most once — so nothing is sorted at all.
-    - BY_PIXEL: many small primitives: stable radix sort by pixel of the sequence-ordered
-      fragments, i.e. order by (pixel, sequence); layer k is every pixel's k-th fragment.
+      as they come, and each primitive is one layer — a primitive covers a pixel at most
+      once — so nothing is sorted or even counted.
+    - UNIQUE: no pixel is hit twice (a mesh without overdraw); every fragment is its own
+      run, any order will do, and the identity costs neither a sort nor gathers.
+    - BY_PIXEL: many small overlapping primitives: stable radix sort by pixel, i.e. order
+      by (pixel, sequence); layer k is every pixel's k-th fragment.
     """
+    if pix.shape[0] >= PRIMITIVE_LAYER_MIN * (int(seq[-1]) - int(seq[0]) + 1):
+        return slice(None), BY_PRIMITIVE
     if np.bincount(pix).max() <= 1:
         return slice(None), UNIQUE
-    by_seq = _sequence_order(seq)
-    seq_sorted = seq[by_seq]
-    if pix.shape[0] >= PRIMITIVE_LAYER_MIN * (int(seq_sorted[-1]) - int(seq_sorted[0]) + 1):
-        return by_seq, BY_PRIMITIVE
-    if isinstance(by_seq, slice):
-        return _stable_argsort(pix), BY_PIXEL
-    return by_seq[_stable_argsort(pix[by_seq])], BY_PIXEL
+    return _stable_argsort(pix), BY_PIXEL
 
 
 def merge_layers(mode: str, pix: np.ndarray, seq: np.ndarray | None) -> list:
@@ -284,8 +277,9 @@ def merge_layers(mode: str, pix: np.ndarray, seq: np.ndarray | None) -> list:
         return [slice(None)]
     if mode == BY_PIXEL:
         return _layers(_ranks(pix)[0])
-    cuts = [0, *(np.flatnonzero(seq[1:] != seq[:-1]) + 1).tolist(), seq.shape[0]]
-    return [slice(a, b) for a, b in zip(cuts[:-1], cuts[1:])]
+    # seq is non-decreasing: each primitive's run is found by binary search, not by a pass
+    cuts = np.searchsorted(seq, np.arange(int(seq[0]), int(seq[-1]) + 2)).tolist()
+    return [slice(a, b) for a, b in zip(cuts[:-1], cuts[1:]) if a < b]
 
 
 def last_writers(mode: str, pix: np.ndarray, seq: np.ndarray | None) -> np.ndarray | None:
@@ -463,6 +457,13 @@ class OutputMerger:
                 sel = _select(sel, last)
                 ppix = ppix[last]
                 colours = colours[last] if colours is not None else None
+            if colours is None and mode == BY_PIXEL:
+                # the survivors hit distinct pixels, so any order will do: primitive order
+                # makes shading's gathers sequential instead of scattered by pixel
+                keep = np.zeros(n, dtype=bool)
+                keep[sel] = True
+                sel = np.flatnonzero(keep)
+                ppix = frags.pix[sel]
         if colours is None:
             colours = shade(sel)
         self._write_colour(ppix, colours, colour_target, values,

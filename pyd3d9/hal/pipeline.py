@@ -28,20 +28,26 @@ from .input_assembler import assemble
 from .keys import (DEPTHBIAS, LINES, POINTS, SCISSORTESTENABLE, SLOPESCALEDEPTHBIAS,
                    PipelineKey)
 from .output_merger import OutputMerger, merge_values
-from .pixel import ShadingSource, shade
-from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points, rasterize_triangles, setup_triangles,
-                     to_screen, triangle_depth_bias)
+from .pixel import RUN_SHADING_MIN, ShadingSource, shade
+from .raster import (interpolate_depth, max_columns, min_columns, rasterize_lines,
+                     rasterize_points, rasterize_triangles, setup_triangles, to_screen,
+                     triangle_depth_bias)
 from .target import ColourTarget, DepthStencilTarget
-from .vertex import COLOURS, PSIZE, process_vertices, saturate
+from .vertex import COLOURS, PSIZE, process_vertices
 
 _F32 = np.float32
 #: Upper bound (estimated from bounding boxes) of the fragments rasterized and merged at once.
-FRAGMENT_BATCH = 1 << 22
+#: Every stage is a chain of memory-bound numpy passes, so batches whose working arrays stay
+#: in the CPU caches run faster per fragment (measured 1.3–1.7× against 4M-fragment batches
+#: on the bench scenes), while the Python cost per batch stays small at this size.
+FRAGMENT_BATCH = 1 << 18
 
 
 @dataclass
 class FragmentArrays:
-    """What the output merger needs of every fragment (shading stays lazy)."""
+    """What the output merger needs of every fragment (shading stays lazy): the pixel (index
+    into the rect's working arrays), the primitive sequence number (non-decreasing: every
+    rasterizer emits fragments in primitive order), quantized depth and facing."""
 
     pix: np.ndarray
     seq: np.ndarray
@@ -73,6 +79,11 @@ def allowed_rect(packet: DrawPacket, key: PipelineKey):
     return rect
 
 
+def _pixel_index(x: np.ndarray, y: np.ndarray, rect: tuple) -> np.ndarray:
+    """Row-major index of pixels (x, y) inside `rect` (the working arrays' numbering)."""
+    return (y - rect[1]) * (rect[2] - rect[0]) + (x - rect[0])
+
+
 def w_buffer_far(projection: np.ndarray) -> np.float32:
     """``zfar = _43 / (1 − _33)`` in float64, then float32; 1 if not finite (contract §8.2)."""
     with np.errstate(all="ignore"):
@@ -94,7 +105,7 @@ class Pipeline:
         st = packet.state
         asm = assemble(packet)
         table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
-                                 self.max_point_size)
+                                 self.max_point_size, asm.unit_range)
         if key.transform == "clip":
             res = clip(table, asm.prims, asm.prim_id,
                        clip_planes(st, int(st.viewport[2]), int(st.viewport[3])))
@@ -112,7 +123,8 @@ class Pipeline:
         ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect,
                                    solid=key.fill == 3)
         rows = rows[ts.keep]
-        ccw_tri = np.asarray(ts.area < 0, dtype=bool)
+        two_sided = key.stencil is not None and key.stencil[4] is not None
+        ccw_tri = np.asarray(ts.area < 0, dtype=bool) if two_sided else None
         flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
         zs = scr.zs[rows]
         z_k = [np.ascontiguousarray(zs[:, i]) for i in range(3)]
@@ -122,34 +134,33 @@ class Pipeline:
             bias = triangle_depth_bias(scr.xf[rows], scr.yf[rows], zs, st.rsf(DEPTHBIAS),
                                        st.rsf(SLOPESCALEDEPTHBIAS))
         if key.fill == 3:
-            fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge)
+            fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect)
             owner, l = fr.owner, fr.bary
             src = ShadingSource(owner, l, res.table, rows, scr.rhw[rows], flat_tri)
             z = None
             if key.depth == "z":
-                z0, z1, z2 = (zk[owner] for zk in z_k)
-                with np.errstate(all="ignore"):
-                    z = (l[0] * z0 + l[1] * z1) + l[2] * z2
-                    if bias is not None:
+                z = interpolate_depth(l, z_k, owner, RUN_SHADING_MIN)
+                if bias is not None:
+                    with np.errstate(all="ignore"):
                         z = z + bias[owner]
             w = None
             if key.depth == "w":
                 r0, r1, r2 = (r[owner] for r in src.rhw_per_vertex)
                 with np.errstate(all="ignore"):
                     w = _F32(1.0) / ((l[0] * r0 + l[1] * r1) + l[2] * r2)
-            return fr.x, fr.y, owner, z, w, src, ccw_tri[owner]
+            return fr.pix, owner, z, w, src, ccw_tri[owner] if two_sided else None
         edges = np.stack([rows[:, [0, 1]], rows[:, [1, 2]], rows[:, [2, 0]]], axis=1).reshape(-1, 2)
         tri_of = np.repeat(np.arange(rows.shape[0], dtype=np.int64), 3)
         flat_e = flat_tri[tri_of] if flat_tri is not None else None
         if key.fill == 2:
-            x, y, owner, z, w, src = self._line_fragments(edges, scr, res.table, flat_e, rect)
+            pix, owner, z, w, src = self._line_fragments(edges, scr, res.table, flat_e, rect)
             if z is not None and bias is not None:
                 with np.errstate(all="ignore"):
                     z = z + bias[tri_of[owner]]
-            return x, y, owner, z, w, src, ccw_tri[tri_of[owner]]
+            return pix, owner, z, w, src, ccw_tri[tri_of[owner]] if two_sided else None
         verts = rows.reshape(-1, 1)
-        x, y, owner, z, w, src = self._point_fragments(verts, scr, res.table, flat_e, rect)
-        return x, y, owner, z, w, src, ccw_tri[tri_of[owner]]
+        pix, owner, z, w, src = self._point_fragments(verts, scr, res.table, flat_e, rect)
+        return pix, owner, z, w, src, ccw_tri[tri_of[owner]] if two_sided else None
 
     def _line_fragments(self, rows, scr, table, flat, rect):
         key = self.key
@@ -168,7 +179,7 @@ class Pipeline:
             r0, r1 = (r[owner] for r in src.rhw_per_vertex)
             with np.errstate(all="ignore"):
                 w = _F32(1.0) / (l[0] * r0 + l[1] * r1)
-        return fr.x, fr.y, owner, z, w, src
+        return _pixel_index(fr.x, fr.y, rect), owner, z, w, src
 
     def _point_fragments(self, rows, scr, table, flat, rect):
         key = self.key
@@ -182,7 +193,7 @@ class Pipeline:
         if key.depth == "w":
             with np.errstate(all="ignore"):
                 w = _F32(1.0) / scr.rhw[v][owner]
-        return x, y, owner, z, w, src
+        return _pixel_index(x, y, rect), owner, z, w, src
 
     # -- batching -----------------------------------------------------------------------
     def _batches(self, res: ClipResult, scr, rect):
@@ -200,11 +211,14 @@ class Pipeline:
             side = np.minimum(size + 2, max(rect[2] - rect[0], rect[3] - rect[1]))
             weight = side * side
         else:
-            lo, hi = (min_columns, max_columns) if prims.shape[1] == 3 else (np.min, np.max)
-            x0 = np.clip(lo(xf, axis=1) // 256, rect[0], rect[2])
-            x1 = np.clip(hi(xf, axis=1) // 256 + 1, rect[0], rect[2])
-            y0 = np.clip(lo(yf, axis=1) // 256, rect[1], rect[3])
-            y1 = np.clip(hi(yf, axis=1) // 256 + 1, rect[1], rect[3])
+            if prims.shape[1] == 3:
+                xmin, xmax, ymin, ymax = min_columns(xf), max_columns(xf), min_columns(yf), max_columns(yf)
+            else:
+                xmin, xmax, ymin, ymax = xf.min(axis=1), xf.max(axis=1), yf.min(axis=1), yf.max(axis=1)
+            x0 = np.clip(xmin // 256, rect[0], rect[2])
+            x1 = np.clip(xmax // 256 + 1, rect[0], rect[2])
+            y0 = np.clip(ymin // 256, rect[1], rect[3])
+            y1 = np.clip(ymax // 256 + 1, rect[1], rect[3])
             if prims.shape[1] == 2:
                 weight = np.maximum(x1 - x0, y1 - y0) + 1
             else:
@@ -221,12 +235,10 @@ class Pipeline:
     def _fragments(self, packet, res, scr, flat, rect):
         key = self.key
         if key.primitive == POINTS:
-            x, y, owner, z, w, src = self._point_fragments(res.prims, scr, res.table, None, rect)
-            return x, y, owner, z, w, src, None
+            return self._point_fragments(res.prims, scr, res.table, None, rect) + (None,)
         if key.primitive == LINES:
             fl = flat[res.prim_id] if flat is not None else None
-            x, y, owner, z, w, src = self._line_fragments(res.prims, scr, res.table, fl, rect)
-            return x, y, owner, z, w, src, None
+            return self._line_fragments(res.prims, scr, res.table, fl, rect) + (None,)
         return self._triangles(packet, res, scr, flat, rect)
 
     # -- the draw ---------------------------------------------------------------------
@@ -245,14 +257,13 @@ class Pipeline:
         zfar = w_buffer_far(st.projection) if key.depth == "w" else None
         count = 0
         for batch in self._batches(res, scr, rect):
-            x, y, owner, z, w, src, ccw = self._fragments(packet, batch, scr, flat, rect)
+            pix, owner, z, w, src, ccw = self._fragments(packet, batch, scr, flat, rect)
             zq = None
             with np.errstate(all="ignore"):
-                if key.depth == "z":
-                    zq = ds.quantize(saturate(z))
+                if key.depth == "z":               # quantize saturates (NaN → 0, clamp)
+                    zq = ds.quantize(z)
                 elif key.depth == "w":
-                    zq = ds.quantize(saturate(w / zfar))
-            pix = (y - rect[1]) * (rect[2] - rect[0]) + (x - rect[0])
+                    zq = ds.quantize(w / zfar)
             frags = FragmentArrays(pix, owner, zq, ccw)
             count += self.merger.run(frags, lambda sel, src=src: shade(src, sel, key.specular),
                                      colour, ds, values)

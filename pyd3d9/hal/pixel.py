@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .raster import long_runs
 from .vertex import COLOURS, saturate
 
 
@@ -50,10 +51,22 @@ class ShadingSource:
         return self._per_vertex[columns]
 
 
+#: Fragments per run of one primitive from which colours are interpolated run by run, with
+#: the primitive's vertex values broadcast rather than gathered for every fragment.
+RUN_SHADING_MIN = 1024
+
+
+def _columns(v: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """Columns `idx` of a ``(c, n)`` value array, or the array itself when it is one column
+    broadcast over all fragments."""
+    return v if v.shape[1] == 1 else v[:, idx]
+
+
 def interpolate(bary: np.ndarray, rhw: list, values: list) -> np.ndarray:
     """Perspective-correct ``((q0·a0 + q1·a1) + q2·a2) / s`` (contract §5), linear fallback.
 
-    bary (k, n), rhw: k arrays (n,), values: k arrays (c, n) → (c, n); k is 2 or 3.
+    bary (k, n), rhw: k arrays (n,) or (1,), values: k arrays (c, n) or (c, 1) → (c, n);
+    k is 2 or 3.  Broadcast operands give the same float32 results as gathered ones.
     """
     k = bary.shape[0]
     with np.errstate(all="ignore"):
@@ -66,9 +79,9 @@ def interpolate(bary: np.ndarray, rhw: list, values: list) -> np.ndarray:
         out = num / s
         bad = np.flatnonzero(~((s != 0) & np.isfinite(s)))
         if bad.size:
-            lin = bary[0, bad] * values[0][:, bad] + bary[1, bad] * values[1][:, bad]
+            lin = bary[0, bad] * _columns(values[0], bad) + bary[1, bad] * _columns(values[1], bad)
             if k == 3:
-                lin = lin + bary[2, bad] * values[2][:, bad]
+                lin = lin + bary[2, bad] * _columns(values[2], bad)
             out[:, bad] = lin
     return out
 
@@ -81,9 +94,18 @@ def fragment_colours(src: ShadingSource, sel, columns: int) -> np.ndarray:
     per_vertex = src.per_vertex(columns)
     if src.bary is None:
         return np.take(per_vertex[0], owner, axis=1)
+    bary = src.bary[:, sel]
+    runs = long_runs(owner, RUN_SHADING_MIN)
+    if runs is not None:
+        out = np.empty((columns, owner.shape[0]), dtype=np.float32)
+        for a, b in zip(runs[:-1], runs[1:]):
+            p = int(owner[a])
+            out[:, a:b] = interpolate(bary[:, a:b], [r[p:p + 1] for r in src.rhw_per_vertex],
+                                      [v[:, p:p + 1] for v in per_vertex])
+        return out
     values = [np.take(v, owner, axis=1) for v in per_vertex]
     rhw = [r[owner] for r in src.rhw_per_vertex]
-    return interpolate(src.bary[:, sel], rhw, values)
+    return interpolate(bary, rhw, values)
 
 
 def shade(src: ShadingSource, sel, specular: bool) -> np.ndarray:

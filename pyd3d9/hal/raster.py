@@ -8,12 +8,14 @@ spans intersect to the row's covered run, and runs expand to fragments.  The cos
 row and per covered sample, never per pixel of a bounding box, so slivers, big triangles
 and 100k tiny ones all cost what they cover.  The top-left rule is folded into the edge
 value: ``c = sign(A)·E − (0 if the oriented edge is top/left else 1)`` is accepted iff
-``c >= 0``.
+``c >= 0``.  Fragments come out in triangle order with their pixel already numbered in the
+allowed rect, which is what the output merger works on.
 
 Exactness: snapped coordinates of clipped vertices stay inside the guard band, so edge
-products fit int64 with room to spare.  Only pretransformed (or unclipped) vertices can
-reach |x| > 2²¹ pixels; triangles and lines with such a vertex are evaluated with Python
-integers (numpy object arrays), which is slow but exact — the rare extreme case.
+products fit int64 with room to spare; a draw of small triangles (under 32 pixels across)
+runs its row pass in int32, whose values provably fit.  Only pretransformed (or unclipped)
+vertices can reach |x| > 2²¹ pixels; triangles and lines with such a vertex are evaluated
+with Python integers (numpy object arrays), which is slow but exact — the rare extreme case.
 
 Lines follow contract §6 with the row per column in exact integer floor division; points
 are squares of half-side ``h = floor(S·128 + 0.5)`` in fixed point.
@@ -70,12 +72,12 @@ def _ceil256(v):
     return -((-v) // SUBPIXEL_SCALE)
 
 
-def min_columns(a: np.ndarray, axis: int = 1) -> np.ndarray:
+def min_columns(a: np.ndarray) -> np.ndarray:
     """Row minimum of an (n, 3) array (column-wise: much faster than ``min(axis=1)``)."""
     return np.minimum(np.minimum(a[:, 0], a[:, 1]), a[:, 2])
 
 
-def max_columns(a: np.ndarray, axis: int = 1) -> np.ndarray:
+def max_columns(a: np.ndarray) -> np.ndarray:
     """Row maximum of an (n, 3) array, like `min_columns`."""
     return np.maximum(np.maximum(a[:, 0], a[:, 1]), a[:, 2])
 
@@ -149,8 +151,7 @@ class TriangleFragments:
     """Covered samples: owner triangle (index into the setup), pixel, barycentrics."""
 
     owner: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
+    pix: np.ndarray           # row-major index into the rect the rasterizer was given
     bary: np.ndarray          # float32 (3, F): one contiguous row per vertex weight
 
 
@@ -180,8 +181,8 @@ def _triangle_parameters(sx, sy, area, bbox):
     if sx.dtype == object:
         dt, big, zero_div = object, 1 << 40, 1 << 200
     else:
-        small = (np.maximum(max_columns(sx) - min_columns(sx), max_columns(sy) - min_columns(sy)).max(initial=0)
-                 < _INT32_EXTENT)
+        extent = np.maximum(max_columns(sx) - min_columns(sx), max_columns(sy) - min_columns(sy))
+        small = extent.max(initial=0) < _INT32_EXTENT
         dt, big, zero_div = (np.int32, 1 << 30, 1 << 30) if small else (np.int64, 1 << 40, 1 << 62)
     n = sx.shape[0]
     sx, sy = np.ascontiguousarray(sx.T, dtype=dt), np.ascontiguousarray(sy.T, dtype=dt)
@@ -210,7 +211,7 @@ def _triangle_parameters(sx, sy, area, bbox):
     return params
 
 
-def _spans(sx, sy, area, bbox):
+def _spans(sx, sy, area, bbox, rect):
     """Covered samples of triangles as exact per-row spans.
 
     Every (triangle, row) of the clamped bbox gets, per edge, the value ``c0`` at the row's
@@ -219,9 +220,14 @@ def _spans(sx, sy, area, bbox):
     for d = 0 — exact integer floor divisions, so the span is exactly the set of samples
     the top-left rule accepts.  With ``q = c0 // dabs`` all three cases are
     ``lo = max(lo, q·mlo)``, ``hi = min(hi, q + hoff)`` (see `_triangle_parameters`).  Work
-    is per row and per covered sample, never per pixel of the bounding box; it runs in
+    is per row and per covered sample, never per pixel of the bounding box; rows run in
     int32 when every edge value fits, else int64 (or Python integers for huge triangles).
-    Returns owner, x, y and the unoriented edge values e0, e1, e2 of every sample.
+
+    Samples are numbered f = 0, 1, … in order; a row's samples are consecutive, so every
+    per-sample value is affine in f with per-row coefficients (``i = shift + f``) and is
+    one `np.repeat` of those plus a multiply-add — no gathers, few passes.
+    Returns owner, pix (index into `rect`, row-major), the unoriented edge values
+    e0, e1, e2 and the area A of every sample.
     """
     params = _triangle_parameters(sx, sy, area, bbox)
     tri, j = _repeat_ranges(np.asarray(params[_ROWS], dtype=np.int64))
@@ -237,21 +243,32 @@ def _spans(sx, sy, area, bbox):
         hi = np.minimum(hi, q + per_row[_HOFF + k])
         if k < 2:
             starts.append(per_row[_SIGN] * (c0 + per_row[_NB + k]))   # E at the row start
-    count = np.maximum(hi - lo + 1, 0)
-    frow, kk = _repeat_ranges(np.asarray(count, dtype=np.int64))
-    i = lo[frow] + kk.astype(params.dtype)
-    owner = tri[frow]
-    per_tri = np.take(params[[_DE, _DE + 1, _PX0, _PY0]], owner, axis=1)
-    e0 = starts[0][frow] + per_tri[0] * i
-    e1 = starts[1][frow] + per_tri[1] * i
-    e2 = area[owner].astype(params.dtype) - e0 - e1          # e0 + e1 + e2 = A exactly
-    return owner, per_tri[2] + i, per_tri[3] + j[frow], (e0, e1, e2)
+    count = np.maximum(hi - lo + 1, 0).astype(np.int64)
+    first = np.cumsum(count) - count                  # number of each row's first sample
+    wide = object if params.dtype == object else np.int64
+    shift = lo.astype(wide) - first                   # sample f of a row is at i = shift + f
+    f = np.arange(int(count.sum()), dtype=np.int64)
+
+    def rep(v):
+        return np.repeat(v, count)
+    width = rect[2] - rect[0]
+    row_base = ((per_row[_PY0] + j).astype(np.int64) - rect[1]) * width \
+        + (per_row[_PX0].astype(np.int64) - rect[0])
+    pix = rep(row_base + shift.astype(np.int64)) + f
+    es = []
+    for k in range(2):
+        de = per_row[_DE + k].astype(wide)
+        es.append(rep(starts[k] + de * shift) + rep(de) * f)
+    a = rep(area[tri])
+    es.append(a - es[0] - es[1])                    # e0 + e1 + e2 = A exactly
+    return rep(tri), pix, es, a
 
 
 def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
-                        huge: np.ndarray) -> TriangleFragments:
+                        huge: np.ndarray, rect: tuple) -> TriangleFragments:
     """All covered samples of the set-up triangles (vertex coordinates ``(T, 3)``), in
-    triangle order (the output merger relies on fragments coming in sequence order)."""
+    triangle order (the output merger relies on fragments coming in sequence order);
+    pixels are numbered row-major within `rect`."""
     xs, ys = xf[ts.keep], yf[ts.keep]
     parts = []
     for flag in (False, True):
@@ -262,22 +279,49 @@ def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
             sx, sy, area = xs[sel].astype(object), ys[sel].astype(object), ts.area[sel]
         else:
             sx, sy, area = xs[sel], ys[sel], ts.area[sel].astype(np.int64)
-        owner, px, py, es = _spans(sx, sy, area, ts.bbox[sel])
-        af = area[owner].astype(np.float64)
+        owner, pix, es, a = _spans(sx, sy, area, ts.bbox[sel], rect)
+        af = a.astype(np.float64, copy=False)
         bary = np.empty((3, owner.shape[0]), dtype=_F32)
         for c, e in enumerate(es):
-            np.divide(e.astype(np.float64), af, out=bary[c], casting="same_kind")
-        parts.append((sel[owner], px.astype(np.int64), py.astype(np.int64), bary))
+            np.divide(e.astype(np.float64, copy=False), af, out=bary[c], casting="same_kind")
+        parts.append((sel[owner], pix, bary))
     if not parts:
-        e = np.zeros(0, np.int64)
-        return TriangleFragments(e, e, e, np.zeros((3, 0), _F32))
+        return TriangleFragments(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((3, 0), _F32))
     if len(parts) == 1:
         return TriangleFragments(*parts[0])
     owner = np.concatenate([p[0] for p in parts])
     order = np.argsort(owner, kind="stable")
-    return TriangleFragments(owner[order], *(np.concatenate([p[i] for p in parts])[order]
-                                             for i in (1, 2)),
-                             np.concatenate([p[3] for p in parts], axis=1)[:, order])
+    return TriangleFragments(owner[order], np.concatenate([p[1] for p in parts])[order],
+                             np.concatenate([p[2] for p in parts], axis=1)[:, order])
+
+
+def long_runs(owner: np.ndarray, minimum: int) -> list | None:
+    """Boundaries ``[0, …, n]`` of the runs of equal `owner` (fragments come in primitive
+    order), when the runs average at least `minimum` fragments — then per-primitive values
+    are cheaper broadcast run by run than gathered fragment by fragment — else None."""
+    n = owner.shape[0]
+    if n < minimum:
+        return None
+    cuts = np.flatnonzero(owner[1:] != owner[:-1]) + 1
+    if n < minimum * (cuts.size + 1):
+        return None
+    return [0, *cuts.tolist(), n]
+
+
+def interpolate_depth(bary: np.ndarray, z_k: list, owner: np.ndarray, minimum: int) -> np.ndarray:
+    """Contract §5 depth ``(l0·z0 + l1·z1) + l2·z2`` of every fragment (float32), with the
+    vertex depths `z_k` per triangle broadcast run by run when runs are long (`long_runs`)."""
+    runs = long_runs(owner, minimum)
+    with np.errstate(all="ignore"):
+        if runs is None:
+            z0, z1, z2 = (z[owner] for z in z_k)
+            return (bary[0] * z0 + bary[1] * z1) + bary[2] * z2
+        out = np.empty(owner.shape[0], dtype=_F32)
+        for a, b in zip(runs[:-1], runs[1:]):
+            p = int(owner[a])
+            z0, z1, z2 = (z[p:p + 1] for z in z_k)
+            np.add(bary[0, a:b] * z0 + bary[1, a:b] * z1, bary[2, a:b] * z2, out=out[a:b])
+        return out
 
 
 def triangle_depth_bias(xf, yf, zs, depth_bias: float, slope_bias: float) -> np.ndarray:
@@ -339,7 +383,7 @@ def _walk(a0, a1, b0, b1, lastpixel, lo, hi, mlo, mhi):
 
 
 def rasterize_lines(x0, y0, x1, y1, lastpixel: bool, rect: tuple) -> LineFragments:
-    """Contract §6 lines for endpoint arrays (int64 snapped)."""
+    """Contract §6 lines for endpoint arrays (int64 snapped), fragments in line order."""
     rx0, ry0, rx1, ry1 = rect
     parts = []
     big = np.maximum.reduce([np.abs(x0), np.abs(y0), np.abs(x1), np.abs(y1)]) >= _HUGE
@@ -363,7 +407,12 @@ def rasterize_lines(x0, y0, x1, y1, lastpixel: bool, rect: tuple) -> LineFragmen
     if not parts:
         e = np.zeros(0, np.int64)
         return LineFragments(e, e, e, np.zeros(0, _F32))
-    return LineFragments(*(np.concatenate([p[i] for p in parts]) for i in range(4)))
+    if len(parts) == 1:
+        return LineFragments(*parts[0])
+    owner = np.concatenate([p[0] for p in parts])
+    order = np.argsort(owner, kind="stable")          # in line order, as the merger expects
+    return LineFragments(owner[order], *(np.concatenate([p[i] for p in parts])[order]
+                                         for i in range(1, 4)))
 
 
 # ----------------------------------------------------------------------------- points

@@ -17,6 +17,8 @@ Depth is held as the format's stored codes (uint32, compared as integers, see
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..formats import (depth_to_uint, float_to_half_bits, float_to_unorm, format_info,
@@ -38,9 +40,16 @@ def float_to_unorm_fast(x: np.ndarray, bits: int) -> np.ndarray:
     """
     if bits > 24:
         return float_to_unorm(x, bits)
-    x = np.asarray(x, dtype=np.float32)
-    x = np.where(np.isnan(x), np.float32(0), np.minimum(np.maximum(x, np.float32(0)), np.float32(1)))
-    return np.floor(x.astype(np.float64) * float((1 << bits) - 1) + 0.5).astype(np.uint32)
+    x = np.fmin(np.fmax(np.asarray(x, dtype=np.float32), np.float32(0)), np.float32(1))  # NaN → 0
+    x64 = np.multiply(x, float((1 << bits) - 1), dtype=np.float64)
+    x64 += 0.5
+    return x64.astype(np.uint32)          # truncation is the floor: x64 ≥ 0.5
+
+
+@lru_cache(maxsize=None)
+def _unorm_table(bits: int) -> np.ndarray:
+    """`unorm_to_float` of every n-bit code: unpacking becomes one table lookup."""
+    return unorm_to_float(np.arange(1 << bits), bits)
 
 
 class ColourTarget:
@@ -65,6 +74,9 @@ class ColourTarget:
         self.fields = [(comp_of.get(ch.name) if ch.name != "x" else None, ch.shift // 64,
                         ch.shift % 64, ch.bits, ch.encoding, ch.name) for ch in info.channels]
         self.has_alpha = info.has_alpha
+        everything = np.zeros(self.nwords * 8, dtype=np.uint8)
+        everything[:self.bpp] = 0xFF
+        self._all_bits = everything.view("<u8")
 
     def write_mask_words(self, colorwrite: int) -> np.ndarray:
         """The bits a write with COLORWRITEENABLE `colorwrite` replaces (X bits included)."""
@@ -81,7 +93,9 @@ class ColourTarget:
             if comp is None:
                 continue
             raw = (words[:, word] >> _U64(shift)) & _U64((1 << bits) - 1)
-            if enc == "unorm":
+            if enc == "unorm" and bits <= 16:
+                out[:, comp] = _unorm_table(bits)[raw]
+            elif enc == "unorm":
                 out[:, comp] = unorm_to_float(raw, bits)
             elif bits == 16:
                 out[:, comp] = half_bits_to_float(raw)
@@ -105,8 +119,12 @@ class ColourTarget:
         return words
 
     def store(self, pix: np.ndarray, words: np.ndarray, mask: np.ndarray) -> None:
-        """Replace the `mask` bits of pixels `pix` (unique) by `words`."""
-        self.words[pix] = (self.words[pix] & ~mask) | (words & mask)
+        """Replace the `mask` bits of pixels `pix` (unique) by `words` (which `pack` made:
+        no bits beyond the pixel's bytes, so a mask of every pixel bit is a plain write)."""
+        if (mask == self._all_bits).all():
+            self.words[pix] = words
+        else:
+            self.words[pix] = (self.words[pix] & ~mask) | (words & mask)
         self.dirty = True
 
     def write_back(self) -> None:
@@ -115,6 +133,23 @@ class ColourTarget:
         x0, y0, x1, y1 = self.rect
         raw = self.words.view(np.uint8)[:, :self.bpp]
         self.mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp] = raw.reshape(self.h, self.w * self.bpp)
+
+
+def pixel_words(region: np.ndarray, bpp: int) -> np.ndarray | None:
+    """The ``(h, w)`` little-endian integer view of a region of 2- or 4-byte pixels (every
+    depth format but none wider), so depth and stencil fields are a shift and a mask of one
+    word — the same bits `formats.read_depth_stencil` / `write_depth_stencil` handle byte by
+    byte, several times faster.  None for other pixel sizes."""
+    if bpp not in (2, 4):
+        return None
+    return region.view("<u2" if bpp == 2 else "<u4")
+
+
+def merge_field(words: np.ndarray, shift: int, bits: int, values) -> np.ndarray:
+    """`words` (uint32) with field (shift, bits) replaced by `values`, other bits kept."""
+    mask = (1 << bits) - 1
+    keep = np.uint32(~(mask << shift) & 0xFFFFFFFF)
+    return (words & keep) | ((np.asarray(values).astype(np.uint32) & np.uint32(mask)) << np.uint32(shift))
 
 
 class DepthStencilTarget:
@@ -130,30 +165,57 @@ class DepthStencilTarget:
         self.has_depth = info.depth_bits > 0
         ch = info.channel("d")
         self._unorm_bits = ch.bits if ch is not None and ch.encoding == "raw" else 0
+        self._d = (ch.shift, ch.bits) if ch is not None else None
+        sc = info.channel("s")
+        self._s = (sc.shift, sc.bits) if sc is not None else None
         x0, y0, x1, y1 = rect
         self.w, self.h = x1 - x0, y1 - y0
-        depth, stencil = read_depth_stencil(mem.format, self._region(), self.w, self.h)
-        self.depth = depth.reshape(-1).copy()
-        self.stencil = stencil.reshape(-1).copy()
+        words = pixel_words(self._region(), self.bpp)
+        if words is None:
+            depth, stencil = read_depth_stencil(mem.format, self._region(), self.w, self.h)
+            self.depth = depth.reshape(-1).copy()
+            self.stencil = stencil.reshape(-1).copy()
+        else:
+            words = words.reshape(-1).astype(np.uint32)
+            self.depth = self._field(words, self._d, np.uint32)
+            self.stencil = self._field(words, self._s, np.uint8)
         self.depth_dirty = False
         self.stencil_dirty = False
+
+    @staticmethod
+    def _field(words: np.ndarray, field, dtype) -> np.ndarray:
+        if field is None:
+            return np.zeros(words.shape[0], dtype=dtype)
+        shift, bits = field
+        return ((words >> np.uint32(shift)) & np.uint32((1 << bits) - 1)).astype(dtype)
 
     def _region(self) -> np.ndarray:
         x0, y0, x1, y1 = self.rect
         return self.mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp]
 
     def quantize(self, z: np.ndarray) -> np.ndarray:
-        """Stored codes of float32 depths in [0, 1] (contract §8.2, exact for every format:
-        the float64 shortcut up to 24 bits, the formats package's integer rule for D32)."""
+        """Stored codes of float32 depths, `sat`-ed first (contract §8.2), exact for every
+        format: the float64 shortcut up to 24 bits, the formats package's rule for D32."""
         if 0 < self._unorm_bits <= 24:
             return float_to_unorm_fast(z, self._unorm_bits)
         return depth_to_uint(self.format, z).astype(np.uint32)
 
     def write_back(self) -> None:
-        if not (self.depth_dirty or self.stencil_dirty):
+        depth = self.depth_dirty and self.has_depth
+        stencil = self.stencil_dirty and self.stencil_bits
+        if not (depth or stencil):
             return
-        write_depth_stencil(
-            self.format, self._region(), self.w, self.h,
-            depth_stored=self.depth.reshape(self.h, self.w) if self.depth_dirty and self.has_depth else None,
-            stencil=self.stencil.reshape(self.h, self.w) if self.stencil_dirty and self.stencil_bits else None,
-            stencil_write_mask=0xFF)
+        words = pixel_words(self._region(), self.bpp)
+        if words is None:
+            write_depth_stencil(
+                self.format, self._region(), self.w, self.h,
+                depth_stored=self.depth.reshape(self.h, self.w) if depth else None,
+                stencil=self.stencil.reshape(self.h, self.w) if stencil else None,
+                stencil_write_mask=0xFF)
+            return
+        new = words.astype(np.uint32)
+        if depth:
+            new = merge_field(new, *self._d, self.depth.reshape(self.h, self.w))
+        if stencil:
+            new = merge_field(new, *self._s, self.stencil.reshape(self.h, self.w))
+        words[...] = new

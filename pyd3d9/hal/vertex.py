@@ -51,10 +51,12 @@ def saturate(x: np.ndarray) -> np.ndarray:
     return np.where(np.isnan(x), _F0, np.minimum(np.maximum(x, _F0), _F1))
 
 
-def _colour(attrs: dict, key: tuple, default: tuple, n: int) -> np.ndarray:
-    if key in attrs:
-        return attrs[key]
-    return np.tile(np.array(default, dtype=np.float32), (n, 1))
+def _colour(attrs: dict, unit_range: frozenset, key: tuple, default: tuple) -> np.ndarray:
+    """The saturated colour `key`: the default (already in range) when not declared, the
+    decoded values as they are when their type cannot leave [0, 1], else `saturate`d."""
+    if key not in attrs:
+        return np.array(default, dtype=np.float32)
+    return attrs[key] if key in unit_range else saturate(attrs[key])
 
 
 def _point_size(snapshot: st.StateSnapshot, attrs: dict, eye: np.ndarray | None, n: int,
@@ -75,7 +77,7 @@ def _point_size(snapshot: st.StateSnapshot, attrs: dict, eye: np.ndarray | None,
 
 
 def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransformed: bool,
-                     max_point_size: float) -> np.ndarray:
+                     max_point_size: float, unit_range: frozenset = frozenset()) -> np.ndarray:
     """The vertex table: clip position (or screen x, y, z, rhw), diffuse, specular, size."""
     out = np.zeros((n, VERTEX_COLUMNS), dtype=np.float32)
     with np.errstate(all="ignore"):
@@ -87,7 +89,7 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
             p[:, 3] = _F1                         # the position's w is ignored (spec §12.7)
             eye = row_times_matrix(row_times_matrix(p, snapshot.world[0]), snapshot.view)
             out[:, 0:4] = row_times_matrix(eye, snapshot.projection)
-        out[:, DIFFUSE] = saturate(_colour(attrs, (10, 0), (1.0, 1.0, 1.0, 1.0), n))
-        out[:, SPECULAR] = saturate(_colour(attrs, (10, 1), (0.0, 0.0, 0.0, 1.0), n))
+        out[:, DIFFUSE] = _colour(attrs, unit_range, (10, 0), (1.0, 1.0, 1.0, 1.0))
+        out[:, SPECULAR] = _colour(attrs, unit_range, (10, 1), (0.0, 0.0, 0.0, 1.0))
         out[:, PSIZE] = _point_size(snapshot, attrs, eye, n, max_point_size)
     return out

@@ -330,3 +330,17 @@ def test_every_blend_factor_pair(sb, db):
     out = [s[i] * fs[i] + d[i] * fd[i] for i in range(4)]
     q = [min(255, max(0, _b(x))) for x in out]
     assert pixels32(rt)[0, 0] == argb(q[3], q[0], q[1], q[2])
+
+
+def test_unorm_fast_equals_formats_rule():
+    """The float64 UNORM shortcut (colour packing, depth up to 24 bits) equals the formats
+    package's exact rule for every width, NaN, signed zero, infinities and ties included."""
+    from pyd3d9.formats import float_to_unorm
+    from pyd3d9.hal.target import float_to_unorm_fast
+    rng = np.random.default_rng(11)
+    x = np.concatenate([rng.random(20000).astype(np.float32),
+                        rng.integers(0, 2 ** 32, 20000, dtype=np.uint64).astype(np.uint32).view(np.float32),
+                        np.array([np.nan, -0.0, 0.0, 1.0, -1.0, np.inf, -np.inf, 2.0, 0.5,
+                                  0.5 + 2.0 ** -24, 1 / 510, 3 / 510], dtype=np.float32)])
+    for bits in range(1, 25):
+        assert (float_to_unorm_fast(x, bits) == float_to_unorm(x, bits)).all(), bits

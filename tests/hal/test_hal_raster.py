@@ -262,20 +262,31 @@ def _oracle_coverage(x, y, rect):
     return out
 
 
-def test_span_rasterizer_equals_pixel_by_pixel_oracle():
+def _fragments_by_triangle(fr, ts, rect):
+    """{triangle: {(px, py): barycentrics}} of rasterizer output (pixels numbered in rect)."""
+    width = rect[2] - rect[0]
+    got = {}
+    for t, p, b in zip(fr.owner, fr.pix, fr.bary.T):
+        xy = (int(p) % width + rect[0], int(p) // width + rect[1])
+        got.setdefault(int(ts.keep[t]), {})[xy] = tuple(float(v) for v in b)
+    return got
+
+
+@pytest.mark.parametrize("scale, rect", [(1, (0, 0, 12, 10)), (12, (3, 2, 15, 12))])
+def test_span_rasterizer_equals_pixel_by_pixel_oracle(scale, rect):
+    """scale 1: small triangles (int32 rows); scale 12: triangles up to ~190 pixels across,
+    clamped to an offset rect (int64 rows)."""
     from pyd3d9.hal.raster import rasterize_triangles, setup_triangles
     rng = np.random.default_rng(2)
-    rect = (0, 0, 12, 10)
     # coordinates on a quarter-pixel grid, so many samples fall exactly on edges and vertices
-    xf = rng.integers(-2 * 4, 14 * 4, (300, 3)) * 64
-    yf = rng.integers(-2 * 4, 12 * 4, (300, 3)) * 64
+    xf = (rng.integers(-2 * 4, 14 * 4, (300, 3)) * scale + rect[0] * 4) * 64
+    yf = (rng.integers(-2 * 4, 12 * 4, (300, 3)) * scale + rect[1] * 4) * 64
     xf[:40, 1] = xf[:40, 0]                             # vertical edges
     yf[40:80, 2] = yf[40:80, 1]                         # horizontal edges
     ts, huge = setup_triangles(xf, yf, np.ones((300, 3), bool), 1, rect)
-    fr = rasterize_triangles(xf, yf, ts, huge)
-    got = {}
-    for t, px, py, b in zip(fr.owner, fr.x, fr.y, fr.bary.T):
-        got.setdefault(int(ts.keep[t]), {})[(int(px), int(py))] = tuple(float(v) for v in b)
+    fr = rasterize_triangles(xf, yf, ts, huge, rect)
+    assert (np.diff(fr.owner) >= 0).all()
+    got = _fragments_by_triangle(fr, ts, rect)
     for t in range(300):
         assert got.get(t, {}) == _oracle_coverage([int(v) for v in xf[t]], [int(v) for v in yf[t]], rect), t
 
@@ -290,10 +301,8 @@ def test_huge_triangles_use_exact_integers():
     yf[:, 2] = rng.integers(-2 ** 31, 2 ** 31, 60)
     ts, huge = setup_triangles(xf, yf, np.ones((60, 3), bool), 1, rect)
     assert huge.all() and len(ts.keep) > 10
-    fr = rasterize_triangles(xf, yf, ts, huge)
-    got = {}
-    for t, px, py, b in zip(fr.owner, fr.x, fr.y, fr.bary.T):
-        got.setdefault(int(ts.keep[t]), {})[(int(px), int(py))] = tuple(float(v) for v in b)
+    fr = rasterize_triangles(xf, yf, ts, huge, rect)
+    got = _fragments_by_triangle(fr, ts, rect)
     for t in range(60):
         assert got.get(t, {}) == _oracle_coverage([int(v) for v in xf[t]], [int(v) for v in yf[t]], rect), t
 
