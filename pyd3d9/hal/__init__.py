@@ -7,7 +7,8 @@ on whole draws at once instead of one vertex or pixel at a time:
   vertex           FFP transform (no lighting) into one float32 vertex table
   clip             trivial accept/reject for all primitives, Sutherland–Hodgman for crossers
   raster           viewport + 16.8 snap, setup and culling, coverage as exact integer
-                   spans per row (edge functions, top-left rule), lines and points
+                   spans per row (edge functions, top-left rule; int32 for small
+                   triangles), early depth rejection, lines and points
   pixel            lazy shading: colours only for fragments that can still show
   output_merger    fragments merged layer by layer (layers by primitive, or by pixel
                    rank after a radix sort), with prefix-scan and last-writer shortcuts

@@ -4,7 +4,9 @@
 rasterization → depth → output merger for a whole draw, every stage vectorized over the
 draw's vertices, primitives or fragments.  What the key switches off is never called (no
 clipper for pretransformed input, no bias, no w, no stencil, no blender, no shading of
-hidden fragments).
+hidden fragments).  A draw runs in cache-sized batches of consecutive primitives; big
+depth-tested triangles first drop the samples that already fail a monotone depth test
+(`raster.early_depth_cull`), so hidden layers are not even interpolated.
 
 Decisions (reported to the lead):
   - The allowed rect also includes the depth-stencil surface when only the stencil test is
@@ -14,6 +16,8 @@ Decisions (reported to the lead):
     triangle's winding for its edges and points too.
   - Wireframe of a clipped triangle draws the edges of each fan piece.
   - Depth of lines and points is `sat`-ed like triangle depth.
+  - A sliver whose solid fill covers no sample still draws its wireframe edges and its
+    point-fill vertices (contract §9).
 """
 
 from __future__ import annotations
@@ -29,9 +33,9 @@ from .keys import (DEPTHBIAS, LINES, POINTS, SCISSORTESTENABLE, SLOPESCALEDEPTHB
                    PipelineKey)
 from .output_merger import OutputMerger, merge_values
 from .pixel import RUN_SHADING_MIN, ShadingSource, shade
-from .raster import (interpolate_depth, max_columns, min_columns, rasterize_lines,
-                     rasterize_points, rasterize_triangles, setup_triangles, to_screen,
-                     triangle_depth_bias)
+from .raster import (early_depth_cull, interpolate_depth, max_columns, min_columns,
+                     rasterize_lines, rasterize_points, rasterize_triangles, setup_triangles,
+                     to_screen, triangle_depth_bias)
 from .target import ColourTarget, DepthStencilTarget
 from .vertex import COLOURS, PSIZE, process_vertices
 
@@ -79,6 +83,47 @@ def allowed_rect(packet: DrawPacket, key: PipelineKey):
     return rect
 
 
+#: Mean clamped bbox (pixels) from which triangles are depth-culled before interpolation:
+#: big triangles drawn over each other (depth complexity) lose most samples to the test,
+#: while for small ones the extra test costs about what it saves (measured on the bench).
+EARLY_CULL_MIN_AREA = 1024
+
+
+def _big_triangles(bbox: np.ndarray) -> bool:
+    """Whether the triangles' clamped bboxes average at least `EARLY_CULL_MIN_AREA` pixels."""
+    if bbox.shape[0] == 0:
+        return False
+    area = (bbox[:, 2] - bbox[:, 0] + 1) * (bbox[:, 3] - bbox[:, 1] + 1)
+    return float(area.mean()) >= EARLY_CULL_MIN_AREA
+
+
+def touched_rect(res: ClipResult, scr, rect: tuple, points: bool):
+    """`rect` cut to the pixels the draw's primitives can reach, or None if none.
+
+    The working arrays (and their copy-out and write-back) then cover what a draw can touch,
+    not the whole target: a small draw on a big target costs what it draws.  Samples of a
+    triangle lie inside its vertices' box; a line's rounded minor coordinate can leave it by
+    less than a pixel, a point by its half size — hence the margins.  Only vertices that
+    can be drawn at all (finite, within range) count.
+    """
+    rows = res.prims.reshape(-1)
+    ok = scr.valid[rows]
+    if not ok.any():
+        return None
+    rows = rows[ok]
+    xf, yf = scr.xf[rows], scr.yf[rows]
+    margin = 1
+    if points:
+        with np.errstate(invalid="ignore"):
+            size = res.table[rows, PSIZE]
+            size = size[np.isfinite(size)]
+        margin += int(np.ceil(float(np.abs(size).max(initial=0.0)) / 2.0)) + 1
+    box = (int(xf.min()) // 256 - margin, int(yf.min()) // 256 - margin,
+           int(xf.max()) // 256 + 1 + margin, int(yf.max()) // 256 + 1 + margin)
+    out = _intersect(rect, box)
+    return out if out[0] < out[2] and out[1] < out[3] else None
+
+
 def _pixel_index(x: np.ndarray, y: np.ndarray, rect: tuple) -> np.ndarray:
     """Row-major index of pixels (x, y) inside `rect` (the working arrays' numbering)."""
     return (y - rect[1]) * (rect[2] - rect[0]) + (x - rect[0])
@@ -117,7 +162,7 @@ class Pipeline:
         return res, flat
 
     # -- rasterization per primitive class ---------------------------------------------
-    def _triangles(self, packet, res, scr, flat, rect):
+    def _triangles(self, packet, res, scr, flat, rect, ds):
         key = self.key
         rows = res.prims
         ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect,
@@ -134,7 +179,10 @@ class Pipeline:
             bias = triangle_depth_bias(scr.xf[rows], scr.yf[rows], zs, st.rsf(DEPTHBIAS),
                                        st.rsf(SLOPESCALEDEPTHBIAS))
         if key.fill == 3:
-            fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect)
+            cull = None
+            if key.depth == "z" and key.stencil is None and _big_triangles(ts.bbox):
+                cull = early_depth_cull(zs, bias, key.zfunc, ds.quantize, ds.depth)
+            fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect, cull)
             owner, l = fr.owner, fr.bary
             src = ShadingSource(owner, l, res.table, rows, scr.rhw[rows], flat_tri)
             z = None
@@ -232,14 +280,14 @@ class Pipeline:
         for a, b in zip(edges[:-1], edges[1:]):
             yield ClipResult(res.table, prims[a:b], res.prim_id[a:b])
 
-    def _fragments(self, packet, res, scr, flat, rect):
+    def _fragments(self, packet, res, scr, flat, rect, ds):
         key = self.key
         if key.primitive == POINTS:
             return self._point_fragments(res.prims, scr, res.table, None, rect) + (None,)
         if key.primitive == LINES:
             fl = flat[res.prim_id] if flat is not None else None
             return self._line_fragments(res.prims, scr, res.table, fl, rect) + (None,)
-        return self._triangles(packet, res, scr, flat, rect)
+        return self._triangles(packet, res, scr, flat, rect, ds)
 
     # -- the draw ---------------------------------------------------------------------
     def draw(self, packet: DrawPacket) -> int:
@@ -250,6 +298,9 @@ class Pipeline:
         st = packet.state
         res, flat = self._geometry(packet)
         scr = to_screen(res.table, st.viewport, packet.pretransformed)
+        rect = touched_rect(res, scr, rect, key.primitive == POINTS or key.fill == 1)
+        if rect is None:
+            return 0
         rt_mem = packet.render_targets[0]
         ds = DepthStencilTarget(packet.depth_stencil, rect) if (key.depth or key.stencil) else None
         colour = ColourTarget(rt_mem, rect) if (rt_mem is not None and key.colour_write) else None
@@ -257,7 +308,7 @@ class Pipeline:
         zfar = w_buffer_far(st.projection) if key.depth == "w" else None
         count = 0
         for batch in self._batches(res, scr, rect):
-            pix, owner, z, w, src, ccw = self._fragments(packet, batch, scr, flat, rect)
+            pix, owner, z, w, src, ccw = self._fragments(packet, batch, scr, flat, rect, ds)
             zq = None
             with np.errstate(all="ignore"):
                 if key.depth == "z":               # quantize saturates (NaN → 0, clamp)

@@ -211,7 +211,7 @@ def _triangle_parameters(sx, sy, area, bbox):
     return params
 
 
-def _spans(sx, sy, area, bbox, rect):
+def _spans(sx, sy, area, bbox, rect, cull=None):
     """Covered samples of triangles as exact per-row spans.
 
     Every (triangle, row) of the clamped bbox gets, per edge, the value ``c0`` at the row's
@@ -224,8 +224,9 @@ def _spans(sx, sy, area, bbox, rect):
     int32 when every edge value fits, else int64 (or Python integers for huge triangles).
 
     Samples are numbered f = 0, 1, … in order; a row's samples are consecutive, so every
-    per-sample value is affine in f with per-row coefficients (``i = shift + f``) and is
-    one `np.repeat` of those plus a multiply-add — no gathers, few passes.
+    per-sample value is affine in f with per-row coefficients (``i = shift + f``): one
+    sequential gather of those plus a multiply-add.  `cull(pix, triangle)`, when given,
+    drops samples (see `rasterize_triangles`) before their edge values are computed.
     Returns owner, pix (index into `rect`, row-major), the unoriented edge values
     e0, e1, e2 and the area A of every sample.
     """
@@ -248,27 +249,33 @@ def _spans(sx, sy, area, bbox, rect):
     wide = object if params.dtype == object else np.int64
     shift = lo.astype(wide) - first                   # sample f of a row is at i = shift + f
     f = np.arange(int(count.sum()), dtype=np.int64)
-
-    def rep(v):
-        return np.repeat(v, count)
+    frow = np.repeat(np.arange(tri.shape[0], dtype=np.int64), count)
     width = rect[2] - rect[0]
     row_base = ((per_row[_PY0] + j).astype(np.int64) - rect[1]) * width \
         + (per_row[_PX0].astype(np.int64) - rect[0])
-    pix = rep(row_base + shift.astype(np.int64)) + f
+    pix = (row_base + shift.astype(np.int64))[frow] + f
+    if cull is not None:
+        alive = np.flatnonzero(cull(pix, tri[frow]))
+        if alive.shape[0] < pix.shape[0]:
+            frow, f, pix = frow[alive], f[alive], pix[alive]
     es = []
     for k in range(2):
         de = per_row[_DE + k].astype(wide)
-        es.append(rep(starts[k] + de * shift) + rep(de) * f)
-    a = rep(area[tri])
+        es.append((starts[k] + de * shift)[frow] + de[frow] * f)
+    a = area[tri][frow]
     es.append(a - es[0] - es[1])                    # e0 + e1 + e2 = A exactly
-    return rep(tri), pix, es, a
+    return tri[frow], pix, es, a
 
 
 def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
-                        huge: np.ndarray, rect: tuple) -> TriangleFragments:
+                        huge: np.ndarray, rect: tuple, cull=None) -> TriangleFragments:
     """All covered samples of the set-up triangles (vertex coordinates ``(T, 3)``), in
     triangle order (the output merger relies on fragments coming in sequence order);
-    pixels are numbered row-major within `rect`."""
+    pixels are numbered row-major within `rect`.
+
+    `cull(pix, triangle)` (index arrays, triangle into the setup) may return a mask of the
+    samples that can still change anything; the others are left out before barycentrics
+    are computed — early depth rejection, see `early_depth_cull`."""
     xs, ys = xf[ts.keep], yf[ts.keep]
     parts = []
     for flag in (False, True):
@@ -279,7 +286,10 @@ def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
             sx, sy, area = xs[sel].astype(object), ys[sel].astype(object), ts.area[sel]
         else:
             sx, sy, area = xs[sel], ys[sel], ts.area[sel].astype(np.int64)
-        owner, pix, es, a = _spans(sx, sy, area, ts.bbox[sel], rect)
+        part_cull = None
+        if cull is not None:
+            part_cull = (lambda pix, t, sel=sel: cull(pix, sel[t]))
+        owner, pix, es, a = _spans(sx, sy, area, ts.bbox[sel], rect, part_cull)
         af = a.astype(np.float64, copy=False)
         bary = np.empty((3, owner.shape[0]), dtype=_F32)
         for c, e in enumerate(es):
@@ -322,6 +332,47 @@ def interpolate_depth(bary: np.ndarray, z_k: list, owner: np.ndarray, minimum: i
             z0, z1, z2 = (z[p:p + 1] for z in z_k)
             np.add(bary[0, a:b] * z0 + bary[1, a:b] * z1, bary[2, a:b] * z2, out=out[a:b])
         return out
+
+
+def early_depth_cull(zs: np.ndarray, bias: np.ndarray | None, zfunc: int, quantize,
+                     stored: np.ndarray):
+    """A `rasterize_triangles` cull for a monotone depth test without stencil, or None.
+
+    With ZFUNC LESS/LESSEQUAL (GREATER/GREATEREQUAL) the stored depth can only fall (rise)
+    while a draw runs, and a fragment failing the test without stencil changes nothing — no
+    write, no count.  A sample whose *lowest possible* code already fails against the depth
+    stored now therefore fails when its turn comes, and need not be interpolated at all.
+    The bound per triangle: the interpolated ``(l0·z0 + l1·z1) + l2·z2`` uses weights in
+    [0, 1] summing to 1 within 3 float32 ulps, so it lies within ``[min zi, max zi]``
+    widened by a few ulps of ``max |zi|`` (2⁻²⁰ relative, 2⁻¹²⁶ absolute here, far more
+    than needed); the bias addition likewise; `quantize` (which saturates) is monotone.
+    Non-finite vertex depths give no bound (nothing is culled for that triangle).
+    """
+    if zfunc not in (2, 4, 5, 7):
+        return None
+    z = zs.astype(np.float64)
+    lo, hi = z.min(axis=1), z.max(axis=1)
+    slack = np.abs(z).max(axis=1) * 2.0 ** -20 + 2.0 ** -126
+    lo, hi = lo - slack, hi + slack
+    if bias is not None:
+        b = bias.astype(np.float64)
+        lo = lo + b - (np.abs(lo) + np.abs(b)) * 2.0 ** -20 - 2.0 ** -126
+        hi = hi + b + (np.abs(hi) + np.abs(b)) * 2.0 ** -20 + 2.0 ** -126
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(lo) & np.isfinite(hi)
+    if zfunc in (2, 4):
+        bound = np.where(ok, lo, -1.0).astype(_F32)
+        bound = np.where(bound > np.where(ok, lo, -1.0), np.nextafter(bound, _F32(-np.inf)), bound)
+        code = quantize(bound)
+        if zfunc == 2:
+            return lambda pix, tri: code[tri] < stored[pix]        # LESS can still pass
+        return lambda pix, tri: code[tri] <= stored[pix]
+    bound = np.where(ok, hi, 2.0).astype(_F32)
+    bound = np.where(bound < np.where(ok, hi, 2.0), np.nextafter(bound, _F32(np.inf)), bound)
+    code = quantize(bound)
+    if zfunc == 5:
+        return lambda pix, tri: code[tri] > stored[pix]            # GREATER can still pass
+    return lambda pix, tri: code[tri] >= stored[pix]
 
 
 def triangle_depth_bias(xf, yf, zs, depth_bias: float, slope_bias: float) -> np.ndarray:

@@ -98,3 +98,63 @@ def test_run_shading_agrees_with_gathered_shading(monkeypatch, rs):
                                     elements=TL_SPEC))
         out.append((n, rt.bits.tobytes(), ds.bits.tobytes()))
     assert out[0][0] > 0 and out[0] == out[1]
+
+
+@pytest.mark.parametrize("fmt", [80, 75, 71, 82, 83])
+@pytest.mark.parametrize("rs", [{23: 2}, {23: 4}, {23: 5}, {23: 7}, {23: 2, 14: 0},
+                                {23: 4, 195: -0.02, 175: 1.5}, {23: 2, 15: 1, 24: 0x80, 25: 5}])
+def test_early_depth_cull_changes_nothing(monkeypatch, fmt, rs):
+    """Big overlapping triangles (depth beyond [0, 1], NaN and infinities included) draw the
+    same bits and counts with the early depth cull as without it, and it does cull."""
+    import pyd3d9.hal.pipeline as pipeline
+    import pyd3d9.hal.raster as raster
+    rng = np.random.default_rng(fmt + len(rs))
+    zs = list(rng.uniform(-0.2, 1.2, 30)) + [float("nan"), float("inf"), float("-inf")]
+    verts = []
+    for _ in range(40):                     # each triangle near one depth, as quads would be
+        z = float(zs[int(rng.integers(0, len(zs)))])
+        verts += [(float(rng.uniform(-30, 2 * W + 30)), float(rng.uniform(-30, 2 * H + 30)),
+                   z + float(rng.uniform(-0.05, 0.05)), 1.0,
+                   argb(*(int(v) for v in rng.integers(0, 256, 4)))) for _ in range(3)]
+    culled = []
+    real = raster.early_depth_cull
+
+    def recording(*args):
+        test = real(*args)
+        if test is None:
+            return None
+        return lambda pix, tri: culled.append(int((~test(pix, tri)).sum())) or test(pix, tri)
+    out = []
+    for minimum in (0, 1 << 40):
+        monkeypatch.setattr(pipeline, "EARLY_CULL_MIN_AREA", minimum)
+        monkeypatch.setattr(pipeline, "early_depth_cull", recording)
+        rt, ds = surface(21, 2 * W, 2 * H), surface(fmt, 2 * W, 2 * H)
+        dev = HalDevice()
+        dev.clear([(0, 0, 2 * W, 2 * H)], 7, 0, 0.8, 0, (rt, None, None, None), ds)
+        counts = [dev.draw(packet(4, 10, state(2 * W, 2 * H, rs), rt, ds, verts=verts[k:k + 30]))
+                  for k in range(0, len(verts), 30)]
+        out.append((counts, rt.bits.tobytes(), ds.bits.tobytes()))
+    assert sum(culled) > 0 and sum(out[0][0]) > 0
+    assert out[0] == out[1]
+
+
+@pytest.mark.parametrize("prim, count, rs", [(4, 3, {}), (4, 3, {8: 2}), (4, 3, {8: 1, 154: 7.0}),
+                                             (2, 6, {}), (3, 8, {16: 0}), (1, 12, {154: 9.0})])
+def test_touched_rect_changes_nothing(monkeypatch, prim, count, rs):
+    """Working arrays cut to the draw's reach give the same bits and counts as the whole
+    allowed rect — lines rounding beyond their endpoints' box and big points included."""
+    import pyd3d9.hal.pipeline as pipeline
+    rng = np.random.default_rng(prim * 10 + count)
+    verts = [(float(rng.integers(8, 16)) + 0.7, float(rng.integers(8, 16)) + 0.7,
+              float(rng.uniform(0.1, 0.9)), 1.0, argb(*(int(v) for v in rng.integers(0, 256, 4))))
+             for _ in range(24)]
+    out = []
+    for cut in (True, False):
+        if not cut:
+            monkeypatch.setattr(pipeline, "touched_rect", lambda res, scr, rect, points: rect)
+        rt, ds = surface(21, 2 * W, 2 * H), surface(75, 2 * W, 2 * H)
+        dev = HalDevice()
+        dev.clear([(0, 0, 2 * W, 2 * H)], 7, 0xFF203040, 0.8, 0, (rt, None, None, None), ds)
+        n = dev.draw(packet(prim, count, state(2 * W, 2 * H, {22: 1, **rs}), rt, ds, verts=verts))
+        out.append((n, rt.bits.tobytes(), ds.bits.tobytes()))
+    assert out[0][0] > 0 and out[0] == out[1]
