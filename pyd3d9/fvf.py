@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from .backend import DECLTYPE_SIZE, VertexElement
 from .errors import InvalidCallError
+from .structs import as_index
 
 __all__ = ["validate_fvf", "fvf_vertex_size", "declaration_from_fvf"]
 
@@ -53,9 +54,10 @@ _TEXCOORD_FLOATS = {0: 2, 1: 3, 2: 4, 3: 1}
 
 def validate_fvf(fvf) -> int:
     """`fvf` as an int if it is a valid FVF code; INVALIDCALL naming the broken rule otherwise."""
-    if isinstance(fvf, bool) or not hasattr(fvf, "__index__"):
+    index = as_index(fvf)
+    if index is None:
         raise InvalidCallError(f"FVF must be an integer D3DFVF code, got {fvf!r}")
-    fvf = fvf.__index__()
+    fvf = index
     if not 0 <= fvf <= 0xFFFFFFFF:
         raise InvalidCallError(f"FVF 0x{fvf:X} is not a 32-bit value")
     if fvf & ~_DEFINED:

@@ -564,6 +564,26 @@ def _components(x, attrs: tuple[str, ...], name: str, what: str) -> list[float]:
     return a.tolist()
 
 
+def as_index(x) -> int | None:
+    """``x`` as a Python int if it is an integer (int, numpy integer, 0-d integer array), else
+    None.  bool is not an integer here, and neither is a numpy array of several values: it has
+    ``__index__`` but raises TypeError from it, which callers must not let escape."""
+    if isinstance(x, (bool, np.bool_)) or not hasattr(x, "__index__"):
+        return None
+    try:
+        return x.__index__()
+    except TypeError:
+        return None
+
+
+def as_long(x) -> int | None:
+    """``x`` as a Python int if it is an integer that fits a C LONG (the type of RECT and
+    D3DRECT sides), else None.  Floats are not LONGs: truncating 1.5 or failing on inf deep
+    inside a call would hide the caller's mistake."""
+    v = as_index(x)
+    return v if v is not None and -(1 << 31) <= v < (1 << 31) else None
+
+
 def as_color_value(x, name: str = "color") -> D3DCOLORVALUE:
     """A fresh D3DCOLORVALUE from one, from anything with r, g, b, a (D3DXCOLOR), or 4 numbers."""
     return D3DCOLORVALUE(*_components(x, ("r", "g", "b", "a"), name, "D3DCOLORVALUE"))

@@ -33,6 +33,16 @@ def f32(values) -> np.ndarray:
         return np.asarray(values, dtype=np.float64).astype(np.float32)
 
 
+def float_array(values, name: str) -> np.ndarray:
+    """:func:`f32` of caller data: strings, objects and ragged sequences are InvalidCallError
+    naming ``name`` instead of numpy's ValueError/TypeError."""
+    try:
+        return f32(values)
+    except (TypeError, ValueError) as exc:
+        raise InvalidCallError(f"{name} must be numbers (FLOATs), got {type(values).__name__} "
+                               f"({exc})") from None
+
+
 def is_number(value) -> bool:
     """A real number (Python or numpy), not a bool."""
     return isinstance(value, (Real, np.number)) and not isinstance(value, (bool, np.bool_))
@@ -83,7 +93,7 @@ def matrix(obj, name: str) -> np.ndarray:
 def rows(obj, k: int, name: str) -> np.ndarray:
     """An array of vectors (N, k) as float64: a numpy array, or a sequence of vectors."""
     if isinstance(obj, np.ndarray) and obj.dtype != object:
-        arr = f32(obj)
+        arr = float_array(obj, name)
     else:
         try:
             items = list(obj)
@@ -93,7 +103,7 @@ def rows(obj, k: int, name: str) -> np.ndarray:
             return np.zeros((0, k))
         if not isinstance(items[0], (Real, np.number)):
             return np.stack([floats(it, k, f"{name}[{i}]") for i, it in enumerate(items)])
-        arr = f32(items)
+        arr = float_array(items, name)
     if arr.ndim == 1 and arr.size % k == 0:
         arr = arr.reshape(-1, k)
     if arr.ndim != 2 or arr.shape[1] != k:
@@ -125,7 +135,7 @@ def strided(buf, stride: int, n: int, k: int, name: str) -> np.ndarray:
     elif isinstance(buf, np.ndarray) and buf.dtype == np.uint8:
         raw = np.ascontiguousarray(buf).reshape(-1)
     elif isinstance(buf, np.ndarray):
-        raw = np.ascontiguousarray(f32(buf)).reshape(-1).view(np.uint8)
+        raw = np.ascontiguousarray(float_array(buf, name)).reshape(-1).view(np.uint8)
     else:
         raw = np.ascontiguousarray(f32(rows(buf, k, name))).reshape(-1).view(np.uint8)
     _check_size(raw.size, stride, n, k, name)

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._args import scalar
+
 __all__ = ["D3DX_PI", "D3DX_1BYPI", "D3DXToRadian", "D3DXToDegree",
            "D3DX_16F_DIG", "D3DX_16F_EPSILON", "D3DX_16F_MANT_DIG", "D3DX_16F_MAX",
            "D3DX_16F_MAX_10_EXP", "D3DX_16F_MAX_EXP", "D3DX_16F_MIN", "D3DX_16F_MIN_10_EXP",
@@ -20,12 +22,12 @@ D3DX_1BYPI = float(np.float32(0.318309886))
 
 def D3DXToRadian(degree) -> float:
     """degree·(D3DX_PI/180), the C macro."""
-    return float(np.float32(degree) * np.float32(D3DX_PI / 180.0))
+    return float(np.float32(scalar(degree, "degree")) * np.float32(D3DX_PI / 180.0))
 
 
 def D3DXToDegree(radian) -> float:
     """radian·(180/D3DX_PI), the C macro."""
-    return float(np.float32(radian) * np.float32(180.0 / D3DX_PI))
+    return float(np.float32(scalar(radian, "radian")) * np.float32(180.0 / D3DX_PI))
 
 
 # The D3DXFLOAT16 limits as the header states them (IEEE binary16 figures; the D3DX

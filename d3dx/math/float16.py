@@ -15,7 +15,7 @@ import numpy as np
 
 from pyd3d9.errors import InvalidCallError
 
-from ._args import count, f32, floats, is_null, is_number
+from ._args import count, float_array, floats, is_null, is_number
 from ._half import float_to_half_bits, half_bits_to_float
 
 __all__ = ["D3DXFLOAT16", "D3DXVECTOR2_16F", "D3DXVECTOR3_16F", "D3DXVECTOR4_16F",
@@ -163,7 +163,10 @@ class D3DXVECTOR4_16F(_HalfVector):
 def _half_bits(pIn) -> np.ndarray:
     """A pointer to D3DXFLOAT16s: uint16 array/bytes of the bit patterns, or D3DXFLOAT16s."""
     if isinstance(pIn, (bytes, bytearray, memoryview)):
-        return np.frombuffer(pIn, dtype="<u2")
+        raw = np.frombuffer(pIn, dtype=np.uint8)
+        if raw.size % 2:
+            raise InvalidCallError(f"pIn holds {raw.size} bytes; D3DXFLOAT16s take 2 each")
+        return raw.view("<u2")
     if isinstance(pIn, np.ndarray) and pIn.dtype == np.uint16:
         return pIn.reshape(-1)
     if isinstance(pIn, _HalfVector):
@@ -185,7 +188,7 @@ def D3DXFloat32To16Array(pIn, n=None) -> np.ndarray | None:
     """``D3DXFloat32To16Array(pOut, pIn, n)`` → the uint16 bit patterns of the first n floats."""
     if is_null(pIn):
         return None
-    values = f32(pIn).reshape(-1)
+    values = float_array(pIn, "pIn").reshape(-1)
     return float_to_half_bits(values[:count(n, values.size, "n")])
 
 

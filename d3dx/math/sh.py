@@ -27,7 +27,7 @@ from numpy.polynomial import Legendre, Polynomial
 
 from pyd3d9.errors import InvalidCallError
 
-from ._args import f32, floats, is_null, scalar
+from ._args import f32, float_array, floats, is_null, scalar
 
 __all__ = ["D3DXSH_MINORDER", "D3DXSH_MAXORDER", "D3DXSHEvalDirection", "D3DXSHAdd",
            "D3DXSHScale", "D3DXSHDot", "D3DXSHRotateZ"]
@@ -60,12 +60,15 @@ _SCALE, _Z_POLY = _basis_tables()
 def _order(Order, name: str = "Order") -> int:
     if not isinstance(Order, Integral) or isinstance(Order, bool) or Order < 0:
         raise InvalidCallError(f"{name} must be a non-negative integer, got {Order!r}")
+    if Order > 0xFFFF:  # Order² coefficients must be a UINT count, as the C array's length is
+        raise InvalidCallError(f"{name} = {Order}: Order² coefficients do not fit in a UINT count "
+                               f"(D3DX evaluates orders {D3DXSH_MINORDER}…{D3DXSH_MAXORDER})")
     return int(Order)
 
 
 def _coefficients(obj, n: int, name: str) -> np.ndarray:
     """The first n floats of an SH coefficient array."""
-    values = f32(obj).reshape(-1)
+    values = float_array(obj, name).reshape(-1)
     if values.size < n:
         raise InvalidCallError(f"{name} holds {values.size} floats; the order needs {n}")
     return values[:n].astype(np.float64)

@@ -37,7 +37,7 @@ from ..constants import (D3DFMT_INDEX16, D3DFMT_INDEX32, D3DFMT_VERTEXDATA, D3DL
 from ..errors import InvalidCallError
 from ..fvf import fvf_vertex_size, validate_fvf
 from ..memory import BufferMemory
-from ..structs import D3DINDEXBUFFER_DESC, D3DVERTEXBUFFER_DESC
+from ..structs import D3DINDEXBUFFER_DESC, D3DVERTEXBUFFER_DESC, as_index
 from .resource9 import IDirect3DResource9, check_extent, check_lock_flags, check_pool, check_uint, check_usage
 
 __all__ = ["IDirect3DVertexBuffer9", "IDirect3DIndexBuffer9", "create_vertex_buffer",
@@ -150,7 +150,7 @@ def create_index_buffer(device, Length, Usage, Format, Pool):
     where = "IDirect3DDevice9.CreateIndexBuffer"
     length = check_extent(where, "Length", Length, None)
     pool, usage = _buffer_pool_usage(where, Pool, Usage)
-    if Format not in (D3DFMT_INDEX16, D3DFMT_INDEX32):
+    if as_index(Format) not in (D3DFMT_INDEX16, D3DFMT_INDEX32):
         raise InvalidCallError(f"{where}: Format {Format!r} must be D3DFMT_INDEX16 or D3DFMT_INDEX32")
     if Format == D3DFMT_INDEX32 and device._caps.MaxVertexIndex <= 0xFFFF:
         raise InvalidCallError(f"{where}: the device has 16-bit indices only (caps MaxVertexIndex)")

@@ -29,12 +29,12 @@ from ..caps import device_caps
 from ..com import IUnknown
 from ..constants import D3DCREATE_MIXED_VERTEXPROCESSING, D3DCREATE_SOFTWARE_VERTEXPROCESSING
 from ..errors import (D3D_OK, D3DERR_DEVICELOST, D3DERR_DEVICENOTRESET, InvalidCallError)
-from ..structs import D3DDEVICE_CREATION_PARAMETERS, D3DGAMMARAMP, D3DRASTER_STATUS
+from ..structs import D3DDEVICE_CREATION_PARAMETERS, D3DGAMMARAMP, D3DRASTER_STATUS, as_index
 from .device_bindings import DeviceBindingsMixin
 from .device_create import DeviceCreateMixin
 from .device_draw import DeviceDrawMixin
 from .device_stateblocks import DeviceStateBlocksMixin
-from .device_states import DeviceStatesMixin
+from .device_states import DeviceStatesMixin, bool_arg
 from .device_targets import DEVICE_LOST, DEVICE_NOTRESET, DEVICE_OK, DeviceTargetsMixin
 
 __all__ = ["IDirect3DDevice9", "D3DLeakWarning", "DEVICE_OK", "DEVICE_LOST", "DEVICE_NOTRESET",
@@ -188,7 +188,7 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
 
     def SetGammaRamp(self, iSwapChain, Flags, pRamp):
         self._swapchain(iSwapChain, "SetGammaRamp")
-        if Flags not in (0, 1):
+        if as_index(Flags) not in (0, 1):
             raise InvalidCallError(f"SetGammaRamp: Flags {Flags!r} is not D3DSGR_NO_CALIBRATION or "
                                    f"D3DSGR_CALIBRATE")
         if not isinstance(pRamp, D3DGAMMARAMP):
@@ -229,19 +229,20 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
     def ShowCursor(self, bShow):
         """Returns the previous visibility, as the C method does."""
         previous = self._cursor["visible"]
-        self._cursor["visible"] = bool(bShow)
+        self._cursor["visible"] = bool_arg("ShowCursor", "bShow", bShow)
         return 1 if previous else 0
 
     def SetDialogBoxMode(self, bEnableDialogs):
-        if bEnableDialogs and not (self._pp.Flags & 1):
+        enable = bool_arg("SetDialogBoxMode", "bEnableDialogs", bEnableDialogs)
+        if enable and not (self._pp.Flags & 1):
             raise InvalidCallError("SetDialogBoxMode: dialogs need D3DPRESENTFLAG_LOCKABLE_BACKBUFFER")
-        self._dialog_box_mode = bool(bEnableDialogs)
+        self._dialog_box_mode = enable
         return D3D_OK
 
     def SetSoftwareVertexProcessing(self, bSoftware):
         """Only a D3DCREATE_MIXED_VERTEXPROCESSING device can switch; other devices accept only
         their own mode."""
-        software = bool(bSoftware)
+        software = bool_arg("SetSoftwareVertexProcessing", "bSoftware", bSoftware)
         if not self._behavior_flags & D3DCREATE_MIXED_VERTEXPROCESSING and software != self._software_vp:
             raise InvalidCallError("SetSoftwareVertexProcessing: only a device created with "
                                    "D3DCREATE_MIXED_VERTEXPROCESSING can change its vertex "

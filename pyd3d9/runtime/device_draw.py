@@ -22,6 +22,7 @@ import numpy as np
 from ..com import ComMeta
 from ..backend import vertex_count
 from ..errors import D3D_OK, InvalidCallError
+from ..structs import as_index
 from .draw import (Nothing, as_vertex_bytes, check_features, check_primitive, make_packet,
                    make_stream_bindings, read_indices, vertex_input)
 from .device_states import dword_arg
@@ -29,6 +30,20 @@ from .device_states import dword_arg
 __all__ = ["DeviceDrawMixin"]
 
 _INDEXEDDATA = 1 << 30
+
+
+def _index_list(where: str, indices, fmt: int) -> np.ndarray:
+    """A Python list of indices as the INDEX16/INDEX32 array it stands for. Each entry must be an
+    integer that fits the index format: a C caller could not have written anything else into
+    a WORD/DWORD array, and numpy's conversion errors must not escape."""
+    top = 0xFFFF if fmt == 101 else 0xFFFFFFFF
+    for i, v in enumerate(indices):
+        index = as_index(v)
+        if index is None or not 0 <= index <= top:
+            raise InvalidCallError(f"{where}: pIndexData[{i}] = {v!r} is not an index of "
+                                   f"{'D3DFMT_INDEX16' if fmt == 101 else 'D3DFMT_INDEX32'} "
+                                   f"(an integer in [0, {top}])")
+    return np.array([as_index(v) for v in indices], "<u2" if fmt == 101 else "<u4")
 
 
 class DeviceDrawMixin(metaclass=ComMeta):
@@ -141,11 +156,11 @@ class DeviceDrawMixin(metaclass=ComMeta):
             return D3D_OK
         if stride == 0:
             raise InvalidCallError(f"{where}: VertexStreamZeroStride is 0")
-        if IndexDataFormat not in (101, 102):
+        if as_index(IndexDataFormat) not in (101, 102):
             raise InvalidCallError(f"{where}: IndexDataFormat {IndexDataFormat!r} must be "
                                    f"D3DFMT_INDEX16 or D3DFMT_INDEX32")
         if isinstance(pIndexData, (list, tuple)):
-            pIndexData = np.array(pIndexData, "<u2" if IndexDataFormat == 101 else "<u4")
+            pIndexData = _index_list(where, pIndexData, IndexDataFormat)
         index_bytes = as_vertex_bytes(where, "pIndexData", pIndexData)
         data = as_vertex_bytes(where, "pVertexStreamZeroData", pVertexStreamZeroData)
         state = self._state

@@ -20,7 +20,7 @@ from ..constants import (D3DFMT_A1R5G5B5, D3DFMT_A2R10G10B10, D3DFMT_A8R8G8B8, D
                          D3DMULTISAMPLE_NONE, D3DSWAPEFFECT_COPY, D3DSWAPEFFECT_DISCARD,
                          D3DSWAPEFFECT_FLIP)
 from ..errors import InvalidCallError
-from ..structs import D3DDISPLAYMODE, D3DPRESENT_PARAMETERS
+from ..structs import D3DDISPLAYMODE, D3DPRESENT_PARAMETERS, as_index
 from ..window import client_size_of
 
 #: The desktop the headless adapter pretends to show.
@@ -65,10 +65,11 @@ def adapter_format_for(backbuffer_format: int) -> int | None:
 def _int(where: str, name: str, value) -> int:
     if isinstance(value, bool):
         return int(value)
-    if not hasattr(value, "__index__"):
+    index = as_index(value)
+    if index is None:
         raise InvalidCallError(f"{where}: pPresentationParameters.{name} must be an integer, "
                                f"got {value!r}")
-    return value.__index__()
+    return index
 
 
 def resolve_present_parameters(where: str, pp, caps, depth_match,
@@ -88,7 +89,11 @@ def resolve_present_parameters(where: str, pp, caps, depth_match,
                  "MultiSampleType", "MultiSampleQuality", "SwapEffect", "Windowed",
                  "EnableAutoDepthStencil", "AutoDepthStencilFormat", "Flags",
                  "FullScreen_RefreshRateInHz", "PresentationInterval"):
-        setattr(p, name, _int(where, name, getattr(p, name)))
+        value = _int(where, name, getattr(p, name))
+        if name not in ("Windowed", "EnableAutoDepthStencil") and not 0 <= value < 1 << 32:
+            raise InvalidCallError(f"{where}: pPresentationParameters.{name} = {value} is not a "
+                                   f"32-bit unsigned value")
+        setattr(p, name, value)
 
     if p.SwapEffect not in _SWAP_EFFECTS:
         raise InvalidCallError(f"{where}: SwapEffect {p.SwapEffect} is not D3DSWAPEFFECT_DISCARD (1), "
@@ -125,6 +130,13 @@ def resolve_present_parameters(where: str, pp, caps, depth_match,
             p.BackBufferHeight = client_height
         if p.BackBufferFormat == D3DFMT_UNKNOWN:
             p.BackBufferFormat = DESKTOP_MODE[3]
+        # A back buffer is a render target: no larger than the device can texture from or
+        # render to (the caps' MaxTextureWidth/Height), rather than a MemoryError from numpy.
+        if p.BackBufferWidth > caps.MaxTextureWidth or p.BackBufferHeight > caps.MaxTextureHeight:
+            raise InvalidCallError(f"{where}: BackBufferWidth x BackBufferHeight "
+                                   f"{p.BackBufferWidth}x{p.BackBufferHeight} exceeds the caps' "
+                                   f"MaxTextureWidth x MaxTextureHeight "
+                                   f"({caps.MaxTextureWidth}x{caps.MaxTextureHeight})")
         adapter_fmt = adapter_format_for(p.BackBufferFormat)
         if adapter_fmt is None or adapter_fmt in FULLSCREEN_ONLY_FORMATS:
             raise InvalidCallError(f"{where}: BackBufferFormat {p.BackBufferFormat} is not a windowed "

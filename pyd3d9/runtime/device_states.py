@@ -30,10 +30,11 @@ from ..constants import F2DW
 from ..errors import D3D_OK, InvalidCallError
 from ..state import STAGE_COUNT, VALID_RENDER_STATES, sampler_slot
 from ..structs import (D3DCLIPSTATUS9, D3DCOLORVALUE, D3DLIGHT9, D3DMATERIAL9, D3DMATRIX,
-                       D3DVECTOR, D3DVIEWPORT9, as_color_value, as_matrix, as_vector)
+                       D3DVECTOR, D3DVIEWPORT9, as_color_value, as_index, as_long, as_matrix,
+                       as_vector)
 
 __all__ = ["DeviceStatesMixin", "FLOAT_RENDER_STATES", "BOOL_RENDER_STATES", "dword_arg",
-           "TRANSFORM_IDS", "CONST_KINDS"]
+           "bool_arg", "TRANSFORM_IDS", "CONST_KINDS"]
 
 FLOAT_RENDER_STATES = frozenset((36, 37, 38, 154, 155, 158, 159, 160, 166, 170, 175, 178, 179,
                                  180, 181, 182, 183, 195))
@@ -63,6 +64,19 @@ def dword_arg(where: str, name: str, value) -> int:
             raise InvalidCallError(f"{where}: {name} = {v} does not fit in a DWORD")
         return v & 0xFFFFFFFF
     raise InvalidCallError(f"{where}: {name} must be an integer (a DWORD), got {value!r}")
+
+
+def bool_arg(where: str, name: str, value) -> bool:
+    """A BOOL argument: any integer (nonzero is TRUE, as C's BOOL is an int) or None (FALSE).
+    Anything else is INVALIDCALL, so that an array never reaches Python's ambiguous truth test."""
+    if value is None:
+        return False
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    index = as_index(value)
+    if index is None:
+        raise InvalidCallError(f"{where}: {name} must be a BOOL (an integer), got {value!r}")
+    return index != 0
 
 
 def _state_value(where: str, value, is_float: bool, is_bool: bool) -> int:
@@ -322,9 +336,11 @@ class DeviceStatesMixin(metaclass=ComMeta):
         if pRect is None:
             raise InvalidCallError(f"{where}: pRect is NULL")
         try:
-            rect = tuple(int(getattr(pRect, n)) for n in ("left", "top", "right", "bottom"))
-        except (AttributeError, TypeError, ValueError):
+            rect = tuple(as_long(getattr(pRect, n)) for n in ("left", "top", "right", "bottom"))
+        except AttributeError:
             raise InvalidCallError(f"{where}: pRect must be a RECT, got {pRect!r}") from None
+        if None in rect:
+            raise InvalidCallError(f"{where}: pRect's sides must be LONG integers, got {pRect!r}")
         self._set("scissor", 0, rect)
         return D3D_OK
 
@@ -424,7 +440,7 @@ class DeviceStatesMixin(metaclass=ComMeta):
     def LightEnable(self, Index, Enable):
         """Enabling an index never set creates the default light first (spec §5)."""
         index = dword_arg("LightEnable", "Index", Index)
-        self._set("light_enable", index, bool(Enable))
+        self._set("light_enable", index, bool_arg("LightEnable", "Enable", Enable))
         return D3D_OK
 
     def GetLightEnable(self, Index):

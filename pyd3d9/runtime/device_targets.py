@@ -23,6 +23,7 @@ from ..constants import (D3DCREATE_MIXED_VERTEXPROCESSING, D3DCREATE_SOFTWARE_VE
 from ..errors import (D3D_OK, DeviceLostError, InvalidCallError, NotFoundError)
 from ..formats import format_info
 from ..state import MAX_RENDER_TARGETS, DeviceState, default_render_states
+from ..structs import as_index, as_long
 from .device_bindings import has_interface
 from .device_present import adapter_format_for, resolve_present_parameters, write_back
 from .device_states import dword_arg
@@ -60,9 +61,9 @@ def _rect_sides(where: str, i: int, rect) -> tuple:
             sides = (rect.x1, rect.y1, rect.x2, rect.y2)
         else:
             sides = tuple(rect)
-        if len(sides) != 4:
+        if len(sides) != 4 or any(as_long(v) is None for v in sides):
             raise ValueError
-        return tuple(int(v) for v in sides)
+        return tuple(as_long(v) for v in sides)
     except (TypeError, ValueError):
         raise InvalidCallError(f"{where}: pRects[{i}] must be a D3DRECT (x1, y1, x2, y2), "
                                f"got {rect!r}") from None
@@ -126,7 +127,7 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         self._unhold(ds)
 
     def _swapchain(self, iSwapChain, where: str):
-        if iSwapChain != 0:
+        if as_index(iSwapChain) != 0:
             raise InvalidCallError(f"{where}: iSwapChain {iSwapChain!r} is not a swap chain of the "
                                    f"device (GetNumberOfSwapChains is 1; additional swap chains are "
                                    f"separate objects)")

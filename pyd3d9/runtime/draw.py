@@ -22,6 +22,7 @@ import numpy as np
 from ..backend import DECLTYPE_SIZE, DrawPacket, StreamBinding
 from ..errors import InvalidCallError, NotImplementedD3DError
 from ..state import MAX_STREAMS
+from ..structs import as_index
 from .snapshot import build_snapshot
 
 __all__ = ["check_primitive", "vertex_input", "check_features", "as_vertex_bytes",
@@ -41,13 +42,16 @@ class Nothing(Exception):
 def check_primitive(where: str, caps, PrimitiveType, PrimitiveCount,
                     count_name: str = "PrimitiveCount") -> tuple[int, int]:
     """The primitive type and count, validated; `count_name` is the count's C name in the
-    calling method (DrawIndexedPrimitive calls it primCount)."""
-    if not isinstance(PrimitiveType, int) or PrimitiveType not in _PRIMITIVE_NAMES:
+    calling method (DrawIndexedPrimitive calls it primCount). numpy integers are integers
+    (a count computed from an array's size often is one)."""
+    ptype, count = as_index(PrimitiveType), as_index(PrimitiveCount)
+    if ptype not in _PRIMITIVE_NAMES:
         raise InvalidCallError(f"{where}: PrimitiveType {PrimitiveType!r} is not a D3DPRIMITIVETYPE "
                                f"(POINTLIST 1 … TRIANGLEFAN 6)")
-    if not isinstance(PrimitiveCount, int) or isinstance(PrimitiveCount, bool) or PrimitiveCount < 0:
+    if count is None or count < 0:
         raise InvalidCallError(f"{where}: {count_name} must be a non-negative integer, got "
                                f"{PrimitiveCount!r}")
+    PrimitiveType, PrimitiveCount = ptype, count
     if PrimitiveCount > caps.MaxPrimitiveCount:
         raise InvalidCallError(f"{where}: {count_name} {PrimitiveCount} exceeds MaxPrimitiveCount "
                                f"({caps.MaxPrimitiveCount})")
@@ -95,6 +99,9 @@ def as_vertex_bytes(where: str, name: str, data) -> np.ndarray:
     if data is None:
         raise InvalidCallError(f"{where}: {name} is NULL")
     if isinstance(data, np.ndarray):
+        if data.dtype.hasobject:
+            raise InvalidCallError(f"{where}: {name} is a numpy array of Python objects "
+                                   f"({data.dtype}); it has no vertex bytes")
         raw = np.ascontiguousarray(data).view(np.uint8).reshape(-1)
     else:
         try:

@@ -22,6 +22,7 @@ import time
 
 from ..com import DeviceChild
 from ..errors import D3D_OK, S_FALSE, InvalidCallError
+from ..structs import as_index
 
 __all__ = ["IDirect3DQuery9", "QUERY_DATA_SIZES", "BRACKETED_QUERIES"]
 
@@ -57,7 +58,7 @@ class IDirect3DQuery9(DeviceChild):
 
     def Issue(self, dwIssueFlags):
         where = "IDirect3DQuery9.Issue"
-        if dwIssueFlags not in (_ISSUE_END, _ISSUE_BEGIN):
+        if as_index(dwIssueFlags) not in (_ISSUE_END, _ISSUE_BEGIN):
             raise InvalidCallError(f"{where}: dwIssueFlags {dwIssueFlags!r} must be D3DISSUE_BEGIN "
                                    f"(2) or D3DISSUE_END (1)")
         if dwIssueFlags == _ISSUE_BEGIN:
@@ -88,7 +89,7 @@ class IDirect3DQuery9(DeviceChild):
         if not isinstance(size, int) or (size != 0 and size < self.GetDataSize()):
             raise InvalidCallError(f"{where}: dwSize {dwSize!r} must be 0 (poll) or at least "
                                    f"GetDataSize() ({self.GetDataSize()})")
-        if dwGetDataFlags not in (0, 1):
+        if as_index(dwGetDataFlags) not in (0, 1):
             raise InvalidCallError(f"{where}: dwGetDataFlags {dwGetDataFlags!r} must be 0 or "
                                    f"D3DGETDATA_FLUSH")
         if self._building:

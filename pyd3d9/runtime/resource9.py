@@ -23,6 +23,7 @@ from ..constants import (D3DLOCK_DISCARD, D3DLOCK_DONOTWAIT, D3DLOCK_NO_DIRTY_UP
                          D3DSPD_IUNKNOWN, D3DUSAGE_DYNAMIC)
 from ..errors import InvalidCallError, NotFoundError
 from ..formats.descriptors import FormatKind, format_info, format_name
+from ..structs import as_index
 
 __all__ = ["IDirect3DResource9", "check_uint", "check_lock_flags", "check_pool", "check_usage",
            "check_extent", "check_format_supported", "check_scratch_format", "adapter_format",
@@ -37,9 +38,10 @@ _KNOWN_LOCK_FLAGS = (D3DLOCK_READONLY | D3DLOCK_NOSYSLOCK | D3DLOCK_NOOVERWRITE 
 
 def check_uint(where: str, name: str, value, *, bits: int = 32) -> int:
     """`value` as a Python int in [0, 2**bits); INVALIDCALL naming `name` otherwise."""
-    if isinstance(value, bool) or not hasattr(value, "__index__"):
+    index = as_index(value)
+    if index is None:
         raise InvalidCallError(f"{where}: {name} must be an unsigned integer, got {value!r}")
-    value = value.__index__()
+    value = index
     if not 0 <= value < (1 << bits):
         raise InvalidCallError(f"{where}: {name} = {value} is outside the {bits}-bit unsigned range")
     return value
@@ -263,9 +265,10 @@ def check_format_supported(where: str, device, usage: int, rtype: int, fmt) -> i
     """INVALIDCALL unless CheckDeviceFormat says yes for this usage, resource type and format
     (what the D3D9 runtime does on Create*). Returns the format as an int."""
     from ..format_support import check_device_format
-    if isinstance(fmt, bool) or not hasattr(fmt, "__index__"):
+    index = as_index(fmt)
+    if index is None:
         raise InvalidCallError(f"{where}: Format must be a D3DFORMAT, got {fmt!r}")
-    fmt = fmt.__index__()
+    fmt = index
     hr = check_device_format(device._devtype, adapter_format(device), usage, rtype, fmt)
     if hr != 0:
         raise InvalidCallError(f"{where}: {format_name(fmt)} is not supported for usage 0x{usage:X} "
@@ -275,9 +278,10 @@ def check_format_supported(where: str, device, usage: int, rtype: int, fmt) -> i
 
 def check_scratch_format(where: str, fmt) -> int:
     """SCRATCH resources take any format with a memory layout (spec §3)."""
-    if isinstance(fmt, bool) or not hasattr(fmt, "__index__"):
+    index = as_index(fmt)
+    if index is None:
         raise InvalidCallError(f"{where}: Format must be a D3DFORMAT, got {fmt!r}")
-    info = format_info(fmt.__index__())
+    info = format_info(index)
     if info.block_bytes == 0 or info.kind in (FormatKind.INDEX, FormatKind.VERTEXDATA):
         raise InvalidCallError(f"{where}: {info.name} is not a surface format")
     return info.id

@@ -48,7 +48,8 @@ from ..formats.descriptors import format_info, surface_shape
 from ..formats.image import image_to_rgba, save_png, surface_to_image
 from ..formats.pack import pack_rgba, unpack_rgba
 from ..memory import SurfaceMemory
-from ..structs import D3DLOCKED_RECT, D3DSURFACE_DESC
+from ..structs import D3DLOCKED_RECT, D3DSURFACE_DESC, as_index
+from .device_states import bool_arg
 from .resource9 import (IDirect3DResource9, check_extent, check_format_supported, check_lock_flags,
                         check_pool, check_scratch_format, check_uint)
 
@@ -92,9 +93,9 @@ def rect_arg(where: str, name: str, rect, width: int, height: int,
         raise InvalidCallError(f"{where}: {name} must be a RECT (left, top, right, bottom) or "
                                f"None, got {rect!r}") from None
     for side in sides:
-        if isinstance(side, bool) or not hasattr(side, "__index__"):
+        if as_index(side) is None:
             raise InvalidCallError(f"{where}: {name} has a non-integer side: {rect!r}")
-    left, top, right, bottom = (int(s) for s in sides)
+    left, top, right, bottom = (as_index(s) for s in sides)
     if not (0 <= left <= right <= width and 0 <= top <= bottom <= height):
         raise InvalidCallError(f"{where}: {name} ({left}, {top}, {right}, {bottom}) must satisfy "
                                f"0 ≤ left ≤ right ≤ {width} and 0 ≤ top ≤ bottom ≤ {height}")
@@ -363,7 +364,7 @@ def create_render_target(device, Width, Height, Format, MultiSample, Multisample
     width, height = _surface_extent(where, device, Width, Height)
     fmt = check_format_supported(where, device, D3DUSAGE_RENDERTARGET, D3DRTYPE_SURFACE, Format)
     ms = _check_multisample(where, MultiSample, MultisampleQuality)
-    refusal = None if Lockable else NOT_LOCKABLE_RT
+    refusal = None if bool_arg(where, "Lockable", Lockable) else NOT_LOCKABLE_RT
     return IDirect3DSurface9(device, allocate_surface_memory(fmt, width, height), D3DPOOL_DEFAULT,
                              D3DUSAGE_RENDERTARGET, lock_refusal=refusal, multisample=ms)
 
@@ -379,7 +380,7 @@ def create_depth_stencil_surface(device, Width, Height, Format, MultiSample, Mul
     ms = _check_multisample(where, MultiSample, MultisampleQuality)
     surface = IDirect3DSurface9(device, allocate_surface_memory(fmt, width, height), D3DPOOL_DEFAULT,
                                 D3DUSAGE_DEPTHSTENCIL, lock_refusal=_depth_refusal(fmt), multisample=ms)
-    surface._discard = bool(Discard)
+    surface._discard = bool_arg(where, "Discard", Discard)
     return surface
 
 

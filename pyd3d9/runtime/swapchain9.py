@@ -22,7 +22,7 @@ import numpy as np
 from ..com import DeviceChild, ImplicitMixin
 from ..constants import D3DSWAPEFFECT_COPY, D3DUSAGE_RENDERTARGET
 from ..errors import D3D_OK, DeviceLostError, InvalidCallError, NotImplementedD3DError
-from ..structs import D3DDISPLAYMODE, D3DRASTER_STATUS
+from ..structs import D3DDISPLAYMODE, D3DRASTER_STATUS, as_index
 from ..window import present_to_window
 from .device_present import DESKTOP_MODE
 from .surface9 import allocate_surface_memory, create_implicit_surface, rect_arg
@@ -102,7 +102,7 @@ class IDirect3DSwapChain9(DeviceChild):
 
     def GetBackBuffer(self, iBackBuffer, Type):
         """Back buffer `iBackBuffer`, AddRef'd (an implicit surface: 0 → 1 adds 1 to the device)."""
-        if Type != 0:
+        if as_index(Type) != 0:
             raise InvalidCallError(f"GetBackBuffer: Type {Type!r} must be D3DBACKBUFFER_TYPE_MONO "
                                    f"(stereo is not supported)")
         if not isinstance(iBackBuffer, int) or not 0 <= iBackBuffer < len(self._back_buffers):

@@ -22,7 +22,7 @@ from ..backend import VertexElement
 from ..com import DeviceChild
 from ..errors import InvalidCallError
 from ..fvf import declaration_from_fvf
-from ..structs import D3DVERTEXELEMENT9
+from ..structs import D3DVERTEXELEMENT9, as_index
 
 __all__ = ["IDirect3DVertexDeclaration9", "create_vertex_declaration", "validate_elements",
            "declaration_object_from_fvf"]
@@ -50,10 +50,11 @@ def _as_tuple(where: str, i: int, element) -> tuple[int, ...]:
                                f"(Stream, Offset, Type, Method, Usage, UsageIndex), got "
                                f"{element!r}") from None
     for name, v in zip(_FIELDS, values):
-        if isinstance(v, bool) or not hasattr(v, "__index__") or v.__index__() < 0:
+        index = as_index(v)
+        if index is None or index < 0:
             raise InvalidCallError(f"{where}: element {i} {name} must be a non-negative integer, "
                                    f"got {v!r}")
-    return tuple(v.__index__() for v in values)
+    return tuple(as_index(v) for v in values)
 
 
 def _is_end(values: tuple[int, ...]) -> bool:

@@ -21,7 +21,7 @@ from ..constants import D3DLOCK_READONLY, D3DRTYPE_VOLUME
 from ..errors import InvalidCallError
 from ..formats.descriptors import format_info, surface_shape
 from ..memory import VolumeMemory
-from ..structs import D3DLOCKED_BOX, D3DVOLUME_DESC
+from ..structs import D3DLOCKED_BOX, D3DVOLUME_DESC, as_index
 from .resource9 import IDirect3DResource9, check_lock_flags
 from .surface9 import rect_arg
 
@@ -53,9 +53,9 @@ def box_arg(where: str, name: str, box, width: int, height: int, depth: int,
     left, top, right, bottom = rect_arg(where, name, sides[:4], width, height, block)
     front, back = sides[4:]
     for side in (front, back):
-        if isinstance(side, bool) or not hasattr(side, "__index__"):
+        if as_index(side) is None:
             raise InvalidCallError(f"{where}: {name} has a non-integer side: {box!r}")
-    front, back = int(front), int(back)
+    front, back = as_index(front), as_index(back)
     if not 0 <= front <= back <= depth:
         raise InvalidCallError(f"{where}: {name} Front {front} / Back {back} must satisfy "
                                f"0 ≤ Front ≤ Back ≤ {depth}")
