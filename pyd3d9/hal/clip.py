@@ -169,7 +169,7 @@ def clip(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray, planes: list
         if k == 2:
             a, b, alive = _clip_segments(table[prims[crossing, 0]], table[prims[crossing, 1]], planes)
             m = int(alive.sum())
-            new_rows = np.stack([a[alive], b[alive]], axis=1).reshape(2 * m, -1)
+            new_rows = np.stack([a[alive], b[alive]], axis=1).reshape(2 * m, table.shape[1])
             new_prims = base + np.arange(2 * m, dtype=np.int64).reshape(m, 2)
             new_ids = prim_id[crossing[alive]]
             new_piece = np.zeros(m, np.int64)

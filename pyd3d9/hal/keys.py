@@ -33,7 +33,7 @@ POINTS, LINES, TRIANGLES = "points", "lines", "triangles"
 class PipelineKey(NamedTuple):
     """Everything that selects code.  None means "this stage is off"."""
 
-    primitive: str            # POINTS, LINES or TRIANGLES (after the fill mode)
+    primitive: str            # POINTS, LINES or TRIANGLES (as listed, whatever the fill)
     fill: int                 # 1 point, 2 wireframe, 3 solid (triangles only, else 0)
     cull: int                 # 1 none, 2 cw, 3 ccw (triangles only, else 1)
     flat: bool
@@ -53,7 +53,9 @@ class PipelineKey(NamedTuple):
     colour_format: int
 
 
-def _primitive(packet: DrawPacket, fill: int) -> str:
+def _primitive(packet: DrawPacket) -> str:
+    """The class of primitive the packet lists (triangles stay triangles whatever the fill
+    mode: `fill` tells the rasterizer how to draw them)."""
     if packet.primitive_type == 1:
         return POINTS
     if packet.primitive_type in (2, 3):
@@ -68,7 +70,7 @@ def make_key(packet: DrawPacket) -> PipelineKey:
     fill = int(rs[FILLMODE]) if tri else 0
     if tri and fill not in (1, 2, 3):
         fill = 3
-    prim = _primitive(packet, fill)
+    prim = _primitive(packet)
     ds = packet.depth_stencil
     ds_info = format_info(ds.format) if ds is not None else None
     depth = None

@@ -62,7 +62,7 @@ def compare(func: int, a, b) -> np.ndarray:
         return a != b
     if func == 7:
         return a >= b
-    return np.ones(np.shape(a), dtype=bool)
+    return np.ones(shape, dtype=bool)
 
 
 def alpha_byte(alpha: np.ndarray) -> np.ndarray:
@@ -289,6 +289,8 @@ def last_writers(mode: str, pix: np.ndarray, seq: np.ndarray | None) -> np.ndarr
     if mode == BY_PIXEL:
         last = _last_of_runs(_ranks(pix)[1])
         return None if last.all() else last
+    if pix.shape[0] == 0 or seq[0] == seq[-1]:  # one primitive: it covers each pixel once
+        return None
     winner = np.full(int(pix.max()) + 1, -1, dtype=np.int64)
     position = np.arange(pix.shape[0], dtype=np.int64)
     for layer in merge_layers(mode, pix, seq):     # layers in order: the last one wins
@@ -325,10 +327,11 @@ class OutputMerger:
         running minimum (or maximum)."""
         key = self.key
         func = key.zfunc
-        z = zq.astype(np.int64)
-        init = initial[pix].astype(np.int64)
+        init = initial[pix]
         if unique or not key.zwrite or func in (1, 3, 8):
-            return compare(func, z, init)
+            return compare(func, zq, init)         # both uint32 codes: no widening needed
+        z = zq.astype(np.int64)                    # room for the sentinel and mirroring
+        init = init.astype(np.int64)
         if func in (5, 7):                      # running maximum: mirror the codes
             z = 0xFFFFFFFF - z
             init = 0xFFFFFFFF - init
@@ -359,35 +362,32 @@ class OutputMerger:
                 dpass = np.ones(p.shape[0], dtype=bool)
             if self.stencil is not None:
                 s = ds.stencil[p].astype(np.int64)
-                new = self._stencil_new(self.stencil[:4], s, dpass, ref, mask, bits)
-                spass = compare(self.stencil[0], ref & mask, s & mask)
+                spass, new = self._stencil_new(self.stencil[:4], s, dpass, ref, mask, bits)
                 ccw_ops = self.stencil[4]
                 if ccw_ops is not None and ccw is not None:
                     c = ccw[layer]
                     if c.any():
-                        new_c = self._stencil_new(ccw_ops, s, dpass, ref, mask, bits)
+                        spass_c, new_c = self._stencil_new(ccw_ops, s, dpass, ref, mask, bits)
                         new = np.where(c, new_c, new)
-                        spass = np.where(c, compare(ccw_ops[0], ref & mask, s & mask), spass)
+                        spass = np.where(c, spass_c, spass)
                 ds.stencil[p] = ((s & ~wm) | (new & wm)).astype(np.uint8)
                 ds.stencil_dirty = True
                 ok = spass & dpass
             else:
                 ok = dpass
             if key.zwrite:
-                w = p[ok]
-                if w.size:
-                    ds.depth[w] = zq[layer][ok]
-                    ds.depth_dirty = True
+                ds.write_depth(p[ok], zq[layer][ok])
             passed[layer] = ok
         return passed
 
     @staticmethod
     def _stencil_new(ops, s, dpass, ref, mask, bits):
+        """(stencil test pass, new stencil value before the write mask) of one face's ops."""
         func, fail, zfail, zpass = ops
         spass = compare(func, ref & mask, s & mask)
         out = stencil_op(fail, s, ref, bits)
         out = np.where(spass & ~dpass, stencil_op(zfail, s, ref, bits), out)
-        return np.where(spass & dpass, stencil_op(zpass, s, ref, bits), out)
+        return spass, np.where(spass & dpass, stencil_op(zpass, s, ref, bits), out)
 
     # -- colour ------------------------------------------------------------------------
     def _write_colour(self, pix, rgba, target, values, layers):
@@ -435,8 +435,7 @@ class OutputMerger:
                     last = last_writers(mode, pp, None)
                     if last is not None:
                         pp, zp = pp[last], zp[last]
-                    ds.depth[pp] = zp
-                    ds.depth_dirty = True
+                    ds.write_depth(pp, zp)
             else:
                 ccw = frags.ccw[order] if frags.ccw is not None else None
                 passed = self._layered_depth_stencil(pix, zq, ccw, ds, values,

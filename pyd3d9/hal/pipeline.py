@@ -6,7 +6,8 @@ draw's vertices, primitives or fragments.  What the key switches off is never ca
 clipper for pretransformed input, no bias, no w, no stencil, no blender, no shading of
 hidden fragments).  A draw runs in cache-sized batches of consecutive primitives; big
 depth-tested triangles first drop the samples that already fail a monotone depth test
-(`raster.early_depth_cull`), so hidden layers are not even interpolated.
+(`raster.early_depth_cull`), whole pieces of rows at a time where a coarse bound of the
+stored depth allows, so hidden layers are not even enumerated, let alone interpolated.
 
 Decisions (reported to the lead):
   - The allowed rect also includes the depth-stencil surface when only the stencil test is
@@ -87,6 +88,11 @@ def allowed_rect(packet: DrawPacket, key: PipelineKey):
 #: big triangles drawn over each other (depth complexity) lose most samples to the test,
 #: while for small ones the extra test costs about what it saves (measured on the bench).
 EARLY_CULL_MIN_AREA = 1024
+
+
+#: Whether the early depth cull first rejects whole row pieces against the draw's
+#: `target.CoarseDepth` (off only to test that it changes nothing).
+COARSE_DEPTH_CULL = True
 
 
 def _big_triangles(bbox: np.ndarray) -> bool:
@@ -181,7 +187,8 @@ class Pipeline:
         if key.fill == 3:
             cull = None
             if key.depth == "z" and key.stencil is None and _big_triangles(ts.bbox):
-                cull = early_depth_cull(zs, bias, key.zfunc, ds.quantize, ds.depth)
+                coarse = ds.coarse_depth(largest=key.zfunc in (2, 4)) if COARSE_DEPTH_CULL else None
+                cull = early_depth_cull(zs, bias, key.zfunc, ds.quantize, ds.depth, coarse)
             fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect, cull)
             owner, l = fr.owner, fr.bary
             src = ShadingSource(owner, l, res.table, rows, scr.rhw[rows], flat_tri)

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..backend import SUBPIXEL_SCALE
+from .target import COARSE_CHUNK
 
 _F32 = np.float32
 _HUGE = 1 << 29           # snapped |coordinate| from which int64 edge products could overflow
@@ -112,13 +113,12 @@ def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int
     x0, x1, x2 = xf[:, 0], xf[:, 1], xf[:, 2]
     y0, y1, y2 = yf[:, 0], yf[:, 1], yf[:, 2]
     area[small] = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))[small]
-    huge_rows = np.nonzero(ok & big)[0]
-    huge_area = {}
-    for r in huge_rows:
-        ax = [int(v) for v in xf[r]]
-        ay = [int(v) for v in yf[r]]
-        huge_area[r] = (ax[1] - ax[0]) * (ay[2] - ay[0]) - (ax[2] - ax[0]) * (ay[1] - ay[0])
-        area[r] = 1 if huge_area[r] > 0 else (-1 if huge_area[r] < 0 else 0)
+    huge_rows = np.flatnonzero(ok & big)
+    if huge_rows.size:                       # exact areas in Python integers, signs in `area`
+        hx, hy = xf[huge_rows].astype(object), yf[huge_rows].astype(object)
+        huge_area = (hx[:, 1] - hx[:, 0]) * (hy[:, 2] - hy[:, 0]) \
+            - (hx[:, 2] - hx[:, 0]) * (hy[:, 1] - hy[:, 0])
+        area[huge_rows] = (huge_area > 0).astype(np.int64) - (huge_area < 0).astype(np.int64)
     keep = ok & (area != 0)
     if cull == 3:
         keep &= area > 0
@@ -130,13 +130,11 @@ def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int
                      np.minimum(ymax // SUBPIXEL_SCALE, ry1 - 1)], axis=1)
     if solid:
         keep &= (bbox[:, 0] <= bbox[:, 2]) & (bbox[:, 1] <= bbox[:, 3])
-    idx = np.nonzero(keep)[0]
-    huge = big[idx]
-    out_area = area[idx].astype(object) if huge.any() else area[idx]
-    if huge.any():
-        for k in np.nonzero(huge)[0]:
-            out_area[k] = huge_area[idx[k]]
-    return TriangleSetup(idx, out_area, bbox[idx]), huge
+    idx = np.flatnonzero(keep)
+    if huge_rows.size:
+        area = area.astype(object)
+        area[huge_rows] = huge_area
+    return TriangleSetup(idx, area[idx], bbox[idx]), big[idx]
 
 
 def _repeat_ranges(counts: np.ndarray):
@@ -223,12 +221,12 @@ def _spans(sx, sy, area, bbox, rect, cull=None):
     is per row and per covered sample, never per pixel of the bounding box; rows run in
     int32 when every edge value fits, else int64 (or Python integers for huge triangles).
 
-    Samples are numbered f = 0, 1, … in order; a row's samples are consecutive, so every
-    per-sample value is affine in f with per-row coefficients (``i = shift + f``): one
-    sequential gather of those plus a multiply-add.  `cull(pix, triangle)`, when given,
-    drops samples (see `rasterize_triangles`) before their edge values are computed.
-    Returns owner, pix (index into `rect`, row-major), the unoriented edge values
-    e0, e1, e2 and the area A of every sample.
+    Samples are numbered f = 0, 1, … in order; a span's samples are consecutive, so every
+    per-sample value is affine in f with per-span coefficients (``i = shift + f``): one
+    sequential gather of those plus a multiply-add.  A `DepthCull`, when given, first drops
+    whole pieces of spans against its coarse bounds (`_coarse_pieces`), then single
+    samples, before their edge values are computed.  Returns owner, pix (index into
+    `rect`, row-major), the unoriented edge values e0, e1, e2 and the area A of every sample.
     """
     params = _triangle_parameters(sx, sy, area, bbox)
     tri, j = _repeat_ranges(np.asarray(params[_ROWS], dtype=np.int64))
@@ -244,27 +242,53 @@ def _spans(sx, sy, area, bbox, rect, cull=None):
         hi = np.minimum(hi, q + per_row[_HOFF + k])
         if k < 2:
             starts.append(per_row[_SIGN] * (c0 + per_row[_NB + k]))   # E at the row start
-    count = np.maximum(hi - lo + 1, 0).astype(np.int64)
-    first = np.cumsum(count) - count                  # number of each row's first sample
-    wide = object if params.dtype == object else np.int64
-    shift = lo.astype(wide) - first                   # sample f of a row is at i = shift + f
-    f = np.arange(int(count.sum()), dtype=np.int64)
-    frow = np.repeat(np.arange(tri.shape[0], dtype=np.int64), count)
     width = rect[2] - rect[0]
-    row_base = ((per_row[_PY0] + j).astype(np.int64) - rect[1]) * width \
-        + (per_row[_PX0].astype(np.int64) - rect[0])
-    pix = (row_base + shift.astype(np.int64))[frow] + f
+    y = (per_row[_PY0] + j).astype(np.int64) - rect[1]            # rows and columns in rect
+    x0 = per_row[_PX0].astype(np.int64) - rect[0]
+
+    span_row = None                                 # spans are whole rows, unless cut
+    if cull is not None and cull.coarse is not None and params.dtype != object:
+        span_row, lo, hi = _coarse_pieces(lo, hi, x0, y, tri, cull)
+
+    def per_span(a):                                # a row's value for each span
+        return a if span_row is None else a[span_row]
+    count = np.maximum(hi - lo + 1, 0).astype(np.int64)
+    first = np.cumsum(count) - count                  # number of each span's first sample
+    wide = object if params.dtype == object else np.int64
+    shift = lo.astype(wide) - first                   # sample f of a span is at i = shift + f
+    f = np.arange(int(count.sum()), dtype=np.int64)
+    frow = np.repeat(np.arange(count.shape[0], dtype=np.int64), count)
+    pix = (per_span(y * width + x0) + shift.astype(np.int64))[frow] + f
+    owner = per_span(tri)
     if cull is not None:
-        alive = np.flatnonzero(cull(pix, tri[frow]))
+        alive = np.flatnonzero(cull.samples(pix, owner[frow]))
         if alive.shape[0] < pix.shape[0]:
             frow, f, pix = frow[alive], f[alive], pix[alive]
     es = []
     for k in range(2):
-        de = per_row[_DE + k].astype(wide)
-        es.append((starts[k] + de * shift)[frow] + de[frow] * f)
-    a = area[tri][frow]
+        de = per_span(per_row[_DE + k]).astype(wide)
+        es.append((per_span(starts[k]) + de * shift)[frow] + de[frow] * f)
+    a = area[owner][frow]
     es.append(a - es[0] - es[1])                    # e0 + e1 + e2 = A exactly
-    return tri[frow], pix, es, a
+    return owner[frow], pix, es, a
+
+
+def _coarse_pieces(lo, hi, x0, y, tri, cull):
+    """Rows' spans ``[lo, hi]`` cut at `COARSE_CHUNK` boundaries of the rect's columns,
+    keeping the pieces `cull.pieces` does not reject: (row of each piece, lo, hi)."""
+    live = np.flatnonzero(lo <= hi)
+    x_lo = x0[live] + lo[live]
+    x_hi = x0[live] + hi[live]
+    c_lo = x_lo // COARSE_CHUNK
+    row_of, k = _repeat_ranges(x_hi // COARSE_CHUNK - c_lo + 1)
+    chunk = c_lo[row_of] + k
+    row = live[row_of]
+    keep = np.flatnonzero(cull.pieces(y[row], chunk, tri[row]))
+    row, row_of, chunk = row[keep], row_of[keep], chunk[keep]
+    start = chunk * COARSE_CHUNK
+    piece_lo = np.maximum(x_lo[row_of], start) - x0[row]
+    piece_hi = np.minimum(x_hi[row_of], start + (COARSE_CHUNK - 1)) - x0[row]
+    return row, piece_lo, piece_hi
 
 
 def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
@@ -273,9 +297,9 @@ def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
     triangle order (the output merger relies on fragments coming in sequence order);
     pixels are numbered row-major within `rect`.
 
-    `cull(pix, triangle)` (index arrays, triangle into the setup) may return a mask of the
-    samples that can still change anything; the others are left out before barycentrics
-    are computed — early depth rejection, see `early_depth_cull`."""
+    `cull` (a `DepthCull`, triangles numbered as in the setup) drops the samples that can
+    no longer change anything before barycentrics are computed — early depth rejection,
+    see `early_depth_cull`."""
     xs, ys = xf[ts.keep], yf[ts.keep]
     parts = []
     for flag in (False, True):
@@ -286,9 +310,7 @@ def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
             sx, sy, area = xs[sel].astype(object), ys[sel].astype(object), ts.area[sel]
         else:
             sx, sy, area = xs[sel], ys[sel], ts.area[sel].astype(np.int64)
-        part_cull = None
-        if cull is not None:
-            part_cull = (lambda pix, t, sel=sel: cull(pix, sel[t]))
+        part_cull = cull if cull is None or sel.size == huge.size else cull.subset(sel)
         owner, pix, es, a = _spans(sx, sy, area, ts.bbox[sel], rect, part_cull)
         af = a.astype(np.float64, copy=False)
         bary = np.empty((3, owner.shape[0]), dtype=_F32)
@@ -334,8 +356,33 @@ def interpolate_depth(bary: np.ndarray, z_k: list, owner: np.ndarray, minimum: i
         return out
 
 
+class DepthCull:
+    """Which samples of which triangles can still pass a monotone depth test (see
+    `early_depth_cull`): `code` per triangle is the best code any of its samples can have,
+    and `test` (np.less, np.less_equal, np.greater or np.greater_equal) the ZFUNC.  It is
+    compared with the stored codes (`samples`), and first with their `CoarseDepth` bounds
+    per piece of row (`pieces`), so that whole pieces are dropped before their samples are
+    even enumerated."""
+
+    def __init__(self, code: np.ndarray, test, stored: np.ndarray, coarse=None):
+        self.code, self.test, self.stored, self.coarse = code, test, stored, coarse
+
+    def subset(self, sel: np.ndarray) -> DepthCull:
+        """The same cull for triangles renumbered as ``sel[t]``."""
+        return DepthCull(self.code[sel], self.test, self.stored, self.coarse)
+
+    def samples(self, pix: np.ndarray, tri: np.ndarray) -> np.ndarray:
+        """Mask of samples (pixel in the rect, triangle) that can still pass."""
+        return self.test(self.code[tri], self.stored[pix])
+
+    def pieces(self, row: np.ndarray, piece: np.ndarray, tri: np.ndarray) -> np.ndarray:
+        """Mask of row pieces (row and `COARSE_CHUNK` piece in the rect, triangle) holding
+        a sample that can still pass: the piece's bound is the stored code most in favour."""
+        return self.test(self.code[tri], self.coarse.current()[row, piece])
+
+
 def early_depth_cull(zs: np.ndarray, bias: np.ndarray | None, zfunc: int, quantize,
-                     stored: np.ndarray):
+                     stored: np.ndarray, coarse=None) -> DepthCull | None:
     """A `rasterize_triangles` cull for a monotone depth test without stencil, or None.
 
     With ZFUNC LESS/LESSEQUAL (GREATER/GREATEREQUAL) the stored depth can only fall (rise)
@@ -347,6 +394,8 @@ def early_depth_cull(zs: np.ndarray, bias: np.ndarray | None, zfunc: int, quanti
     widened by a few ulps of ``max |zi|`` (2⁻²⁰ relative, 2⁻¹²⁶ absolute here, far more
     than needed); the bias addition likewise; `quantize` (which saturates) is monotone.
     Non-finite vertex depths give no bound (nothing is culled for that triangle).
+    `coarse` (a `target.CoarseDepth` of `stored`, its bound the largest code per piece for
+    LESS/LESSEQUAL, the smallest for the others) adds the rejection of whole row pieces.
     """
     if zfunc not in (2, 4, 5, 7):
         return None
@@ -360,19 +409,15 @@ def early_depth_cull(zs: np.ndarray, bias: np.ndarray | None, zfunc: int, quanti
         hi = hi + b + (np.abs(hi) + np.abs(b)) * 2.0 ** -20 + 2.0 ** -126
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(lo) & np.isfinite(hi)
-    if zfunc in (2, 4):
+    falling = zfunc in (2, 4)
+    if falling:
         bound = np.where(ok, lo, -1.0).astype(_F32)
         bound = np.where(bound > np.where(ok, lo, -1.0), np.nextafter(bound, _F32(-np.inf)), bound)
-        code = quantize(bound)
-        if zfunc == 2:
-            return lambda pix, tri: code[tri] < stored[pix]        # LESS can still pass
-        return lambda pix, tri: code[tri] <= stored[pix]
-    bound = np.where(ok, hi, 2.0).astype(_F32)
-    bound = np.where(bound < np.where(ok, hi, 2.0), np.nextafter(bound, _F32(np.inf)), bound)
-    code = quantize(bound)
-    if zfunc == 5:
-        return lambda pix, tri: code[tri] > stored[pix]            # GREATER can still pass
-    return lambda pix, tri: code[tri] >= stored[pix]
+    else:
+        bound = np.where(ok, hi, 2.0).astype(_F32)
+        bound = np.where(bound < np.where(ok, hi, 2.0), np.nextafter(bound, _F32(np.inf)), bound)
+    test = {2: np.less, 4: np.less_equal, 5: np.greater, 7: np.greater_equal}[zfunc]
+    return DepthCull(quantize(bound), test, stored, coarse)
 
 
 def triangle_depth_bias(xf, yf, zs, depth_bias: float, slope_bias: float) -> np.ndarray:
@@ -398,6 +443,9 @@ def triangle_depth_bias(xf, yf, zs, depth_bias: float, slope_bias: float) -> np.
 
 @dataclass
 class LineFragments:
+    """Pixels of lines, in line order: owner line, pixel x and y, and the parameter t along
+    the line at the pixel's major-axis centre (what attributes are interpolated with)."""
+
     owner: np.ndarray
     x: np.ndarray
     y: np.ndarray
@@ -417,9 +465,7 @@ def _walk(a0, a1, b0, b1, lastpixel, lo, hi, mlo, mhi):
         end = np.where(pos, _ceil256(a1) - 1, a0 // SUBPIXEL_SCALE)
     start = np.maximum(start, lo)
     end = np.minimum(end, hi - 1)
-    count = np.maximum(end - start + 1, 0).astype(np.int64)
-    owner = np.repeat(np.arange(count.shape[0], dtype=np.int64), count)
-    k = np.arange(owner.shape[0], dtype=np.int64) - np.repeat(np.cumsum(count) - count, count)
+    owner, k = _repeat_ranges(np.maximum(end - start + 1, 0).astype(np.int64))
     p = start[owner] + k
     a0o, b0o, dao, dbo = a0[owner], b0[owner], da[owner], db[owner]
     num = b0o * dao + (p * SUBPIXEL_SCALE - a0o) * dbo + 128 * dao
@@ -480,8 +526,6 @@ def rasterize_points(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tup
     py1 = np.minimum(_ceil256(yf + h) - 1, ry1 - 1)
     nx = np.where(ok, np.maximum(px1 - px0 + 1, 0), 0)
     ny = np.where(ok, np.maximum(py1 - py0 + 1, 0), 0)
-    count = nx * ny
-    owner = np.repeat(np.arange(count.shape[0], dtype=np.int64), count)
-    k = np.arange(owner.shape[0], dtype=np.int64) - np.repeat(np.cumsum(count) - count, count)
+    owner, k = _repeat_ranges((nx * ny).astype(np.int64))
     nxo = nx[owner]
     return owner, px0[owner] + k % np.maximum(nxo, 1), py0[owner] + k // np.maximum(nxo, 1)

@@ -59,7 +59,6 @@ class ColourTarget:
         self.mem = mem
         self.rect = rect
         info = format_info(mem.format)
-        self.info = info
         self.bpp = info.bytes_per_pixel
         self.nwords = -(-self.bpp // 8)
         x0, y0, x1, y1 = rect
@@ -73,7 +72,6 @@ class ColourTarget:
         comp_of = {s: i for i, s in enumerate(info.swizzle) if isinstance(s, str)}
         self.fields = [(comp_of.get(ch.name) if ch.name != "x" else None, ch.shift // 64,
                         ch.shift % 64, ch.bits, ch.encoding, ch.name) for ch in info.channels]
-        self.has_alpha = info.has_alpha
         everything = np.zeros(self.nwords * 8, dtype=np.uint8)
         everything[:self.bpp] = 0xFF
         self._all_bits = everything.view("<u8")
@@ -181,6 +179,23 @@ class DepthStencilTarget:
             self.stencil = self._field(words, self._s, np.uint8)
         self.depth_dirty = False
         self.stencil_dirty = False
+        self._coarse: CoarseDepth | None = None
+
+    def write_depth(self, pix: np.ndarray, codes: np.ndarray) -> None:
+        """Store depth codes at pixels `pix` (unique), keeping the coarse bounds told."""
+        if pix.shape[0] == 0:
+            return
+        self.depth[pix] = codes
+        self.depth_dirty = True
+        if self._coarse is not None:
+            self._coarse.stale(int(pix.min()) // self.w, int(pix.max()) // self.w + 1)
+
+    def coarse_depth(self, largest: bool) -> CoarseDepth:
+        """The draw's `CoarseDepth` of the stored codes (made on first use, then kept and
+        refreshed where `write_depth` wrote, for as long as the draw runs)."""
+        if self._coarse is None or self._coarse.largest != largest:
+            self._coarse = CoarseDepth(self.depth, self.w, self.h, largest)
+        return self._coarse
 
     @staticmethod
     def _field(words: np.ndarray, field, dtype) -> np.ndarray:
@@ -219,3 +234,49 @@ class DepthStencilTarget:
         if stencil:
             new = merge_field(new, *self._s, self.stencil.reshape(self.h, self.w))
         words[...] = new
+
+
+#: Pixels per row piece of `CoarseDepth`: a full 640-pixel row is 20 pieces, so a culled
+#: piece saves 32 samples' worth of passes for one comparison.
+COARSE_CHUNK = 32
+
+
+class CoarseDepth:
+    """The largest (or smallest) stored depth code of each `COARSE_CHUNK`-pixel piece of
+    each row of a depth working array: ``bound[row, piece]``.
+
+    The early depth cull compares a triangle's best possible code against it to drop whole
+    pieces of a row before any of their samples exists.  Under the monotone tests it serves
+    (LESS/LESSEQUAL: stored codes only fall; GREATER/GREATEREQUAL: only rise) a bound that
+    lags behind the writes is still a bound, so it is exact to refresh it lazily: rows
+    written since the last look are marked stale and recomputed when next read.
+    """
+
+    def __init__(self, depth: np.ndarray, width: int, height: int, largest: bool):
+        self.depth = depth
+        self.w, self.h = width, height
+        self.largest = largest
+        self.bound = np.empty((height, -(-width // COARSE_CHUNK)), dtype=np.uint32)
+        self._stale = (0, height)
+
+    def stale(self, y0: int, y1: int) -> None:
+        """Rows [y0, y1) may have changed."""
+        if self._stale is None:
+            self._stale = (y0, y1)
+        else:
+            self._stale = (min(self._stale[0], y0), max(self._stale[1], y1))
+
+    def current(self) -> np.ndarray:
+        """`bound`, with stale rows recomputed first."""
+        if self._stale is not None:
+            y0, y1 = self._stale
+            self._stale = None
+            rows = self.depth.reshape(self.h, self.w)[y0:y1]
+            full = self.w // COARSE_CHUNK
+            reduce = np.maximum if self.largest else np.minimum
+            if full:
+                pieces = rows[:, :full * COARSE_CHUNK].reshape(y1 - y0, full, COARSE_CHUNK)
+                reduce.reduce(pieces, axis=2, out=self.bound[y0:y1, :full])
+            if full * COARSE_CHUNK < self.w:
+                reduce.reduce(rows[:, full * COARSE_CHUNK:], axis=1, out=self.bound[y0:y1, full])
+        return self.bound

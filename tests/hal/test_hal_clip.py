@@ -183,3 +183,15 @@ def test_vectorized_clipper_equals_scalar_sutherland_hodgman():
 def test_line_clipped_at_near_plane():
     n, p = run([xyz(-1, 0.01, -1.0), xyz(1, 0.01, 1.0)], {16: 0}, prim=2, count=1)
     assert n == 8 and (p[8, 8:] != 0).all() and (p[8, :8] == 0).all()
+
+
+def test_line_clipped_away_by_two_planes():
+    """A line outside the near plane at one end and the guard band at the other, whose
+    pieces inside each plane do not meet, draws nothing (and does not crash); a line drawn
+    with it still draws."""
+    gx = 32768.0 / (W / 2)
+    dead = [xyz(0.0, 0.0, -1.0), xyz(2 * gx, 0.0, 0.5)]
+    n, p = run(dead, prim=2, count=1)
+    assert n == 0 and (p == 0).all()
+    n, p = run(dead + [xyz(-1.0, 0.0, 0.5), xyz(1.0, 0.0, 0.5)], prim=2, count=2)
+    assert n == W and (p[8] != 0).all()

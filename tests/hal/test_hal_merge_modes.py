@@ -62,6 +62,17 @@ def test_strategies_agree(name):
     assert by_primitive == by_pixel
 
 
+@pytest.mark.parametrize("name", ["depth-less", "depth-notequal", "stencil-two-sided", "blend-srcalpha"])
+def test_one_primitive_per_batch_agrees(monkeypatch, name):
+    """Batches of a single primitive (whose layers and last writers are trivial) merge as
+    the pixel-sorted batches of the whole draw do."""
+    import pyd3d9.hal.pipeline as pipeline
+    verts = _scene(len(name), 24)
+    by_pixel = _draw(STATES[name], verts, 1 << 40)
+    monkeypatch.setattr(pipeline, "FRAGMENT_BATCH", 1)
+    assert _draw(STATES[name], verts, 1) == by_pixel
+
+
 def test_primitive_layers_used_for_big_primitives(monkeypatch):
     """A draw of few big overlapping primitives takes the primitive path, without sorting."""
     seen = []
@@ -117,17 +128,17 @@ def test_early_depth_cull_changes_nothing(monkeypatch, fmt, rs):
                    z + float(rng.uniform(-0.05, 0.05)), 1.0,
                    argb(*(int(v) for v in rng.integers(0, 256, 4)))) for _ in range(3)]
     culled = []
-    real = raster.early_depth_cull
+    real = raster.DepthCull.samples
 
-    def recording(*args):
-        test = real(*args)
-        if test is None:
-            return None
-        return lambda pix, tri: culled.append(int((~test(pix, tri)).sum())) or test(pix, tri)
+    def recording(self, pix, tri):
+        keep = real(self, pix, tri)
+        culled.append(int((~keep).sum()))
+        return keep
+    monkeypatch.setattr(raster.DepthCull, "samples", recording)
+    monkeypatch.setattr(pipeline, "COARSE_DEPTH_CULL", False)
     out = []
     for minimum in (0, 1 << 40):
         monkeypatch.setattr(pipeline, "EARLY_CULL_MIN_AREA", minimum)
-        monkeypatch.setattr(pipeline, "early_depth_cull", recording)
         rt, ds = surface(21, 2 * W, 2 * H), surface(fmt, 2 * W, 2 * H)
         dev = HalDevice()
         dev.clear([(0, 0, 2 * W, 2 * H)], 7, 0, 0.8, 0, (rt, None, None, None), ds)

@@ -1,0 +1,114 @@
+"""REF == HAL, exactly, on hypothesis-generated scenes that vary (nearly) every state the
+two devices implement: primitive types and draw paths, depth and render-target formats,
+depth/stencil/alpha/blend/write-mask/sRGB/scissor states, random transforms, clip planes
+and viewports, fill and shade modes, FLOAT4 colours out of [0, 1] and NaN.
+
+The scenes come from random_scenes.py (strategy and builder); each test narrows one aspect
+so that its examples concentrate there, while everything else stays random. Examples are
+few (≤ 25) and targets small so the file stays fast; the CI profile derandomizes them,
+local runs keep exploring. Mismatches found this way are pinned below as `test_found_*`.
+"""
+
+import os
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+sys.path.insert(0, os.path.dirname(__file__))
+import random_scenes as rs  # noqa: E402
+
+from pyd3d9.constants import *  # noqa: E402
+from pyd3d9.testing import assert_devices_match, draw_up, vertices  # noqa: E402
+
+EXAMPLES = settings(max_examples=25, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
+                                           HealthCheck.data_too_large])
+
+
+def _check(params, tmp_path, name):
+    scene, kwargs = rs.build(params)
+    assert_devices_match(scene, out_dir=tmp_path, name=name, **kwargs)
+
+
+@EXAMPLES
+@given(params=rs.scene_params())
+def test_random_states_anything(params, tmp_path):
+    _check(params, tmp_path, "anything")
+
+
+@EXAMPLES
+@given(params=rs.scene_params(transformed=st.just(True)))
+def test_random_states_transformed(params, tmp_path):
+    """Random world/view/projection (near down to 1e-3, far/near up to 1e6), clip planes,
+    CLIPPING on and off, viewports with offsets and MinZ/MaxZ, USEW."""
+    _check(params, tmp_path, "transformed")
+
+
+@EXAMPLES
+@given(params=rs.scene_params(primitives=st.sampled_from([D3DPT_POINTLIST, D3DPT_LINELIST, D3DPT_LINESTRIP])))
+def test_random_states_points_and_lines(params, tmp_path):
+    """Points of random POINTSIZE / PSIZE / POINTSCALEENABLE, lines with LASTPIXEL."""
+    _check(params, tmp_path, "points-lines")
+
+
+@EXAMPLES
+@given(params=rs.scene_params(layouts=st.just("decl_float4"),
+                              rt_formats=st.sampled_from([D3DFMT_A16B16G16R16F, D3DFMT_A32B32G32R32F,
+                                                          D3DFMT_R32F, D3DFMT_G16R16F, D3DFMT_A8R8G8B8,
+                                                          D3DFMT_A2R10G10B10])))
+def test_random_states_float4_colours(params, tmp_path):
+    """COLOR0 as FLOAT4 outside [0, 1] and sometimes NaN, into float and UNORM targets."""
+    _check(params, tmp_path, "float4")
+
+
+@EXAMPLES
+@given(params=rs.scene_params(depth_formats=st.sampled_from([D3DFMT_D24S8, D3DFMT_D15S1, D3DFMT_D24X4S4,
+                                                             D3DFMT_D24FS8, D3DFMT_D16, D3DFMT_D32,
+                                                             D3DFMT_D32F_LOCKABLE])))
+def test_random_states_depth_stencil(params, tmp_path):
+    """Every depth format with random depth and stencil states, occlusion counts compared."""
+    _check(params, tmp_path, "depth-stencil")
+
+
+# -- mismatches found by the random scenes, pinned ----------------------------------------------
+
+XYZ_DIFFUSE = D3DFVF_XYZ | D3DFVF_DIFFUSE
+
+
+def test_found_line_clipped_away_by_two_planes(d3d9_compare):
+    """A line that crosses two user clip planes (x ≥ 0, y ≥ 0, identity transforms) but lies
+    wholly outside their intersection: neither trivially accepted nor rejected (contract §3),
+    and Sutherland–Hodgman leaves nothing. REF draws nothing; HAL raised ValueError in
+    hal/clip.py when no crossing segment survived."""
+    line = vertices(XYZ_DIFFUSE, [(-0.5, 0.4, 0.5, 0xFFFF0000), (0.4, -0.5, 0.5, 0xFF00FF00)])
+
+    def scene(dev):
+        dev.SetRenderState(D3DRS_LIGHTING, 0)
+        dev.SetClipPlane(0, [1.0, 0.0, 0.0, 0.0])
+        dev.SetClipPlane(1, [0.0, 1.0, 0.0, 0.0])
+        dev.SetRenderState(D3DRS_CLIPPLANEENABLE, 0b11)
+        draw_up(dev, D3DPT_LINELIST, line, XYZ_DIFFUSE)
+    cmp = d3d9_compare(scene, width=16, height=16, clear=0xFF000000, count_samples=True)
+    assert cmp.ref.samples == 0 and (cmp.ref.rgba == [0, 0, 0, 255]).all()
+
+
+RHW_DIFFUSE = D3DFVF_XYZRHW | D3DFVF_DIFFUSE
+
+
+@pytest.mark.xfail(strict=True, reason="POINTSIZE_MIN > POINTSIZE_MAX: spec §5 clamps to the empty interval "
+                   "[MIN, min(MAX, MaxPointSize)]; REF lets MIN win (max(MIN, min(S, MAX))), HAL lets MAX win "
+                   "(min(max(S, MIN), MAX)); the contract (§6 Points) does not say which")
+def test_found_point_size_min_above_max(d3d9_compare):
+    """One pretransformed point of POINTSIZE 4 with POINTSIZE_MIN 3 and POINTSIZE_MAX 1:
+    REF draws it 3 pixels wide (9 samples, (7, 7) white), HAL 1 pixel (1 sample, (7, 7) black)."""
+    point = vertices(RHW_DIFFUSE, [(8, 8, 0.5, 1, 0xFFFFFFFF)])
+
+    def scene(dev):
+        dev.SetRenderState(D3DRS_POINTSIZE_MAX, 1.0)
+        dev.SetRenderState(D3DRS_POINTSIZE_MIN, 3.0)
+        dev.SetRenderState(D3DRS_POINTSIZE, 4.0)
+        draw_up(dev, D3DPT_POINTLIST, point, RHW_DIFFUSE)
+    d3d9_compare(scene, width=16, height=16, count_samples=True)
