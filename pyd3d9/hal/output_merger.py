@@ -172,10 +172,16 @@ def _pair(src_kind: int, dst_kind: int) -> tuple[int, int]:
     return src_kind, dst_kind
 
 
+def _known(kind: int, default: int) -> int:
+    """D3DBLEND `kind`, or its state's default (ONE as a source, ZERO as a destination
+    factor) when it is no D3DBLEND value (contract: unknown enum values)."""
+    return kind if 1 <= kind <= 15 else default
+
+
 def make_blender(blend: tuple):
     """A function ``(src, dst, blend_factor) -> result`` (n, 4) specialised for the key."""
-    s_rgb, d_rgb = _pair(blend[0], blend[1])
-    s_a, d_a = _pair(blend[3], blend[4])
+    s_rgb, d_rgb = _pair(_known(blend[0], 2), _known(blend[1], 1))
+    s_a, d_a = _pair(_known(blend[3], 2), _known(blend[4], 1))
     op_rgb, op_a = blend[2], blend[5]
     same = (s_rgb, d_rgb, op_rgb) == (s_a, d_a, op_a)
 

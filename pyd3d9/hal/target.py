@@ -192,8 +192,9 @@ class DepthStencilTarget:
 
     def coarse_depth(self, largest: bool) -> CoarseDepth:
         """The draw's `CoarseDepth` of the stored codes (made on first use, then kept and
-        refreshed where `write_depth` wrote, for as long as the draw runs)."""
-        if self._coarse is None or self._coarse.largest != largest:
+        refreshed where `write_depth` wrote, for as long as the draw runs; `largest` is
+        fixed by the draw's ZFUNC, so it is the same at every call)."""
+        if self._coarse is None:
             self._coarse = CoarseDepth(self.depth, self.w, self.h, largest)
         return self._coarse
 

@@ -31,10 +31,12 @@ PRIMITIVES = [D3DPT_POINTLIST, D3DPT_LINELIST, D3DPT_LINESTRIP, D3DPT_TRIANGLELI
 DRAW_PATHS = ["up", "indexed_up", "vb", "indexed_vb"]
 LAYOUTS = ["fvf", "fvf_psize", "fvf_specular", "decl_float4"]
 
-CMP = st.integers(1, 8)
-STENCIL_OP = st.integers(1, 8)
-BLEND = st.integers(1, 15)
-BLEND_OP = st.integers(1, 5)
+# Enum states, now and then with a value outside the enum (contract §9: CMPFUNC acts as ALWAYS,
+# a stencil op as KEEP, a blend op as ADD, a blend factor as its state's default).
+CMP = st.sampled_from([*range(1, 9)] * 3 + [0, 9])
+STENCIL_OP = st.sampled_from([*range(1, 9)] * 3 + [0, 9])
+BLEND = st.sampled_from([*range(1, 16)] * 2 + [0, 16, 18])
+BLEND_OP = st.sampled_from([*range(1, 6)] * 4 + [0, 6])
 BYTE = st.integers(0, 255)
 # Small depth biases (as D3D applications use them), zero often so the no-bias path runs too.
 BIAS = st.sampled_from([0.0, 0.0, 1e-6, -1e-6, 1e-4, -2e-3, 0.01, -0.05])

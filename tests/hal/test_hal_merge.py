@@ -344,3 +344,19 @@ def test_unorm_fast_equals_formats_rule():
                                   0.5 + 2.0 ** -24, 1 / 510, 3 / 510], dtype=np.float32)])
     for bits in range(1, 25):
         assert (float_to_unorm_fast(x, bits) == float_to_unorm(x, bits)).all(), bits
+
+
+@pytest.mark.parametrize("src, dest, sep", [(0, 0, {}), (99, 2, {}), (1, 0, {}),
+                                            (5, 6, {206: 1, 207: 0, 208: 77})])
+def test_unknown_blend_factors_act_as_defaults(src, dest, sep):
+    """A SRCBLEND / DESTBLEND (or alpha counterpart) that is no D3DBLEND value blends as the
+    state's default: ONE for the source, ZERO for the destination factor."""
+    def run(s, d, extra):
+        rt = surface(21, W, H)
+        clear(rt, colour=argb(0x40, 0x10, 0x80, 0xF0))
+        draw(packet(4, 2, state(W, H, {7: 0, 27: 1, 19: s, 20: d, **extra}), rt,
+                    verts=quad(argb(0x80, 0xFF, 0x40, 0x20))))
+        return pixels32(rt)
+    known = {k: (v if 1 <= v <= 15 else (2 if k == 207 else 1)) for k, v in sep.items()}
+    want = run(src if 1 <= src <= 15 else 2, dest if 1 <= dest <= 15 else 1, known)
+    assert (run(src, dest, sep) == want).all() and want[4, 4] != argb(0x40, 0x10, 0x80, 0xF0)
