@@ -148,6 +148,8 @@ def clip(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray, planes: list
         d = _distances(planes, table)                       # (N, planes)
         # per vertex: inside every plane; bit p set when outside plane p
         all_in = (d >= 0).all(axis=1)
+        if all_in.all() and not nan_vertex.any():           # the usual mesh in full view
+            return ClipResult(table, prims, prim_id)
         out_bits = np.zeros(d.shape[0], dtype=np.int32)
         for p in range(d.shape[1]):                          # at most 12 planes
             out_bits |= (d[:, p] < 0).astype(np.int32) << p

@@ -10,6 +10,11 @@ Decisions where the contract leaves room (reported to the lead):
   - Instancing is active only for indexed draws whose stream 0 has INDEXEDDATA (spec §4:
     "instancing only applies to indexed draws"); then an INSTANCEDATA stream with divisor d
     reads element ``instance // d``.  Otherwise every stream is indexed by the vertex number.
+
+An indexed draw (without instancing) decodes each *referenced* vertex once, not once per
+index: a closed mesh names every vertex about six times, and the vertex stage is a pure
+function of the vertex, so its table rows are shared through the primitives' row numbers
+(`DEDUPLICATE_INDEXED`).
 """
 
 from __future__ import annotations
@@ -29,6 +34,25 @@ _F32 = np.float32
 #: UBYTE4N, USHORT2N, USHORT4N; colours read from them need no saturation.
 UNIT_RANGE_TYPES = frozenset((4, 8, 11, 12))
 _DEFAULT = np.array([0.0, 0.0, 0.0, 1.0], dtype=np.float32)
+#: Whether indexed draws decode and transform each referenced vertex once (off only to test
+#: that it changes nothing).
+DEDUPLICATE_INDEXED = True
+
+
+def referenced_vertices(local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(the distinct vertex numbers of `local`, ascending; each entry's position in them).
+
+    Index ranges are small (16- or 32-bit indices into one buffer), so a mark table over
+    ``[min, max]`` does it in linear time; a sparse range falls back to sorting.
+    """
+    lo, hi = int(local.min()), int(local.max())
+    if hi - lo + 1 > 4 * local.shape[0] + 1024:
+        return np.unique(local, return_inverse=True)
+    offset = local - lo
+    mark = np.zeros(hi - lo + 1, dtype=bool)
+    mark[offset] = True
+    row = np.cumsum(mark, dtype=np.int64) - 1
+    return np.flatnonzero(mark) + lo, row[offset]
 
 
 def _gather_bytes(data: np.ndarray, base: int, index: np.ndarray, stride: int, size: int) -> np.ndarray:
@@ -149,8 +173,11 @@ def assemble(packet: DrawPacket) -> Assembled:
     instancing = (packet.indices is not None and s0 is not None
                   and (s0.frequency & INDEXEDDATA) != 0)
     n_inst = max(1, int(packet.instance_count)) if instancing else 1
+    row_of = None                          # row of the table of each local vertex, if shared
+    if packet.indices is not None and not instancing and DEDUPLICATE_INDEXED and local.shape[0]:
+        local, row_of = referenced_vertices(local)
     vert = np.tile(local, n_inst)
-    instance = np.repeat(np.arange(n_inst, dtype=np.int64), nv)
+    instance = np.repeat(np.arange(n_inst, dtype=np.int64), local.shape[0])
     attrs: dict = {}
     unit_range = set()
     for el in packet.elements:
@@ -175,9 +202,11 @@ def assemble(packet: DrawPacket) -> Assembled:
         else:
             unit_range.discard((el.Usage, el.UsageIndex))
     local_prims, prov_col = primitive_vertices(packet.primitive_type, packet.primitive_count)
-    offsets = (np.arange(n_inst, dtype=np.int64) * nv)[:, None, None]
+    if row_of is not None:
+        local_prims = row_of[local_prims]
+    offsets = (np.arange(n_inst, dtype=np.int64) * local.shape[0])[:, None, None]
     prims = (local_prims[None] + offsets).reshape(-1, local_prims.shape[1])
     prov_col = np.tile(prov_col, n_inst)
     provoking = prims[np.arange(prims.shape[0]), prov_col]
     prim_id = np.arange(prims.shape[0], dtype=np.int64)
-    return Assembled(attrs, prims, provoking, prim_id, nv * n_inst, frozenset(unit_range))
+    return Assembled(attrs, prims, provoking, prim_id, vert.shape[0], frozenset(unit_range))

@@ -44,8 +44,9 @@ _F32 = np.float32
 #: Upper bound (estimated from bounding boxes) of the fragments rasterized and merged at once.
 #: Every stage is a chain of memory-bound numpy passes, so batches whose working arrays stay
 #: in the CPU caches run faster per fragment (measured 1.3–1.7× against 4M-fragment batches
-#: on the bench scenes), while the Python cost per batch stays small at this size.
-FRAGMENT_BATCH = 1 << 18
+#: on the bench scenes, and the sphere scene ~10 % faster at 2¹⁷ than at 2¹⁸ with soup100k,
+#: blend8 and depth50 unchanged), while the Python cost per batch stays small at this size.
+FRAGMENT_BATCH = 1 << 17
 
 
 @dataclass
@@ -90,6 +91,16 @@ def allowed_rect(packet: DrawPacket, key: PipelineKey):
 EARLY_CULL_MIN_AREA = 1024
 
 
+#: Whether a triangle draw with back-face culling on drops the triangles setup rejects
+#: (culled, degenerate, invalid, covering no pixel centre) before it is cut into batches (off
+#: only to test that it changes nothing): a closed mesh loses half its triangles to culling,
+#: and without them it needs fewer batches, each with fewer triangles to bound and set up
+#: (the sphere scene: ~20 % faster).  With CULL_NONE few triangles go, and the extra setup
+#: pass costs more than it saves (soup100k: ~8 % slower), so it is not done.
+CULL_BEFORE_BATCHING = True
+_CULL_NONE = 1
+
+
 #: Whether the early depth cull first rejects whole row pieces against the draw's
 #: `target.CoarseDepth` (off only to test that it changes nothing).
 COARSE_DEPTH_CULL = True
@@ -128,6 +139,22 @@ def touched_rect(res: ClipResult, scr, rect: tuple, points: bool):
            int(xf.max()) // 256 + 1 + margin, int(yf.max()) // 256 + 1 + margin)
     out = _intersect(rect, box)
     return out if out[0] < out[2] and out[1] < out[3] else None
+
+
+def drop_unusable_triangles(res: ClipResult, scr) -> ClipResult:
+    """`res` without every triangle one of whose fan pieces has an unusable vertex (non-finite
+    or out of range after the viewport transform): contract §4 drops the whole original
+    triangle, all its pieces — a float32 intersection can cancel to w = 0 even when the
+    inputs are fine.  An unclipped triangle is its own only piece."""
+    if res.prims.shape[0] == 0:
+        return res
+    bad = ~scr.valid[res.prims].all(axis=1)
+    if not bad.any():
+        return res
+    dropped = np.zeros(int(res.prim_id.max()) + 1, dtype=bool)
+    dropped[res.prim_id[bad]] = True
+    keep = ~dropped[res.prim_id]
+    return ClipResult(res.table, res.prims[keep], res.prim_id[keep])
 
 
 def _pixel_index(x: np.ndarray, y: np.ndarray, rect: tuple) -> np.ndarray:
@@ -305,6 +332,8 @@ class Pipeline:
         st = packet.state
         res, flat = self._geometry(packet)
         scr = to_screen(res.table, st.viewport, packet.pretransformed)
+        if key.primitive not in (POINTS, LINES):
+            res = drop_unusable_triangles(res, scr)
         rect = touched_rect(res, scr, rect, key.primitive == POINTS or key.fill == 1)
         if rect is None:
             return 0
@@ -312,6 +341,12 @@ class Pipeline:
         ds = DepthStencilTarget(packet.depth_stencil, rect) if (key.depth or key.stencil) else None
         colour = ColourTarget(rt_mem, rect) if (rt_mem is not None and key.colour_write) else None
         values = merge_values(st.rs)
+        if CULL_BEFORE_BATCHING and key.primitive not in (POINTS, LINES) and key.cull != _CULL_NONE:
+            rows = res.prims
+            ts, _ = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect,
+                                    solid=key.fill == 3)
+            if ts.keep.shape[0] < rows.shape[0]:
+                res = ClipResult(res.table, rows[ts.keep], res.prim_id[ts.keep])
         zfar = w_buffer_far(st.projection) if key.depth == "w" else None
         count = 0
         for batch in self._batches(res, scr, rect):

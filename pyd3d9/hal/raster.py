@@ -514,12 +514,23 @@ def rasterize_lines(x0, y0, x1, y1, lastpixel: bool, rect: tuple) -> LineFragmen
 
 # ----------------------------------------------------------------------------- points
 
+#: Largest point side honoured exactly (pixels): 2^26 covers a ±2^25 square around any
+#: drawable centre (|x|, |y| ≤ 2^24), i.e. the whole of any render target.
+POINT_SIZE_CAP = float(1 << 26)
+
+
 def rasterize_points(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tuple):
-    """Squares ``xf − h ≤ px·256 < xf + h`` (same for y): (owner, x, y)."""
+    """Squares ``xf − h ≤ px·256 < xf + h`` (same for y): (owner, x, y).
+
+    Finite sizes are capped at `POINT_SIZE_CAP` pixels before the fixed-point conversion so
+    that ``h`` fits int64: a point that big, centred within the 2^24-pixel drop limit,
+    already covers every pixel of any render target, so the cap changes no pixel.
+    """
     rx0, ry0, rx1, ry1 = rect
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(size)
-        h = np.where(ok, np.floor(np.where(ok, size, 0).astype(np.float64) * 128.0 + 0.5), 0).astype(np.int64)
+        capped = np.minimum(np.where(ok, size, 0).astype(np.float64), POINT_SIZE_CAP)
+        h = np.where(ok, np.floor(capped * 128.0 + 0.5), 0).astype(np.int64)
     px0 = np.maximum(_ceil256(xf - h), rx0)
     px1 = np.minimum(_ceil256(xf + h) - 1, rx1 - 1)
     py0 = np.maximum(_ceil256(yf - h), ry0)

@@ -63,10 +63,14 @@ class ColourTarget:
         self.nwords = -(-self.bpp // 8)
         x0, y0, x1, y1 = rect
         self.w, self.h = x1 - x0, y1 - y0
-        region = mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp].reshape(self.h * self.w, self.bpp)
-        raw = np.zeros((self.h * self.w, self.nwords * 8), dtype=np.uint8)
-        raw[:, :self.bpp] = region
-        self.words = raw.view("<u8")
+        region = mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp]
+        if self.bpp in (4, 8):             # one little-endian word per pixel: widen in one pass
+            self.words = np.ascontiguousarray(region).view("<u4" if self.bpp == 4 else "<u8") \
+                .reshape(self.h * self.w, 1).astype("<u8")
+        else:
+            raw = np.zeros((self.h * self.w, self.nwords * 8), dtype=np.uint8)
+            raw[:, :self.bpp] = region.reshape(self.h * self.w, self.bpp)
+            self.words = raw.view("<u8")
         self.dirty = False
         # (component index into rgba or None for X, word, shift, bits, encoding)
         comp_of = {s: i for i, s in enumerate(info.swizzle) if isinstance(s, str)}
@@ -129,7 +133,10 @@ class ColourTarget:
         if not self.dirty:
             return
         x0, y0, x1, y1 = self.rect
-        raw = self.words.view(np.uint8)[:, :self.bpp]
+        if self.bpp == 4:
+            raw = self.words.astype("<u4").view(np.uint8)
+        else:
+            raw = self.words.view(np.uint8)[:, :self.bpp]
         self.mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp] = raw.reshape(self.h, self.w * self.bpp)
 
 

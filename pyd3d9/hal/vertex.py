@@ -73,7 +73,9 @@ def _point_size(snapshot: st.StateSnapshot, attrs: dict, eye: np.ndarray | None,
         size = (vh * size) * np.sqrt(_F1 / ((a + b * de) + c * (de * de)))
     lo = np.float32(snapshot.rsf(RS_POINTSIZE_MIN))
     hi = np.minimum(np.float32(snapshot.rsf(RS_POINTSIZE_MAX)), np.float32(max_point_size))
-    return np.minimum(np.maximum(size, lo), hi)
+    # max(MIN, min(S, MAX')): when POINTSIZE_MIN exceeds the effective maximum, MIN wins
+    # (contract §6 "Points").
+    return np.maximum(np.minimum(size, hi), lo)
 
 
 def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransformed: bool,

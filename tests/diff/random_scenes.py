@@ -225,7 +225,8 @@ def _fill_vertices(params, rng, n, dtype, to_object):
         wild = rng.choice(np.array([1e7, -3e7, 1e30, np.inf, -np.inf, np.nan, 0.0, -0.5], np.float32), odd.shape)
         verts["position"][odd] = wild[odd]
     if "psize" in dtype.names:
-        verts["psize"] = rng.choice([0.0, 0.5, 1.0, 2.0, 3.5, 6.0, 8.0, 100.0], n)
+        # over the maximum (clamped), negative and NaN (contract §9: a NaN size draws nothing)
+        verts["psize"] = rng.choice([0.0, 0.5, 1.0, 2.0, 3.5, 6.0, 8.0, 100.0, -1.0, np.nan], n)
     if params["layout"] == "decl_float4":
         colours = rng.uniform(-0.5, 1.5, (n, 4)).astype(np.float32)
         if params["nan_colours"]:

@@ -12,7 +12,6 @@ local runs keep exploring. Mismatches found this way are pinned below as `test_f
 import os
 import sys
 
-import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -22,6 +21,7 @@ import random_scenes as rs  # noqa: E402
 
 from pyd3d9.constants import *  # noqa: E402
 from pyd3d9.testing import assert_devices_match, draw_up, vertices  # noqa: E402
+from pyd3d9.testing.matrices import perspective_fov_lh  # noqa: E402
 
 EXAMPLES = settings(max_examples=25, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
@@ -36,7 +36,16 @@ def _check(params, tmp_path, name):
 @EXAMPLES
 @given(params=rs.scene_params())
 def test_random_states_anything(params, tmp_path):
+    """Everything random: any primitive, draw path, layout, formats and states."""
     _check(params, tmp_path, "anything")
+
+
+@EXAMPLES
+@given(params=rs.scene_params(transformed=st.just(False)).filter(lambda p: p["grid"] is not None))
+def test_random_states_screen_grid(params, tmp_path):
+    """Pretransformed vertices on a 1, 1/2 or 1/4 pixel grid: ties of the top-left, line and
+    point rules, zero-area triangles, and (sometimes) huge, infinite and NaN coordinates."""
+    _check(params, tmp_path, "screen-grid")
 
 
 @EXAMPLES
@@ -82,7 +91,8 @@ def test_found_line_clipped_away_by_two_planes(d3d9_compare):
     """A line that crosses two user clip planes (x ≥ 0, y ≥ 0, identity transforms) but lies
     wholly outside their intersection: neither trivially accepted nor rejected (contract §3),
     and Sutherland–Hodgman leaves nothing. REF draws nothing; HAL raised ValueError in
-    hal/clip.py when no crossing segment survived."""
+    hal/clip.py when no crossing segment survived (fixed there while this file was written;
+    kept as the regression test)."""
     line = vertices(XYZ_DIFFUSE, [(-0.5, 0.4, 0.5, 0xFFFF0000), (0.4, -0.5, 0.5, 0xFF00FF00)])
 
     def scene(dev):
@@ -98,12 +108,10 @@ def test_found_line_clipped_away_by_two_planes(d3d9_compare):
 RHW_DIFFUSE = D3DFVF_XYZRHW | D3DFVF_DIFFUSE
 
 
-@pytest.mark.xfail(strict=True, reason="POINTSIZE_MIN > POINTSIZE_MAX: spec §5 clamps to the empty interval "
-                   "[MIN, min(MAX, MaxPointSize)]; REF lets MIN win (max(MIN, min(S, MAX))), HAL lets MAX win "
-                   "(min(max(S, MIN), MAX)); the contract (§6 Points) does not say which")
 def test_found_point_size_min_above_max(d3d9_compare):
-    """One pretransformed point of POINTSIZE 4 with POINTSIZE_MIN 3 and POINTSIZE_MAX 1:
-    REF draws it 3 pixels wide (9 samples, (7, 7) white), HAL 1 pixel (1 sample, (7, 7) black)."""
+    """One pretransformed point of POINTSIZE 4 with POINTSIZE_MIN 3 and POINTSIZE_MAX 1: the
+    clamp is max(MIN, min(S, MAX)) (contract §6 "Points": MIN wins), so the point is 3 pixels
+    wide — 9 samples, pixel (7, 7) white — on both devices."""
     point = vertices(RHW_DIFFUSE, [(8, 8, 0.5, 1, 0xFFFFFFFF)])
 
     def scene(dev):
@@ -111,4 +119,45 @@ def test_found_point_size_min_above_max(d3d9_compare):
         dev.SetRenderState(D3DRS_POINTSIZE_MIN, 3.0)
         dev.SetRenderState(D3DRS_POINTSIZE, 4.0)
         draw_up(dev, D3DPT_POINTLIST, point, RHW_DIFFUSE)
-    d3d9_compare(scene, width=16, height=16, count_samples=True)
+    cmp = d3d9_compare(scene, width=16, height=16, count_samples=True)
+    assert cmp.ref.samples == 9 and tuple(cmp.ref.rgba[7, 7]) == (255, 255, 255, 255)
+
+
+@pytest.mark.parametrize("fill", [D3DFILL_SOLID, D3DFILL_WIREFRAME, D3DFILL_POINT], ids=["solid", "wireframe", "point"])
+def test_found_clipped_polygon_with_zero_w_vertex(d3d9_compare, fill):
+    """A triangle from just before the near plane to far past the far plane (view-space
+    z = 0.005, 0.02, 4e7; near 0.01, far 0.1). Clipping the edge v2→v0 at the near plane gives
+    t = 1 in float32, and `v2 + 1·(v0 − v2)` cancels to (0, 0, 0, 0); that vertex is inside the
+    far plane (d = 0), so the clipped polygon keeps a w = 0 vertex. Contract §4: "a clipped
+    polygon with any non-finite vertex after the viewport transform drops the whole triangle"
+    — REF draws nothing; HAL dropped only the fan pieces using that vertex and drew the rest
+    (samples: solid 7, wireframe 15, point 3; first at (6, 3), (6, 3), (7, 2): REF 0xFF000000,
+    HAL 0xFFFFFFFF). Wireframe and point fill (contract §9: every fan piece drawn in full) show
+    the same."""
+    tri = vertices(XYZ_DIFFUSE, [(0.0, 0.0, 0.005, 0xFFFFFFFF), (-0.01, 0.0, 0.02, 0xFFFFFFFF),
+                                 (0.0, 2e7, 4e7, 0xFFFFFFFF)])
+
+    def scene(dev):
+        dev.SetRenderState(D3DRS_LIGHTING, 0)
+        dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+        dev.SetRenderState(D3DRS_ZENABLE, D3DZB_FALSE)
+        dev.SetRenderState(D3DRS_FILLMODE, fill)
+        dev.SetTransform(D3DTS_PROJECTION, perspective_fov_lh(1.0, 1.0, 0.01, 0.1))
+        draw_up(dev, D3DPT_TRIANGLELIST, tri, XYZ_DIFFUSE)
+    cmp = d3d9_compare(scene, width=16, height=16, clear=0xFF000000, count_samples=True)
+    assert cmp.ref.samples == 0
+
+
+@pytest.mark.parametrize("size,centre,samples", [(float("inf"), 8.0, 0), (1e30, 8.0, 256),
+                                                 (1e30, 1.6e7, 256), (1e30, -1.6e7, 256),
+                                                 (3e38, 8.0, 256)])
+def test_found_huge_point_size(d3d9_compare, size, centre, samples):
+    """A finite but enormous POINTSIZE_MIN covers the whole target (also from a centre near
+    the 2^24-pixel limit); an infinite one draws nothing (contract §6 "Points")."""
+    point = vertices(RHW_DIFFUSE, [(centre, centre, 0.5, 1, 0xFFFFFFFF)])
+
+    def scene(dev):
+        dev.SetRenderState(D3DRS_POINTSIZE_MIN, size)
+        draw_up(dev, D3DPT_POINTLIST, point, RHW_DIFFUSE)
+    cmp = d3d9_compare(scene, width=16, height=16, count_samples=True)
+    assert cmp.ref.samples == samples
