@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .raster import long_runs
+from .raster import owner_runs
 from .vertex import COLOURS, saturate
 
 
@@ -95,16 +95,22 @@ def fragment_colours(src: ShadingSource, sel, columns: int) -> np.ndarray:
     if src.bary is None:
         return np.take(per_vertex[0], owner, axis=1)
     bary = src.bary[:, sel]
-    runs = long_runs(owner, RUN_SHADING_MIN)
-    if runs is not None:
+    plan = owner_runs(owner, RUN_SHADING_MIN)
+    if plan is not None and plan[0] == "long":
+        runs = plan[1]
         out = np.empty((columns, owner.shape[0]), dtype=np.float32)
         for a, b in zip(runs[:-1], runs[1:]):
             p = int(owner[a])
             out[:, a:b] = interpolate(bary[:, a:b], [r[p:p + 1] for r in src.rhw_per_vertex],
                                       [v[:, p:p + 1] for v in per_vertex])
         return out
-    values = [np.take(v, owner, axis=1) for v in per_vertex]
-    rhw = [r[owner] for r in src.rhw_per_vertex]
+    if plan is None:
+        values = [np.take(v, owner, axis=1) for v in per_vertex]
+        rhw = [r[owner] for r in src.rhw_per_vertex]
+    else:
+        _, first, length = plan
+        values = [np.repeat(v[:, first], length, axis=1) for v in per_vertex]
+        rhw = [np.repeat(r[first], length) for r in src.rhw_per_vertex]
     return interpolate(bary, rhw, values)
 
 

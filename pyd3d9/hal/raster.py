@@ -161,6 +161,10 @@ _SIGN, _LAST, _PX0, _PY0, _ROWS = 21, 22, 23, 24, 25
 #: and sample passes are memory-bound, and half-width integers halve their traffic.
 _INT32_EXTENT = 1 << 13
 
+#: Average run length from which ``np.repeat`` of per-run values beats a gather per element:
+#: about 2.5× faster at 16 per run and more beyond, but slower below ~10 (per-run overhead).
+REPEAT_RUN_MIN = 12
+
 
 def _triangle_parameters(sx, sy, area, bbox):
     """Per triangle, the integers the row pass needs, as rows of one ``(26, T)`` array.
@@ -223,10 +227,12 @@ def _spans(sx, sy, area, bbox, rect, cull=None):
 
     Samples are numbered f = 0, 1, … in order; a span's samples are consecutive, so every
     per-sample value is affine in f with per-span coefficients (``i = shift + f``): one
-    sequential gather of those plus a multiply-add.  A `DepthCull`, when given, first drops
+    ``np.repeat`` of those (a gather for short spans or once samples are dropped) plus a
+    multiply-add.  A `DepthCull`, when given, first drops
     whole pieces of spans against its coarse bounds (`_coarse_pieces`), then single
     samples, before their edge values are computed.  Returns owner, pix (index into
-    `rect`, row-major), the unoriented edge values e0, e1, e2 and the area A of every sample.
+    `rect`, row-major), the unoriented edge values e0, e1, e2 and the area A of every sample
+    (integers; held exactly in float64 for an int32 draw).
     """
     params = _triangle_parameters(sx, sy, area, bbox)
     tri, j = _repeat_ranges(np.asarray(params[_ROWS], dtype=np.int64))
@@ -256,21 +262,39 @@ def _spans(sx, sy, area, bbox, rect, cull=None):
     first = np.cumsum(count) - count                  # number of each span's first sample
     wide = object if params.dtype == object else np.int64
     shift = lo.astype(wide) - first                   # sample f of a span is at i = shift + f
-    f = np.arange(int(count.sum()), dtype=np.int64)
-    frow = np.repeat(np.arange(count.shape[0], dtype=np.int64), count)
-    pix = (per_span(y * width + x0) + shift.astype(np.int64))[frow] + f
+    total = int(count.sum())
+    f = np.arange(total, dtype=np.int64)
+    frow = None                                     # span of each sample, when gathered
+    if total < REPEAT_RUN_MIN * count.shape[0]:
+        frow = np.repeat(np.arange(count.shape[0], dtype=np.int64), count)
+
+    def spread(a):                                  # a span's value for each of its samples
+        return np.repeat(a, count) if frow is None else a[frow]
+    pix = spread(per_span(y * width + x0) + shift.astype(np.int64)) + f
     owner = per_span(tri)
     if cull is not None:
-        alive = np.flatnonzero(cull.samples(pix, owner[frow]))
+        alive = np.flatnonzero(cull.samples(pix, spread(owner)))
         if alive.shape[0] < pix.shape[0]:
+            if frow is None:
+                frow = np.repeat(np.arange(count.shape[0], dtype=np.int64), count)
             frow, f, pix = frow[alive], f[alive], pix[alive]
+    # In an int32 draw |de| < 2²¹ and f < 2³¹, so every term below is an integer under 2⁵³:
+    # float64 computes the edge values exactly, already in the type barycentrics divide in.
+    # That pays when spans are long (converting per span, not per sample), i.e. repeated.
+    exact_float = (params.dtype == np.int32 and frow is None
+                   and (f.shape[0] == 0 or f[-1] < (1 << 31)))
+    fk = f.astype(np.float64) if exact_float else f
     es = []
     for k in range(2):
         de = per_span(per_row[_DE + k]).astype(wide)
-        es.append((per_span(starts[k]) + de * shift)[frow] + de[frow] * f)
-    a = area[owner][frow]
+        base = per_span(starts[k]) + de * shift
+        if exact_float:
+            base, de = base.astype(np.float64), de.astype(np.float64)
+        es.append(spread(base) + spread(de) * fk)
+    a = spread((area.astype(np.float64) if exact_float else area)[owner])
+    owner = spread(owner)
     es.append(a - es[0] - es[1])                    # e0 + e1 + e2 = A exactly
-    return owner[frow], pix, es, a
+    return owner, pix, es, a
 
 
 def _coarse_pieces(lo, hi, x0, y, tri, cull):
@@ -327,27 +351,39 @@ def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
                              np.concatenate([p[2] for p in parts], axis=1)[:, order])
 
 
-def long_runs(owner: np.ndarray, minimum: int) -> list | None:
-    """Boundaries ``[0, …, n]`` of the runs of equal `owner` (fragments come in primitive
-    order), when the runs average at least `minimum` fragments — then per-primitive values
-    are cheaper broadcast run by run than gathered fragment by fragment — else None."""
+def owner_runs(owner: np.ndarray, minimum: int):
+    """How per-primitive values are best spread over fragments in primitive order, from
+    one scan for the runs of equal `owner`: ``("long", [0, …, n])`` (run boundaries) when
+    the runs average at least `minimum` fragments — then values are cheaper broadcast run
+    by run than gathered fragment by fragment; ``("repeat", first, length)`` (each run's
+    owner and length, so ``v[owner]`` equals ``np.repeat(v[first], length)``) when they
+    average at least `REPEAT_RUN_MIN`; else None (gather)."""
     n = owner.shape[0]
-    if n < minimum:
+    if n < REPEAT_RUN_MIN:
         return None
     cuts = np.flatnonzero(owner[1:] != owner[:-1]) + 1
-    if n < minimum * (cuts.size + 1):
-        return None
-    return [0, *cuts.tolist(), n]
+    runs = cuts.size + 1
+    if n >= minimum * runs:
+        return "long", [0, *cuts.tolist(), n]
+    if n >= REPEAT_RUN_MIN * runs:
+        bounds = np.concatenate(([0], cuts, [n]))
+        return "repeat", owner[bounds[:-1]], np.diff(bounds)
+    return None
 
 
 def interpolate_depth(bary: np.ndarray, z_k: list, owner: np.ndarray, minimum: int) -> np.ndarray:
     """Contract §5 depth ``(l0·z0 + l1·z1) + l2·z2`` of every fragment (float32), with the
-    vertex depths `z_k` per triangle broadcast run by run when runs are long (`long_runs`)."""
-    runs = long_runs(owner, minimum)
+    vertex depths `z_k` per triangle broadcast run by run when runs are long, repeated
+    when they are medium (`owner_runs`)."""
+    plan = owner_runs(owner, minimum)
     with np.errstate(all="ignore"):
-        if runs is None:
-            z0, z1, z2 = (z[owner] for z in z_k)
+        if plan is None or plan[0] == "repeat":
+            if plan is None:
+                z0, z1, z2 = (z[owner] for z in z_k)
+            else:
+                z0, z1, z2 = (np.repeat(z[plan[1]], plan[2]) for z in z_k)
             return (bary[0] * z0 + bary[1] * z1) + bary[2] * z2
+        runs = plan[1]
         out = np.empty(owner.shape[0], dtype=_F32)
         for a, b in zip(runs[:-1], runs[1:]):
             p = int(owner[a])

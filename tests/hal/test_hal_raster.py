@@ -347,3 +347,40 @@ def test_lines_equal_column_by_column_oracle(lastpixel):
         got.setdefault(int(o), {})[(int(px), int(py))] = float(t)
     for i, (x0, y0, x1, y1) in enumerate(pts.tolist()):
         assert got.get(i, {}) == _oracle_line(x0, y0, x1, y1, lastpixel, rect), i
+
+
+def test_owner_runs_plans_broadcast_repeat_or_gather():
+    from pyd3d9.hal.raster import REPEAT_RUN_MIN, owner_runs
+    m = REPEAT_RUN_MIN
+    owner = np.repeat([3, 0, 3, 7], [m, m + 3, m + 1, m - 2])       # average above m
+    kind, first, length = owner_runs(owner, 1024)
+    assert kind == "repeat" and first.tolist() == [3, 0, 3, 7]
+    assert length.tolist() == [m, m + 3, m + 1, m - 2]
+    v = np.arange(8, dtype=np.float32) * np.float32(0.1)
+    assert np.array_equal(np.repeat(v[first], length), v[owner])
+    assert owner_runs(owner, m) == ("long", [0, m, 2 * m + 3, 3 * m + 4, 4 * m + 2])
+    assert owner_runs(np.repeat([0, 1, 2], [m, m, m - 1]), 1024) is None    # average under m
+    assert owner_runs(np.full(m - 1, 5), 1) is None                         # fewer than m
+
+
+def test_span_rasterizer_long_int32_spans_equal_oracle():
+    """Triangles 20–31 pixels across: int32 rows with spans long enough to be spread by
+    ``np.repeat`` and edge values computed in float64 (exact integers)."""
+    from pyd3d9.hal.raster import rasterize_triangles, setup_triangles
+    rng = np.random.default_rng(5)
+    rect = (0, 0, 40, 36)
+    n = 24
+    x0, y0 = rng.integers(0, 10 * 256, (2, n))
+    w, h = rng.integers(27 * 64, 31 * 64, (2, n)) * 4          # quarter pixels: samples on edges
+    xf = np.stack([x0, x0 + w, x0 + rng.integers(0, 16, n) * 64], axis=1)
+    yf = np.stack([y0, y0 + rng.integers(-2, 3, n) * 64, y0 + h], axis=1)
+    xf[:6, 2] = xf[:6, 0]                               # vertical edges
+    yf[6:, 1] = yf[6:, 0]                               # horizontal edges
+    assert (np.ptp(xf, axis=1).max(), np.ptp(yf, axis=1).max()) < (1 << 13, 1 << 13)
+    ts, huge = setup_triangles(xf, yf, np.ones((n, 3), bool), 1, rect)
+    fr = rasterize_triangles(xf, yf, ts, huge, rect)
+    rows = int((ts.bbox[:, 3] - ts.bbox[:, 1] + 1).sum())
+    assert fr.owner.shape[0] >= 12 * rows               # spans average 12 samples or more
+    got = _fragments_by_triangle(fr, ts, rect)
+    for t in range(n):
+        assert got.get(t, {}) == _oracle_coverage([int(v) for v in xf[t]], [int(v) for v in yf[t]], rect), t
