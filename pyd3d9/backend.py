@@ -19,6 +19,7 @@ import numpy as np
 
 from .memory import SurfaceMemory
 from .state import StateSnapshot
+from .varyings import VaryingLayout
 
 # Spec §11.10: vertices are snapped to 16.8 fixed point (8 fractional bits), held in 64-bit
 # integers, before culling; edge functions are evaluated in integers.
@@ -92,6 +93,8 @@ class DrawPacket:
     INSTANCEDATA stream with divisor d supplies element `instance // d`.
     `pretransformed` is True when the declaration has POSITIONT (or the FVF is XYZRHW):
     positions are screen x, y, z and rhw and skip transform, clipping planes and viewport.
+    `varyings` is the draw's varying layout (`pyd3d9.varyings`): what the vertex stage
+    hands, through clipping and interpolation, to the pixel stage.
     """
 
     primitive_type: int
@@ -107,6 +110,7 @@ class DrawPacket:
     state: StateSnapshot
     render_targets: tuple     # MAX_RENDER_TARGETS entries: SurfaceMemory or None
     depth_stencil: SurfaceMemory | None
+    varyings: VaryingLayout
 
 
 class Backend(Protocol):

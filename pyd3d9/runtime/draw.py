@@ -23,6 +23,7 @@ from ..backend import DECLTYPE_SIZE, DrawPacket, StreamBinding
 from ..errors import InvalidCallError, NotImplementedD3DError
 from ..state import MAX_STREAMS
 from ..structs import as_index
+from ..varyings import ffp_layout
 from .snapshot import build_snapshot
 
 __all__ = ["check_primitive", "vertex_input", "check_features", "as_vertex_bytes",
@@ -190,8 +191,10 @@ def make_packet(device, ptype: int, count: int, elements, streams, start_vertex:
                 fvf: int) -> DrawPacket:
     rts = tuple(rt.memory if rt is not None else None for rt in device._render_targets)
     ds = device._depth_stencil
+    state = build_snapshot(device._state)
     return DrawPacket(primitive_type=ptype, primitive_count=count, elements=tuple(elements),
                       streams=streams, start_vertex=start_vertex, indices=indices,
                       base_vertex_index=base_vertex_index, instance_count=instances,
-                      pretransformed=pretransformed, fvf=fvf, state=build_snapshot(device._state),
-                      render_targets=rts, depth_stencil=ds.memory if ds is not None else None)
+                      pretransformed=pretransformed, fvf=fvf, state=state,
+                      render_targets=rts, depth_stencil=ds.memory if ds is not None else None,
+                      varyings=ffp_layout(elements, ptype, state.rs))

@@ -15,6 +15,7 @@ from pyd3d9.backend import DrawPacket, StreamBinding, VertexElement
 from pyd3d9.formats import format_info, pitch_for
 from pyd3d9.hal.device import HalDevice
 from pyd3d9.memory import SurfaceMemory
+from pyd3d9.varyings import ffp_layout
 
 D3DFMT_A8R8G8B8, D3DFMT_X8R8G8B8, D3DFMT_D24S8, D3DFMT_D16 = 21, 22, 75, 80
 
@@ -80,7 +81,7 @@ def packet(prim: int, count: int, snapshot, rt, ds=None, *, verts=None, layout="
     return DrawPacket(prim, count, tuple(elements), tuple(streams), start_vertex,
                       None if indices is None else np.asarray(indices, np.int64), base_vertex,
                       instance_count, pretransformed, 0, snapshot,
-                      (rt, None, None, None), ds)
+                      (rt, None, None, None), ds, ffp_layout(elements, prim, snapshot.rs))
 
 
 def pixels32(mem: SurfaceMemory) -> np.ndarray:

@@ -15,6 +15,7 @@ from pyd3d9.formats import pitch_for, surface_rows
 from pyd3d9.memory import SurfaceMemory
 from pyd3d9.state import (MAX_CLIP_PLANES, StateSnapshot, default_render_states,
                           default_sampler_states, default_stage_states)
+from pyd3d9.varyings import ffp_layout
 
 A8R8G8B8, X8R8G8B8, D24S8, D16 = 21, 22, 75, 80
 FLOAT1, FLOAT2, FLOAT3, FLOAT4, D3DCOLOR = 0, 1, 2, 3, 4
@@ -91,7 +92,8 @@ def packet(data, elements, stride: int, primitive_type: int, primitive_count: in
         streams=tuple(streams), start_vertex=start_vertex, indices=idx,
         base_vertex_index=base_vertex_index, instance_count=instance_count,
         pretransformed=pretransformed, fvf=0, state=state,
-        render_targets=(rt, None, None, None), depth_stencil=ds)
+        render_targets=(rt, None, None, None), depth_stencil=ds,
+        varyings=ffp_layout(elements, primitive_type, state.rs))
 
 
 def pixels32(rt: SurfaceMemory) -> np.ndarray:
