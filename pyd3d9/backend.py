@@ -113,11 +113,37 @@ class DrawPacket:
     varyings: VaryingLayout
 
 
+class QuadRecord(NamedTuple):
+    """One 2×2 quad of one primitive, as the rasterizer hands it to the pixel stage
+    (pipeline contract §10); what `Backend.quads` reports for inspection and tests.
+
+    `primitive` is the primitive's index in the draw (a clipped triangle's fan pieces share
+    it; `piece` numbers them from 0). `qx`, `qy` are the quad's top-left pixel (even). `mask`
+    says which of the four pixels, in the order (qx, qy), (qx+1, qy), (qx, qy+1), (qx+1, qy+1),
+    are covered; the others are helper pixels. `values` is a float32 array (4, layout.width):
+    the varyings at the four pixel centres in the same order, the position columns holding
+    (x, y, z, w) = (pixel x, pixel y, interpolated depth before bias and saturation,
+    interpolated w).
+    """
+
+    primitive: int
+    piece: int
+    qx: int
+    qy: int
+    mask: tuple
+    values: np.ndarray
+
+
 class Backend(Protocol):
     """What `D3DDEVTYPE_REF` (pyd3d9.ref.device) and `D3DDEVTYPE_HAL` (pyd3d9.hal.device) implement."""
 
     def draw(self, packet: DrawPacket) -> int:
         """Draw the packet; return the number of samples that passed depth/stencil."""
+
+    def quads(self, packet: DrawPacket) -> list:
+        """The `QuadRecord`s the packet's triangles rasterize to, without drawing anything:
+        in primitive order, then fan-piece order, then by (qy, qx). Inspection only: both
+        devices must report the same records for the same packet."""
 
     def clear(self, rects: list, flags: int, color: int, z: float, stencil: int,
               render_targets: tuple, depth_stencil: SurfaceMemory | None) -> None:
