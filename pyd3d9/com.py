@@ -114,12 +114,25 @@ class IUnknown(metaclass=ComMeta):
 
     # -- IUnknown -----------------------------------------------------------------------
     def AddRef(self) -> int:
+        """Add a reference to the object.
+
+        ULONG AddRef();
+
+        Python: returns the new reference count, as in C.
+        """
         self._refcount += 1
         if self._refcount == 1:
             self._on_first_reference()
         return self._refcount
 
     def Release(self) -> int:
+        """Give up a reference; the object is freed when the count reaches 0.
+
+        ULONG Release();
+
+        Python: returns the new reference count, as in C. Releasing an object whose count is
+        already 0 raises InvalidCallError (C would touch freed memory).
+        """
         if self._refcount <= 0:
             raise InvalidCallError(f"{type(self).__name__}.Release: the reference count is already 0")
         self._refcount -= 1
@@ -128,8 +141,16 @@ class IUnknown(metaclass=ComMeta):
         return self._refcount
 
     def QueryInterface(self, riid):
-        """Return this object (AddRef'd) when it implements `riid` (any form `interface_name`
-        takes), else raise E_NOINTERFACE."""
+        """Get another interface of this object.
+
+        HRESULT QueryInterface(REFIID riid, void** ppvObj);
+
+        Python: riid is an IID constant or the interface's name; the out-parameter ppvObj is the
+        return value (this object, AddRef'd). An interface the object lacks raises E_NOINTERFACE.
+
+        Return this object (AddRef'd) when it implements `riid` (any form `interface_name`
+        takes), else raise E_NOINTERFACE.
+        """
         where = f"{type(self).__name__}.QueryInterface"
         name = interface_name(riid, where)
         if name in self._all_interfaces():
@@ -285,9 +306,21 @@ class SubObjectMixin:
     _container = None
 
     def AddRef(self) -> int:
+        """Add a reference; a level or face shares its container's count.
+
+        ULONG AddRef();
+
+        Python: returns the container's new reference count, as D3D9 does for sub-objects.
+        """
         return self._container.AddRef()
 
     def Release(self) -> int:
+        """Give up a reference; a level or face releases its container.
+
+        ULONG Release();
+
+        Python: returns the container's new reference count.
+        """
         return self._container.Release()
 
     def _bind(self) -> None:

@@ -121,12 +121,22 @@ HRESULT_NAMES: dict[int, str] = {globals()[_n]: _n for _n in _HRESULT_SYMBOLS}
 
 
 def FAILED(hr: int) -> bool:
-    """The C macro: the severity bit of the (unsigned or signed) HRESULT is set."""
+    """The C macro: the severity bit of the (unsigned or signed) HRESULT is set.
+
+    #define FAILED(hr) (((HRESULT)(hr)) < 0)
+
+    Python: a function returning a bool.
+    """
     return bool((hr & 0xFFFFFFFF) & 0x80000000)
 
 
 def SUCCEEDED(hr: int) -> bool:
-    """The C macro: the severity bit is clear (S_FALSE and D3DOK_NOAUTOGEN succeed)."""
+    """The C macro: the severity bit is clear (S_FALSE and D3DOK_NOAUTOGEN succeed).
+
+    #define SUCCEEDED(hr) (((HRESULT)(hr)) >= 0)
+
+    Python: a function returning a bool.
+    """
     return not FAILED(hr)
 
 

@@ -173,6 +173,7 @@ class D3DMATRIX:
 
     @classmethod
     def identity(cls) -> "D3DMATRIX":
+        """A new identity matrix (a Python convenience; D3DXMatrixIdentity is the D3DX form)."""
         return cls(_11=1.0, _22=1.0, _33=1.0, _44=1.0)
 
 

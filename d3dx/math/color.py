@@ -31,7 +31,13 @@ def _out(values) -> D3DXCOLOR:
 
 
 def D3DXColorNegative(pC) -> D3DXCOLOR | None:
-    """(1 - r, 1 - g, 1 - b, a)."""
+    """(1 - r, 1 - g, 1 - b, a).
+
+    D3DXCOLOR* D3DXColorNegative(D3DXCOLOR *pOut, CONST D3DXCOLOR *pC);
+
+    Python: pOut is dropped; the result is returned as a new D3DXCOLOR, or None when an input is
+    None (D3DX returns NULL).
+    """
     if pC is None:
         return None
     c = _c(pC, "pC")
@@ -39,27 +45,57 @@ def D3DXColorNegative(pC) -> D3DXCOLOR | None:
 
 
 def D3DXColorAdd(pC1, pC2) -> D3DXCOLOR | None:
-    """c1 + c2, all channels."""
+    """c1 + c2, all channels.
+
+    D3DXCOLOR* D3DXColorAdd(D3DXCOLOR *pOut, CONST D3DXCOLOR *pC1, CONST D3DXCOLOR *pC2);
+
+    Python: pOut is dropped; the result is returned as a new D3DXCOLOR, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if is_null(pC1, pC2) else _out(_c(pC1, "pC1") + _c(pC2, "pC2"))
 
 
 def D3DXColorSubtract(pC1, pC2) -> D3DXCOLOR | None:
-    """c1 - c2, all channels."""
+    """c1 - c2, all channels.
+
+    D3DXCOLOR* D3DXColorSubtract(D3DXCOLOR *pOut, CONST D3DXCOLOR *pC1, CONST D3DXCOLOR *pC2);
+
+    Python: pOut is dropped; the result is returned as a new D3DXCOLOR, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if is_null(pC1, pC2) else _out(_c(pC1, "pC1") - _c(pC2, "pC2"))
 
 
 def D3DXColorScale(pC, s) -> D3DXCOLOR | None:
-    """c·s, all channels."""
+    """c·s, all channels.
+
+    D3DXCOLOR* D3DXColorScale(D3DXCOLOR *pOut, CONST D3DXCOLOR *pC, FLOAT s);
+
+    Python: pOut is dropped; the result is returned as a new D3DXCOLOR, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if pC is None else _out(_c(pC, "pC") * scalar(s, "s"))
 
 
 def D3DXColorModulate(pC1, pC2) -> D3DXCOLOR | None:
-    """The channelwise product (alpha too)."""
+    """The channelwise product (alpha too).
+
+    D3DXCOLOR* D3DXColorModulate(D3DXCOLOR *pOut, CONST D3DXCOLOR *pC1, CONST D3DXCOLOR *pC2);
+
+    Python: pOut is dropped; the result is returned as a new D3DXCOLOR, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if is_null(pC1, pC2) else _out(_c(pC1, "pC1") * _c(pC2, "pC2"))
 
 
 def D3DXColorLerp(pC1, pC2, s) -> D3DXCOLOR | None:
-    """c1 + s·(c2 - c1), all channels."""
+    """c1 + s·(c2 - c1), all channels.
+
+    D3DXCOLOR* D3DXColorLerp(D3DXCOLOR *pOut, CONST D3DXCOLOR *pC1, CONST D3DXCOLOR *pC2, FLOAT s);
+
+    Python: pOut is dropped; the result is returned as a new D3DXCOLOR, or None when an input is
+    None (D3DX returns NULL).
+    """
     if is_null(pC1, pC2):
         return None
     c1, c2 = _c(pC1, "pC1"), _c(pC2, "pC2")
@@ -67,7 +103,13 @@ def D3DXColorLerp(pC1, pC2, s) -> D3DXCOLOR | None:
 
 
 def D3DXColorAdjustSaturation(pC, s) -> D3DXCOLOR | None:
-    """grey + s·(c - grey) with grey = 0.2125r + 0.7154g + 0.0721b; alpha kept."""
+    """grey + s·(c - grey) with grey = 0.2125r + 0.7154g + 0.0721b; alpha kept.
+
+    D3DXCOLOR* D3DXColorAdjustSaturation(D3DXCOLOR *pOut, CONST D3DXCOLOR *pC, FLOAT s);
+
+    Python: pOut is dropped; the result is returned as a new D3DXCOLOR, or None when an input is
+    None (D3DX returns NULL).
+    """
     if pC is None:
         return None
     c = _c(pC, "pC")
@@ -76,7 +118,13 @@ def D3DXColorAdjustSaturation(pC, s) -> D3DXCOLOR | None:
 
 
 def D3DXColorAdjustContrast(pC, c) -> D3DXCOLOR | None:
-    """0.5 + c·(x - 0.5) per colour channel; alpha kept."""
+    """0.5 + c·(x - 0.5) per colour channel; alpha kept.
+
+    D3DXCOLOR* D3DXColorAdjustContrast(D3DXCOLOR *pOut, CONST D3DXCOLOR *pC, FLOAT c);
+
+    Python: pOut is dropped; the result is returned as a new D3DXCOLOR, or None when an input is
+    None (D3DX returns NULL).
+    """
     if pC is None:
         return None
     col = _c(pC, "pC")
@@ -85,6 +133,10 @@ def D3DXColorAdjustContrast(pC, c) -> D3DXCOLOR | None:
 
 def D3DXFresnelTerm(CosTheta, RefractionIndex) -> float:
     """The unpolarised Fresnel reflectance for an incidence cosine and a refraction index.
+
+    FLOAT D3DXFresnelTerm(FLOAT CosTheta, FLOAT RefractionIndex);
+
+    Python: returns the float.
 
     With g = sqrt(n² + c² - 1): F = ½·((g - c)/(g + c))²·(1 + ((c(g + c) - 1)/(c(g - c) + 1))²).
     For total internal reflection (n² + c² < 1) g is NaN and so is the result, as in D3DX.

@@ -21,12 +21,22 @@ D3DX_1BYPI = float(np.float32(0.318309886))
 
 
 def D3DXToRadian(degree) -> float:
-    """degree·(D3DX_PI/180), the C macro."""
+    """degree·(D3DX_PI/180), the C macro.
+
+    #define D3DXToRadian(degree) ((degree) * (D3DX_PI / 180.0f))
+
+    Python: a function returning a float.
+    """
     return float(np.float32(scalar(degree, "degree")) * np.float32(D3DX_PI / 180.0))
 
 
 def D3DXToDegree(radian) -> float:
-    """radian·(180/D3DX_PI), the C macro."""
+    """radian·(180/D3DX_PI), the C macro.
+
+    #define D3DXToDegree(radian) ((radian) * (180.0f / D3DX_PI))
+
+    Python: a function returning a float.
+    """
     return float(np.float32(scalar(radian, "radian")) * np.float32(180.0 / D3DX_PI))
 
 

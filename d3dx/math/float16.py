@@ -185,7 +185,12 @@ def _half_bits(pIn) -> np.ndarray:
 
 
 def D3DXFloat32To16Array(pIn, n=None) -> np.ndarray | None:
-    """``D3DXFloat32To16Array(pOut, pIn, n)`` → the uint16 bit patterns of the first n floats."""
+    """``D3DXFloat32To16Array(pOut, pIn, n)`` → the uint16 bit patterns of the first n floats.
+
+    D3DXFLOAT16* D3DXFloat32To16Array(D3DXFLOAT16 *pOut, CONST FLOAT *pIn, UINT n);
+
+    Python: pOut is dropped: returns the uint16 bit patterns (n None = all of pIn).
+    """
     if is_null(pIn):
         return None
     values = float_array(pIn, "pIn").reshape(-1)
@@ -193,7 +198,13 @@ def D3DXFloat32To16Array(pIn, n=None) -> np.ndarray | None:
 
 
 def D3DXFloat16To32Array(pIn, n=None) -> np.ndarray | None:
-    """``D3DXFloat16To32Array(pOut, pIn, n)`` → float32 values of the first n halves."""
+    """``D3DXFloat16To32Array(pOut, pIn, n)`` → float32 values of the first n halves.
+
+    FLOAT* D3DXFloat16To32Array(FLOAT *pOut, CONST D3DXFLOAT16 *pIn, UINT n);
+
+    Python: pOut is dropped: returns float32 values (n None = all of pIn); pIn is D3DXFLOAT16s,
+    uint16 bit patterns or a buffer.
+    """
     if is_null(pIn):
         return None
     bits = _half_bits(pIn)

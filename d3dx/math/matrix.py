@@ -178,22 +178,43 @@ _NO_ROTATION = (0.0, 0.0, 0.0, 1.0)
 
 # --- the API ------------------------------------------------------------------------------
 def D3DXMatrixIdentity() -> D3DXMATRIX:
-    """The identity matrix."""
+    """The identity matrix.
+
+    D3DXMATRIX* D3DXMatrixIdentity(D3DXMATRIX *pOut);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _out(np.eye(4))
 
 
 def D3DXMatrixIsIdentity(pM) -> bool:
-    """True when every element equals the identity's exactly; False for NULL."""
+    """True when every element equals the identity's exactly; False for NULL.
+
+    BOOL D3DXMatrixIsIdentity(CONST D3DXMATRIX *pM);
+
+    Python: returns True or False.
+    """
     return False if pM is None else bool(np.array_equal(matrix(pM, "pM"), np.eye(4)))
 
 
 def D3DXMatrixDeterminant(pM) -> float:
-    """The determinant (cofactor expansion), as a float32 value."""
+    """The determinant (cofactor expansion), as a float32 value.
+
+    FLOAT D3DXMatrixDeterminant(CONST D3DXMATRIX *pM);
+
+    Python: returns the float.
+    """
     return float(f32(_cofactor_inverse(matrix(pM, "pM"))[1]))
 
 
 def D3DXMatrixInverse(pM):
-    """``(inverse, determinant)``; the inverse is None when the matrix is singular (D3DX: NULL)."""
+    """``(inverse, determinant)``; the inverse is None when the matrix is singular (D3DX: NULL).
+
+    D3DXMATRIX* D3DXMatrixInverse(D3DXMATRIX *pOut, FLOAT *pDeterminant, CONST D3DXMATRIX *pM);
+
+    Python: pOut and pDeterminant are returned as a tuple (inverse, determinant); inverse is None
+    where D3DX returns NULL (a singular matrix).
+    """
     if pM is None:
         return None, 0.0
     inv, det = inverse_or_none(matrix(pM, "pM"))
@@ -201,22 +222,47 @@ def D3DXMatrixInverse(pM):
 
 
 def D3DXMatrixTranspose(pM) -> D3DXMATRIX | None:
-    """Mᵀ."""
+    """Mᵀ.
+
+    D3DXMATRIX* D3DXMatrixTranspose(D3DXMATRIX *pOut, CONST D3DXMATRIX *pM);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if pM is None else _out(matrix(pM, "pM").T)
 
 
 def D3DXMatrixMultiply(pM1, pM2) -> D3DXMATRIX | None:
-    """M1·M2: M1 is applied first."""
+    """M1·M2: M1 is applied first.
+
+    D3DXMATRIX* D3DXMatrixMultiply(D3DXMATRIX *pOut, CONST D3DXMATRIX *pM1, CONST D3DXMATRIX *pM2);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if is_null(pM1, pM2) else _out(matrix(pM1, "pM1") @ matrix(pM2, "pM2"))
 
 
 def D3DXMatrixMultiplyTranspose(pM1, pM2) -> D3DXMATRIX | None:
-    """(M1·M2)ᵀ, the form shader constants often want."""
+    """(M1·M2)ᵀ, the form shader constants often want.
+
+    D3DXMATRIX* D3DXMatrixMultiplyTranspose(D3DXMATRIX *pOut, CONST D3DXMATRIX *pM1,
+        CONST D3DXMATRIX *pM2);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if is_null(pM1, pM2) else _out((matrix(pM1, "pM1") @ matrix(pM2, "pM2")).T)
 
 
 def D3DXMatrixDecompose(pM):
     """``(scale, rotation, translation)`` of an affine matrix.
+
+    HRESULT D3DXMatrixDecompose(D3DXVECTOR3 *pOutScale, D3DXQUATERNION *pOutRotation,
+        D3DXVECTOR3 *pOutTranslation, CONST D3DXMATRIX *pM);
+
+    Python: the three out-parameters are returned as a tuple (scale, rotation, translation) in C
+    order; the HRESULT is not returned (a failure raises).
 
     scale = the lengths of rows 1-3, translation = row 4, rotation = the quaternion
     of the rows divided by their lengths.  A zero-length row raises InvalidCallError
@@ -234,49 +280,99 @@ def D3DXMatrixDecompose(pM):
 
 
 def D3DXMatrixScaling(sx, sy, sz) -> D3DXMATRIX:
-    """diag(sx, sy, sz, 1)."""
+    """diag(sx, sy, sz, 1).
+
+    D3DXMATRIX* D3DXMatrixScaling(D3DXMATRIX *pOut, FLOAT sx, FLOAT sy, FLOAT sz);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _out(_scaling([scalar(sx, "sx"), scalar(sy, "sy"), scalar(sz, "sz")]))
 
 
 def D3DXMatrixTranslation(x, y, z) -> D3DXMATRIX:
-    """The identity with (x, y, z) in row 4."""
+    """The identity with (x, y, z) in row 4.
+
+    D3DXMATRIX* D3DXMatrixTranslation(D3DXMATRIX *pOut, FLOAT x, FLOAT y, FLOAT z);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _out(_translation([scalar(x, "x"), scalar(y, "y"), scalar(z, "z")]))
 
 
 def D3DXMatrixRotationX(Angle) -> D3DXMATRIX:
-    """Rotation about x: _22 = c, _23 = s, _32 = -s, _33 = c."""
+    """Rotation about x: _22 = c, _23 = s, _32 = -s, _33 = c.
+
+    D3DXMATRIX* D3DXMatrixRotationX(D3DXMATRIX *pOut, FLOAT Angle);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _out(rotation_x(scalar(Angle, "Angle")))
 
 
 def D3DXMatrixRotationY(Angle) -> D3DXMATRIX:
-    """Rotation about y: _11 = c, _13 = -s, _31 = s, _33 = c."""
+    """Rotation about y: _11 = c, _13 = -s, _31 = s, _33 = c.
+
+    D3DXMATRIX* D3DXMatrixRotationY(D3DXMATRIX *pOut, FLOAT Angle);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _out(rotation_y(scalar(Angle, "Angle")))
 
 
 def D3DXMatrixRotationZ(Angle) -> D3DXMATRIX:
-    """Rotation about z: _11 = c, _12 = s, _21 = -s, _22 = c."""
+    """Rotation about z: _11 = c, _12 = s, _21 = -s, _22 = c.
+
+    D3DXMATRIX* D3DXMatrixRotationZ(D3DXMATRIX *pOut, FLOAT Angle);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _out(rotation_z(scalar(Angle, "Angle")))
 
 
 def D3DXMatrixRotationAxis(pV, Angle) -> D3DXMATRIX | None:
-    """Rotation by Angle about the normalised axis pV."""
+    """Rotation by Angle about the normalised axis pV.
+
+    D3DXMATRIX* D3DXMatrixRotationAxis(D3DXMATRIX *pOut, CONST D3DXVECTOR3 *pV, FLOAT Angle);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if pV is None else _out(rotation_axis(floats(pV, 3, "pV"), scalar(Angle, "Angle")))
 
 
 def D3DXMatrixRotationQuaternion(pQ) -> D3DXMATRIX | None:
-    """The matrix of the quaternion, not normalised (spec §12 item 20)."""
+    """The matrix of the quaternion, not normalised (spec §12 item 20).
+
+    D3DXMATRIX* D3DXMatrixRotationQuaternion(D3DXMATRIX *pOut, CONST D3DXQUATERNION *pQ);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if pQ is None else _out(matrix_from_quaternion(floats(pQ, 4, "pQ")))
 
 
 def D3DXMatrixRotationYawPitchRoll(Yaw, Pitch, Roll) -> D3DXMATRIX:
-    """RotZ(Roll)·RotX(Pitch)·RotY(Yaw).  At Pitch = ±π/2 (gimbal lock) yaw and roll both
-    turn about the same world axis; the matrix is still exact."""
+    """RotZ(Roll)·RotX(Pitch)·RotY(Yaw).  At Pitch = ±π/2 (gimbal lock) yaw and roll both turn
+    about the same world axis; the matrix is still exact.
+
+    D3DXMATRIX* D3DXMatrixRotationYawPitchRoll(D3DXMATRIX *pOut, FLOAT Yaw, FLOAT Pitch,
+        FLOAT Roll);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _out(yaw_pitch_roll(scalar(Yaw, "Yaw"), scalar(Pitch, "Pitch"), scalar(Roll, "Roll")))
 
 
 def D3DXMatrixTransformation(pScalingCenter, pScalingRotation, pScaling, pRotationCenter,
                              pRotation, pTranslation) -> D3DXMATRIX:
     """Scale about a centre along rotated axes, rotate about a centre, translate.
+
+    D3DXMATRIX* D3DXMatrixTransformation(D3DXMATRIX *pOut, CONST D3DXVECTOR3 *pScalingCenter,
+        CONST D3DXQUATERNION *pScalingRotation, CONST D3DXVECTOR3 *pScaling,
+        CONST D3DXVECTOR3 *pRotationCenter, CONST D3DXQUATERNION *pRotation,
+        CONST D3DXVECTOR3 *pTranslation);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
 
     ``T(-sc)·R(sq)⁻¹·S·R(sq)·T(sc - rc)·R(r)·T(rc + t)``; any NULL argument is the
     identity part (zero centre, no rotation, unit scale, no translation).  The
@@ -292,8 +388,14 @@ def D3DXMatrixTransformation(pScalingCenter, pScalingRotation, pScaling, pRotati
 
 def D3DXMatrixTransformation2D(pScalingCenter, ScalingRotation, pScaling, pRotationCenter,
                                Rotation, pTranslation) -> D3DXMATRIX:
-    """D3DXMatrixTransformation in the xy plane: 2D centres, scale and translation, angles
-    about z."""
+    """D3DXMatrixTransformation in the xy plane: 2D centres, scale and translation, angles about z.
+
+    D3DXMATRIX* D3DXMatrixTransformation2D(D3DXMATRIX *pOut, CONST D3DXVECTOR2 *pScalingCenter,
+        FLOAT ScalingRotation, CONST D3DXVECTOR2 *pScaling, CONST D3DXVECTOR2 *pRotationCenter,
+        FLOAT Rotation, CONST D3DXVECTOR2 *pTranslation);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     def xyz(obj, name, default):
         return np.append(_opt(obj, 2, name, default), 0.0)
 
@@ -308,7 +410,14 @@ def D3DXMatrixTransformation2D(pScalingCenter, ScalingRotation, pScaling, pRotat
 
 def D3DXMatrixAffineTransformation(Scaling, pRotationCenter, pRotation,
                                    pTranslation) -> D3DXMATRIX:
-    """``S·T(-rc)·R(q)·T(rc)·T(t)`` with a uniform scale; NULL parts are the identity."""
+    """``S·T(-rc)·R(q)·T(rc)·T(t)`` with a uniform scale; NULL parts are the identity.
+
+    D3DXMATRIX* D3DXMatrixAffineTransformation(D3DXMATRIX *pOut, FLOAT Scaling,
+        CONST D3DXVECTOR3 *pRotationCenter, CONST D3DXQUATERNION *pRotation,
+        CONST D3DXVECTOR3 *pTranslation);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     s = scalar(Scaling, "Scaling")
     rc = _opt(pRotationCenter, 3, "pRotationCenter", (0, 0, 0))
     q = _opt(pRotation, 4, "pRotation", _NO_ROTATION)
@@ -319,7 +428,13 @@ def D3DXMatrixAffineTransformation(Scaling, pRotationCenter, pRotation,
 
 def D3DXMatrixAffineTransformation2D(Scaling, pRotationCenter, Rotation,
                                      pTranslation) -> D3DXMATRIX:
-    """The 2D affine transformation: uniform xy scale, rotation about z around a 2D centre."""
+    """The 2D affine transformation: uniform xy scale, rotation about z around a 2D centre.
+
+    D3DXMATRIX* D3DXMatrixAffineTransformation2D(D3DXMATRIX *pOut, FLOAT Scaling,
+        CONST D3DXVECTOR2 *pRotationCenter, FLOAT Rotation, CONST D3DXVECTOR2 *pTranslation);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     s = scalar(Scaling, "Scaling")
     rc = np.append(_opt(pRotationCenter, 2, "pRotationCenter", (0, 0)), 0.0)
     t = np.append(_opt(pTranslation, 2, "pTranslation", (0, 0)), 0.0)
@@ -348,12 +463,26 @@ def _look_at(pEye, pAt, pUp, right_handed: bool) -> D3DXMATRIX | None:
 
 
 def D3DXMatrixLookAtLH(pEye, pAt, pUp) -> D3DXMATRIX | None:
-    """Left-handed view: z = norm(at - eye), x = norm(up × z), y = z × x."""
+    """Left-handed view: z = norm(at - eye), x = norm(up × z), y = z × x.
+
+    D3DXMATRIX* D3DXMatrixLookAtLH(D3DXMATRIX *pOut, CONST D3DXVECTOR3 *pEye,
+        CONST D3DXVECTOR3 *pAt, CONST D3DXVECTOR3 *pUp);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX, or None when an input is
+    None (D3DX returns NULL).
+    """
     return _look_at(pEye, pAt, pUp, right_handed=False)
 
 
 def D3DXMatrixLookAtRH(pEye, pAt, pUp) -> D3DXMATRIX | None:
-    """Right-handed view: the LH matrix with the x and z columns negated."""
+    """Right-handed view: the LH matrix with the x and z columns negated.
+
+    D3DXMATRIX* D3DXMatrixLookAtRH(D3DXMATRIX *pOut, CONST D3DXVECTOR3 *pEye,
+        CONST D3DXVECTOR3 *pAt, CONST D3DXVECTOR3 *pUp);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX, or None when an input is
+    None (D3DX returns NULL).
+    """
     return _look_at(pEye, pAt, pUp, right_handed=True)
 
 
@@ -392,12 +521,22 @@ def _perspective(w, h, zn, zf, rh):
 
 
 def D3DXMatrixPerspectiveLH(w, h, zn, zf) -> D3DXMATRIX:
-    """Left-handed perspective for a view volume w × h at the near plane."""
+    """Left-handed perspective for a view volume w × h at the near plane.
+
+    D3DXMATRIX* D3DXMatrixPerspectiveLH(D3DXMATRIX *pOut, FLOAT w, FLOAT h, FLOAT zn, FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _perspective(w, h, zn, zf, False)
 
 
 def D3DXMatrixPerspectiveRH(w, h, zn, zf) -> D3DXMATRIX:
-    """Right-handed perspective: _33 = zf/(zn - zf), _34 = -1."""
+    """Right-handed perspective: _33 = zf/(zn - zf), _34 = -1.
+
+    D3DXMATRIX* D3DXMatrixPerspectiveRH(D3DXMATRIX *pOut, FLOAT w, FLOAT h, FLOAT zn, FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _perspective(w, h, zn, zf, True)
 
 
@@ -408,12 +547,24 @@ def _perspective_fov(fovy, aspect, zn, zf, rh):
 
 
 def D3DXMatrixPerspectiveFovLH(fovy, Aspect, zn, zf) -> D3DXMATRIX:
-    """Left-handed perspective from a vertical field of view: yS = cot(fovy/2), xS = yS/Aspect."""
+    """Left-handed perspective from a vertical field of view: yS = cot(fovy/2), xS = yS/Aspect.
+
+    D3DXMATRIX* D3DXMatrixPerspectiveFovLH(D3DXMATRIX *pOut, FLOAT fovy, FLOAT Aspect, FLOAT zn,
+        FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _perspective_fov(fovy, Aspect, zn, zf, False)
 
 
 def D3DXMatrixPerspectiveFovRH(fovy, Aspect, zn, zf) -> D3DXMATRIX:
-    """Right-handed perspective from a vertical field of view."""
+    """Right-handed perspective from a vertical field of view.
+
+    D3DXMATRIX* D3DXMatrixPerspectiveFovRH(D3DXMATRIX *pOut, FLOAT fovy, FLOAT Aspect, FLOAT zn,
+        FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _perspective_fov(fovy, Aspect, zn, zf, True)
 
 
@@ -428,12 +579,24 @@ def _off_center(l, r, b, t, zn, zf, rh, perspective):
 
 
 def D3DXMatrixPerspectiveOffCenterLH(l, r, b, t, zn, zf) -> D3DXMATRIX:
-    """Left-handed perspective for the near-plane window [l, r] × [b, t]."""
+    """Left-handed perspective for the near-plane window [l, r] × [b, t].
+
+    D3DXMATRIX* D3DXMatrixPerspectiveOffCenterLH(D3DXMATRIX *pOut, FLOAT l, FLOAT r, FLOAT b,
+        FLOAT t, FLOAT zn, FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _off_center(l, r, b, t, zn, zf, False, True)
 
 
 def D3DXMatrixPerspectiveOffCenterRH(l, r, b, t, zn, zf) -> D3DXMATRIX:
-    """Right-handed off-centre perspective."""
+    """Right-handed off-centre perspective.
+
+    D3DXMATRIX* D3DXMatrixPerspectiveOffCenterRH(D3DXMATRIX *pOut, FLOAT l, FLOAT r, FLOAT b,
+        FLOAT t, FLOAT zn, FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _off_center(l, r, b, t, zn, zf, True, True)
 
 
@@ -443,27 +606,55 @@ def _ortho(w, h, zn, zf, rh):
 
 
 def D3DXMatrixOrthoLH(w, h, zn, zf) -> D3DXMATRIX:
-    """Left-handed orthographic: _11 = 2/w, _22 = 2/h, _33 = 1/(zf - zn), _43 = zn/(zn - zf)."""
+    """Left-handed orthographic: _11 = 2/w, _22 = 2/h, _33 = 1/(zf - zn), _43 = zn/(zn - zf).
+
+    D3DXMATRIX* D3DXMatrixOrthoLH(D3DXMATRIX *pOut, FLOAT w, FLOAT h, FLOAT zn, FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _ortho(w, h, zn, zf, False)
 
 
 def D3DXMatrixOrthoRH(w, h, zn, zf) -> D3DXMATRIX:
-    """Right-handed orthographic: _33 = 1/(zn - zf)."""
+    """Right-handed orthographic: _33 = 1/(zn - zf).
+
+    D3DXMATRIX* D3DXMatrixOrthoRH(D3DXMATRIX *pOut, FLOAT w, FLOAT h, FLOAT zn, FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _ortho(w, h, zn, zf, True)
 
 
 def D3DXMatrixOrthoOffCenterLH(l, r, b, t, zn, zf) -> D3DXMATRIX:
-    """Left-handed orthographic for the box [l, r] × [b, t] × [zn, zf]."""
+    """Left-handed orthographic for the box [l, r] × [b, t] × [zn, zf].
+
+    D3DXMATRIX* D3DXMatrixOrthoOffCenterLH(D3DXMATRIX *pOut, FLOAT l, FLOAT r, FLOAT b, FLOAT t,
+        FLOAT zn, FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _off_center(l, r, b, t, zn, zf, False, False)
 
 
 def D3DXMatrixOrthoOffCenterRH(l, r, b, t, zn, zf) -> D3DXMATRIX:
-    """Right-handed off-centre orthographic."""
+    """Right-handed off-centre orthographic.
+
+    D3DXMATRIX* D3DXMatrixOrthoOffCenterRH(D3DXMATRIX *pOut, FLOAT l, FLOAT r, FLOAT b, FLOAT t,
+        FLOAT zn, FLOAT zf);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX.
+    """
     return _off_center(l, r, b, t, zn, zf, True, False)
 
 
 def D3DXMatrixShadow(pLight, pPlane) -> D3DXMATRIX | None:
     """Flattens geometry onto the plane as seen from the light (L.w = 0: directional).
+
+    D3DXMATRIX* D3DXMatrixShadow(D3DXMATRIX *pOut, CONST D3DXVECTOR4 *pLight,
+        CONST D3DXPLANE *pPlane);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX, or None when an input is
+    None (D3DX returns NULL).
 
     With P the plane normalised by |abc| and d = P·L, M[i][j] = d·δij - P[i]·L[j].
     """
@@ -474,7 +665,13 @@ def D3DXMatrixShadow(pLight, pPlane) -> D3DXMATRIX | None:
 
 
 def D3DXMatrixReflect(pPlane) -> D3DXMATRIX | None:
-    """Mirror in the plane: I - 2·n·nᵀ above, -2d·n in row 4 (plane normalised first)."""
+    """Mirror in the plane: I - 2·n·nᵀ above, -2d·n in row 4 (plane normalised first).
+
+    D3DXMATRIX* D3DXMatrixReflect(D3DXMATRIX *pOut, CONST D3DXPLANE *pPlane);
+
+    Python: pOut is dropped; the result is returned as a new D3DXMATRIX, or None when an input is
+    None (D3DX returns NULL).
+    """
     if pPlane is None:
         return None
     plane = _plane_unit(floats(pPlane, 4, "pPlane"))

@@ -51,39 +51,81 @@ class ID3DXMatrixStack(IUnknown):
         return value
 
     def Push(self) -> int:
-        """Duplicate the top matrix."""
+        """Duplicate the top matrix.
+
+        HRESULT Push();
+
+        Python: returns D3D_OK.
+        """
         self._stack.append(self._stack[-1].copy())
         return D3D_OK
 
     def Pop(self) -> int:
-        """Drop the top matrix; the last one stays (and D3D_OK is returned)."""
+        """Drop the top matrix; the last one stays (and D3D_OK is returned).
+
+        HRESULT Pop();
+
+        Python: returns D3D_OK.
+        """
         if len(self._stack) > 1:
             self._stack.pop()
         return D3D_OK
 
     def LoadIdentity(self) -> int:
+        """Replace the top matrix with the identity.
+
+        HRESULT LoadIdentity();
+
+        Python: returns D3D_OK.
+        """
         return self._set(np.eye(4))
 
     def LoadMatrix(self, pM) -> int:
+        """Replace the top matrix with pM.
+
+        HRESULT LoadMatrix(CONST D3DXMATRIX *pM);
+
+        Python: returns D3D_OK.
+        """
         return self._set(matrix(self._need(pM, "pM"), "pM"))
 
     def MultMatrix(self, pM) -> int:
-        """top = top·M."""
+        """top = top·M.
+
+        HRESULT MultMatrix(CONST D3DXMATRIX *pM);
+
+        Python: returns D3D_OK.
+        """
         return self._set(self._top() @ matrix(self._need(pM, "pM"), "pM"))
 
     def MultMatrixLocal(self, pM) -> int:
-        """top = M·top."""
+        """top = M·top.
+
+        HRESULT MultMatrixLocal(CONST D3DXMATRIX *pM);
+
+        Python: returns D3D_OK.
+        """
         return self._set(matrix(self._need(pM, "pM"), "pM") @ self._top())
 
     def _axis(self, pV, Angle) -> np.ndarray:
         return rotation_axis(floats(self._need(pV, "pV"), 3, "pV"), scalar(Angle, "Angle"))
 
     def RotateAxis(self, pV, Angle) -> int:
-        """top = top·RotationAxis(pV, Angle)."""
+        """top = top·RotationAxis(pV, Angle).
+
+        HRESULT RotateAxis(CONST D3DXVECTOR3 *pV, FLOAT Angle);
+
+        Python: returns D3D_OK.
+        """
         return self._set(self._top() @ self._axis(pV, Angle))
 
     def RotateAxisLocal(self, pV, Angle) -> int:
-        """top = RotationAxis(pV, Angle)·top."""
+        """top = RotationAxis(pV, Angle)·top.
+
+        HRESULT RotateAxisLocal(CONST D3DXVECTOR3 *pV, FLOAT Angle);
+
+        Python: returns D3D_OK.
+        """
         return self._set(self._axis(pV, Angle) @ self._top())
 
     @staticmethod
@@ -91,11 +133,21 @@ class ID3DXMatrixStack(IUnknown):
         return yaw_pitch_roll(scalar(Yaw, "Yaw"), scalar(Pitch, "Pitch"), scalar(Roll, "Roll"))
 
     def RotateYawPitchRoll(self, Yaw, Pitch, Roll) -> int:
-        """top = top·RotationYawPitchRoll(Yaw, Pitch, Roll)."""
+        """top = top·RotationYawPitchRoll(Yaw, Pitch, Roll).
+
+        HRESULT RotateYawPitchRoll(FLOAT Yaw, FLOAT Pitch, FLOAT Roll);
+
+        Python: returns D3D_OK.
+        """
         return self._set(self._top() @ self._ypr(Yaw, Pitch, Roll))
 
     def RotateYawPitchRollLocal(self, Yaw, Pitch, Roll) -> int:
-        """top = RotationYawPitchRoll(Yaw, Pitch, Roll)·top."""
+        """top = RotationYawPitchRoll(Yaw, Pitch, Roll)·top.
+
+        HRESULT RotateYawPitchRollLocal(FLOAT Yaw, FLOAT Pitch, FLOAT Roll);
+
+        Python: returns D3D_OK.
+        """
         return self._set(self._ypr(Yaw, Pitch, Roll) @ self._top())
 
     @staticmethod
@@ -103,11 +155,21 @@ class ID3DXMatrixStack(IUnknown):
         return np.diag([scalar(x, "x"), scalar(y, "y"), scalar(z, "z"), 1.0])
 
     def Scale(self, x, y, z) -> int:
-        """top = top·Scaling(x, y, z)."""
+        """top = top·Scaling(x, y, z).
+
+        HRESULT Scale(FLOAT x, FLOAT y, FLOAT z);
+
+        Python: returns D3D_OK.
+        """
         return self._set(self._top() @ self._scale(x, y, z))
 
     def ScaleLocal(self, x, y, z) -> int:
-        """top = Scaling(x, y, z)·top."""
+        """top = Scaling(x, y, z)·top.
+
+        HRESULT ScaleLocal(FLOAT x, FLOAT y, FLOAT z);
+
+        Python: returns D3D_OK.
+        """
         return self._set(self._scale(x, y, z) @ self._top())
 
     @staticmethod
@@ -117,15 +179,30 @@ class ID3DXMatrixStack(IUnknown):
         return m
 
     def Translate(self, x, y, z) -> int:
-        """top = top·Translation(x, y, z)."""
+        """top = top·Translation(x, y, z).
+
+        HRESULT Translate(FLOAT x, FLOAT y, FLOAT z);
+
+        Python: returns D3D_OK.
+        """
         return self._set(self._top() @ self._translate(x, y, z))
 
     def TranslateLocal(self, x, y, z) -> int:
-        """top = Translation(x, y, z)·top."""
+        """top = Translation(x, y, z)·top.
+
+        HRESULT TranslateLocal(FLOAT x, FLOAT y, FLOAT z);
+
+        Python: returns D3D_OK.
+        """
         return self._set(self._translate(x, y, z) @ self._top())
 
     def GetTop(self) -> D3DXMATRIX:
-        """A copy of the top matrix."""
+        """A copy of the top matrix.
+
+        D3DXMATRIX* GetTop();
+
+        Python: returns a copy of the top matrix (a D3DXMATRIX), not a pointer into the stack.
+        """
         return D3DXMATRIX._wrap(self._stack[-1].copy())
 
     def _free(self) -> None:
@@ -138,6 +215,10 @@ LPD3DXMATRIXSTACK = ID3DXMatrixStack
 
 def D3DXCreateMatrixStack(Flags=0) -> ID3DXMatrixStack:
     """``D3DXCreateMatrixStack(Flags, ppStack)`` → the new stack (refcount 1).
+
+    HRESULT D3DXCreateMatrixStack(DWORD Flags, LPD3DXMATRIXSTACK *ppStack);
+
+    Python: the out-parameter ppStack is the return value (refcount 1).
 
     Flags is unused by D3DX (pass 0); it must still be a DWORD.
     """

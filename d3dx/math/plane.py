@@ -27,27 +27,54 @@ def _out(values) -> D3DXPLANE:
 
 
 def D3DXPlaneDot(pP, pV) -> float:
-    """a·x + b·y + c·z + d·w for a D3DXVECTOR4."""
+    """a·x + b·y + c·z + d·w for a D3DXVECTOR4.
+
+    FLOAT D3DXPlaneDot(CONST D3DXPLANE *pP, CONST D3DXVECTOR4 *pV);
+
+    Python: returns the float.
+    """
     return 0.0 if is_null(pP, pV) else float(f32(_p(pP) @ floats(pV, 4, "pV")))
 
 
 def D3DXPlaneDotCoord(pP, pV) -> float:
-    """a·x + b·y + c·z + d: the signed distance (times |abc|) of the point pV."""
+    """a·x + b·y + c·z + d: the signed distance (times |abc|) of the point pV.
+
+    FLOAT D3DXPlaneDotCoord(CONST D3DXPLANE *pP, CONST D3DXVECTOR3 *pV);
+
+    Python: returns the float.
+    """
     return 0.0 if is_null(pP, pV) else float(f32(_p(pP) @ np.append(floats(pV, 3, "pV"), 1.0)))
 
 
 def D3DXPlaneDotNormal(pP, pV) -> float:
-    """a·x + b·y + c·z: the normal's dot product with the direction pV."""
+    """a·x + b·y + c·z: the normal's dot product with the direction pV.
+
+    FLOAT D3DXPlaneDotNormal(CONST D3DXPLANE *pP, CONST D3DXVECTOR3 *pV);
+
+    Python: returns the float.
+    """
     return 0.0 if is_null(pP, pV) else float(f32(_p(pP)[:3] @ floats(pV, 3, "pV")))
 
 
 def D3DXPlaneScale(pP, s) -> D3DXPLANE | None:
-    """All four coefficients times s."""
+    """All four coefficients times s.
+
+    D3DXPLANE* D3DXPlaneScale(D3DXPLANE *pOut, CONST D3DXPLANE *pP, FLOAT s);
+
+    Python: pOut is dropped; the result is returned as a new D3DXPLANE, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if pP is None else _out(_p(pP) * scalar(s, "s"))
 
 
 def D3DXPlaneNormalize(pP) -> D3DXPLANE | None:
-    """The plane divided by |(a, b, c)|; a zero normal gives (0, 0, 0, 0) as D3DX does."""
+    """The plane divided by |(a, b, c)|; a zero normal gives (0, 0, 0, 0) as D3DX does.
+
+    D3DXPLANE* D3DXPlaneNormalize(D3DXPLANE *pOut, CONST D3DXPLANE *pP);
+
+    Python: pOut is dropped; the result is returned as a new D3DXPLANE, or None when an input is
+    None (D3DX returns NULL).
+    """
     if pP is None:
         return None
     plane = _p(pP)
@@ -56,7 +83,14 @@ def D3DXPlaneNormalize(pP) -> D3DXPLANE | None:
 
 
 def D3DXPlaneIntersectLine(pP, pV1, pV2) -> D3DXVECTOR3 | None:
-    """Where the infinite line through pV1 and pV2 meets the plane; None when parallel."""
+    """Where the infinite line through pV1 and pV2 meets the plane; None when parallel.
+
+    D3DXVECTOR3* D3DXPlaneIntersectLine(D3DXVECTOR3 *pOut, CONST D3DXPLANE *pP,
+        CONST D3DXVECTOR3 *pV1, CONST D3DXVECTOR3 *pV2);
+
+    Python: pOut is dropped; the result is returned as a new D3DXVECTOR3, or None when an input is
+    None (D3DX returns NULL).
+    """
     if is_null(pP, pV1, pV2):
         return None
     plane, v1 = _p(pP), floats(pV1, 3, "pV1")
@@ -68,7 +102,14 @@ def D3DXPlaneIntersectLine(pP, pV1, pV2) -> D3DXVECTOR3 | None:
 
 
 def D3DXPlaneFromPointNormal(pPoint, pNormal) -> D3DXPLANE | None:
-    """(n, -p·n): the plane through pPoint with normal pNormal (not normalised)."""
+    """(n, -p·n): the plane through pPoint with normal pNormal (not normalised).
+
+    D3DXPLANE* D3DXPlaneFromPointNormal(D3DXPLANE *pOut, CONST D3DXVECTOR3 *pPoint,
+        CONST D3DXVECTOR3 *pNormal);
+
+    Python: pOut is dropped; the result is returned as a new D3DXPLANE, or None when an input is
+    None (D3DX returns NULL).
+    """
     if is_null(pPoint, pNormal):
         return None
     n = floats(pNormal, 3, "pNormal")
@@ -76,7 +117,14 @@ def D3DXPlaneFromPointNormal(pPoint, pNormal) -> D3DXPLANE | None:
 
 
 def D3DXPlaneFromPoints(pV1, pV2, pV3) -> D3DXPLANE | None:
-    """The plane through three points, normal normalize((v2 - v1) × (v3 - v1)) (0 if collinear)."""
+    """The plane through three points, normal normalize((v2 - v1) × (v3 - v1)) (0 if collinear).
+
+    D3DXPLANE* D3DXPlaneFromPoints(D3DXPLANE *pOut, CONST D3DXVECTOR3 *pV1, CONST D3DXVECTOR3 *pV2,
+        CONST D3DXVECTOR3 *pV3);
+
+    Python: pOut is dropped; the result is returned as a new D3DXPLANE, or None when an input is
+    None (D3DX returns NULL).
+    """
     if is_null(pV1, pV2, pV3):
         return None
     v1 = floats(pV1, 3, "pV1")
@@ -87,12 +135,25 @@ def D3DXPlaneFromPoints(pV1, pV2, pV3) -> D3DXPLANE | None:
 
 
 def D3DXPlaneTransform(pP, pM) -> D3DXPLANE | None:
-    """P·M (pass the inverse transpose of the point transform)."""
+    """P·M (pass the inverse transpose of the point transform).
+
+    D3DXPLANE* D3DXPlaneTransform(D3DXPLANE *pOut, CONST D3DXPLANE *pP, CONST D3DXMATRIX *pM);
+
+    Python: pOut is dropped; the result is returned as a new D3DXPLANE, or None when an input is
+    None (D3DX returns NULL).
+    """
     return None if is_null(pP, pM) else _out(_p(pP) @ matrix(pM, "pM"))
 
 
 def D3DXPlaneTransformArray(*args, pOut=None):
     """D3DXPlaneTransform of every plane; float32 (n, 4).
+
+    D3DXPLANE* D3DXPlaneTransformArray(D3DXPLANE *pOut, UINT OutStride, CONST D3DXPLANE *pP,
+        UINT PStride, CONST D3DXMATRIX *pM, UINT n);
+
+    Python: two call shapes: (pP, pM, n=None) on an (n, 4) array, or the C list without pOut,
+    (OutStride, pP, PStride, pM, n), with an optional writable pOut= buffer; returns float32 (n,
+    4).
 
     Call as ``(pP, pM, n=None)`` or with the C list ``(OutStride, pP, PStride, pM, n
     [, pOut=buffer])``, strides in bytes.

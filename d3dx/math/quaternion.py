@@ -94,37 +94,73 @@ def _control_point(prev, here, following):
 
 # --- the API ------------------------------------------------------------------------------
 def D3DXQuaternionLength(pQ) -> float:
-    """|q| (4D); 0.0 for NULL."""
+    """|q| (4D); 0.0 for NULL.
+
+    FLOAT D3DXQuaternionLength(CONST D3DXQUATERNION *pQ);
+
+    Python: returns the float, 0.0 for a None (NULL) input.
+    """
     return 0.0 if pQ is None else float(f32(np.linalg.norm(_q(pQ, "pQ"))))
 
 
 def D3DXQuaternionLengthSq(pQ) -> float:
-    """q·q; 0.0 for NULL."""
+    """q·q; 0.0 for NULL.
+
+    FLOAT D3DXQuaternionLengthSq(CONST D3DXQUATERNION *pQ);
+
+    Python: returns the float, 0.0 for a None (NULL) input.
+    """
     return 0.0 if pQ is None else float(f32(np.sum(_q(pQ, "pQ") ** 2)))
 
 
 def D3DXQuaternionDot(pQ1, pQ2) -> float:
-    """The 4D dot product; 0.0 if either is NULL."""
+    """The 4D dot product; 0.0 if either is NULL.
+
+    FLOAT D3DXQuaternionDot(CONST D3DXQUATERNION *pQ1, CONST D3DXQUATERNION *pQ2);
+
+    Python: returns the float, 0.0 for a None (NULL) input.
+    """
     return 0.0 if is_null(pQ1, pQ2) else float(f32(np.dot(_q(pQ1, "pQ1"), _q(pQ2, "pQ2"))))
 
 
 def D3DXQuaternionIdentity() -> D3DXQUATERNION:
-    """(0, 0, 0, 1)."""
+    """(0, 0, 0, 1).
+
+    D3DXQUATERNION* D3DXQuaternionIdentity(D3DXQUATERNION *pOut);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION.
+    """
     return _out(_IDENTITY)
 
 
 def D3DXQuaternionIsIdentity(pQ) -> bool:
-    """True for exactly (0, 0, 0, 1); False for NULL."""
+    """True for exactly (0, 0, 0, 1); False for NULL.
+
+    BOOL D3DXQuaternionIsIdentity(CONST D3DXQUATERNION *pQ);
+
+    Python: returns True or False.
+    """
     return False if pQ is None else bool(np.array_equal(_q(pQ, "pQ"), _IDENTITY))
 
 
 def D3DXQuaternionConjugate(pQ) -> D3DXQUATERNION | None:
-    """(-x, -y, -z, w)."""
+    """(-x, -y, -z, w).
+
+    D3DXQUATERNION* D3DXQuaternionConjugate(D3DXQUATERNION *pOut, CONST D3DXQUATERNION *pQ);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     return None if pQ is None else _out(_q(pQ, "pQ") * (-1.0, -1.0, -1.0, 1.0))
 
 
 def D3DXQuaternionToAxisAngle(pQ):
-    """``(axis, angle)``: axis = (x, y, z) as stored (not normalised), angle = 2·acos(w)."""
+    """``(axis, angle)``: axis = (x, y, z) as stored (not normalised), angle = 2·acos(w).
+
+    void D3DXQuaternionToAxisAngle(CONST D3DXQUATERNION *pQ, D3DXVECTOR3 *pAxis, FLOAT *pAngle);
+
+    Python: pAxis and pAngle are returned as a tuple (axis, angle).
+    """
     if pQ is None:
         return None, 0.0
     q = _q(pQ, "pQ")
@@ -134,30 +170,62 @@ def D3DXQuaternionToAxisAngle(pQ):
 
 
 def D3DXQuaternionRotationMatrix(pM) -> D3DXQUATERNION | None:
-    """The quaternion of the upper 3×3 (trace > 0, else the largest-diagonal branch)."""
+    """The quaternion of the upper 3×3 (trace > 0, else the largest-diagonal branch).
+
+    D3DXQUATERNION* D3DXQuaternionRotationMatrix(D3DXQUATERNION *pOut, CONST D3DXMATRIX *pM);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     return None if pM is None else _out(quaternion_from_matrix(matrix(pM, "pM")))
 
 
 def D3DXQuaternionRotationAxis(pV, Angle) -> D3DXQUATERNION | None:
-    """(sin(Angle/2)·normalize(pV), cos(Angle/2)); a zero axis gives (0, 0, 0, cos)."""
+    """(sin(Angle/2)·normalize(pV), cos(Angle/2)); a zero axis gives (0, 0, 0, cos).
+
+    D3DXQUATERNION* D3DXQuaternionRotationAxis(D3DXQUATERNION *pOut, CONST D3DXVECTOR3 *pV,
+        FLOAT Angle);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     if pV is None:
         return None
     return _out(quaternion_axis(floats(pV, 3, "pV"), scalar(Angle, "Angle")))
 
 
 def D3DXQuaternionRotationYawPitchRoll(Yaw, Pitch, Roll) -> D3DXQUATERNION:
-    """The quaternion of D3DXMatrixRotationYawPitchRoll (roll, then pitch, then yaw)."""
+    """The quaternion of D3DXMatrixRotationYawPitchRoll (roll, then pitch, then yaw).
+
+    D3DXQUATERNION* D3DXQuaternionRotationYawPitchRoll(D3DXQUATERNION *pOut, FLOAT Yaw,
+        FLOAT Pitch, FLOAT Roll);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION.
+    """
     return _out(quaternion_yaw_pitch_roll(scalar(Yaw, "Yaw"), scalar(Pitch, "Pitch"),
                                           scalar(Roll, "Roll")))
 
 
 def D3DXQuaternionMultiply(pQ1, pQ2) -> D3DXQUATERNION | None:
-    """The rotation q1 followed by q2: the Hamilton product q2·q1."""
+    """The rotation q1 followed by q2: the Hamilton product q2·q1.
+
+    D3DXQUATERNION* D3DXQuaternionMultiply(D3DXQUATERNION *pOut, CONST D3DXQUATERNION *pQ1,
+        CONST D3DXQUATERNION *pQ2);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     return None if is_null(pQ1, pQ2) else _out(qmul(_q(pQ1, "pQ1"), _q(pQ2, "pQ2")))
 
 
 def D3DXQuaternionNormalize(pQ) -> D3DXQUATERNION | None:
-    """q/|q|; the zero quaternion stays zero."""
+    """q/|q|; the zero quaternion stays zero.
+
+    D3DXQUATERNION* D3DXQuaternionNormalize(D3DXQUATERNION *pOut, CONST D3DXQUATERNION *pQ);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     if pQ is None:
         return None
     q = _q(pQ, "pQ")
@@ -166,29 +234,61 @@ def D3DXQuaternionNormalize(pQ) -> D3DXQUATERNION | None:
 
 
 def D3DXQuaternionInverse(pQ) -> D3DXQUATERNION | None:
-    """conjugate(q)/|q|² (NaN for the zero quaternion)."""
+    """conjugate(q)/|q|² (NaN for the zero quaternion).
+
+    D3DXQUATERNION* D3DXQuaternionInverse(D3DXQUATERNION *pOut, CONST D3DXQUATERNION *pQ);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     return None if pQ is None else _out(_inverse(_q(pQ, "pQ")))
 
 
 def D3DXQuaternionLn(pQ) -> D3DXQUATERNION | None:
-    """The logarithm of a unit quaternion: (θ·axis, 0); (x, y, z, 0) when |w| >= 1."""
+    """The logarithm of a unit quaternion: (θ·axis, 0); (x, y, z, 0) when |w| >= 1.
+
+    D3DXQUATERNION* D3DXQuaternionLn(D3DXQUATERNION *pOut, CONST D3DXQUATERNION *pQ);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     return None if pQ is None else _out(_ln(_q(pQ, "pQ")))
 
 
 def D3DXQuaternionExp(pQ) -> D3DXQUATERNION | None:
-    """exp of the pure quaternion (x, y, z): (sin θ·v/θ, cos θ) with θ = |v|; w is ignored."""
+    """exp of the pure quaternion (x, y, z): (sin θ·v/θ, cos θ) with θ = |v|; w is ignored.
+
+    D3DXQUATERNION* D3DXQuaternionExp(D3DXQUATERNION *pOut, CONST D3DXQUATERNION *pQ);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     return None if pQ is None else _out(_exp(_q(pQ, "pQ")))
 
 
 def D3DXQuaternionSlerp(pQ1, pQ2, t) -> D3DXQUATERNION | None:
-    """Spherical interpolation along the shorter arc; the lerp when 1 - |dot| <= 0.001."""
+    """Spherical interpolation along the shorter arc; the lerp when 1 - |dot| <= 0.001.
+
+    D3DXQUATERNION* D3DXQuaternionSlerp(D3DXQUATERNION *pOut, CONST D3DXQUATERNION *pQ1,
+        CONST D3DXQUATERNION *pQ2, FLOAT t);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     if is_null(pQ1, pQ2):
         return None
     return _out(_slerp(_q(pQ1, "pQ1"), _q(pQ2, "pQ2"), scalar(t, "t")))
 
 
 def D3DXQuaternionSquad(pQ1, pA, pB, pC, t) -> D3DXQUATERNION | None:
-    """Slerp(Slerp(q1, c, t), Slerp(a, b, t), 2t(1 - t)): the spline from q1 to c."""
+    """Slerp(Slerp(q1, c, t), Slerp(a, b, t), 2t(1 - t)): the spline from q1 to c.
+
+    D3DXQUATERNION* D3DXQuaternionSquad(D3DXQUATERNION *pOut, CONST D3DXQUATERNION *pQ1,
+        CONST D3DXQUATERNION *pA, CONST D3DXQUATERNION *pB, CONST D3DXQUATERNION *pC, FLOAT t);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     if is_null(pQ1, pA, pB, pC):
         return None
     t = scalar(t, "t")
@@ -198,6 +298,10 @@ def D3DXQuaternionSquad(pQ1, pA, pB, pC, t) -> D3DXQUATERNION | None:
 
 def D3DXQuaternionSquadSetup(pQ0, pQ1, pQ2, pQ3):
     """``(a, b, c)``: the inner control points for D3DXQuaternionSquad between q1 and q2.
+
+    void D3DXQuaternionSquadSetup(D3DXQUATERNION *pAOut, D3DXQUATERNION *pBOut, D3DXQUATERNION *pCOut, CONST D3DXQUATERNION *pQ0, CONST D3DXQUATERNION *pQ1, CONST D3DXQUATERNION *pQ2, CONST D3DXQUATERNION *pQ3);
+
+    Python: the three out-parameters are returned as a tuple (a, b, c).
 
     q0, q2 and q3 are first flipped onto the side of their predecessor (q3 against the
     flipped q2) so the curve takes the shortest path, then
@@ -215,7 +319,14 @@ def D3DXQuaternionSquadSetup(pQ0, pQ1, pQ2, pQ3):
 
 
 def D3DXQuaternionBaryCentric(pQ1, pQ2, pQ3, f, g) -> D3DXQUATERNION | None:
-    """Slerp(Slerp(q1, q2, f + g), Slerp(q1, q3, f + g), g/(f + g)); NaN when f + g = 0."""
+    """Slerp(Slerp(q1, q2, f + g), Slerp(q1, q3, f + g), g/(f + g)); NaN when f + g = 0.
+
+    D3DXQUATERNION* D3DXQuaternionBaryCentric(D3DXQUATERNION *pOut, CONST D3DXQUATERNION *pQ1,
+        CONST D3DXQUATERNION *pQ2, CONST D3DXQUATERNION *pQ3, FLOAT f, FLOAT g);
+
+    Python: pOut is dropped; the result is returned as a new D3DXQUATERNION, or None when an input
+    is None (D3DX returns NULL).
+    """
     if is_null(pQ1, pQ2, pQ3):
         return None
     f, g = scalar(f, "f"), scalar(g, "g")

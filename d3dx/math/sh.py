@@ -75,7 +75,13 @@ def _coefficients(obj, n: int, name: str) -> np.ndarray:
 
 
 def D3DXSHEvalDirection(Order, pDir) -> np.ndarray | None:
-    """The Order² SH basis values in direction pDir (float32); zeros for orders outside 2…6."""
+    """The Order² SH basis values in direction pDir (float32); zeros for orders outside 2…6.
+
+    FLOAT* D3DXSHEvalDirection(FLOAT *pOut, UINT Order, CONST D3DXVECTOR3 *pDir);
+
+    Python: pOut is dropped; the result is returned as a float32 numpy array, or None when an input
+    is None (D3DX returns NULL).
+    """
     n = _order(Order) ** 2
     if is_null(pDir):
         return None
@@ -91,7 +97,13 @@ def D3DXSHEvalDirection(Order, pDir) -> np.ndarray | None:
 
 
 def D3DXSHAdd(Order, pA, pB) -> np.ndarray | None:
-    """a + b for the first Order² coefficients."""
+    """a + b for the first Order² coefficients.
+
+    FLOAT* D3DXSHAdd(FLOAT *pOut, UINT Order, CONST FLOAT *pA, CONST FLOAT *pB);
+
+    Python: pOut is dropped; the result is returned as a float32 numpy array, or None when an input
+    is None (D3DX returns NULL).
+    """
     n = _order(Order) ** 2
     if is_null(pA, pB):
         return None
@@ -99,7 +111,13 @@ def D3DXSHAdd(Order, pA, pB) -> np.ndarray | None:
 
 
 def D3DXSHScale(Order, pIn, Scale) -> np.ndarray | None:
-    """pIn·Scale for the first Order² coefficients."""
+    """pIn·Scale for the first Order² coefficients.
+
+    FLOAT* D3DXSHScale(FLOAT *pOut, UINT Order, CONST FLOAT *pIn, CONST FLOAT Scale);
+
+    Python: pOut is dropped; the result is returned as a float32 numpy array, or None when an input
+    is None (D3DX returns NULL).
+    """
     n = _order(Order) ** 2
     if is_null(pIn):
         return None
@@ -107,7 +125,12 @@ def D3DXSHScale(Order, pIn, Scale) -> np.ndarray | None:
 
 
 def D3DXSHDot(Order, pA, pB) -> float:
-    """Σ a[i]·b[i] over max(Order², 1) coefficients (D3DX always includes the first)."""
+    """Σ a[i]·b[i] over max(Order², 1) coefficients (D3DX always includes the first).
+
+    FLOAT D3DXSHDot(UINT Order, CONST FLOAT *pA, CONST FLOAT *pB);
+
+    Python: returns the float; pA and pB are sequences or arrays of at least Order² floats.
+    """
     n = max(_order(Order) ** 2, 1)
     if is_null(pA, pB):
         return 0.0
@@ -116,6 +139,11 @@ def D3DXSHDot(Order, pA, pB) -> float:
 
 def D3DXSHRotateZ(Order, Angle, pIn) -> np.ndarray | None:
     """Rotate SH coefficients by Angle about z: each (m, -m) pair turns by m·Angle.
+
+    FLOAT* D3DXSHRotateZ(FLOAT *pOut, UINT Order, FLOAT Angle, CONST FLOAT *pIn);
+
+    Python: pOut is dropped; the result is returned as a float32 numpy array, or None when an input
+    is None (D3DX returns NULL).
 
     out[-m] = cos(mA)·in[-m] + sin(mA)·in[m], out[m] = cos(mA)·in[m] - sin(mA)·in[-m];
     the m = 0 (zonal) coefficients are unchanged.  Order is clamped to 2…6 as in D3DX.

@@ -81,6 +81,8 @@ class _FloatStruct:
         return obj
 
     def copy(self):
+        """A new value of the same type with the same components (C copies structs by
+        assignment; in Python ``b = a`` only names the same object)."""
         return type(self)._wrap(self._v.copy())
 
     # numpy and sequence protocols: a D3DX value is usable as a float array.

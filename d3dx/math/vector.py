@@ -101,6 +101,37 @@ def _cross4(u, v, w):
 
 
 # --- the per-dimension families ---------------------------------------------------------
+#: The C parameters after pOut of each family function (d3dx9math.h); V is the vector type.
+_FAMILY_PARAMS = {
+    "Length": "CONST V *pV", "LengthSq": "CONST V *pV",
+    "Dot": "CONST V *pV1, CONST V *pV2",
+    "Add": "CONST V *pV1, CONST V *pV2", "Subtract": "CONST V *pV1, CONST V *pV2",
+    "Minimize": "CONST V *pV1, CONST V *pV2", "Maximize": "CONST V *pV1, CONST V *pV2",
+    "Scale": "CONST V *pV, FLOAT s", "Lerp": "CONST V *pV1, CONST V *pV2, FLOAT s",
+    "Normalize": "CONST V *pV",
+    "Hermite": "CONST V *pV1, CONST V *pT1, CONST V *pV2, CONST V *pT2, FLOAT s",
+    "CatmullRom": "CONST V *pV0, CONST V *pV1, CONST V *pV2, CONST V *pV3, FLOAT s",
+    "BaryCentric": "CONST V *pV1, CONST V *pV2, CONST V *pV3, FLOAT f, FLOAT g",
+}
+_SCALAR_OPS = ("Length", "LengthSq", "Dot")
+
+
+def _family_prototype(k: int, op: str) -> str:
+    """The C prototype of ``D3DXVec{k}{op}`` as d3dx9math.h declares it."""
+    vec = f"D3DXVECTOR{k}"
+    params = _FAMILY_PARAMS[op].replace("V *", f"{vec} *")
+    if op in _SCALAR_OPS:
+        return f"FLOAT D3DXVec{k}{op}({params});"
+    return f"{vec}* D3DXVec{k}{op}({vec} *pOut, {params});"
+
+
+def _family_python(vec: str, op: str) -> str:
+    """How the Python form of a family function differs from C."""
+    if op in _SCALAR_OPS:
+        return "Python: returns the float (0.0 for a None input)."
+    return f"Python: pOut is dropped; returns a new {vec}, or None when an input is None."
+
+
 def _family(k: int) -> dict:
     """The functions every dimension has, for ``D3DXVEC{k}``; named ``D3DXVec{k}<Op>``."""
     kind = _TYPES[k]
@@ -177,8 +208,10 @@ def _family(k: int) -> dict:
     }
     family = {}
     for func, doc in docs.items():
-        func.__name__ = func.__qualname__ = f"D3DXVec{k}{func.__name__}"
-        func.__doc__ = f"{func.__name__}: {doc} ({vec})."
+        op = func.__name__
+        func.__name__ = func.__qualname__ = f"D3DXVec{k}{op}"
+        func.__doc__ = (f"{func.__name__}: {doc} ({vec}).\n\n"
+                        f"{_family_prototype(k, op)}\n\n{_family_python(vec, op)}")
         func.__module__ = __name__
         family[func.__name__] = func
     return family
@@ -191,7 +224,12 @@ del _k
 
 # --- dimension-specific functions -------------------------------------------------------
 def D3DXVec2CCW(pV1, pV2) -> float:
-    """The z of the 3D cross product, x1·y2 - y1·x2: positive when v2 is counter-clockwise."""
+    """The z of the 3D cross product, x1·y2 - y1·x2: positive when v2 is counter-clockwise.
+
+    FLOAT D3DXVec2CCW(CONST D3DXVECTOR2 *pV1, CONST D3DXVECTOR2 *pV2);
+
+    Python: returns the float (0.0 for a None input).
+    """
     if is_null(pV1, pV2):
         return 0.0
     a, b = floats(pV1, 2, "pV1"), floats(pV2, 2, "pV2")
@@ -199,14 +237,25 @@ def D3DXVec2CCW(pV1, pV2) -> float:
 
 
 def D3DXVec3Cross(pV1, pV2):
-    """v1 × v2 (left-handed formulas are the same as right-handed ones)."""
+    """v1 × v2 (left-handed formulas are the same as right-handed ones).
+
+    D3DXVECTOR3* D3DXVec3Cross(D3DXVECTOR3 *pOut, CONST D3DXVECTOR3 *pV1, CONST D3DXVECTOR3 *pV2);
+
+    Python: pOut is dropped; returns a new D3DXVECTOR3, or None when an input is None.
+    """
     if is_null(pV1, pV2):
         return None
     return D3DXVECTOR3._wrap(np.cross(floats(pV1, 3, "pV1"), floats(pV2, 3, "pV2")))
 
 
 def D3DXVec4Cross(pV1, pV2, pV3):
-    """The 4D cross product of three vectors (orthogonal to all three)."""
+    """The 4D cross product of three vectors (orthogonal to all three).
+
+    D3DXVECTOR4* D3DXVec4Cross(D3DXVECTOR4 *pOut, CONST D3DXVECTOR4 *pV1, CONST D3DXVECTOR4 *pV2,
+        CONST D3DXVECTOR4 *pV3);
+
+    Python: pOut is dropped; returns a new D3DXVECTOR4, or None when an input is None.
+    """
     if is_null(pV1, pV2, pV3):
         return None
     return D3DXVECTOR4._wrap(_cross4(floats(pV1, 4, "pV1"), floats(pV2, 4, "pV2"),
@@ -226,12 +275,20 @@ def _transform_pair(k: int, kernel, out_k: int, name: str, doc: str):
         return array_call(f"{name}Array", args, 1, k, out_k,
                           lambda vs, m: kernel(vs, matrix(m, "pM")), pOut=pOut)
 
+    vec, out_vec = f"D3DXVECTOR{k}", f"D3DXVECTOR{out_k}"
     scalar_form.__name__ = scalar_form.__qualname__ = name
-    scalar_form.__doc__ = f"{name}(pV, pM): {doc}."
+    scalar_form.__doc__ = (f"{name}(pV, pM): {doc}.\n\n"
+                           f"{out_vec}* {name}({out_vec} *pOut, CONST {vec} *pV, "
+                           f"CONST D3DXMATRIX *pM);\n\n"
+                           f"Python: pOut is dropped; returns a new {out_vec}, or None when an "
+                           f"input is None.")
     array_form.__name__ = array_form.__qualname__ = f"{name}Array"
     array_form.__doc__ = (f"{name}Array: {name} of every vector; returns float32 (n, {out_k}).\n\n"
-                          f"Call as (pV, pM, n=None) or (OutStride, pV, VStride, pM, n"
-                          f"[, pOut=buffer]).")
+                          f"{out_vec}* {name}Array({out_vec} *pOut, UINT OutStride, "
+                          f"CONST {vec} *pV, UINT VStride, CONST D3DXMATRIX *pM, UINT n);\n\n"
+                          f"Python: call as (pV, pM, n=None) on an (n, {k}) array, or with the C "
+                          f"list without pOut, (OutStride, pV, VStride, pM, n), and an optional "
+                          f"writable pOut=buffer.")
     for f in (scalar_form, array_form):
         f.__module__ = __name__
     return {name: scalar_form, f"{name}Array": array_form}
@@ -297,6 +354,12 @@ def _inverse_or_none(m):
 def D3DXVec3Project(pV, pViewport, pProjection, pView, pWorld):
     """Object space -> screen: TransformCoord by W·V·P, then the viewport mapping.
 
+    D3DXVECTOR3* D3DXVec3Project(D3DXVECTOR3 *pOut, CONST D3DXVECTOR3 *pV,
+        CONST D3DVIEWPORT9 *pViewport, CONST D3DXMATRIX *pProjection, CONST D3DXMATRIX *pView,
+        CONST D3DXMATRIX *pWorld);
+
+    Python: pOut is dropped; returns a new D3DXVECTOR3, or None when pV is None.
+
     ``(X + (1 + x)·Width/2, Y + (1 - y)·Height/2, MinZ + z·(MaxZ - MinZ))``.  A NULL
     matrix counts as identity; a NULL viewport returns the projected (clip-divided) point.
     """
@@ -308,6 +371,12 @@ def D3DXVec3Project(pV, pViewport, pProjection, pView, pWorld):
 
 def D3DXVec3Unproject(pV, pViewport, pProjection, pView, pWorld):
     """Screen -> object space, the exact inverse of D3DXVec3Project.
+
+    D3DXVECTOR3* D3DXVec3Unproject(D3DXVECTOR3 *pOut, CONST D3DXVECTOR3 *pV,
+        CONST D3DVIEWPORT9 *pViewport, CONST D3DXMATRIX *pProjection, CONST D3DXMATRIX *pView,
+        CONST D3DXMATRIX *pWorld);
+
+    Python: pOut is dropped; returns a new D3DXVECTOR3, or None when pV is None.
 
     Returns None when W·V·P is singular (no point maps back; D3DX leaves the
     result undefined there).
@@ -323,6 +392,13 @@ def D3DXVec3Unproject(pV, pViewport, pProjection, pView, pWorld):
 def D3DXVec3ProjectArray(*args, pOut=None):
     """D3DXVec3Project of every vector; float32 (n, 3).
 
+    D3DXVECTOR3* D3DXVec3ProjectArray(D3DXVECTOR3 *pOut, UINT OutStride, CONST D3DXVECTOR3 *pV,
+        UINT VStride, CONST D3DVIEWPORT9 *pViewport, CONST D3DXMATRIX *pProjection,
+        CONST D3DXMATRIX *pView, CONST D3DXMATRIX *pWorld, UINT n);
+
+    Python: pOut is dropped from the front of the C list (an optional writable pOut= buffer may be
+    passed by keyword).
+
     Call as ``(pV, pViewport, pProjection, pView, pWorld, n=None)`` or with the C list
     ``(OutStride, pV, VStride, pViewport, pProjection, pView, pWorld, n[, pOut=buffer])``.
     """
@@ -337,6 +413,13 @@ class _Singular(Exception):
 
 def D3DXVec3UnprojectArray(*args, pOut=None):
     """D3DXVec3Unproject of every vector; float32 (n, 3), or None for a singular W·V·P.
+
+    D3DXVECTOR3* D3DXVec3UnprojectArray(D3DXVECTOR3 *pOut, UINT OutStride, CONST D3DXVECTOR3 *pV,
+        UINT VStride, CONST D3DVIEWPORT9 *pViewport, CONST D3DXMATRIX *pProjection,
+        CONST D3DXMATRIX *pView, CONST D3DXMATRIX *pWorld, UINT n);
+
+    Python: pOut is dropped from the front of the C list (an optional writable pOut= buffer may be
+    passed by keyword).
 
     Same two call shapes as :func:`D3DXVec3ProjectArray`.
     """

@@ -8,7 +8,12 @@ from ._export import export
 
 
 def MAKEFOURCC(ch0, ch1, ch2, ch3) -> int:
-    """The FOURCC code of four characters (str of length 1, or byte values), first in the low byte."""
+    """The FOURCC code of four characters (str of length 1, or byte values), first in the low byte.
+
+    #define MAKEFOURCC(ch0, ch1, ch2, ch3) ((DWORD)(BYTE)(ch0) | ((DWORD)(BYTE)(ch1) << 8) | ((DWORD)(BYTE)(ch2) << 16) | ((DWORD)(BYTE)(ch3) << 24))
+
+    Python: a function returning the DWORD as an int.
+    """
     def byte(ch) -> int:
         return (ord(ch) if isinstance(ch, str) else int(ch)) & 0xFF
     return byte(ch0) | byte(ch1) << 8 | byte(ch2) << 16 | byte(ch3) << 24

@@ -174,7 +174,12 @@ class D3DTRANSFORMSTATETYPE(IntEnum):
 
 
 def D3DTS_WORLDMATRIX(index: int) -> int:
-    """The transform id of world matrix ``index`` (0-255), used by indexed vertex blending."""
+    """The transform id of world matrix ``index`` (0-255), used by indexed vertex blending.
+
+    #define D3DTS_WORLDMATRIX(index) (D3DTRANSFORMSTATETYPE)(index + 256)
+
+    Python: a function returning an int.
+    """
     return index + 256
 
 

@@ -59,22 +59,42 @@ D3DFVF_TEXTUREFORMAT4 = 2
 
 
 def D3DFVF_TEXCOORDSIZE1(CoordIndex: int) -> int:
-    """FVF bits declaring texture set ``CoordIndex`` as one float."""
+    """FVF bits declaring texture set ``CoordIndex`` as one float.
+
+    #define D3DFVF_TEXCOORDSIZE1(CoordIndex) (D3DFVF_TEXTUREFORMAT1 << (CoordIndex*2 + 16))
+
+    Python: a function returning an int.
+    """
     return D3DFVF_TEXTUREFORMAT1 << (CoordIndex * 2 + 16)
 
 
 def D3DFVF_TEXCOORDSIZE2(CoordIndex: int) -> int:
-    """FVF bits declaring texture set ``CoordIndex`` as two floats (the default, so 0)."""
+    """FVF bits declaring texture set ``CoordIndex`` as two floats (the default, so 0).
+
+    #define D3DFVF_TEXCOORDSIZE2(CoordIndex) (D3DFVF_TEXTUREFORMAT2)
+
+    Python: a function returning an int.
+    """
     return D3DFVF_TEXTUREFORMAT2
 
 
 def D3DFVF_TEXCOORDSIZE3(CoordIndex: int) -> int:
-    """FVF bits declaring texture set ``CoordIndex`` as three floats."""
+    """FVF bits declaring texture set ``CoordIndex`` as three floats.
+
+    #define D3DFVF_TEXCOORDSIZE3(CoordIndex) (D3DFVF_TEXTUREFORMAT3 << (CoordIndex*2 + 16))
+
+    Python: a function returning an int.
+    """
     return D3DFVF_TEXTUREFORMAT3 << (CoordIndex * 2 + 16)
 
 
 def D3DFVF_TEXCOORDSIZE4(CoordIndex: int) -> int:
-    """FVF bits declaring texture set ``CoordIndex`` as four floats."""
+    """FVF bits declaring texture set ``CoordIndex`` as four floats.
+
+    #define D3DFVF_TEXCOORDSIZE4(CoordIndex) (D3DFVF_TEXTUREFORMAT4 << (CoordIndex*2 + 16))
+
+    Python: a function returning an int.
+    """
     return D3DFVF_TEXTUREFORMAT4 << (CoordIndex * 2 + 16)
 
 

@@ -54,6 +54,18 @@ class _Buffer(IDirect3DResource9):
         self.memory = BufferMemory(length, np.zeros(length, dtype=np.uint8))
 
     def Lock(self, OffsetToLock, SizeToLock, Flags):
+        """Lock a range of the buffer and return its memory.
+
+        HRESULT Lock(UINT OffsetToLock, UINT SizeToLock, void** ppbData, DWORD Flags);
+
+        Python: the out-parameter ppbData is the return value: a writable one-dimensional uint8
+        numpy view of the bytes [OffsetToLock, OffsetToLock + SizeToLock) (SizeToLock 0 = to the
+        end of the buffer), read-only with D3DLOCK_READONLY. It copies like memcpy: `view[:] =
+        data` takes bytes, a bytearray or any numpy array (float32 vertices, a structured array,
+        uint16 indices) of exactly the view's byte size and copies its bytes; `view[a:b] = ...`
+        writes part of the range. Reading the view gives the raw bytes (`view.view(np.float32)`
+        reinterprets them).
+        """
         where = f"{self._iface}.Lock"
         if self._locked:
             raise InvalidCallError(f"{where}: the buffer is already locked (Unlock it first)")
@@ -83,6 +95,13 @@ class _Buffer(IDirect3DResource9):
             self.Unlock()
 
     def Unlock(self):
+        """Unlock the buffer locked with Lock.
+
+        HRESULT Unlock();
+
+        Python: returns D3D_OK. The view from Lock is not revoked (numpy cannot), but writes
+        through it after Unlock are outside the D3D9 contract.
+        """
         if not self._locked:
             raise InvalidCallError(f"{self._iface}.Unlock: the buffer is not locked")
         self._locked = False
@@ -99,6 +118,12 @@ class IDirect3DVertexBuffer9(_Buffer):
         self._fvf = fvf
 
     def GetDesc(self):
+        """Describe the vertex buffer: format, type, usage, pool, size and FVF.
+
+        HRESULT GetDesc(D3DVERTEXBUFFER_DESC* pDesc);
+
+        Python: the out-parameter pDesc is the return value (a D3DVERTEXBUFFER_DESC).
+        """
         return D3DVERTEXBUFFER_DESC(Format=D3DFMT_VERTEXDATA, Type=D3DRTYPE_VERTEXBUFFER,
                                     Usage=self._usage, Pool=self._pool, Size=self.memory.size,
                                     FVF=self._fvf)
@@ -113,6 +138,12 @@ class IDirect3DIndexBuffer9(_Buffer):
     _iface = "IDirect3DIndexBuffer9"
 
     def GetDesc(self):
+        """Describe the index buffer: format (INDEX16/INDEX32), type, usage, pool and size.
+
+        HRESULT GetDesc(D3DINDEXBUFFER_DESC* pDesc);
+
+        Python: the out-parameter pDesc is the return value (a D3DINDEXBUFFER_DESC).
+        """
         return D3DINDEXBUFFER_DESC(Format=self._format, Type=D3DRTYPE_INDEXBUFFER, Usage=self._usage,
                                    Pool=self._pool, Size=self.memory.size)
 

@@ -113,6 +113,14 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
 
     # -- IUnknown --------------------------------------------------------------------------
     def Release(self) -> int:
+        """Give up a reference to the device; at 0 it is destroyed.
+
+        ULONG Release();
+
+        Python: returns the new public count. When the user's last reference goes while created
+        objects are still alive, each is reported once with a D3DLeakWarning, as the debug runtime
+        prints them.
+        """
         if self._refcount <= 0:
             raise InvalidCallError("IDirect3DDevice9.Release: the reference count is already 0")
         self._refcount -= 1
@@ -150,43 +158,103 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
             self._lost = DEVICE_NOTRESET
 
     def TestCooperativeLevel(self):
-        """D3D_OK, D3DERR_DEVICELOST or D3DERR_DEVICENOTRESET, returned (a status, DESIGN §3)."""
+        """Report whether the device is usable, lost, or lost and ready for Reset.
+
+        HRESULT TestCooperativeLevel();
+
+        Python: the HRESULT is returned, never raised: it is a status.
+
+        D3D_OK, D3DERR_DEVICELOST or D3DERR_DEVICENOTRESET, returned (a status, DESIGN §3).
+        """
         return {DEVICE_OK: D3D_OK, DEVICE_LOST: D3DERR_DEVICELOST,
                 DEVICE_NOTRESET: D3DERR_DEVICENOTRESET}[self._lost]
 
     # -- misc ---------------------------------------------------------------------------------
     def GetDirect3D(self):
+        """Get the IDirect3D9 object that created the device.
+
+        HRESULT GetDirect3D(IDirect3D9** ppD3D9);
+
+        Python: the out-parameter ppD3D9 is the return value (AddRef'd).
+        """
         self._d3d9.AddRef()
         return self._d3d9
 
     def GetDeviceCaps(self):
+        """Get the capabilities of the device.
+
+        HRESULT GetDeviceCaps(D3DCAPS9* pCaps);
+
+        Python: the out-parameter pCaps is the return value (a new D3DCAPS9).
+        """
         return device_caps(self._devtype)
 
     def GetCreationParameters(self):
+        """Get the parameters the device was created with.
+
+        HRESULT GetCreationParameters(D3DDEVICE_CREATION_PARAMETERS* pParameters);
+
+        Python: the out-parameter pParameters is the return value (a
+        D3DDEVICE_CREATION_PARAMETERS).
+        """
         return D3DDEVICE_CREATION_PARAMETERS(AdapterOrdinal=0, DeviceType=self._devtype,
                                              hFocusWindow=self._focus_window,
                                              BehaviorFlags=self._behavior_flags)
 
     def GetAvailableTextureMem(self):
-        """A fixed budget minus the bytes of live D3DPOOL_DEFAULT resources, rounded down to a
-        whole MB as drivers report it."""
+        """Estimate the texture memory still available, in bytes.
+
+        UINT GetAvailableTextureMem();
+
+        Python: as in C.
+
+        A fixed budget minus the bytes of live D3DPOOL_DEFAULT resources, rounded down to a
+        whole MB as drivers report it.
+        """
         used = sum(getattr(c, "_nbytes", 0) for c in self._children.values()
                    if getattr(c, "_pool", None) == 0)
         free = max(0, TEXTURE_MEMORY_BUDGET - used)
         return free - free % (1024 * 1024)
 
     def EvictManagedResources(self):
-        """All memory is resident; there is nothing to evict."""
+        """Evict all managed resources from video memory.
+
+        HRESULT EvictManagedResources();
+
+        Python: returns D3D_OK.
+
+        All memory is resident; there is nothing to evict.
+        """
         return D3D_OK
 
     def GetDisplayMode(self, iSwapChain):
+        """Get the display mode of a swap chain's adapter.
+
+        HRESULT GetDisplayMode(UINT iSwapChain, D3DDISPLAYMODE* pMode);
+
+        Python: the out-parameter pMode is the return value (a D3DDISPLAYMODE).
+        """
         return self._swapchain(iSwapChain, "GetDisplayMode").GetDisplayMode()
 
     def GetRasterStatus(self, iSwapChain):
+        """Get the raster (scan line) status of a swap chain.
+
+        HRESULT GetRasterStatus(UINT iSwapChain, D3DRASTER_STATUS* pRasterStatus);
+
+        Python: the out-parameter pRasterStatus is the return value. Headless there is no beam:
+        InVBlank is 1 and ScanLine 0.
+        """
         self._swapchain(iSwapChain, "GetRasterStatus")
         return D3DRASTER_STATUS(InVBlank=1, ScanLine=0)
 
     def SetGammaRamp(self, iSwapChain, Flags, pRamp):
+        """Set the gamma ramp of a swap chain.
+
+        void SetGammaRamp(UINT iSwapChain, DWORD Flags, CONST D3DGAMMARAMP* pRamp);
+
+        Python: pRamp is a D3DGAMMARAMP (copied); returns None, as the C method returns void. The
+        ramp is stored for GetGammaRamp; presented images are not altered.
+        """
         self._swapchain(iSwapChain, "SetGammaRamp")
         if as_index(Flags) not in (0, 1):
             raise InvalidCallError(f"SetGammaRamp: Flags {Flags!r} is not D3DSGR_NO_CALIBRATION or "
@@ -205,12 +273,26 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         return None
 
     def GetGammaRamp(self, iSwapChain):
+        """Get the gamma ramp of a swap chain.
+
+        void GetGammaRamp(UINT iSwapChain, D3DGAMMARAMP* pRamp);
+
+        Python: the out-parameter pRamp is the return value (a copy).
+        """
         self._swapchain(iSwapChain, "GetGammaRamp")
         return D3DGAMMARAMP(red=list(self._gamma.red), green=list(self._gamma.green),
                             blue=list(self._gamma.blue))
 
     def SetCursorProperties(self, XHotSpot, YHotSpot, pCursorBitmap):
-        """Recorded only (there is no screen). The bitmap must be an A8R8G8B8 surface."""
+        """Set the hardware cursor's hot spot and bitmap.
+
+        HRESULT SetCursorProperties(UINT XHotSpot, UINT YHotSpot,
+            IDirect3DSurface9* pCursorBitmap);
+
+        Python: returns D3D_OK.
+
+        Recorded only (there is no screen). The bitmap must be an A8R8G8B8 surface.
+        """
         if pCursorBitmap is None or getattr(pCursorBitmap, "_format", None) != 21:
             raise InvalidCallError("SetCursorProperties: pCursorBitmap must be a D3DFMT_A8R8G8B8 "
                                    "surface")
@@ -220,6 +302,13 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         return D3D_OK
 
     def SetCursorPosition(self, X, Y, Flags):
+        """Move the hardware cursor.
+
+        void SetCursorPosition(int X, int Y, DWORD Flags);
+
+        Python: returns None, as the C method returns void; the position is recorded only (there is
+        no screen).
+        """
         for name, v in (("X", X), ("Y", Y), ("Flags", Flags)):
             if not isinstance(v, int):
                 raise InvalidCallError(f"SetCursorPosition: {name} must be an integer, got {v!r}")
@@ -227,12 +316,25 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         return None
 
     def ShowCursor(self, bShow):
-        """Returns the previous visibility, as the C method does."""
+        """Show or hide the hardware cursor.
+
+        BOOL ShowCursor(BOOL bShow);
+
+        Python: bShow is any integer or bool; returns 1 or 0.
+
+        Returns the previous visibility, as the C method does.
+        """
         previous = self._cursor["visible"]
         self._cursor["visible"] = bool_arg("ShowCursor", "bShow", bShow)
         return 1 if previous else 0
 
     def SetDialogBoxMode(self, bEnableDialogs):
+        """Allow GDI dialog boxes in a full-screen application.
+
+        HRESULT SetDialogBoxMode(BOOL bEnableDialogs);
+
+        Python: returns D3D_OK.
+        """
         enable = bool_arg("SetDialogBoxMode", "bEnableDialogs", bEnableDialogs)
         if enable and not (self._pp.Flags & 1):
             raise InvalidCallError("SetDialogBoxMode: dialogs need D3DPRESENTFLAG_LOCKABLE_BACKBUFFER")
@@ -240,8 +342,15 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         return D3D_OK
 
     def SetSoftwareVertexProcessing(self, bSoftware):
-        """Only a D3DCREATE_MIXED_VERTEXPROCESSING device can switch; other devices accept only
-        their own mode."""
+        """Switch a mixed-mode device between software and hardware vertex processing.
+
+        HRESULT SetSoftwareVertexProcessing(BOOL bSoftware);
+
+        Python: returns D3D_OK.
+
+        Only a D3DCREATE_MIXED_VERTEXPROCESSING device can switch; other devices accept only
+        their own mode.
+        """
         software = bool_arg("SetSoftwareVertexProcessing", "bSoftware", bSoftware)
         if not self._behavior_flags & D3DCREATE_MIXED_VERTEXPROCESSING and software != self._software_vp:
             raise InvalidCallError("SetSoftwareVertexProcessing: only a device created with "
@@ -251,22 +360,61 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         return D3D_OK
 
     def GetSoftwareVertexProcessing(self):
+        """Tell whether the device processes vertices in software.
+
+        BOOL GetSoftwareVertexProcessing();
+
+        Python: returns 1 or 0.
+        """
         return 1 if self._software_vp else 0
 
     def SetPaletteEntries(self, PaletteNumber, pEntries):
-        """Palettized textures are not supported by the devices; the call does nothing."""
+        """Set the entries of a texture palette.
+
+        HRESULT SetPaletteEntries(UINT PaletteNumber, CONST PALETTEENTRY* pEntries);
+
+        Python: returns D3D_OK.
+
+        Palettized textures are not supported by the devices; the call does nothing.
+        """
         return D3D_OK
 
     def GetPaletteEntries(self, PaletteNumber):
+        """Get the entries of a texture palette.
+
+        HRESULT GetPaletteEntries(UINT PaletteNumber, PALETTEENTRY* pEntries);
+
+        Python: the out-parameter pEntries is the return value: a list of 256 entries (all 0, since
+        palettes are not kept).
+        """
         return [0] * 256
 
     def SetCurrentTexturePalette(self, PaletteNumber):
+        """Select the current texture palette.
+
+        HRESULT SetCurrentTexturePalette(UINT PaletteNumber);
+
+        Python: returns D3D_OK; palettized textures are not supported, so the number is not kept.
+        """
         return D3D_OK
 
     def GetCurrentTexturePalette(self):
+        """Get the current texture palette.
+
+        HRESULT GetCurrentTexturePalette(UINT* PaletteNumber);
+
+        Python: the out-parameter PaletteNumber is the return value (always 0).
+        """
         return 0
 
     def ValidateDevice(self):
-        """The number of passes the current state needs: 1 (the fixed-function states are
-        checked in detail when texturing lands)."""
+        """Tell whether the device can render the current state in one pass.
+
+        HRESULT ValidateDevice(DWORD* pNumPasses);
+
+        Python: the out-parameter pNumPasses is the return value.
+
+        Always 1: both devices render every state combination they accept in one pass, and
+        no texture-stage combination is refused here.
+        """
         return 1

@@ -103,8 +103,15 @@ class DeviceBindingsMixin(metaclass=ComMeta):
 
     # -- textures -----------------------------------------------------------------------------
     def SetTexture(self, Stage, pTexture):
-        """Bind a texture to a sampler (0-15, D3DDMAPSAMPLER 256, vertex samplers 257-260).
-        SCRATCH textures are refused; the texture's public count does not change."""
+        """Bind a texture to a sampler.
+
+        HRESULT SetTexture(DWORD Stage, IDirect3DBaseTexture9* pTexture);
+
+        Python: pTexture None (NULL) unbinds. Returns D3D_OK.
+
+        Bind a texture to a sampler (0-15, D3DDMAPSAMPLER 256, vertex samplers 257-260).
+        SCRATCH textures are refused; the texture's public count does not change.
+        """
         where = "SetTexture"
         sampler = self._sampler(where, Stage)
         self._check_child(where, "pTexture", pTexture, "IDirect3DBaseTexture9")
@@ -119,6 +126,13 @@ class DeviceBindingsMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetTexture(self, Stage):
+        """Get the texture bound to a sampler.
+
+        HRESULT GetTexture(DWORD Stage, IDirect3DBaseTexture9** ppTexture);
+
+        Python: the out-parameter ppTexture is the return value (AddRef'd), None when nothing is
+        bound.
+        """
         sampler = self._sampler("GetTexture", Stage)
         return self._addref(self._state.textures.get(sampler))
 
@@ -135,7 +149,14 @@ class DeviceBindingsMixin(metaclass=ComMeta):
 
     # -- vertex input --------------------------------------------------------------------------
     def SetFVF(self, FVF):
-        """Draw with an FVF; the declaration binding is cleared. SetFVF(0) does nothing (Wine)."""
+        """Describe the vertex input with a flexible vertex format code.
+
+        HRESULT SetFVF(DWORD FVF);
+
+        Python: returns D3D_OK.
+
+        Draw with an FVF; the declaration binding is cleared. SetFVF(0) does nothing (Wine).
+        """
         from ..fvf import validate_fvf
         fvf = dword_arg("SetFVF", "FVF", FVF)
         if fvf == 0:
@@ -145,19 +166,39 @@ class DeviceBindingsMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetFVF(self):
-        """The FVF set by SetFVF, or 0 after a declaration was set (spec §4)."""
+        """Get the current flexible vertex format code.
+
+        HRESULT GetFVF(DWORD* pFVF);
+
+        Python: the out-parameter pFVF is the return value.
+
+        The FVF set by SetFVF, or 0 after a declaration was set (spec §4).
+        """
         return self._state.fvf
 
     def SetVertexDeclaration(self, pDecl):
+        """Describe the vertex input with a vertex declaration.
+
+        HRESULT SetVertexDeclaration(IDirect3DVertexDeclaration9* pDecl);
+
+        Python: pDecl None (NULL) unbinds. Returns D3D_OK.
+        """
         self._check_child("SetVertexDeclaration", "pDecl", pDecl, "IDirect3DVertexDeclaration9")
         self._set("vdecl", 0, (pDecl, 0))
         return D3D_OK
 
     def GetVertexDeclaration(self):
-        """The declaration set by SetVertexDeclaration (AddRef'd), or None. After SetFVF, the
+        """Get the current vertex declaration.
+
+        HRESULT GetVertexDeclaration(IDirect3DVertexDeclaration9** ppDecl);
+
+        Python: the out-parameter ppDecl is the return value (AddRef'd), or None.
+
+        The declaration set by SetVertexDeclaration (AddRef'd), or None. After SetFVF, the
         declaration D3D9 makes for that FVF: one object per FVF code, made on first request
         and kept by the device like a binding (it survives the application's Release and
-        Reset, and goes with the device)."""
+        Reset, and goes with the device).
+        """
         fvf = self._state.fvf
         if self._state.vertex_declaration is None and fvf:
             decl = self._fvf_declarations.get(fvf)
@@ -188,9 +229,17 @@ class DeviceBindingsMixin(metaclass=ComMeta):
         return n
 
     def SetStreamSource(self, StreamNumber, pStreamData, OffsetInBytes, Stride):
-        """Rules: StreamNumber < MaxStreams, Stride ≤ MaxStreamStride, OffsetInBytes a multiple
+        """Bind a vertex buffer to a stream.
+
+        HRESULT SetStreamSource(UINT StreamNumber, IDirect3DVertexBuffer9* pStreamData,
+            UINT OffsetInBytes, UINT Stride);
+
+        Python: pStreamData None (NULL) unbinds the stream. Returns D3D_OK.
+
+        Rules: StreamNumber < MaxStreams, Stride ≤ MaxStreamStride, OffsetInBytes a multiple
         of 4 (D3DDEVCAPS2_STREAMOFFSET; without that cap it must be 0). Unbinding (NULL) keeps
-        the previous stride, which GetStreamSource then reports (spec §1)."""
+        the previous stride, which GetStreamSource then reports (spec §1).
+        """
         where = "SetStreamSource"
         n = self._stream_number(where, StreamNumber)
         self._check_child(where, "pStreamData", pStreamData, "IDirect3DVertexBuffer9")
@@ -210,7 +259,15 @@ class DeviceBindingsMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetStreamSource(self, StreamNumber):
-        """`(buffer AddRef'd or None, offset, stride)`."""
+        """Get the vertex buffer bound to a stream, with its offset and stride.
+
+        HRESULT GetStreamSource(UINT StreamNumber, IDirect3DVertexBuffer9** ppStreamData,
+            UINT* pOffsetInBytes, UINT* pStride);
+
+        Python: the three out-parameters are returned as a tuple in C order.
+
+        `(buffer AddRef'd or None, offset, stride)`.
+        """
         n = self._stream_number("GetStreamSource", StreamNumber)
         vb, offset, stride = self._r_stream(n)
         return self._addref(vb), offset, stride
@@ -229,8 +286,15 @@ class DeviceBindingsMixin(metaclass=ComMeta):
         return binding
 
     def SetStreamSourceFreq(self, StreamNumber, Setting):
-        """Instancing rules (spec §4): INDEXEDDATA and INSTANCEDATA exclude each other; stream 0
-        cannot be INSTANCEDATA; the count/divisor in the low 30 bits must not be 0."""
+        """Set a stream's frequency divider (geometry instancing).
+
+        HRESULT SetStreamSourceFreq(UINT StreamNumber, UINT Setting);
+
+        Python: returns D3D_OK.
+
+        Instancing rules (spec §4): INDEXEDDATA and INSTANCEDATA exclude each other; stream 0
+        cannot be INSTANCEDATA; the count/divisor in the low 30 bits must not be 0.
+        """
         where = "SetStreamSourceFreq"
         n = self._stream_number(where, StreamNumber)
         setting = dword_arg(where, "Setting", Setting)
@@ -246,6 +310,12 @@ class DeviceBindingsMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetStreamSourceFreq(self, StreamNumber):
+        """Get a stream's frequency divider.
+
+        HRESULT GetStreamSourceFreq(UINT StreamNumber, UINT* pSetting);
+
+        Python: the out-parameter pSetting is the return value (1 by default).
+        """
         return self._state.stream_freq[self._stream_number("GetStreamSourceFreq", StreamNumber)]
 
     def _w_freq(self, n, setting):
@@ -256,11 +326,23 @@ class DeviceBindingsMixin(metaclass=ComMeta):
 
     # -- indices -----------------------------------------------------------------------------------
     def SetIndices(self, pIndexData):
+        """Bind the index buffer that DrawIndexedPrimitive reads.
+
+        HRESULT SetIndices(IDirect3DIndexBuffer9* pIndexData);
+
+        Python: pIndexData None (NULL) unbinds. Returns D3D_OK.
+        """
         self._check_child("SetIndices", "pIndexData", pIndexData, "IDirect3DIndexBuffer9")
         self._set("indices", 0, pIndexData)
         return D3D_OK
 
     def GetIndices(self):
+        """Get the bound index buffer.
+
+        HRESULT GetIndices(IDirect3DIndexBuffer9** ppIndexData);
+
+        Python: the out-parameter ppIndexData is the return value (AddRef'd), or None.
+        """
         return self._addref(self._state.indices)
 
     def _w_indices(self, _key, ib):
@@ -272,19 +354,43 @@ class DeviceBindingsMixin(metaclass=ComMeta):
 
     # -- shaders -------------------------------------------------------------------------------------
     def SetVertexShader(self, pShader):
+        """Bind a vertex shader (None returns to the fixed-function pipeline).
+
+        HRESULT SetVertexShader(IDirect3DVertexShader9* pShader);
+
+        Python: pShader None is NULL. Returns D3D_OK.
+        """
         self._check_child("SetVertexShader", "pShader", pShader, "IDirect3DVertexShader9")
         self._set("vs", 0, pShader)
         return D3D_OK
 
     def GetVertexShader(self):
+        """Get the bound vertex shader.
+
+        HRESULT GetVertexShader(IDirect3DVertexShader9** ppShader);
+
+        Python: the out-parameter ppShader is the return value (AddRef'd), or None.
+        """
         return self._addref(self._state.vertex_shader)
 
     def SetPixelShader(self, pShader):
+        """Bind a pixel shader (None returns to the fixed-function stages).
+
+        HRESULT SetPixelShader(IDirect3DPixelShader9* pShader);
+
+        Python: pShader None is NULL. Returns D3D_OK.
+        """
         self._check_child("SetPixelShader", "pShader", pShader, "IDirect3DPixelShader9")
         self._set("ps", 0, pShader)
         return D3D_OK
 
     def GetPixelShader(self):
+        """Get the bound pixel shader.
+
+        HRESULT GetPixelShader(IDirect3DPixelShader9** ppShader);
+
+        Python: the out-parameter ppShader is the return value (AddRef'd), or None.
+        """
         return self._addref(self._state.pixel_shader)
 
     def _w_vs(self, _key, shader):
@@ -341,45 +447,139 @@ class DeviceBindingsMixin(metaclass=ComMeta):
                 "psf": s.ps_const_f, "psi": s.ps_const_i, "psb": s.ps_const_b}[kind]
 
     def SetVertexShaderConstantF(self, StartRegister, pConstantData, Vector4fCount):
+        """Set float4 vertex-shader constants c[StartRegister …].
+
+        HRESULT SetVertexShaderConstantF(UINT StartRegister, CONST float* pConstantData,
+            UINT Vector4fCount);
+
+        Python: the count is kept; pConstantData is any sequence, numpy array or buffer of at least
+        4·Vector4fCount floats (a D3DXMATRIX counts as 16). Returns D3D_OK.
+        """
         return self._set_constants("SetVertexShaderConstantF", "vsf", StartRegister, pConstantData,
                                    Vector4fCount, 4, np.float32)
 
     def GetVertexShaderConstantF(self, StartRegister, Vector4fCount):
+        """Get float4 vertex-shader constants.
+
+        HRESULT GetVertexShaderConstantF(UINT StartRegister, float* pConstantData,
+            UINT Vector4fCount);
+
+        Python: the out-array pConstantData is dropped; the 4·Vector4fCount floats are returned as
+        a list.
+        """
         return self._get_constants("GetVertexShaderConstantF", "vsf", StartRegister, Vector4fCount)
 
     def SetVertexShaderConstantI(self, StartRegister, pConstantData, Vector4iCount):
+        """Set int4 vertex-shader constants i[StartRegister …].
+
+        HRESULT SetVertexShaderConstantI(UINT StartRegister, CONST int* pConstantData,
+            UINT Vector4iCount);
+
+        Python: the count is kept; pConstantData holds at least 4·Vector4iCount integers. Returns
+        D3D_OK.
+        """
         return self._set_constants("SetVertexShaderConstantI", "vsi", StartRegister, pConstantData,
                                    Vector4iCount, 4, np.int32)
 
     def GetVertexShaderConstantI(self, StartRegister, Vector4iCount):
+        """Get int4 vertex-shader constants.
+
+        HRESULT GetVertexShaderConstantI(UINT StartRegister, int* pConstantData,
+            UINT Vector4iCount);
+
+        Python: the out-array pConstantData is dropped; the 4·Vector4iCount integers are returned
+        as a list.
+        """
         return self._get_constants("GetVertexShaderConstantI", "vsi", StartRegister, Vector4iCount)
 
     def SetVertexShaderConstantB(self, StartRegister, pConstantData, BoolCount):
+        """Set boolean vertex-shader constants b[StartRegister …].
+
+        HRESULT SetVertexShaderConstantB(UINT StartRegister, CONST BOOL* pConstantData,
+            UINT BoolCount);
+
+        Python: the count is kept; pConstantData holds at least BoolCount integers (nonzero is
+        TRUE). Returns D3D_OK.
+        """
         return self._set_constants("SetVertexShaderConstantB", "vsb", StartRegister, pConstantData,
                                    BoolCount, 1, np.int32)
 
     def GetVertexShaderConstantB(self, StartRegister, BoolCount):
+        """Get boolean vertex-shader constants.
+
+        HRESULT GetVertexShaderConstantB(UINT StartRegister, BOOL* pConstantData, UINT BoolCount);
+
+        Python: the out-array pConstantData is dropped; the BoolCount values are returned as a list
+        of 1 and 0.
+        """
         return self._get_constants("GetVertexShaderConstantB", "vsb", StartRegister, BoolCount)
 
     def SetPixelShaderConstantF(self, StartRegister, pConstantData, Vector4fCount):
+        """Set float4 pixel-shader constants c[StartRegister …].
+
+        HRESULT SetPixelShaderConstantF(UINT StartRegister, CONST float* pConstantData,
+            UINT Vector4fCount);
+
+        Python: the count is kept; pConstantData is any sequence, numpy array or buffer of at least
+        4·Vector4fCount floats. Returns D3D_OK.
+        """
         return self._set_constants("SetPixelShaderConstantF", "psf", StartRegister, pConstantData,
                                    Vector4fCount, 4, np.float32)
 
     def GetPixelShaderConstantF(self, StartRegister, Vector4fCount):
+        """Get float4 pixel-shader constants.
+
+        HRESULT GetPixelShaderConstantF(UINT StartRegister, float* pConstantData,
+            UINT Vector4fCount);
+
+        Python: the out-array pConstantData is dropped; the 4·Vector4fCount floats are returned as
+        a list.
+        """
         return self._get_constants("GetPixelShaderConstantF", "psf", StartRegister, Vector4fCount)
 
     def SetPixelShaderConstantI(self, StartRegister, pConstantData, Vector4iCount):
+        """Set int4 pixel-shader constants i[StartRegister …].
+
+        HRESULT SetPixelShaderConstantI(UINT StartRegister, CONST int* pConstantData,
+            UINT Vector4iCount);
+
+        Python: the count is kept; pConstantData holds at least 4·Vector4iCount integers. Returns
+        D3D_OK.
+        """
         return self._set_constants("SetPixelShaderConstantI", "psi", StartRegister, pConstantData,
                                    Vector4iCount, 4, np.int32)
 
     def GetPixelShaderConstantI(self, StartRegister, Vector4iCount):
+        """Get int4 pixel-shader constants.
+
+        HRESULT GetPixelShaderConstantI(UINT StartRegister, int* pConstantData,
+            UINT Vector4iCount);
+
+        Python: the out-array pConstantData is dropped; the 4·Vector4iCount integers are returned
+        as a list.
+        """
         return self._get_constants("GetPixelShaderConstantI", "psi", StartRegister, Vector4iCount)
 
     def SetPixelShaderConstantB(self, StartRegister, pConstantData, BoolCount):
+        """Set boolean pixel-shader constants b[StartRegister …].
+
+        HRESULT SetPixelShaderConstantB(UINT StartRegister, CONST BOOL* pConstantData,
+            UINT BoolCount);
+
+        Python: the count is kept; pConstantData holds at least BoolCount integers (nonzero is
+        TRUE). Returns D3D_OK.
+        """
         return self._set_constants("SetPixelShaderConstantB", "psb", StartRegister, pConstantData,
                                    BoolCount, 1, np.int32)
 
     def GetPixelShaderConstantB(self, StartRegister, BoolCount):
+        """Get boolean pixel-shader constants.
+
+        HRESULT GetPixelShaderConstantB(UINT StartRegister, BOOL* pConstantData, UINT BoolCount);
+
+        Python: the out-array pConstantData is dropped; the BoolCount values are returned as a list
+        of 1 and 0.
+        """
         return self._get_constants("GetPixelShaderConstantB", "psb", StartRegister, BoolCount)
 
     def _w_const(self, kind, reg, value):

@@ -65,6 +65,13 @@ class DeviceDrawMixin(metaclass=ComMeta):
             query._count_samples(samples)
 
     def DrawPrimitive(self, PrimitiveType, StartVertex, PrimitiveCount):
+        """Draw primitives from the bound vertex streams.
+
+        HRESULT DrawPrimitive(D3DPRIMITIVETYPE PrimitiveType, UINT StartVertex,
+            UINT PrimitiveCount);
+
+        Python: returns D3D_OK.
+        """
         where = "DrawPrimitive"
         ptype, count = self._draw_preamble(where, PrimitiveType, PrimitiveCount)
         start = dword_arg(where, "StartVertex", StartVertex)
@@ -84,7 +91,15 @@ class DeviceDrawMixin(metaclass=ComMeta):
 
     def DrawIndexedPrimitive(self, PrimitiveType, BaseVertexIndex, MinVertexIndex, NumVertices,
                              startIndex, primCount):
-        """Parameter names as in d3d9.h (`startIndex`, `primCount`; the first is unnamed there)."""
+        """Draw indexed primitives from the bound streams and index buffer.
+
+        HRESULT DrawIndexedPrimitive(D3DPRIMITIVETYPE, INT BaseVertexIndex, UINT MinVertexIndex,
+            UINT NumVertices, UINT startIndex, UINT primCount);
+
+        Python: returns D3D_OK.
+
+        Parameter names as in d3d9.h (`startIndex`, `primCount`; the first is unnamed there).
+        """
         where = "DrawIndexedPrimitive"
         ptype, count = self._draw_preamble(where, PrimitiveType, primCount, "primCount")
         if not isinstance(BaseVertexIndex, int) or isinstance(BaseVertexIndex, bool):
@@ -122,6 +137,16 @@ class DeviceDrawMixin(metaclass=ComMeta):
 
     def DrawPrimitiveUP(self, PrimitiveType, PrimitiveCount, pVertexStreamZeroData,
                         VertexStreamZeroStride):
+        """Draw primitives from vertex data passed with the call (user pointer).
+
+        HRESULT DrawPrimitiveUP(D3DPRIMITIVETYPE PrimitiveType, UINT PrimitiveCount,
+            CONST void* pVertexStreamZeroData, UINT VertexStreamZeroStride);
+
+        Python: pVertexStreamZeroData is any buffer (bytes, numpy array, structured array) whose
+        bytes match the declaration and stride; a numpy array whose element type contradicts the
+        declaration is INVALIDCALL. As in D3D9, stream 0 and the index buffer are unbound
+        afterwards. Returns D3D_OK.
+        """
         where = "DrawPrimitiveUP"
         ptype, count = self._draw_preamble(where, PrimitiveType, PrimitiveCount)
         stride = dword_arg(where, "VertexStreamZeroStride", VertexStreamZeroStride)
@@ -147,6 +172,17 @@ class DeviceDrawMixin(metaclass=ComMeta):
     def DrawIndexedPrimitiveUP(self, PrimitiveType, MinVertexIndex, NumVertices, PrimitiveCount,
                                pIndexData, IndexDataFormat, pVertexStreamZeroData,
                                VertexStreamZeroStride):
+        """Draw indexed primitives from index and vertex data passed with the call.
+
+        HRESULT DrawIndexedPrimitiveUP(D3DPRIMITIVETYPE PrimitiveType, UINT MinVertexIndex,
+            UINT NumVertices, UINT PrimitiveCount, CONST void* pIndexData,
+            D3DFORMAT IndexDataFormat, CONST void* pVertexStreamZeroData,
+            UINT VertexStreamZeroStride);
+
+        Python: pIndexData and pVertexStreamZeroData are any buffers of the right bytes (a numpy
+        index array must be uint16 for D3DFMT_INDEX16, uint32 for INDEX32); stream 0 and the
+        indices are unbound afterwards, as in D3D9. Returns D3D_OK.
+        """
         where = "DrawIndexedPrimitiveUP"
         ptype, count = self._draw_preamble(where, PrimitiveType, PrimitiveCount)
         min_index = dword_arg(where, "MinVertexIndex", MinVertexIndex)

@@ -20,8 +20,15 @@ class DeviceStateBlocksMixin(metaclass=ComMeta):
     """State blocks of IDirect3DDevice9."""
 
     def CreateStateBlock(self, Type):
-        """A block holding the current values of the D3DSBT_ALL (1), PIXELSTATE (2) or
-        VERTEXSTATE (3) states (see stateblock9 for the sets)."""
+        """Create a state block holding the current values of a set of states.
+
+        HRESULT CreateStateBlock(D3DSTATEBLOCKTYPE Type, IDirect3DStateBlock9** ppSB);
+
+        Python: the out-parameter ppSB is the return value (refcount 1).
+
+        A block holding the current values of the D3DSBT_ALL (1), PIXELSTATE (2) or
+        VERTEXSTATE (3) states (see stateblock9 for the sets).
+        """
         sbt = dword_arg("CreateStateBlock", "Type", Type)
         if sbt not in (1, 2, 3):
             raise InvalidCallError(f"CreateStateBlock: Type {sbt} is not D3DSBT_ALL (1), "
@@ -34,6 +41,12 @@ class DeviceStateBlocksMixin(metaclass=ComMeta):
         return IDirect3DStateBlock9(self, recording, sbt)
 
     def BeginStateBlock(self):
+        """Start recording state changes into a new state block.
+
+        HRESULT BeginStateBlock();
+
+        Python: returns D3D_OK.
+        """
         if self._recording is not None:
             raise InvalidCallError("BeginStateBlock: a state block is already being recorded "
                                    "(state blocks do not nest)")
@@ -41,7 +54,14 @@ class DeviceStateBlocksMixin(metaclass=ComMeta):
         return D3D_OK
 
     def EndStateBlock(self):
-        """The recorded block (refcount 1)."""
+        """Stop recording and return the recorded state block.
+
+        HRESULT EndStateBlock(IDirect3DStateBlock9** ppSB);
+
+        Python: the out-parameter ppSB is the return value.
+
+        The recorded block (refcount 1).
+        """
         if self._recording is None:
             raise InvalidCallError("EndStateBlock: BeginStateBlock was not called")
         recording, self._recording = self._recording, None

@@ -159,6 +159,13 @@ class DeviceStatesMixin(metaclass=ComMeta):
 
     # -- render states ---------------------------------------------------------------------
     def SetRenderState(self, State, Value):
+        """Set a render state.
+
+        HRESULT SetRenderState(D3DRENDERSTATETYPE State, DWORD Value);
+
+        Python: Value is a DWORD; for a float state a Python float is also accepted and stored as
+        its IEEE bits (F2DW). Returns D3D_OK.
+        """
         state = dword_arg("SetRenderState", "State", State)
         if state not in VALID_RENDER_STATES:
             return D3D_OK
@@ -168,6 +175,13 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetRenderState(self, State):
+        """Get a render state.
+
+        HRESULT GetRenderState(D3DRENDERSTATETYPE State, DWORD* pValue);
+
+        Python: the out-parameter pValue is the return value: the DWORD as set (a float state's
+        IEEE bits, use DW2F; a BOOL state 1 or 0).
+        """
         self._not_pure("GetRenderState")
         state = dword_arg("GetRenderState", "State", State)
         if state not in VALID_RENDER_STATES:
@@ -189,6 +203,13 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return stage
 
     def SetTextureStageState(self, Stage, Type, Value):
+        """Set a fixed-function texture-stage state.
+
+        HRESULT SetTextureStageState(DWORD Stage, D3DTEXTURESTAGESTATETYPE Type, DWORD Value);
+
+        Python: Value is a DWORD; float states also accept a Python float (stored as F2DW). Returns
+        D3D_OK.
+        """
         where = "SetTextureStageState"
         stage = self._stage(where, Stage)
         tss = dword_arg(where, "Type", Type)
@@ -199,6 +220,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetTextureStageState(self, Stage, Type):
+        """Get a texture-stage state.
+
+        HRESULT GetTextureStageState(DWORD Stage, D3DTEXTURESTAGESTATETYPE Type, DWORD* pValue);
+
+        Python: the out-parameter pValue is the return value (the DWORD as set).
+        """
         self._not_pure("GetTextureStageState")
         stage = self._stage("GetTextureStageState", Stage)
         tss = dword_arg("GetTextureStageState", "Type", Type)
@@ -221,6 +248,13 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return sampler
 
     def SetSamplerState(self, Sampler, Type, Value):
+        """Set a sampler state.
+
+        HRESULT SetSamplerState(DWORD Sampler, D3DSAMPLERSTATETYPE Type, DWORD Value);
+
+        Python: Value is a DWORD; D3DSAMP_MIPMAPLODBIAS also accepts a Python float (stored as
+        F2DW). Returns D3D_OK.
+        """
         where = "SetSamplerState"
         sampler = self._sampler(where, Sampler)
         ss = dword_arg(where, "Type", Type)
@@ -232,6 +266,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetSamplerState(self, Sampler, Type):
+        """Get a sampler state.
+
+        HRESULT GetSamplerState(DWORD Sampler, D3DSAMPLERSTATETYPE Type, DWORD* pValue);
+
+        Python: the out-parameter pValue is the return value (the DWORD as set).
+        """
         self._not_pure("GetSamplerState")
         sampler = self._sampler("GetSamplerState", Sampler)
         ss = dword_arg("GetSamplerState", "Type", Type)
@@ -254,17 +294,37 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return state
 
     def SetTransform(self, State, pMatrix):
+        """Set a world, view, projection or texture matrix.
+
+        HRESULT SetTransform(D3DTRANSFORMSTATETYPE State, CONST D3DMATRIX* pMatrix);
+
+        Python: pMatrix is a D3DMATRIX, a D3DXMATRIX, a (4, 4) array or 16 numbers (copied, as
+        float32). Returns D3D_OK.
+        """
         state = self._transform_id("SetTransform", State)
         self._set("xform", state, as_matrix(pMatrix, "SetTransform: pMatrix"))
         return D3D_OK
 
     def GetTransform(self, State):
+        """Get a transform matrix.
+
+        HRESULT GetTransform(D3DTRANSFORMSTATETYPE State, D3DMATRIX* pMatrix);
+
+        Python: the out-parameter pMatrix is the return value (a new D3DMATRIX).
+        """
         state = self._transform_id("GetTransform", State)
         return D3DMATRIX.from_array(self._r_xform(state))
 
     def MultiplyTransform(self, State, pMatrix):
-        """state = state · pMatrix (spec §1). While recording, the product is formed with the
-        value the block already holds for this state, else with the device's."""
+        """Multiply a transform by a matrix: state = state · pMatrix.
+
+        HRESULT MultiplyTransform(D3DTRANSFORMSTATETYPE State, CONST D3DMATRIX* pMatrix);
+
+        Python: pMatrix takes the forms SetTransform takes. Returns D3D_OK.
+
+        state = state · pMatrix (spec §1). While recording, the product is formed with the
+        value the block already holds for this state, else with the device's.
+        """
         state = self._transform_id("MultiplyTransform", State)
         m = as_matrix(pMatrix, "MultiplyTransform: pMatrix")
         current = None
@@ -299,9 +359,16 @@ class DeviceStatesMixin(metaclass=ComMeta):
 
     # -- viewport and scissor ------------------------------------------------------------------
     def SetViewport(self, pViewport):
-        """Rules of spec §12.8: a viewport larger than the target or offset past it is accepted
+        """Set the viewport: the target rectangle and depth range of the draws.
+
+        HRESULT SetViewport(CONST D3DVIEWPORT9* pViewport);
+
+        Python: pViewport is a D3DVIEWPORT9 (copied). Returns D3D_OK.
+
+        Rules of spec §12.8: a viewport larger than the target or offset past it is accepted
         (drawing is clipped to the target); MinZ and MaxZ must lie in [0, 1] (MaxZ > 1 →
-        INVALIDCALL); MaxZ ≤ MinZ is accepted and behaves as MinZ + 0.001 when drawing."""
+        INVALIDCALL); MaxZ ≤ MinZ is accepted and behaves as MinZ + 0.001 when drawing.
+        """
         where = "SetViewport"
         if not isinstance(pViewport, D3DVIEWPORT9):
             raise InvalidCallError(f"{where}: pViewport must be a D3DVIEWPORT9, got "
@@ -323,6 +390,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetViewport(self):
+        """Get the viewport.
+
+        HRESULT GetViewport(D3DVIEWPORT9* pViewport);
+
+        Python: the out-parameter pViewport is the return value (a new D3DVIEWPORT9).
+        """
         return D3DVIEWPORT9(*self._state.viewport)
 
     def _w_viewport(self, _key, value):
@@ -332,6 +405,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return self._state.viewport
 
     def SetScissorRect(self, pRect):
+        """Set the scissor rectangle (used while D3DRS_SCISSORTESTENABLE is TRUE).
+
+        HRESULT SetScissorRect(CONST RECT* pRect);
+
+        Python: pRect is a RECT (copied). Returns D3D_OK.
+        """
         where = "SetScissorRect"
         if pRect is None:
             raise InvalidCallError(f"{where}: pRect is NULL")
@@ -345,6 +424,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetScissorRect(self):
+        """Get the scissor rectangle.
+
+        HRESULT GetScissorRect(RECT* pRect);
+
+        Python: the out-parameter pRect is the return value (a new RECT).
+        """
         from ..structs import RECT
         return RECT(*self._state.scissor)
 
@@ -363,6 +448,14 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return index
 
     def SetClipPlane(self, Index, pPlane):
+        """Set user clip plane Index (enabled by D3DRS_CLIPPLANEENABLE).
+
+        HRESULT SetClipPlane(DWORD Index, CONST float* pPlane);
+
+        Python: pPlane is 4 numbers (a, b, c, d) or anything with a, b, c, d (a D3DXPLANE). Without
+        a vertex shader the plane is in world space (see docs/pipeline-contract.md §3). Returns
+        D3D_OK.
+        """
         where = "SetClipPlane"
         index = self._clip_index(where, Index)
         if pPlane is None:
@@ -381,6 +474,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetClipPlane(self, Index):
+        """Get user clip plane Index.
+
+        HRESULT GetClipPlane(DWORD Index, float* pPlane);
+
+        Python: the out-array pPlane is the return value: a list of 4 floats.
+        """
         index = self._clip_index("GetClipPlane", Index)
         return [float(v) for v in self._state.clip_planes[index]]
 
@@ -392,6 +491,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
 
     # -- material ---------------------------------------------------------------------------------
     def SetMaterial(self, pMaterial):
+        """Set the fixed-function material.
+
+        HRESULT SetMaterial(CONST D3DMATERIAL9* pMaterial);
+
+        Python: pMaterial is a D3DMATERIAL9 (copied). Returns D3D_OK.
+        """
         if not isinstance(pMaterial, D3DMATERIAL9):
             raise InvalidCallError(f"SetMaterial: pMaterial must be a D3DMATERIAL9, got "
                                    f"{type(pMaterial).__name__}")
@@ -399,6 +504,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetMaterial(self):
+        """Get the fixed-function material.
+
+        HRESULT GetMaterial(D3DMATERIAL9* pMaterial);
+
+        Python: the out-parameter pMaterial is the return value (a copy).
+        """
         m = self._state.material
         return _copy_material(m) if m is not None else D3DMATERIAL9()
 
@@ -411,9 +522,16 @@ class DeviceStatesMixin(metaclass=ComMeta):
 
     # -- lights --------------------------------------------------------------------------------------
     def SetLight(self, Index, pLight):
-        """Validation (spec §5): Type POINT/SPOT/DIRECTIONAL; point and spot lights need
+        """Set the properties of light Index.
+
+        HRESULT SetLight(DWORD Index, CONST D3DLIGHT9* pLight);
+
+        Python: pLight is a D3DLIGHT9 (copied). Returns D3D_OK.
+
+        Validation (spec §5): Type POINT/SPOT/DIRECTIONAL; point and spot lights need
         0 ≤ Range ≤ sqrt(FLT_MAX); spot lights need 0 ≤ Theta ≤ Phi ≤ π. The index space grows
-        as needed."""
+        as needed.
+        """
         where = "SetLight"
         index = dword_arg(where, "Index", Index)
         if not isinstance(pLight, D3DLIGHT9):
@@ -432,19 +550,41 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetLight(self, Index):
+        """Get the properties of light Index.
+
+        HRESULT GetLight(DWORD Index, D3DLIGHT9* pLight);
+
+        Python: the out-parameter pLight is the return value (a copy); INVALIDCALL for a light
+        never set.
+        """
         index = dword_arg("GetLight", "Index", Index)
         if index not in self._state.lights:
             raise InvalidCallError(f"GetLight: light {index} was never set")
         return _copy_light(self._state.lights[index])
 
     def LightEnable(self, Index, Enable):
-        """Enabling an index never set creates the default light first (spec §5)."""
+        """Turn light Index on or off.
+
+        HRESULT LightEnable(DWORD LightIndex, BOOL bEnable);
+
+        Python: the parameters are named Index and Enable; Enable is any integer or bool. Returns
+        D3D_OK.
+
+        Enabling an index never set creates the default light first (spec §5).
+        """
         index = dword_arg("LightEnable", "Index", Index)
         self._set("light_enable", index, bool_arg("LightEnable", "Enable", Enable))
         return D3D_OK
 
     def GetLightEnable(self, Index):
-        """128 for enabled (as Windows returns), 0 for disabled; INVALIDCALL for an unset light."""
+        """Tell whether light Index is on.
+
+        HRESULT GetLightEnable(DWORD Index, BOOL* pEnable);
+
+        Python: the out-parameter pEnable is the return value.
+
+        128 for enabled (as Windows returns), 0 for disabled; INVALIDCALL for an unset light.
+        """
         index = dword_arg("GetLightEnable", "Index", Index)
         if index not in self._state.lights:
             raise InvalidCallError(f"GetLightEnable: light {index} was never set")
@@ -470,6 +610,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
 
     # -- clip status, N-patches --------------------------------------------------------------------
     def SetClipStatus(self, pClipStatus):
+        """Set the clip status.
+
+        HRESULT SetClipStatus(CONST D3DCLIPSTATUS9* pClipStatus);
+
+        Python: pClipStatus is a D3DCLIPSTATUS9 (copied). Returns D3D_OK.
+        """
         self._not_pure("SetClipStatus")
         if not isinstance(pClipStatus, D3DCLIPSTATUS9):
             raise InvalidCallError("SetClipStatus: pClipStatus must be a D3DCLIPSTATUS9")
@@ -481,10 +627,22 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetClipStatus(self):
+        """Get the clip status.
+
+        HRESULT GetClipStatus(D3DCLIPSTATUS9* pClipStatus);
+
+        Python: the out-parameter pClipStatus is the return value (a copy).
+        """
         self._not_pure("GetClipStatus")
         return D3DCLIPSTATUS9(self._clip_status.ClipUnion, self._clip_status.ClipIntersection)
 
     def SetNPatchMode(self, nSegments):
+        """Set the number of N-patch segments (0 turns N-patches off).
+
+        HRESULT SetNPatchMode(float nSegments);
+
+        Python: returns D3D_OK.
+        """
         segments = _float("SetNPatchMode", "nSegments", nSegments)
         if segments < 0.0:
             raise InvalidCallError(f"SetNPatchMode: nSegments {segments} is negative")
@@ -492,6 +650,12 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetNPatchMode(self):
+        """Get the number of N-patch segments.
+
+        float GetNPatchMode();
+
+        Python: as in C (a float).
+        """
         return self._state.npatch_mode
 
     def _w_npatch(self, _key, value):

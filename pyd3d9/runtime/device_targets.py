@@ -135,15 +135,35 @@ class DeviceTargetsMixin(metaclass=ComMeta):
 
     # -- swap chains -----------------------------------------------------------------------
     def GetSwapChain(self, iSwapChain):
+        """Get one of the device's implicit swap chains.
+
+        HRESULT GetSwapChain(UINT iSwapChain, IDirect3DSwapChain9** pSwapChain);
+
+        Python: the out-parameter pSwapChain is the return value (AddRef'd).
+        """
         chain = self._swapchain(iSwapChain, "GetSwapChain")
         chain.AddRef()
         return chain
 
     def GetNumberOfSwapChains(self):
+        """Get the number of implicit swap chains.
+
+        UINT GetNumberOfSwapChains();
+
+        Python: as in C.
+        """
         return 1
 
     def CreateAdditionalSwapChain(self, pPresentationParameters):
-        """A windowed swap chain at refcount 1; the values used are written back."""
+        """Create a further swap chain (for another window).
+
+        HRESULT CreateAdditionalSwapChain(D3DPRESENT_PARAMETERS* pPresentationParameters,
+            IDirect3DSwapChain9** pSwapChain);
+
+        Python: the out-parameter pSwapChain is the return value (refcount 1).
+
+        A windowed swap chain at refcount 1; the values used are written back.
+        """
         where = "CreateAdditionalSwapChain"
         used = resolve_present_parameters(where, pPresentationParameters, self._caps,
                                           self._d3d9._depth_matcher(self._devtype),
@@ -155,15 +175,36 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         return chain
 
     def GetBackBuffer(self, iSwapChain, iBackBuffer, Type):
+        """Get a back buffer of an implicit swap chain.
+
+        HRESULT GetBackBuffer(UINT iSwapChain, UINT iBackBuffer, D3DBACKBUFFER_TYPE Type,
+            IDirect3DSurface9** ppBackBuffer);
+
+        Python: the out-parameter ppBackBuffer is the return value (AddRef'd).
+        """
         return self._swapchain(iSwapChain, "GetBackBuffer").GetBackBuffer(iBackBuffer, Type)
 
     def GetFrontBufferData(self, iSwapChain, pDestSurface):
+        """Copy the front buffer of a swap chain into a SYSTEMMEM A8R8G8B8 surface.
+
+        HRESULT GetFrontBufferData(UINT iSwapChain, IDirect3DSurface9* pDestSurface);
+
+        Python: returns D3D_OK.
+        """
         if (has_interface(pDestSurface, "IDirect3DSurface9") and not pDestSurface._freed
                 and pDestSurface._device is not self):
             raise InvalidCallError("GetFrontBufferData: pDestSurface belongs to another device")
         return self._swapchain(iSwapChain, "GetFrontBufferData").GetFrontBufferData(pDestSurface)
 
     def Present(self, pSourceRect, pDestRect, hDestWindowOverride, pDirtyRegion):
+        """Present the next back buffer of the implicit swap chain.
+
+        HRESULT Present(CONST RECT* pSourceRect, CONST RECT* pDestRect, HWND hDestWindowOverride,
+            CONST RGNDATA* pDirtyRegion);
+
+        Python: the rects and region are None (NULL) or RECTs; hDestWindowOverride is None or a
+        pyd3d9.window window. Returns D3D_OK.
+        """
         return self._swapchains[0].Present(pSourceRect, pDestRect, hDestWindowOverride,
                                            pDirtyRegion)
 
@@ -187,8 +228,15 @@ class DeviceTargetsMixin(metaclass=ComMeta):
             raise InvalidCallError(f"{where}: {name} was not created with {usage_name}")
 
     def SetRenderTarget(self, RenderTargetIndex, pRenderTarget):
-        """Bind a render target (slot 0 cannot be NULL). Slot 0 resets the viewport and the
-        scissor rect to the target's size, also while recording a state block (§12.19)."""
+        """Bind a render target to slot RenderTargetIndex.
+
+        HRESULT SetRenderTarget(DWORD RenderTargetIndex, IDirect3DSurface9* pRenderTarget);
+
+        Python: pRenderTarget None (NULL) unbinds a slot above 0. Returns D3D_OK.
+
+        Bind a render target (slot 0 cannot be NULL). Slot 0 resets the viewport and the
+        scissor rect to the target's size, also while recording a state block (§12.19).
+        """
         where = "SetRenderTarget"
         index = self._rt_index(where, RenderTargetIndex)
         if pRenderTarget is None:
@@ -206,6 +254,13 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetRenderTarget(self, RenderTargetIndex):
+        """Get the render target bound to a slot.
+
+        HRESULT GetRenderTarget(DWORD RenderTargetIndex, IDirect3DSurface9** ppRenderTarget);
+
+        Python: the out-parameter ppRenderTarget is the return value (AddRef'd); an empty slot
+        raises D3DERR_NOTFOUND.
+        """
         where = "GetRenderTarget"
         index = self._rt_index(where, RenderTargetIndex)
         surface = self._render_targets[index]
@@ -215,6 +270,12 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         return surface
 
     def SetDepthStencilSurface(self, pNewZStencil):
+        """Bind the depth-stencil surface.
+
+        HRESULT SetDepthStencilSurface(IDirect3DSurface9* pNewZStencil);
+
+        Python: pNewZStencil None (NULL) unbinds it. Returns D3D_OK.
+        """
         where = "SetDepthStencilSurface"
         if pNewZStencil is not None:
             self._check_surface(where, "pNewZStencil", pNewZStencil, D3DUSAGE_DEPTHSTENCIL,
@@ -224,6 +285,13 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         return D3D_OK
 
     def GetDepthStencilSurface(self):
+        """Get the bound depth-stencil surface.
+
+        HRESULT GetDepthStencilSurface(IDirect3DSurface9** ppZStencilSurface);
+
+        Python: the out-parameter ppZStencilSurface is the return value (AddRef'd); none bound
+        raises D3DERR_NOTFOUND.
+        """
         if self._depth_stencil is None:
             raise NotFoundError("GetDepthStencilSurface: no depth-stencil surface is set")
         self._depth_stencil.AddRef()
@@ -231,12 +299,24 @@ class DeviceTargetsMixin(metaclass=ComMeta):
 
     # -- scenes ---------------------------------------------------------------------------------
     def BeginScene(self):
+        """Begin a scene: draws are allowed until EndScene.
+
+        HRESULT BeginScene();
+
+        Python: returns D3D_OK; a nested BeginScene raises InvalidCallError.
+        """
         if self._in_scene:
             raise InvalidCallError("BeginScene: already inside a scene (call EndScene first)")
         self._in_scene = True
         return D3D_OK
 
     def EndScene(self):
+        """End the scene begun with BeginScene.
+
+        HRESULT EndScene();
+
+        Python: returns D3D_OK; EndScene without BeginScene raises InvalidCallError.
+        """
         if not self._in_scene:
             raise InvalidCallError("EndScene: BeginScene was not called")
         self._in_scene = False
@@ -254,7 +334,15 @@ class DeviceTargetsMixin(metaclass=ComMeta):
 
     # -- Clear ------------------------------------------------------------------------------------
     def Clear(self, Count, pRects, Flags, Color, Z, Stencil):
-        """Clear the render targets (TARGET 1), depth (ZBUFFER 2) and/or stencil (STENCIL 4).
+        """Clear the render target, depth buffer and/or stencil buffer.
+
+        HRESULT Clear(DWORD Count, CONST D3DRECT* pRects, DWORD Flags, D3DCOLOR Color, float Z,
+            DWORD Stencil);
+
+        Python: the count is kept; pRects is a sequence of D3DRECT or None; Color is a D3DCOLOR
+        DWORD (0xAARRGGBB). Returns D3D_OK.
+
+        Clear the render targets (TARGET 1), depth (ZBUFFER 2) and/or stencil (STENCIL 4).
 
         Count 0 with pRects None, or Count > 0 with pRects None, clears the whole viewport;
         Count 0 with rects clears nothing (spec §12.9). ZBUFFER or STENCIL without a
@@ -321,10 +409,18 @@ class DeviceTargetsMixin(metaclass=ComMeta):
                                             or getattr(child, "_pool", None) == 0)]
 
     def Reset(self, pPresentationParameters):
-        """Rebuild the swap chain and auto depth-stencil, reset all state to the defaults, end
+        """Reset a device: new presentation parameters, default state.
+
+        HRESULT Reset(D3DPRESENT_PARAMETERS* pPresentationParameters);
+
+        Python: returns D3D_OK; the values used are written back into pPresentationParameters, as
+        in C.
+
+        Rebuild the swap chain and auto depth-stencil, reset all state to the defaults, end
         any state-block recording, write back the values used (spec §1). DEVICELOST while lost;
         INVALIDCALL (and the device stays NOTRESET) for bad parameters or live DEFAULT
-        resources / back-buffer references."""
+        resources / back-buffer references.
+        """
         where = "Reset"
         if self._lost == DEVICE_LOST:
             raise DeviceLostError(f"{where}: the device is lost and cannot be reset yet")

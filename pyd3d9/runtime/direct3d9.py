@@ -33,7 +33,13 @@ _KNOWN_CREATE_FLAGS = (0x2 | 0x4 | 0x10 | 0x20 | 0x40 | 0x80 | 0x100 | 0x200 | 0
 
 
 def Direct3DCreate9(SDKVersion):
-    """The IDirect3D9 object at refcount 1, or None for a wrong SDK version (spec §1).
+    """Create the IDirect3D9 object, the entry point of Direct3D 9.
+
+    IDirect3D9* Direct3DCreate9(UINT SDKVersion);
+
+    Python: returns the object (refcount 1) or None (NULL) for a wrong SDK version.
+
+    The IDirect3D9 object at refcount 1, or None for a wrong SDK version (spec §1).
 
     D3D_SDK_VERSION (32) and the D3D9b value 31 are accepted, each optionally with the debug
     bit 0x80000000 that the debug headers OR in.
@@ -84,16 +90,37 @@ class IDirect3D9(IUnknown):
 
     # -- adapters -----------------------------------------------------------------------
     def RegisterSoftwareDevice(self, pInitializeFunction):
-        """No pluggable software rasterizers: NULL is INVALIDCALL, anything else E_NOTIMPL."""
+        """Register a pluggable software rasterizer.
+
+        HRESULT RegisterSoftwareDevice(void* pInitializeFunction);
+
+        Python: pInitializeFunction None (NULL) raises InvalidCallError; anything else raises
+        E_NOTIMPL.
+
+        No pluggable software rasterizers: NULL is INVALIDCALL, anything else E_NOTIMPL.
+        """
         if pInitializeFunction is None:
             raise InvalidCallError("RegisterSoftwareDevice: pInitializeFunction is NULL")
         raise NotImplementedD3DError("RegisterSoftwareDevice: pyd3d9 has no interface for external "
                                      "software rasterizers; use D3DDEVTYPE_REF or D3DDEVTYPE_HAL")
 
     def GetAdapterCount(self):
+        """Get the number of adapters (always 1: the headless software adapter).
+
+        UINT GetAdapterCount();
+
+        Python: as in C.
+        """
         return 1
 
     def GetAdapterIdentifier(self, Adapter, Flags):
+        """Describe an adapter: driver, description, vendor and device ids.
+
+        HRESULT GetAdapterIdentifier(UINT Adapter, DWORD Flags,
+            D3DADAPTER_IDENTIFIER9* pIdentifier);
+
+        Python: the out-parameter pIdentifier is the return value (a D3DADAPTER_IDENTIFIER9).
+        """
         _check_adapter("GetAdapterIdentifier", Adapter)
         _int_arg("GetAdapterIdentifier", "Flags", Flags)
         if Flags not in (0, 0x2, 0x4, 0x6):
@@ -106,10 +133,22 @@ class IDirect3D9(IUnknown):
             DeviceIdentifier=uuid.UUID("7079d3d9-0000-4000-8000-000000000001"), WHQLLevel=0)
 
     def GetAdapterModeCount(self, Adapter, Format):
+        """Get the number of display modes an adapter offers in a format.
+
+        UINT GetAdapterModeCount(UINT Adapter, D3DFORMAT Format);
+
+        Python: as in C.
+        """
         _check_adapter("GetAdapterModeCount", Adapter)
         return len(adapter_modes(_int_arg("GetAdapterModeCount", "Format", Format)))
 
     def EnumAdapterModes(self, Adapter, Format, Mode):
+        """Get display mode number Mode of an adapter in a format.
+
+        HRESULT EnumAdapterModes(UINT Adapter, D3DFORMAT Format, UINT Mode, D3DDISPLAYMODE* pMode);
+
+        Python: the out-parameter pMode is the return value (a D3DDISPLAYMODE).
+        """
         _check_adapter("EnumAdapterModes", Adapter)
         modes = adapter_modes(_int_arg("EnumAdapterModes", "Format", Format))
         if not modes:
@@ -120,17 +159,38 @@ class IDirect3D9(IUnknown):
         return modes[Mode]
 
     def GetAdapterDisplayMode(self, Adapter):
+        """Get the current display mode of an adapter.
+
+        HRESULT GetAdapterDisplayMode(UINT Adapter, D3DDISPLAYMODE* pMode);
+
+        Python: the out-parameter pMode is the return value (a D3DDISPLAYMODE).
+        """
         _check_adapter("GetAdapterDisplayMode", Adapter)
         w, h, rate, fmt = DESKTOP_MODE
         return D3DDISPLAYMODE(Width=w, Height=h, RefreshRate=rate, Format=fmt)
 
     def GetAdapterMonitor(self, Adapter):
-        """No monitor handle exists headless: None (NULL)."""
+        """Get the monitor of an adapter.
+
+        HMONITOR GetAdapterMonitor(UINT Adapter);
+
+        Python: returns None.
+
+        No monitor handle exists headless: None (NULL).
+        """
         _check_adapter("GetAdapterMonitor", Adapter)
         return None
 
     # -- probes ---------------------------------------------------------------------------
     def CheckDeviceType(self, Adapter, DevType, AdapterFormat, BackBufferFormat, bWindowed):
+        """Test whether a device type can run with an adapter and back-buffer format.
+
+        HRESULT CheckDeviceType(UINT Adapter, D3DDEVTYPE DevType, D3DFORMAT AdapterFormat,
+            D3DFORMAT BackBufferFormat, BOOL bWindowed);
+
+        Python: the answer is returned, not raised: D3D_OK or D3DERR_NOTAVAILABLE (bad arguments
+        still raise InvalidCallError).
+        """
         _check_adapter("CheckDeviceType", Adapter)
         _int_arg("CheckDeviceType", "AdapterFormat", AdapterFormat)
         _int_arg("CheckDeviceType", "BackBufferFormat", BackBufferFormat)
@@ -152,6 +212,14 @@ class IDirect3D9(IUnknown):
         return D3D_OK
 
     def CheckDeviceFormat(self, Adapter, DeviceType, AdapterFormat, Usage, RType, CheckFormat):
+        """Test whether a format can be used as a resource type with a usage.
+
+        HRESULT CheckDeviceFormat(UINT Adapter, D3DDEVTYPE DeviceType, D3DFORMAT AdapterFormat,
+            DWORD Usage, D3DRESOURCETYPE RType, D3DFORMAT CheckFormat);
+
+        Python: the answer is returned, not raised: D3D_OK, D3DERR_NOTAVAILABLE, or a success code
+        such as D3DOK_NOAUTOGEN (bad arguments still raise InvalidCallError).
+        """
         _check_adapter("CheckDeviceFormat", Adapter)
         try:
             _check_devtype("CheckDeviceFormat", DeviceType)
@@ -165,7 +233,17 @@ class IDirect3D9(IUnknown):
 
     def CheckDeviceMultiSampleType(self, Adapter, DeviceType, SurfaceFormat, Windowed,
                                    MultiSampleType):
-        """`(hr, QualityLevels)`: only D3DMULTISAMPLE_NONE exists, with 1 quality level."""
+        """Test whether a multisample type is available for a surface format.
+
+        HRESULT CheckDeviceMultiSampleType(UINT Adapter, D3DDEVTYPE DeviceType,
+            D3DFORMAT SurfaceFormat, BOOL Windowed, D3DMULTISAMPLE_TYPE MultiSampleType,
+            DWORD* pQualityLevels);
+
+        Python: the out-parameter pQualityLevels is returned with the HRESULT as a tuple (hr,
+        QualityLevels); the answer is returned, not raised.
+
+        `(hr, QualityLevels)`: only D3DMULTISAMPLE_NONE exists, with 1 quality level.
+        """
         _check_adapter("CheckDeviceMultiSampleType", Adapter)
         try:
             _check_devtype("CheckDeviceMultiSampleType", DeviceType)
@@ -180,6 +258,13 @@ class IDirect3D9(IUnknown):
 
     def CheckDepthStencilMatch(self, Adapter, DeviceType, AdapterFormat, RenderTargetFormat,
                                DepthStencilFormat):
+        """Test whether a depth-stencil format works with a render-target format.
+
+        HRESULT CheckDepthStencilMatch(UINT Adapter, D3DDEVTYPE DeviceType,
+            D3DFORMAT AdapterFormat, D3DFORMAT RenderTargetFormat, D3DFORMAT DepthStencilFormat);
+
+        Python: the answer is returned, not raised: D3D_OK or D3DERR_NOTAVAILABLE.
+        """
         _check_adapter("CheckDepthStencilMatch", Adapter)
         try:
             _check_devtype("CheckDepthStencilMatch", DeviceType)
@@ -192,6 +277,13 @@ class IDirect3D9(IUnknown):
                                                            RenderTargetFormat, DepthStencilFormat)
 
     def CheckDeviceFormatConversion(self, Adapter, DeviceType, SourceFormat, TargetFormat):
+        """Test whether StretchRect can convert between two formats.
+
+        HRESULT CheckDeviceFormatConversion(UINT Adapter, D3DDEVTYPE DeviceType,
+            D3DFORMAT SourceFormat, D3DFORMAT TargetFormat);
+
+        Python: the answer is returned, not raised: D3D_OK or D3DERR_NOTAVAILABLE.
+        """
         _check_adapter("CheckDeviceFormatConversion", Adapter)
         try:
             _check_devtype("CheckDeviceFormatConversion", DeviceType)
@@ -203,6 +295,12 @@ class IDirect3D9(IUnknown):
                                                                 TargetFormat)
 
     def GetDeviceCaps(self, Adapter, DeviceType):
+        """Get the capabilities of a device type (REF and HAL have their own profiles).
+
+        HRESULT GetDeviceCaps(UINT Adapter, D3DDEVTYPE DeviceType, D3DCAPS9* pCaps);
+
+        Python: the out-parameter pCaps is the return value (a new D3DCAPS9).
+        """
         _check_adapter("GetDeviceCaps", Adapter)
         _check_devtype("GetDeviceCaps", DeviceType)
         return device_caps(DeviceType)
@@ -210,7 +308,17 @@ class IDirect3D9(IUnknown):
     # -- devices --------------------------------------------------------------------------
     def CreateDevice(self, Adapter, DeviceType, hFocusWindow, BehaviorFlags,
                      pPresentationParameters):
-        """A new IDirect3DDevice9 (refcount 1, holding a reference to this object).
+        """Create a rendering device.
+
+        HRESULT CreateDevice(UINT Adapter, D3DDEVTYPE DeviceType, HWND hFocusWindow,
+            DWORD BehaviorFlags, D3DPRESENT_PARAMETERS* pPresentationParameters,
+            IDirect3DDevice9** ppReturnedDeviceInterface);
+
+        Python: the out-parameter ppReturnedDeviceInterface is the return value; hFocusWindow is
+        None (headless) or a pyd3d9.window window; the values used are written back into
+        pPresentationParameters, as in C.
+
+        A new IDirect3DDevice9 (refcount 1, holding a reference to this object).
 
         Validation as D3D9 (spec §1): one adapter; HAL or REF; exactly one of the
         *_VERTEXPROCESSING flags; PUREDEVICE only with HARDWARE_VERTEXPROCESSING and the

@@ -47,16 +47,40 @@ class IDirect3DQuery9(DeviceChild):
         self._samples = 0
 
     def GetDevice(self):
+        """Get the device of the query.
+
+        HRESULT GetDevice(IDirect3DDevice9** ppDevice);
+
+        Python: the out-parameter ppDevice is the return value (AddRef'd).
+        """
         self._device.AddRef()
         return self._device
 
     def GetType(self):
+        """Get the query type.
+
+        D3DQUERYTYPE GetType();
+
+        Python: as in C.
+        """
         return self._type
 
     def GetDataSize(self):
+        """Get the size in bytes of the query's result.
+
+        DWORD GetDataSize();
+
+        Python: as in C.
+        """
         return QUERY_DATA_SIZES[self._type]
 
     def Issue(self, dwIssueFlags):
+        """Mark the beginning or end of the commands the query measures.
+
+        HRESULT Issue(DWORD dwIssueFlags);
+
+        Python: returns D3D_OK.
+        """
         where = "IDirect3DQuery9.Issue"
         if as_index(dwIssueFlags) not in (_ISSUE_END, _ISSUE_BEGIN):
             raise InvalidCallError(f"{where}: dwIssueFlags {dwIssueFlags!r} must be D3DISSUE_BEGIN "
@@ -82,8 +106,16 @@ class IDirect3DQuery9(DeviceChild):
         return D3D_OK
 
     def GetData(self, dwSize=None, dwGetDataFlags=0):
-        """`(S_OK, value)` when the result exists, `(S_FALSE, None)` between BEGIN and END.
-        `dwSize` None means GetDataSize(); 0 polls without returning the value."""
+        """Poll the query's result.
+
+        HRESULT GetData(void* pData, DWORD dwSize, DWORD dwGetDataFlags);
+
+        Python: pData is dropped and the status is returned with the value: a tuple (S_OK, value)
+        or (S_FALSE, None); S_FALSE is returned, not raised.
+
+        `(S_OK, value)` when the result exists, `(S_FALSE, None)` between BEGIN and END.
+        `dwSize` None means GetDataSize(); 0 polls without returning the value.
+        """
         where = "IDirect3DQuery9.GetData"
         size = self.GetDataSize() if dwSize is None else dwSize
         if not isinstance(size, int) or (size != 0 and size < self.GetDataSize()):

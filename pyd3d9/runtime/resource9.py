@@ -121,11 +121,26 @@ class IDirect3DResource9(DeviceChild):
 
     # -- IDirect3DResource9 ------------------------------------------------------------
     def GetDevice(self):
-        """The creating device, AddRef'd (spec §1)."""
+        """Get the device that created this resource.
+
+        HRESULT GetDevice(IDirect3DDevice9** ppDevice);
+
+        Python: the out-parameter ppDevice is the return value (AddRef'd).
+
+        The creating device, AddRef'd (spec §1).
+        """
         self._device.AddRef()
         return self._device
 
     def SetPrivateData(self, refguid, pData, SizeOfData, Flags):
+        """Attach application data to the resource under a GUID.
+
+        HRESULT SetPrivateData(REFGUID refguid, CONST void* pData, DWORD SizeOfData, DWORD Flags);
+
+        Python: pData is bytes-like (the first SizeOfData bytes are copied) or, with
+        D3DSPD_IUNKNOWN, a COM object, which is AddRef'd and released when the data is freed.
+        Returns D3D_OK.
+        """
         where = f"{self._iface}.SetPrivateData"
         key = _guid_key(refguid)
         size = check_uint(where, "SizeOfData", SizeOfData)
@@ -161,7 +176,15 @@ class IDirect3DResource9(DeviceChild):
         return 0
 
     def GetPrivateData(self, refguid):
-        """The stored bytes, or the stored IUnknown AddRef'd; NOTFOUND if there is none."""
+        """Read back data attached with SetPrivateData.
+
+        HRESULT GetPrivateData(REFGUID refguid, void* pData, DWORD* pSizeOfData);
+
+        Python: pData and pSizeOfData are dropped; the data is the return value (bytes, or the
+        stored COM object AddRef'd).
+
+        The stored bytes, or the stored IUnknown AddRef'd; NOTFOUND if there is none.
+        """
         key = _guid_key(refguid)
         if key not in self._private:
             raise NotFoundError(f"{self._iface}.GetPrivateData: no private data for {refguid!r}")
@@ -171,6 +194,12 @@ class IDirect3DResource9(DeviceChild):
         return value
 
     def FreePrivateData(self, refguid):
+        """Drop the data attached under a GUID.
+
+        HRESULT FreePrivateData(REFGUID refguid);
+
+        Python: returns D3D_OK; an unknown GUID raises D3DERR_NOTFOUND.
+        """
         key = _guid_key(refguid)
         if key not in self._private:
             raise NotFoundError(f"{self._iface}.FreePrivateData: no private data for {refguid!r}")
@@ -178,7 +207,14 @@ class IDirect3DResource9(DeviceChild):
         return 0
 
     def SetPriority(self, PriorityNew):
-        """Returns the previous priority. Only MANAGED resources keep one (others return 0)."""
+        """Set the resource's eviction priority.
+
+        DWORD SetPriority(DWORD PriorityNew);
+
+        Python: as in C.
+
+        Returns the previous priority. Only MANAGED resources keep one (others return 0).
+        """
         new = check_uint(f"{self._iface}.SetPriority", "PriorityNew", PriorityNew)
         if self._pool != D3DPOOL_MANAGED:
             return 0
@@ -186,13 +222,32 @@ class IDirect3DResource9(DeviceChild):
         return old
 
     def GetPriority(self):
+        """Get the resource's eviction priority.
+
+        DWORD GetPriority();
+
+        Python: as in C (0 for resources outside D3DPOOL_MANAGED).
+        """
         return self._priority if self._pool == D3DPOOL_MANAGED else 0
 
     def PreLoad(self):
-        """Nothing to do: all memory is always resident."""
+        """Ask for a managed resource to be made resident.
+
+        void PreLoad();
+
+        Python: returns None, as the C method returns void.
+
+        Nothing to do: all memory is always resident.
+        """
         return None
 
     def GetType(self):
+        """Get the resource type.
+
+        D3DRESOURCETYPE GetType();
+
+        Python: as in C (a D3DRTYPE_* integer).
+        """
         return self._rtype
 
     # -- lifetime ------------------------------------------------------------------------

@@ -94,11 +94,25 @@ class _Shader(DeviceChild):
         self.version = version
 
     def GetDevice(self):
+        """Get the device of the shader.
+
+        HRESULT GetDevice(IDirect3DDevice9** ppDevice);
+
+        Python: the out-parameter ppDevice is the return value (AddRef'd).
+        """
         self._device.AddRef()
         return self._device
 
     def GetFunction(self):
-        """The shader's tokens as bytes (version token to end token)."""
+        """Get the shader's bytecode.
+
+        HRESULT GetFunction(void* pData, UINT* pSizeOfData);
+
+        Python: pData and pSizeOfData are replaced by the return value: the bytes (len() is the C
+        size).
+
+        The shader's tokens as bytes (version token to end token).
+        """
         return self.tokens.astype("<u4").tobytes()
 
     def _describe_leak(self) -> str:

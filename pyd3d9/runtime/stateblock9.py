@@ -128,12 +128,25 @@ class IDirect3DStateBlock9(DeviceChild):
         self._sbt = sbt       # D3DSBT_ type of a predefined block, None for a recorded one
 
     def GetDevice(self):
+        """Get the device of the state block.
+
+        HRESULT GetDevice(IDirect3DDevice9** ppDevice);
+
+        Python: the out-parameter ppDevice is the return value (AddRef'd).
+        """
         self._device.AddRef()
         return self._device
 
     def Capture(self):
-        """Re-read the states this block holds from the device. A recorded block captures only
-        what was recorded; an ALL or VERTEXSTATE block also picks up lights created since."""
+        """Update the block with the device's current values of its states.
+
+        HRESULT Capture();
+
+        Python: returns D3D_OK.
+
+        Re-read the states this block holds from the device. A recorded block captures only
+        what was recorded; an ALL or VERTEXSTATE block also picks up lights created since.
+        """
         if self._device._recording is not None:
             raise InvalidCallError("IDirect3DStateBlock9.Capture: not allowed while a state block "
                                    "is being recorded")
@@ -144,8 +157,15 @@ class IDirect3DStateBlock9(DeviceChild):
         return D3D_OK
 
     def Apply(self):
-        """Set every state of the block on the device (recorded if a recording is active).
-        Lights that did not exist when the block was captured are skipped."""
+        """Set the block's states on the device.
+
+        HRESULT Apply();
+
+        Python: returns D3D_OK.
+
+        Set every state of the block on the device (recorded if a recording is active).
+        Lights that did not exist when the block was captured are skipped.
+        """
         for (kind, key), value in list(self._recording.values.items()):
             if value is not None:
                 self._device._set(kind, key, value)

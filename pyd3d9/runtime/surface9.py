@@ -135,11 +135,24 @@ class IDirect3DSurface9(IDirect3DResource9):
 
     # -- IDirect3DSurface9 -------------------------------------------------------------
     def GetContainer(self, riid):
-        """The texture (for a level) or the device / swap chain, AddRef'd; E_NOINTERFACE when the
-        container does not implement `riid`."""
+        """Get the object that contains the surface.
+
+        HRESULT GetContainer(REFIID riid, void** ppContainer);
+
+        Python: the out-parameter ppContainer is the return value.
+
+        The texture (for a level) or the device / swap chain, AddRef'd; E_NOINTERFACE when the
+        container does not implement `riid`.
+        """
         return self._container.QueryInterface(riid)
 
     def GetDesc(self):
+        """Describe the surface: format, type, usage, pool, multisampling and size.
+
+        HRESULT GetDesc(D3DSURFACE_DESC* pDesc);
+
+        Python: the out-parameter pDesc is the return value (a D3DSURFACE_DESC).
+        """
         m = self.memory
         return D3DSURFACE_DESC(Format=self._format, Type=D3DRTYPE_SURFACE, Usage=self._usage,
                                Pool=self._pool, MultiSampleType=self._multisample[0],
@@ -147,6 +160,15 @@ class IDirect3DSurface9(IDirect3DResource9):
                                Height=m.height)
 
     def LockRect(self, pRect, Flags):
+        """Lock a rectangle of the surface for CPU access.
+
+        HRESULT LockRect(D3DLOCKED_RECT* pLockedRect, CONST RECT* pRect, DWORD Flags);
+
+        Python: the out-parameter pLockedRect is the return value: a D3DLOCKED_RECT whose .Pitch is
+        the row pitch in bytes and whose .pBits is a uint8 numpy array of shape (rows, Pitch)
+        aliasing the surface memory from the rect's first byte (writable unless D3DLOCK_READONLY).
+        pRect None locks the whole surface. Rows are the block rows for DXT formats.
+        """
         where = f"{self._iface}.LockRect"
         flags = check_lock_flags(where, Flags, dynamic=self._dynamic, buffer=False)
         self._check_lockable(where)
@@ -168,6 +190,13 @@ class IDirect3DSurface9(IDirect3DResource9):
         return D3DLOCKED_RECT(Pitch=m.pitch, pBits=bits)
 
     def UnlockRect(self):
+        """Unlock the surface locked with LockRect.
+
+        HRESULT UnlockRect();
+
+        Python: returns D3D_OK. The pBits array is not revoked (numpy cannot), but writes through
+        it after UnlockRect are outside the D3D9 contract.
+        """
         if not self._locked:
             if self._unlock_when_unlocked_ok:
                 return 0
@@ -177,7 +206,13 @@ class IDirect3DSurface9(IDirect3DResource9):
         return 0
 
     def GetDC(self):
-        """A Python stand-in for an HDC: a :class:`SurfaceDC` holding a Pillow image of the
+        """Get a GDI device context for drawing on the surface.
+
+        HRESULT GetDC(HDC* phdc);
+
+        Python: the out-parameter phdc is the return value.
+
+        A Python stand-in for an HDC: a :class:`SurfaceDC` holding a Pillow image of the
         surface and an ImageDraw on it; ReleaseDC writes the image back.
 
         As in D3D9 only the GDI-compatible formats work (R5G6B5, X1R5G5B5, A1R5G5B5, R8G8B8,
@@ -195,6 +230,12 @@ class IDirect3DSurface9(IDirect3DResource9):
         return self._dc
 
     def ReleaseDC(self, hdc):
+        """Release the device context from GetDC, writing its drawing into the surface.
+
+        HRESULT ReleaseDC(HDC hdc);
+
+        Python: hdc is the object GetDC returned. Returns D3D_OK.
+        """
         where = f"{self._iface}.ReleaseDC"
         if self._dc is None or hdc is not self._dc:
             raise InvalidCallError(f"{where}: hdc is not the DC GetDC returned for this surface")

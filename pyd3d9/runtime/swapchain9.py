@@ -48,8 +48,16 @@ class IDirect3DSwapChain9(DeviceChild):
 
     # -- IDirect3DSwapChain9 ------------------------------------------------------------
     def Present(self, pSourceRect, pDestRect, hDestWindowOverride, pDirtyRegion, dwFlags=0):
-        """Show the next back buffer: DEVICELOST while the device is lost; source and
-        destination rects only with D3DSWAPEFFECT_COPY."""
+        """Present the next back buffer.
+
+        HRESULT Present(CONST RECT* pSourceRect, CONST RECT* pDestRect, HWND hDestWindowOverride,
+            CONST RGNDATA* pDirtyRegion, DWORD dwFlags);
+
+        Python: dwFlags defaults to 0. Returns D3D_OK.
+
+        Show the next back buffer: DEVICELOST while the device is lost; source and
+        destination rects only with D3DSWAPEFFECT_COPY.
+        """
         where = "Present"
         if self._device._lost:
             raise DeviceLostError(f"{where}: the device is lost (see TestCooperativeLevel)")
@@ -95,13 +103,28 @@ class IDirect3DSwapChain9(DeviceChild):
         self.front.bits[dt:db, dl * bpp:dr * bpp] = bb.bits[t:b, l * bpp:r * bpp]
 
     def GetFrontBufferData(self, pDestSurface):
-        """Copy the last presented image into a SYSTEMMEM A8R8G8B8 surface of the swap chain's
-        size (headless: the front buffer has the back buffers' size, not the desktop's)."""
+        """Copy the front buffer into a SYSTEMMEM A8R8G8B8 surface.
+
+        HRESULT GetFrontBufferData(IDirect3DSurface9* pDestSurface);
+
+        Python: returns D3D_OK.
+
+        Copy the last presented image into a SYSTEMMEM A8R8G8B8 surface of the swap chain's
+        size (headless: the front buffer has the back buffers' size, not the desktop's).
+        """
         from .blit import copy_front_buffer
         return copy_front_buffer(self.front, pDestSurface)
 
     def GetBackBuffer(self, iBackBuffer, Type):
-        """Back buffer `iBackBuffer`, AddRef'd (an implicit surface: 0 → 1 adds 1 to the device)."""
+        """Get a back buffer of the swap chain.
+
+        HRESULT GetBackBuffer(UINT iBackBuffer, D3DBACKBUFFER_TYPE Type,
+            IDirect3DSurface9** ppBackBuffer);
+
+        Python: the out-parameter ppBackBuffer is the return value.
+
+        Back buffer `iBackBuffer`, AddRef'd (an implicit surface: 0 → 1 adds 1 to the device).
+        """
         if as_index(Type) != 0:
             raise InvalidCallError(f"GetBackBuffer: Type {Type!r} must be D3DBACKBUFFER_TYPE_MONO "
                                    f"(stereo is not supported)")
@@ -113,9 +136,22 @@ class IDirect3DSwapChain9(DeviceChild):
         return surface
 
     def GetRasterStatus(self):
+        """Get the raster (scan line) status.
+
+        HRESULT GetRasterStatus(D3DRASTER_STATUS* pRasterStatus);
+
+        Python: the out-parameter pRasterStatus is the return value (headless: InVBlank 1, ScanLine
+        0).
+        """
         return D3DRASTER_STATUS(InVBlank=1, ScanLine=0)
 
     def GetDisplayMode(self):
+        """Get the display mode of the swap chain's adapter.
+
+        HRESULT GetDisplayMode(D3DDISPLAYMODE* pMode);
+
+        Python: the out-parameter pMode is the return value (a D3DDISPLAYMODE).
+        """
         w, h, rate, fmt = DESKTOP_MODE
         if not self._pp.Windowed:
             w, h = self._pp.BackBufferWidth, self._pp.BackBufferHeight
@@ -123,10 +159,22 @@ class IDirect3DSwapChain9(DeviceChild):
         return D3DDISPLAYMODE(Width=w, Height=h, RefreshRate=rate, Format=fmt)
 
     def GetDevice(self):
+        """Get the device of the swap chain.
+
+        HRESULT GetDevice(IDirect3DDevice9** ppDevice);
+
+        Python: the out-parameter ppDevice is the return value (AddRef'd).
+        """
         self._device.AddRef()
         return self._device
 
     def GetPresentParameters(self):
+        """Get the presentation parameters of the swap chain.
+
+        HRESULT GetPresentParameters(D3DPRESENT_PARAMETERS* pPresentationParameters);
+
+        Python: the out-parameter pPresentationParameters is the return value (a copy).
+        """
         return dataclasses.replace(self._pp)
 
     # -- lifetime ----------------------------------------------------------------------------

@@ -159,8 +159,15 @@ class IDirect3DBaseTexture9(IDirect3DResource9):
 
     # -- IDirect3DBaseTexture9 -----------------------------------------------------------
     def SetLOD(self, LODNew):
-        """Returns the previous LOD. Only MANAGED textures honour it (others return 0); the
-        value is clamped to the last level."""
+        """Set the most detailed level a managed texture uses.
+
+        DWORD SetLOD(DWORD LODNew);
+
+        Python: as in C.
+
+        Returns the previous LOD. Only MANAGED textures honour it (others return 0); the
+        value is clamped to the last level.
+        """
         lod = check_uint(f"{self._iface}.SetLOD", "LODNew", LODNew)
         if self._pool != D3DPOOL_MANAGED:
             return 0
@@ -170,13 +177,32 @@ class IDirect3DBaseTexture9(IDirect3DResource9):
         return old
 
     def GetLOD(self):
+        """Get the most detailed level a managed texture uses.
+
+        DWORD GetLOD();
+
+        Python: as in C.
+        """
         return self._lod
 
     def GetLevelCount(self):
+        """Get the number of mipmap levels.
+
+        DWORD GetLevelCount();
+
+        Python: as in C (1 for an AUTOGENMIPMAP texture, whose sub-levels are hidden).
+        """
         return self._reported_levels
 
     def SetAutoGenFilterType(self, FilterType):
-        """Any mip-generation filter but NONE; stored for every texture, used by autogen ones."""
+        """Set the filter that generates the sub-levels of an AUTOGENMIPMAP texture.
+
+        HRESULT SetAutoGenFilterType(D3DTEXTUREFILTERTYPE FilterType);
+
+        Python: returns D3D_OK.
+
+        Any mip-generation filter but NONE; stored for every texture, used by autogen ones.
+        """
         where = f"{self._iface}.SetAutoGenFilterType"
         filt = check_uint(where, "FilterType", FilterType)
         if filt not in _AUTOGEN_FILTERS:
@@ -187,10 +213,23 @@ class IDirect3DBaseTexture9(IDirect3DResource9):
         return 0
 
     def GetAutoGenFilterType(self):
+        """Get the mip-generation filter.
+
+        D3DTEXTUREFILTERTYPE GetAutoGenFilterType();
+
+        Python: as in C.
+        """
         return self._autogen_filter
 
     def GenerateMipSubLevels(self):
-        """Rebuild the hidden sub-levels of an AUTOGENMIPMAP texture (nothing otherwise)."""
+        """Generate the sub-levels of an AUTOGENMIPMAP texture now.
+
+        void GenerateMipSubLevels();
+
+        Python: returns None, as the C method returns void.
+
+        Rebuild the hidden sub-levels of an AUTOGENMIPMAP texture (nothing otherwise).
+        """
         if self._usage & D3DUSAGE_AUTOGENMIPMAP:
             self._generate_sublevels()
         return None
@@ -253,17 +292,45 @@ class IDirect3DTexture9(IDirect3DBaseTexture9):
                          for m in self._memory.levels[0][:reported]]]
 
     def GetLevelDesc(self, Level):
+        """Describe one mipmap level.
+
+        HRESULT GetLevelDesc(UINT Level, D3DSURFACE_DESC* pDesc);
+
+        Python: the out-parameter pDesc is the return value (a D3DSURFACE_DESC).
+        """
         return self._level(f"{self._iface}.GetLevelDesc", 0, Level).GetDesc()
 
     def GetSurfaceLevel(self, Level):
+        """Get the surface of one mipmap level.
+
+        HRESULT GetSurfaceLevel(UINT Level, IDirect3DSurface9** ppSurfaceLevel);
+
+        Python: the out-parameter ppSurfaceLevel is the return value (AddRef'd; the level shares
+        the texture's reference count).
+        """
         level = self._level(f"{self._iface}.GetSurfaceLevel", 0, Level)
         self.AddRef()
         return level
 
     def LockRect(self, Level, pRect, Flags):
+        """Lock a rectangle of one mipmap level for CPU access.
+
+        HRESULT LockRect(UINT Level, D3DLOCKED_RECT* pLockedRect, CONST RECT* pRect, DWORD Flags);
+
+        Python: the out-parameter pLockedRect is the return value: a D3DLOCKED_RECT whose .Pitch is
+        the row pitch in bytes and whose .pBits is a uint8 numpy array of shape (rows, Pitch)
+        aliasing the level's memory from the rect's first byte (writable unless D3DLOCK_READONLY).
+        pRect None locks the whole level.
+        """
         return self._level(f"{self._iface}.LockRect", 0, Level).LockRect(pRect, Flags)
 
     def UnlockRect(self, Level):
+        """Unlock a mipmap level locked with LockRect.
+
+        HRESULT UnlockRect(UINT Level);
+
+        Python: returns D3D_OK.
+        """
         return self._level(f"{self._iface}.UnlockRect", 0, Level).UnlockRect()
 
     @contextlib.contextmanager
@@ -276,7 +343,14 @@ class IDirect3DTexture9(IDirect3DBaseTexture9):
             self.UnlockRect(Level)
 
     def AddDirtyRect(self, pDirtyRect):
-        """Dirty regions only matter to UpdateTexture, which copies whole levels: validated, kept."""
+        """Mark a rectangle of the top level as changed, for UpdateTexture.
+
+        HRESULT AddDirtyRect(CONST RECT* pDirtyRect);
+
+        Python: pDirtyRect None marks the whole texture. Returns D3D_OK.
+
+        Dirty regions only matter to UpdateTexture, which copies whole levels: validated, kept.
+        """
         top = self._memory.levels[0][0]
         rect_arg(f"{self._iface}.AddDirtyRect", "pDirtyRect", pDirtyRect, top.width, top.height)
         return 0
@@ -302,19 +376,49 @@ class IDirect3DCubeTexture9(IDirect3DBaseTexture9):
         return face
 
     def GetLevelDesc(self, Level):
+        """Describe one mipmap level (the same for every face).
+
+        HRESULT GetLevelDesc(UINT Level, D3DSURFACE_DESC* pDesc);
+
+        Python: the out-parameter pDesc is the return value (a D3DSURFACE_DESC).
+        """
         return self._level(f"{self._iface}.GetLevelDesc", 0, Level).GetDesc()
 
     def GetCubeMapSurface(self, FaceType, Level):
+        """Get the surface of one face at one mipmap level.
+
+        HRESULT GetCubeMapSurface(D3DCUBEMAP_FACES FaceType, UINT Level,
+            IDirect3DSurface9** ppCubeMapSurface);
+
+        Python: the out-parameter ppCubeMapSurface is the return value (AddRef'd; it shares the
+        texture's reference count).
+        """
         where = f"{self._iface}.GetCubeMapSurface"
         level = self._level(where, self._face(where, FaceType), Level)
         self.AddRef()
         return level
 
     def LockRect(self, FaceType, Level, pRect, Flags):
+        """Lock a rectangle of one face at one mipmap level.
+
+        HRESULT LockRect(D3DCUBEMAP_FACES FaceType, UINT Level, D3DLOCKED_RECT* pLockedRect,
+            CONST RECT* pRect, DWORD Flags);
+
+        Python: the out-parameter pLockedRect is the return value: a D3DLOCKED_RECT whose .Pitch is
+        the row pitch in bytes and whose .pBits is a uint8 numpy array of shape (rows, Pitch)
+        aliasing the face's memory from the rect's first byte (writable unless D3DLOCK_READONLY).
+        pRect None locks the whole face level.
+        """
         where = f"{self._iface}.LockRect"
         return self._level(where, self._face(where, FaceType), Level).LockRect(pRect, Flags)
 
     def UnlockRect(self, FaceType, Level):
+        """Unlock a face level locked with LockRect.
+
+        HRESULT UnlockRect(D3DCUBEMAP_FACES FaceType, UINT Level);
+
+        Python: returns D3D_OK.
+        """
         where = f"{self._iface}.UnlockRect"
         return self._level(where, self._face(where, FaceType), Level).UnlockRect()
 
@@ -328,6 +432,12 @@ class IDirect3DCubeTexture9(IDirect3DBaseTexture9):
             self.UnlockRect(FaceType, Level)
 
     def AddDirtyRect(self, FaceType, pDirtyRect):
+        """Mark a rectangle of one face as changed, for UpdateTexture.
+
+        HRESULT AddDirtyRect(D3DCUBEMAP_FACES FaceType, CONST RECT* pDirtyRect);
+
+        Python: pDirtyRect None marks the whole face. Returns D3D_OK.
+        """
         where = f"{self._iface}.AddDirtyRect"
         self._face(where, FaceType)
         top = self._memory.levels[0][0]

@@ -123,11 +123,25 @@ class IDirect3DVertexDeclaration9(DeviceChild):
         self.fvf_source = fvf_source
 
     def GetDevice(self):
+        """Get the device of the declaration.
+
+        HRESULT GetDevice(IDirect3DDevice9** ppDevice);
+
+        Python: the out-parameter ppDevice is the return value (AddRef'd).
+        """
         self._device.AddRef()
         return self._device
 
     def GetDeclaration(self):
-        """A fresh list of D3DVERTEXELEMENT9, D3DDECL_END() included."""
+        """Get the elements of the declaration.
+
+        HRESULT GetDeclaration(D3DVERTEXELEMENT9* pElement, UINT* pNumElements);
+
+        Python: both out-parameters are replaced by the return value: the list of elements (its
+        length is the C element count).
+
+        A fresh list of D3DVERTEXELEMENT9, D3DDECL_END() included.
+        """
         out = [D3DVERTEXELEMENT9(*e) for e in self.elements]
         out.append(D3DVERTEXELEMENT9(0xFF, 0, _UNUSED, 0, 0, 0))
         return out

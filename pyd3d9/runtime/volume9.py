@@ -76,14 +76,35 @@ class IDirect3DVolume9(SubObjectMixin, IDirect3DResource9):
         self._lock_refusal = lock_refusal
 
     def GetContainer(self, riid):
+        """Get the volume texture that contains this level.
+
+        HRESULT GetContainer(REFIID riid, void** ppContainer);
+
+        Python: the out-parameter ppContainer is the return value (AddRef'd); E_NOINTERFACE when
+        the container does not implement riid.
+        """
         return self._container.QueryInterface(riid)
 
     def GetDesc(self):
+        """Describe the volume: format, type, usage, pool and size.
+
+        HRESULT GetDesc(D3DVOLUME_DESC* pDesc);
+
+        Python: the out-parameter pDesc is the return value (a D3DVOLUME_DESC).
+        """
         m = self.memory
         return D3DVOLUME_DESC(Format=self._format, Type=D3DRTYPE_VOLUME, Usage=self._usage,
                               Pool=self._pool, Width=m.width, Height=m.height, Depth=m.depth)
 
     def LockBox(self, pBox, Flags):
+        """Lock a box of the volume for CPU access.
+
+        HRESULT LockBox(D3DLOCKED_BOX* pLockedVolume, CONST D3DBOX* pBox, DWORD Flags);
+
+        Python: the out-parameter pLockedVolume is the return value: a D3DLOCKED_BOX with
+        .RowPitch, .SlicePitch and .pBits, a uint8 numpy array of shape (slices, rows, RowPitch)
+        aliasing the memory from the box's first byte. pBox None locks the whole volume.
+        """
         where = f"{self._iface}.LockBox"
         flags = check_lock_flags(where, Flags, dynamic=self._dynamic, buffer=False)
         if self._lock_refusal:
@@ -104,6 +125,12 @@ class IDirect3DVolume9(SubObjectMixin, IDirect3DResource9):
         return D3DLOCKED_BOX(RowPitch=m.row_pitch, SlicePitch=m.slice_pitch, pBits=bits)
 
     def UnlockBox(self):
+        """Unlock the volume locked with LockBox.
+
+        HRESULT UnlockBox();
+
+        Python: returns D3D_OK.
+        """
         if not self._locked:
             raise InvalidCallError(f"{self._iface}.UnlockBox: the volume is not locked")
         self._locked = False

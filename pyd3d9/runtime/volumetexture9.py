@@ -38,17 +38,44 @@ class IDirect3DVolumeTexture9(IDirect3DBaseTexture9):
         self._levels = [[IDirect3DVolume9(self, m, refusal) for m in chain]]
 
     def GetLevelDesc(self, Level):
+        """Describe one mipmap level.
+
+        HRESULT GetLevelDesc(UINT Level, D3DVOLUME_DESC* pDesc);
+
+        Python: the out-parameter pDesc is the return value (a D3DVOLUME_DESC).
+        """
         return self._level(f"{self._iface}.GetLevelDesc", 0, Level).GetDesc()
 
     def GetVolumeLevel(self, Level):
+        """Get the volume of one mipmap level.
+
+        HRESULT GetVolumeLevel(UINT Level, IDirect3DVolume9** ppVolumeLevel);
+
+        Python: the out-parameter ppVolumeLevel is the return value (AddRef'd; it shares the
+        texture's reference count).
+        """
         level = self._level(f"{self._iface}.GetVolumeLevel", 0, Level)
         self.AddRef()
         return level
 
     def LockBox(self, Level, pBox, Flags):
+        """Lock a box of one mipmap level for CPU access.
+
+        HRESULT LockBox(UINT Level, D3DLOCKED_BOX* pLockedVolume, CONST D3DBOX* pBox, DWORD Flags);
+
+        Python: the out-parameter pLockedVolume is the return value: a D3DLOCKED_BOX with
+        .RowPitch, .SlicePitch and .pBits, a uint8 numpy array of shape (slices, rows, RowPitch)
+        aliasing the level's memory from the box's first byte. pBox None locks the whole level.
+        """
         return self._level(f"{self._iface}.LockBox", 0, Level).LockBox(pBox, Flags)
 
     def UnlockBox(self, Level):
+        """Unlock a mipmap level locked with LockBox.
+
+        HRESULT UnlockBox(UINT Level);
+
+        Python: returns D3D_OK.
+        """
         return self._level(f"{self._iface}.UnlockBox", 0, Level).UnlockBox()
 
     @contextlib.contextmanager
@@ -61,6 +88,12 @@ class IDirect3DVolumeTexture9(IDirect3DBaseTexture9):
             self.UnlockBox(Level)
 
     def AddDirtyBox(self, pDirtyBox):
+        """Mark a box of the top level as changed, for UpdateTexture.
+
+        HRESULT AddDirtyBox(CONST D3DBOX* pDirtyBox);
+
+        Python: pDirtyBox None marks the whole texture. Returns D3D_OK.
+        """
         top = self._memory.levels[0][0]
         box_arg(f"{self._iface}.AddDirtyBox", "pDirtyBox", pDirtyBox, top.width, top.height,
                 top.depth)
