@@ -1,4 +1,4 @@
-"""The benchmark's named scenes (issue 4, item 10), built in code with fixed seeds.
+"""The benchmark's named scenes (DESIGN §5), built in code with fixed seeds.
 
 Each scene is built once for a target size (pure numpy: the geometry does not depend on the
 device) and then *prepared* on each device: vertex and index buffers created and filled
@@ -7,7 +7,7 @@ BeginScene, the state and draw calls, and EndScene.
 
 - `sphere`: a 20 000-triangle Gouraud sphere (100 slices × 101 stacks, indexed, 16-bit),
   transformed by world/view/projection, back faces culled, depth-tested; its colours are
-  lighting baked into the vertices (fixed-function lighting is a later issue).
+  lighting baked into the vertices (the devices have no fixed-function lighting).
 - `soup100k`: 100 000 small pre-transformed triangles (about 3 px across at 640×480,
   scaled with the target) at random places, depths and colours, depth-tested, no culling.
 - `blend8`: eight full-screen quads, each alpha-blended (SRCALPHA, INVSRCALPHA) over the

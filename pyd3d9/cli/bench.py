@@ -1,4 +1,4 @@
-"""``python -m pyd3d9 bench``: the benchmark table (issue 4, item 10).
+"""``python -m pyd3d9 bench``: the benchmark table (DESIGN §5).
 
 Every scene is rendered at the same size on both devices, so that the speed ratio and the
 differences compare like with like. REF is slow at 640×480 (minutes per frame for the big

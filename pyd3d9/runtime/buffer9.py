@@ -10,7 +10,7 @@ static buffer DISCARD is ignored with a warning, as the retail runtime ignores i
 NOOVERWRITE is accepted on every buffer (it only promises not to touch data in use).
 
 A second Lock while the buffer is locked, and Unlock without a Lock, are INVALIDCALL (spec
-§3 and issue 2: the debug runtime's rule; some retail drivers let buffer locks nest, but a
+§3: the debug runtime's rule; some retail drivers let buffer locks nest, but a
 port that relies on it is fragile). As with surfaces, numpy cannot revoke the view, so
 writes after Unlock still reach the buffer.
 

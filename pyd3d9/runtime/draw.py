@@ -10,9 +10,9 @@ What is *not* an error (Windows behaviour): a valid declaration whose position s
 whose index buffer (for DrawIndexedPrimitive), is not bound draws nothing and returns
 D3D_OK; other unbound streams read as zeros (spec §12.5).
 
-Features whose pipeline stages have not landed yet are refused with a NotImplementedD3DError
-("not implemented yet: …", naming the feature) instead of drawing something wrong:
-fixed-function lighting, texturing, fog, vertex blending, vertex and pixel shaders.
+Features the devices do not implement are refused with a NotImplementedD3DError ("not
+implemented yet: …", naming the feature) instead of drawing something wrong: fixed-function
+lighting, texturing, fog, vertex blending, vertex and pixel shaders.
 """
 
 from __future__ import annotations

@@ -15,9 +15,9 @@ sequence of DWORDs. The runtime checks, INVALIDCALL otherwise:
   word has bit 31 set (parameters) or is an instruction token, so the first 0x0000FFFF
   instruction is the end. Words after the end token are not part of the function.
 
-GetFunction returns the bytes up to and including the end token. Decoding and execution
-belong to a later issue; `tokens` (np.uint32) and `version` ((major, minor)) are what it
-will read.
+GetFunction returns the bytes up to and including the end token. The devices do not execute
+shaders (a draw with a shader set is refused, see `draw.check_features`); `tokens` (np.uint32)
+and `version` ((major, minor)) are the validated program a decoder reads.
 """
 
 from __future__ import annotations

@@ -34,7 +34,7 @@ HEADER_HRESULTS = [
     ("E_NOTIMPL", 0x80004001), ("E_POINTER", 0x80004003), ("E_FAIL", 0x80004005),
 ]
 
-# (class name, code) as the brief names them.
+# (exception class name, the HRESULT it stands for), as pyd3d9.errors exports them.
 SUBCLASSES = [
     ("InvalidCallError", "D3DERR_INVALIDCALL"), ("NotAvailableError", "D3DERR_NOTAVAILABLE"),
     ("NotFoundError", "D3DERR_NOTFOUND"), ("DeviceLostError", "D3DERR_DEVICELOST"),

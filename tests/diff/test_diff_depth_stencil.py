@@ -1,5 +1,5 @@
 """REF == HAL, exactly: depth (every ZFUNC, USEW, bias, every depth format) and stencil
-(every op, masks, two-sided), plus occlusion counts (issue 4, item 6)."""
+(every op, masks, two-sided), plus occlusion counts."""
 
 import pytest
 

@@ -1,6 +1,5 @@
 """REF == HAL, exactly: alpha test, blending (every factor and op, separate alpha,
-BLENDFACTOR), colour write masks, scissor, sRGB write, every render-target format
-(issue 4, item 6)."""
+BLENDFACTOR), colour write masks, scissor, sRGB write, every render-target format."""
 
 import pytest
 

@@ -1,5 +1,5 @@
 """REF == HAL, exactly: primitive types, indexed draws, UP draws, streams, declarations, FVFs,
-instancing (issue 4, items 1-2)."""
+instancing."""
 
 import numpy as np
 import pytest

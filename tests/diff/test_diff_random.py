@@ -1,5 +1,5 @@
 """REF == HAL, exactly, on hypothesis-generated triangle soups: random positions (many
-off-screen, some behind the camera), depths, colours and states (issue 4, item 8).
+off-screen, some behind the camera), depths, colours and states.
 
 Hypothesis draws the soup's size, spread, depth range, seed and render states; numpy turns
 the seed into the vertices, so every example is a real soup (hypothesis alone tends to

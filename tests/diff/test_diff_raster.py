@@ -1,5 +1,5 @@
 """REF == HAL, exactly: transforms, pre-transformed vertices, clipping, viewport, culling,
-fill and shade modes, lines and points (issue 4, items 3-5)."""
+fill and shade modes, lines and points."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Numerical extremes on both devices (issue 4, item 9; DESIGN §4).
+"""Numerical extremes on both devices (DESIGN §4).
 
 Each scene has the result docs/pipeline-contract.md defines for it, asserted on REF and
 HAL, and REF == HAL exactly; no exception and no warning (numpy RuntimeWarnings included:

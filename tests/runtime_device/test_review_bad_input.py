@@ -1,4 +1,4 @@
-"""Review of issue 2's "Bad input" rule: every invalid call raises the D3D9 HRESULT with a
+"""The "bad input" rule: every invalid call raises the D3D9 HRESULT with a
 message naming the argument, and afterwards the device keeps working and nothing changed."""
 
 from __future__ import annotations

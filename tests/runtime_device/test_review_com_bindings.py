@@ -1,4 +1,4 @@
-"""Review of the COM plumbing: the public `ComMeta`, the internal bind count (`_bind` /
+"""The COM plumbing: the public `ComMeta`, the internal bind count (`_bind` /
 `_unbind`) that keeps bound objects alive, and the device counts around it (spec §1, §12.16)."""
 
 from __future__ import annotations

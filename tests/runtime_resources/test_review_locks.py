@@ -1,4 +1,4 @@
-"""Review of the lock rules through the real devices: UnlockRect of a never-locked object
+"""The lock rules through the real devices: UnlockRect of a never-locked object
 (spec §12.17), and failing locks that must leave the lock state and the bytes unchanged."""
 
 import warnings
