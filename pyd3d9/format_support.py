@@ -53,7 +53,7 @@ from .formats.descriptors import FormatKind, format_info, is_known_format
 
 __all__ = ["check_device_format", "check_depth_stencil_match", "check_device_format_conversion",
            "is_backbuffer_format", "is_adapter_format", "backbuffer_matches_adapter",
-           "RENDER_TARGET_FORMATS", "DEPTH_STENCIL_FORMATS", "TEXTURE_FORMATS",
+           "RENDER_TARGET_FORMATS", "DEPTH_STENCIL_FORMATS",
            "is_texture_format", "is_render_target_format", "is_depth_stencil_format"]
 
 ADAPTER_FORMATS = frozenset((D3DFMT_X8R8G8B8, D3DFMT_X1R5G5B5, D3DFMT_R5G6B5, D3DFMT_A2R10G10B10))
