@@ -526,7 +526,7 @@ def _type_name(x) -> str:
 
 
 def as_matrix(x, name: str = "pMatrix") -> np.ndarray:
-    """A fresh float32 (4, 4) array from a D3DMATRIX, anything with ``__array__`` (a future
+    """A fresh float32 (4, 4) array from a D3DMATRIX, anything with ``__array__`` (a
     D3DXMATRIX, a numpy array), 16 numbers, or 4 rows of 4.  Raises D3DERR_INVALIDCALL
     naming ``name`` otherwise."""
     if isinstance(x, D3DMATRIX):

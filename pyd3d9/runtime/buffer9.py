@@ -58,13 +58,13 @@ class _Buffer(IDirect3DResource9):
 
         HRESULT Lock(UINT OffsetToLock, UINT SizeToLock, void** ppbData, DWORD Flags);
 
-        Python: the out-parameter ppbData is the return value: a writable one-dimensional uint8
-        numpy view of the bytes [OffsetToLock, OffsetToLock + SizeToLock) (SizeToLock 0 = to the
-        end of the buffer), read-only with D3DLOCK_READONLY. It copies like memcpy: `view[:] =
-        data` takes bytes, a bytearray or any numpy array (float32 vertices, a structured array,
-        uint16 indices) of exactly the view's byte size and copies its bytes; `view[a:b] = ...`
-        writes part of the range. Reading the view gives the raw bytes (`view.view(np.float32)`
-        reinterprets them).
+        Python: the out-parameter ppbData is the return value: a writable one-dimensional
+        uint8 numpy view of the bytes [OffsetToLock, OffsetToLock + SizeToLock) (SizeToLock 0 =
+        to the end of the buffer), read-only with D3DLOCK_READONLY. It copies like memcpy:
+        ``view[:] = data`` takes bytes, a bytearray or any numpy array (float32 vertices, a
+        structured array, uint16 indices) of exactly the view's byte size and copies its
+        bytes; ``view[a:b] = ...`` writes part of the range. Reading the view gives the raw
+        bytes (``view.view(np.float32)`` reinterprets them).
         """
         where = f"{self._iface}.Lock"
         if self._locked:

@@ -141,5 +141,5 @@ def test_buffer_lock_says_what_it_returns():
     for cls in (IDirect3DVertexBuffer9, IDirect3DIndexBuffer9):
         doc = inspect.getdoc(cls.Lock)
         assert "HRESULT Lock(UINT OffsetToLock, UINT SizeToLock, void** ppbData, DWORD Flags);" in doc
-        for words in ("uint8", "numpy view", "memcpy", "view[:] ="):
+        for words in ("uint8", "numpy view", "memcpy", "view[:] = data"):
             assert words in doc, f"{cls.__name__}.Lock does not mention {words!r}"

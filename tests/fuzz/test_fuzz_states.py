@@ -2,8 +2,8 @@
 draws that use them, on both devices.
 
 A Set* either succeeds or raises a D3DError and then leaves the state as it was; a draw
-under any accepted value either draws or raises a D3DError (E_NOTIMPL for features a device
-does not have yet); afterwards the device still clears and draws exactly."""
+under any accepted value either draws or raises a D3DError (E_NOTIMPL for features the devices
+do not implement); afterwards the device still clears and draws exactly."""
 
 from __future__ import annotations
 
