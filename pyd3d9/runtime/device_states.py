@@ -565,10 +565,9 @@ class DeviceStatesMixin(metaclass=ComMeta):
     def LightEnable(self, Index, Enable):
         """Turn light Index on or off.
 
-        HRESULT LightEnable(DWORD LightIndex, BOOL bEnable);
+        HRESULT LightEnable(DWORD Index, BOOL Enable);
 
-        Python: the parameters are named Index and Enable; Enable is any integer or bool. Returns
-        D3D_OK.
+        Python: Enable is any integer or bool (nonzero is TRUE). Returns D3D_OK.
 
         Enabling an index never set creates the default light first (spec §5).
         """
