@@ -1,26 +1,38 @@
 """The capability profiles of the two devices: what `GetDeviceCaps` reports.
 
-Spec §2 gives the columns and §11.7 the rule: REF is the project's own profile (everything
-D3D9 defines, at high limits), HAL a typical SM3 GPU of 2008, and both report only what
-works. The runtime validates against these numbers (stream counts, clip planes, MRT slots,
-shader versions), so a cap is a promise the runtime keeps.
+Spec §2 gives the values (its REF/HAL table) and the binding rule: every cap that changes
+what a legal scene draws or which calls succeed is the same on both devices, so that any
+scene one device accepts the other accepts and draws identically. Only the caps that
+describe the device type differ, and they are listed in `DEVICE_TYPE_CAPS` (the REF-vs-HAL
+caps test allows exactly those differences). The runtime validates against these numbers
+(stream counts, clip planes, MRT slots, primitive counts, shader versions), and REF reads
+MaxPointSize from here, so a cap is a promise both devices keep.
 
-Choices where the spec's table left room, and why:
-- Both devices report D3DDEVCAPS_HWTRANSFORMANDLIGHT, so that the tutorials' usual
-  `D3DCREATE_HARDWARE_VERTEXPROCESSING` works on REF too; only HAL reports PUREDEVICE and
-  HWRASTERIZATION (REF is a software rasterizer, as d3dref9 is).
+Choices where the table left room, and why:
+- REF reports D3DDEVCAPS_HWTRANSFORMANDLIGHT (DevCaps 0x1BFF0, the table's 0xBFF0 plus that
+  bit): CreateDevice refuses D3DCREATE_HARDWARE_VERTEXPROCESSING without it, and a program
+  written for HAL with hardware vertex processing must run unchanged on REF. Only HAL
+  reports PUREDEVICE and HWRASTERIZATION (REF is a software rasterizer, as d3dref9 is).
 - Multisampling: only D3DMULTISAMPLE_NONE exists, so no MULTISAMPLE_TOGGLE raster cap.
 - No patches (RTPATCHES/NPATCHES clear, MaxNpatchTessellationLevel 0).
-- REF's MaxTextureWidth/Height is 8192 (§11.7 overrides the table's 4096).
+- MaxUserClipPlanes is 6 on both (the table's HAL range is 6-8).
 - Shader versions are 3.0: shader *objects* and their constants are implemented and
   validated by the runtime; a draw that would execute a shader raises "not implemented
-  yet" until the shader issue lands (see `runtime/draw.py`), so nothing renders wrongly.
+  yet" until the shader stages land (see `runtime/draw.py`), so nothing renders wrongly.
+- Vertex shader float constants: 256 with hardware vertex processing, 8192 with software
+  vertex processing. A device created with D3DCREATE_SOFTWARE_VERTEXPROCESSING reports
+  8192 in its own GetDeviceCaps (IDirect3D9.GetDeviceCaps and a MIXED device report 256;
+  a MIXED device in software mode still accepts 8192).
 """
 
 from __future__ import annotations
 
 from .constants import D3DDEVTYPE_HAL, D3DDEVTYPE_REF
 from .errors import InvalidCallError
+
+#: Vertex shader float constant registers with hardware / software vertex processing (spec §2).
+HARDWARE_VP_VS_CONSTANTS = 256
+SOFTWARE_VP_VS_CONSTANTS = 8192
 
 _COMMON = dict(
     AdapterOrdinal=0,
@@ -59,13 +71,16 @@ _COMMON = dict(
     MaxActiveLights=8,
     MaxUserClipPlanes=6,
     MaxVertexBlendMatrices=4,
-    MaxVertexBlendMatrixIndex=0,
+    MaxVertexBlendMatrixIndex=255,
+    MaxPointSize=256.0,
+    MaxPrimitiveCount=0x555555,
     MaxVertexIndex=0xFFFFFF,
     MaxStreams=16,
     MaxStreamStride=508,
     VertexShaderVersion=0xFFFE0300,
-    MaxVertexShaderConst=256,
+    MaxVertexShaderConst=HARDWARE_VP_VS_CONSTANTS,
     PixelShaderVersion=0xFFFF0300,
+    PixelShader1xMaxValue=8.0,
     DevCaps2=0x51,
     MaxNpatchTessellationLevel=0.0,
     MasterAdapterOrdinal=0,
@@ -79,36 +94,37 @@ _COMMON = dict(
     MaxPShaderInstructionsExecuted=65535,
     MaxVertexShader30InstructionSlots=32768,
     MaxPixelShader30InstructionSlots=32768,
+    MaxTextureWidth=8192,
+    MaxTextureHeight=8192,
+    MaxVolumeExtent=2048,
+    MaxTextureAspectRatio=8192,
+    FVFCaps=0x100008,                # PSIZE | 8 texture coordinate sets
 )
+
+#: D3DDEVCAPS_HWTRANSFORMANDLIGHT, HWRASTERIZATION and PUREDEVICE: the DevCaps bits that
+#: describe the device type.
+DEVICE_TYPE_DEVCAPS_BITS = 0x10000 | 0x80000 | 0x100000
+
+#: The D3DCAPS9 fields that may differ between REF and HAL (the device type itself, and the
+#: DevCaps bits of DEVICE_TYPE_DEVCAPS_BITS); every other field is equal on both.
+DEVICE_TYPE_CAPS = ("DeviceType", "DevCaps")
 
 _PROFILES = {
     D3DDEVTYPE_REF: dict(
         DevCaps=0x1BFF0,             # 0xBFF0 | HWTRANSFORMANDLIGHT
-        MaxTextureWidth=8192,
-        MaxTextureHeight=8192,
-        MaxVolumeExtent=256,
-        MaxTextureAspectRatio=4096,
-        FVFCaps=0x100008,            # PSIZE | 8 texture coordinate sets
-        MaxPointSize=64.0,
-        MaxPrimitiveCount=0xFFFFF,
-        PixelShader1xMaxValue=8.0,
     ),
     D3DDEVTYPE_HAL: dict(
-        DevCaps=0x19BFF0,            # + PUREDEVICE | HWRASTERIZATION | HWTRANSFORMANDLIGHT
-        MaxTextureWidth=8192,
-        MaxTextureHeight=8192,
-        MaxVolumeExtent=2048,
-        MaxTextureAspectRatio=8192,
-        FVFCaps=0x8,
-        MaxPointSize=256.0,
-        MaxPrimitiveCount=0x555555,
-        PixelShader1xMaxValue=65504.0,
+        DevCaps=0x19BFF0,            # 0xBFF0 | HWTRANSFORMANDLIGHT | HWRASTERIZATION | PUREDEVICE
     ),
 }
 
+_D3DCREATE_SOFTWARE_VERTEXPROCESSING = 0x20
 
-def device_caps(devtype: int):
-    """A fresh D3DCAPS9 for `devtype` (D3DDEVTYPE_REF or D3DDEVTYPE_HAL).
+
+def device_caps(devtype: int, behavior_flags: int = 0):
+    """A fresh D3DCAPS9 for `devtype` (D3DDEVTYPE_REF or D3DDEVTYPE_HAL); `behavior_flags`
+    are a device's CreateDevice flags (with D3DCREATE_SOFTWARE_VERTEXPROCESSING the
+    software vertex pipeline's constant count is reported), 0 for IDirect3D9.GetDeviceCaps.
 
     Each call returns a new structure, so a caller may modify its copy.
     """
@@ -119,6 +135,8 @@ def device_caps(devtype: int):
                                f"(only D3DDEVTYPE_HAL 1 and D3DDEVTYPE_REF 2 exist)")
     fields = dict(_COMMON)
     fields.update(_PROFILES[devtype])
+    if behavior_flags & _D3DCREATE_SOFTWARE_VERTEXPROCESSING:
+        fields["MaxVertexShaderConst"] = SOFTWARE_VP_VS_CONSTANTS
     return D3DCAPS9(
         DeviceType=devtype,
         VS20Caps=D3DVSHADERCAPS2_0(Caps=1, DynamicFlowControlDepth=24, NumTemps=32,
@@ -128,4 +146,5 @@ def device_caps(devtype: int):
         **fields)
 
 
-__all__ = ["device_caps"]
+__all__ = ["device_caps", "DEVICE_TYPE_CAPS", "DEVICE_TYPE_DEVCAPS_BITS",
+           "HARDWARE_VP_VS_CONSTANTS", "SOFTWARE_VP_VS_CONSTANTS"]

@@ -237,7 +237,7 @@ class DeviceChild(IUnknown):
         return f"{type(self).__name__} (refcount {self._refcount})"
 
 
-class ImplicitMixin:
+class ImplicitMixin(metaclass=ComMeta):
     """For implicit objects: they live at refcount 0 and lend their count to the device.
 
     Put it before the concrete base (a DeviceChild) in the class list and construct with
@@ -246,9 +246,18 @@ class ImplicitMixin:
     for its own objects, an additional swap chain for its back buffers). An object still
     referenced (public or bind count above 0) when its owner goes lives on until both counts
     are 0, as the back buffer of a released swap chain does in D3D9.
+
+    A Release at count 0 (one Release too many) returns 0 and changes nothing, as D3D9 does
+    for its implicit surfaces and swap chains: the count stays 0, the device is not released
+    again and the object is not destroyed; the next Get* returns it at 1 again.
     """
 
     _orphaned = False
+
+    def Release(self) -> int:
+        if self._refcount == 0:
+            return 0
+        return super().Release()
 
     def _on_last_reference(self) -> None:
         self._drop_device_reference()

@@ -169,6 +169,7 @@ class DeviceState:
     vertex_declaration: object = None
     streams: list = field(default_factory=lambda: [None] * MAX_STREAMS)   # (vb, offset, stride) or None
     stream_strides: list = field(default_factory=lambda: [0] * MAX_STREAMS)
+    stream_offsets: list = field(default_factory=lambda: [0] * MAX_STREAMS)  # kept when unbound
     stream_freq: list = field(default_factory=lambda: [1] * MAX_STREAMS)
     indices: object = None
     vertex_shader: object = None

@@ -71,7 +71,7 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         d3d9.AddRef()
         self._d3d9 = d3d9
         self._devtype = devtype
-        self._caps = device_caps(devtype)
+        self._caps = device_caps(devtype, behavior_flags)
         self._focus_window = focus_window
         self._behavior_flags = behavior_flags
         self._children: dict = {}          # id -> child, in creation order
@@ -160,7 +160,11 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         return self._d3d9
 
     def GetDeviceCaps(self):
-        return device_caps(self._devtype)
+        """The caps of this device: IDirect3D9.GetDeviceCaps's for its type, except that a
+        device created with D3DCREATE_SOFTWARE_VERTEXPROCESSING reports the software vertex
+        pipeline's 8192 float constants (a MIXED device reports the hardware 256, whatever
+        its current mode)."""
+        return device_caps(self._devtype, self._behavior_flags)
 
     def GetCreationParameters(self):
         return D3DDEVICE_CREATION_PARAMETERS(AdapterOrdinal=0, DeviceType=self._devtype,

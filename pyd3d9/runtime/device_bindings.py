@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..caps import HARDWARE_VP_VS_CONSTANTS, SOFTWARE_VP_VS_CONSTANTS
 from ..com import ComMeta, IUnknown
 from ..errors import D3D_OK, InvalidCallError
 from .device_states import dword_arg
@@ -190,7 +191,9 @@ class DeviceBindingsMixin(metaclass=ComMeta):
     def SetStreamSource(self, StreamNumber, pStreamData, OffsetInBytes, Stride):
         """Rules: StreamNumber < MaxStreams, Stride ≤ MaxStreamStride, OffsetInBytes a multiple
         of 4 (D3DDEVCAPS2_STREAMOFFSET; without that cap it must be 0). Unbinding (NULL) keeps
-        the previous stride, which GetStreamSource then reports (spec §1)."""
+        the previous offset and stride (the ones passed with NULL are checked, then ignored):
+        GetStreamSource then reports (None, old offset, old stride), as Windows does (Wine's
+        test_set_stream_source)."""
         where = "SetStreamSource"
         n = self._stream_number(where, StreamNumber)
         self._check_child(where, "pStreamData", pStreamData, "IDirect3DVertexBuffer9")
@@ -204,7 +207,8 @@ class DeviceBindingsMixin(metaclass=ComMeta):
         if offset % 4:
             raise InvalidCallError(f"{where}: OffsetInBytes {offset} is not a multiple of 4")
         if pStreamData is None:
-            self._set("stream", n, (None, 0, self._state.stream_strides[n]))
+            self._set("stream", n, (None, self._state.stream_offsets[n],
+                                    self._state.stream_strides[n]))
         else:
             self._set("stream", n, (pStreamData, offset, stride))
         return D3D_OK
@@ -220,12 +224,13 @@ class DeviceBindingsMixin(metaclass=ComMeta):
         old = self._state.streams[n]
         self._rebind(old[0] if old is not None else None, vb)
         self._state.streams[n] = (vb, offset, stride) if vb is not None else None
+        self._state.stream_offsets[n] = offset
         self._state.stream_strides[n] = stride
 
     def _r_stream(self, n):
         binding = self._state.streams[n]
         if binding is None:
-            return None, 0, self._state.stream_strides[n]
+            return None, self._state.stream_offsets[n], self._state.stream_strides[n]
         return binding
 
     def SetStreamSourceFreq(self, StreamNumber, Setting):
@@ -306,7 +311,7 @@ class DeviceBindingsMixin(metaclass=ComMeta):
         """Register counts (spec §2): VS float 256 (8192 with software vertex processing),
         PS float 224 for ps_3_0 devices (32 below), int and bool 16."""
         if kind == "vsf":
-            return 8192 if self._software_vp else self._caps.MaxVertexShaderConst
+            return SOFTWARE_VP_VS_CONSTANTS if self._software_vp else HARDWARE_VP_VS_CONSTANTS
         if kind == "psf":
             return 224 if (self._caps.PixelShaderVersion >> 8) & 0xFF >= 3 else 32
         return 16

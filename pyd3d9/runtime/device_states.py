@@ -9,8 +9,8 @@ the (kind, key) pairs here are the vocabulary of `stateblock9`.
 
 DWORD states (DESIGN §3): an int is stored as its 32-bit pattern (negative ints wrap, as a C
 cast to DWORD does); a Python float is accepted for the float states and stored as its
-IEEE bits (F2DW); BOOL states read back 1 or 0; every other state reads back exactly what
-was set. Unknown render-state and stage/sampler-state ids are ignored and read back as 0
+IEEE bits (F2DW); every state, BOOL states included, reads back exactly the DWORD that was
+set (D3D9 stores them verbatim; only their use interprets them, a BOOL as "nonzero"). Unknown render-state and stage/sampler-state ids are ignored and read back as 0
 (spec §8.1). A stage number ≥ 8 or a sampler outside 0-15 / 256-260 is INVALIDCALL (the
 message names the valid range), as are transform ids that D3DTRANSFORMSTATETYPE lacks.
 
@@ -33,17 +33,14 @@ from ..structs import (D3DCLIPSTATUS9, D3DCOLORVALUE, D3DLIGHT9, D3DMATERIAL9, D
                        D3DVECTOR, D3DVIEWPORT9, as_color_value, as_index, as_long, as_matrix,
                        as_vector)
 
-__all__ = ["DeviceStatesMixin", "FLOAT_RENDER_STATES", "BOOL_RENDER_STATES", "dword_arg",
+__all__ = ["DeviceStatesMixin", "FLOAT_RENDER_STATES", "dword_arg",
            "bool_arg", "TRANSFORM_IDS", "CONST_KINDS"]
 
 FLOAT_RENDER_STATES = frozenset((36, 37, 38, 154, 155, 158, 159, 160, 166, 170, 175, 178, 179,
                                  180, 181, 182, 183, 195))
-BOOL_RENDER_STATES = frozenset((14, 15, 16, 26, 27, 28, 29, 48, 52, 136, 137, 141, 142, 143, 156,
-                                157, 161, 167, 174, 176, 184, 185, 194, 206))
 FLOAT_STAGE_STATES = frozenset((7, 8, 9, 10, 22, 23))
 VALID_STAGE_STATES = frozenset((1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 22, 23, 24, 26, 27, 28, 32))
 FLOAT_SAMPLER_STATES = frozenset((8,))
-BOOL_SAMPLER_STATES = frozenset((11,))
 VALID_SAMPLER_STATES = frozenset(range(1, 14))
 #: D3DTRANSFORMSTATETYPE ids: VIEW, PROJECTION, TEXTURE0-7, WORLDMATRIX(0-255).
 TRANSFORM_IDS = frozenset([2, 3] + list(range(16, 24)) + list(range(256, 512)))
@@ -79,14 +76,16 @@ def bool_arg(where: str, name: str, value) -> bool:
     return index != 0
 
 
-def _state_value(where: str, value, is_float: bool, is_bool: bool) -> int:
+def _state_value(where: str, value, is_float: bool) -> int:
+    """The DWORD a state stores: exactly the value given (BOOL states too: TRUE is any
+    nonzero DWORD, and SetRenderState(D3DRS_ZWRITEENABLE, 100) reads back 100, as in D3D9);
+    only the pipeline stage that uses a state interprets it."""
     if isinstance(value, (float, np.floating)):
         if not is_float:
             raise InvalidCallError(f"{where}: Value {value!r} is a float but this state is a DWORD "
                                    f"(only float states accept Python floats)")
         return F2DW(float(value))
-    v = dword_arg(where, "Value", value)
-    return (1 if v else 0) if is_bool else v
+    return dword_arg(where, "Value", value)
 
 
 def _float(where: str, name: str, value) -> float:
@@ -162,8 +161,7 @@ class DeviceStatesMixin(metaclass=ComMeta):
         state = dword_arg("SetRenderState", "State", State)
         if state not in VALID_RENDER_STATES:
             return D3D_OK
-        value = _state_value(f"SetRenderState({state})", Value, state in FLOAT_RENDER_STATES,
-                             state in BOOL_RENDER_STATES)
+        value = _state_value(f"SetRenderState({state})", Value, state in FLOAT_RENDER_STATES)
         self._set("rs", state, value)
         return D3D_OK
 
@@ -194,7 +192,7 @@ class DeviceStatesMixin(metaclass=ComMeta):
         tss = dword_arg(where, "Type", Type)
         if tss not in VALID_STAGE_STATES:
             return D3D_OK
-        value = _state_value(f"{where}({stage}, {tss})", Value, tss in FLOAT_STAGE_STATES, False)
+        value = _state_value(f"{where}({stage}, {tss})", Value, tss in FLOAT_STAGE_STATES)
         self._set("tss", (stage, tss), value)
         return D3D_OK
 
@@ -226,8 +224,7 @@ class DeviceStatesMixin(metaclass=ComMeta):
         ss = dword_arg(where, "Type", Type)
         if ss not in VALID_SAMPLER_STATES:
             return D3D_OK
-        value = _state_value(f"{where}({sampler}, {ss})", Value, ss in FLOAT_SAMPLER_STATES,
-                             ss in BOOL_SAMPLER_STATES)
+        value = _state_value(f"{where}({sampler}, {ss})", Value, ss in FLOAT_SAMPLER_STATES)
         self._set("ss", (sampler, ss), value)
         return D3D_OK
 
@@ -263,17 +260,14 @@ class DeviceStatesMixin(metaclass=ComMeta):
         return D3DMATRIX.from_array(self._r_xform(state))
 
     def MultiplyTransform(self, State, pMatrix):
-        """state = state · pMatrix (spec §1). While recording, the product is formed with the
-        value the block already holds for this state, else with the device's."""
+        """state = state · pMatrix (spec §1), on the device's transform. It is never recorded:
+        during BeginStateBlock/EndStateBlock it still changes the device at once and the
+        block does not hold it (Windows and Wine, test_multiply_transform)."""
         state = self._transform_id("MultiplyTransform", State)
         m = as_matrix(pMatrix, "MultiplyTransform: pMatrix")
-        current = None
-        if self._recording is not None:
-            current = self._recording.recorded("xform", state)
-        if current is None:
-            current = self._r_xform(state)
+        current = self._r_xform(state)
         product = (current.astype(np.float64) @ m.astype(np.float64)).astype(np.float32)
-        self._set("xform", state, product)
+        self._write("xform", state, product)
         return D3D_OK
 
     def _w_xform(self, state, m):

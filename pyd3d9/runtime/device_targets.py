@@ -17,11 +17,12 @@ import contextlib
 
 import numpy as np
 
+from ..caps import SOFTWARE_VP_VS_CONSTANTS
 from ..com import ComMeta, ImplicitMixin
 from ..constants import (D3DCREATE_MIXED_VERTEXPROCESSING, D3DCREATE_SOFTWARE_VERTEXPROCESSING,
                          D3DUSAGE_DEPTHSTENCIL, D3DUSAGE_RENDERTARGET)
 from ..errors import (D3D_OK, DeviceLostError, InvalidCallError, NotFoundError)
-from ..formats import format_info
+from ..formats import float_to_unorm, format_info, linear_to_srgb, unorm_to_float
 from ..state import MAX_RENDER_TARGETS, DeviceState, default_render_states
 from ..structs import as_index, as_long
 from .device_bindings import has_interface
@@ -69,6 +70,16 @@ def _rect_sides(where: str, i: int, rect) -> tuple:
                                f"got {rect!r}") from None
 
 
+def srgb_clear_color(color: int) -> int:
+    """The D3DCOLOR Clear writes while D3DRS_SRGBWRITEENABLE is set: red, green and blue
+    read as UNORM8 (c / 255), encoded with the sRGB formula both devices use for pixel
+    writes (`formats.linear_to_srgb`) and written back with the UNORM rule; alpha is
+    linear and kept. So a 0x7F grey clears to 0xBB (127/255 → 0.7340 → 187)."""
+    channels = np.array([(color >> 16) & 0xFF, (color >> 8) & 0xFF, color & 0xFF], np.uint32)
+    r, g, b = (int(v) for v in float_to_unorm(linear_to_srgb(unorm_to_float(channels, 8)), 8))
+    return (color & 0xFF000000) | (r << 16) | (g << 8) | b
+
+
 class DeviceTargetsMixin(metaclass=ComMeta):
     """Targets and presentation of IDirect3DDevice9."""
 
@@ -98,7 +109,7 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         state.scissor = (0, 0, pp.BackBufferWidth, pp.BackBufferHeight)
         if self._behavior_flags & (D3DCREATE_SOFTWARE_VERTEXPROCESSING
                                    | D3DCREATE_MIXED_VERTEXPROCESSING):
-            state.vs_const_f = np.zeros((8192, 4), np.float32)
+            state.vs_const_f = np.zeros((SOFTWARE_VP_VS_CONSTANTS, 4), np.float32)
         return state
 
     def _destroy_implicit_objects(self) -> None:
@@ -260,6 +271,8 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         Count 0 with rects clears nothing (spec §12.9). ZBUFFER or STENCIL without a
         depth-stencil surface, or STENCIL on a format without stencil bits, is INVALIDCALL.
         Z is clamped to [0, 1] (NaN gives 0). While the device is lost the call succeeds and does nothing.
+        With D3DRS_SRGBWRITEENABLE the colour is sRGB-encoded as pixel writes are
+        (:func:`srgb_clear_color`).
         """
         where = "Clear"
         count = dword_arg(where, "Count", Count)
@@ -307,6 +320,8 @@ class DeviceTargetsMixin(metaclass=ComMeta):
             return D3D_OK
         rts = tuple(rt.memory if rt is not None else None for rt in self._render_targets)
         z = 0.0 if z != z else min(max(z, 0.0), 1.0)       # NaN clears to 0, as UNORM writes do
+        if flags & 1 and self._state.rs[194]:                  # D3DRS_SRGBWRITEENABLE
+            color = srgb_clear_color(color)
         self._backend.clear(clipped, flags, color, z, stencil, rts,
                             ds.memory if ds is not None else None)
         return D3D_OK

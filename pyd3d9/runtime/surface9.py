@@ -55,7 +55,7 @@ from .resource9 import (IDirect3DResource9, check_extent, check_format_supported
 
 __all__ = ["IDirect3DSurface9", "LevelSurface", "create_implicit_surface", "create_render_target",
            "create_depth_stencil_surface", "create_offscreen_plain_surface",
-           "allocate_surface_memory", "rect_arg", "SurfaceDC"]
+           "allocate_surface_memory", "rect_arg", "lock_rect_arg", "SurfaceDC"]
 
 
 def allocate_surface_memory(fmt: int, width: int, height: int) -> SurfaceMemory:
@@ -76,7 +76,8 @@ def rect_arg(where: str, name: str, rect, width: int, height: int,
     """`rect` (RECT, D3DRECT or a 4-sequence; None = the whole surface) as (l, t, r, b).
 
     D3D9's rule (Wine's tests on Windows): 0 ≤ left ≤ right ≤ width and 0 ≤ top ≤ bottom ≤
-    height (empty rects are valid); for block formats (DXT) left/top must be multiples of
+    height (empty rects are valid here; LockRect refuses them, see `lock_rect_arg`); for
+    block formats (DXT) left/top must be multiples of
     the block size and right/bottom too unless they are the surface edge.
     """
     if rect is None:
@@ -105,6 +106,18 @@ def rect_arg(where: str, name: str, rect, width: int, height: int,
                 or (bottom % bh and bottom != height)):
             raise InvalidCallError(f"{where}: {name} ({left}, {top}, {right}, {bottom}) of a "
                                    f"block-compressed surface must be aligned to {bw}×{bh} blocks")
+    return left, top, right, bottom
+
+
+def lock_rect_arg(where: str, rect, width: int, height: int,
+                  block: tuple[int, int] = (1, 1)) -> tuple[int, int, int, int]:
+    """The `pRect` of a LockRect: the rules of :func:`rect_arg`, and the rect must not be
+    empty (right > left, bottom > top). D3D9 refuses a degenerate lock rect with
+    INVALIDCALL and leaves the surface unlocked."""
+    left, top, right, bottom = rect_arg(where, "pRect", rect, width, height, block)
+    if right <= left or bottom <= top:
+        raise InvalidCallError(f"{where}: pRect ({left}, {top}, {right}, {bottom}) is empty; a "
+                               f"lock rect needs right > left and bottom > top")
     return left, top, right, bottom
 
 
@@ -156,8 +169,8 @@ class IDirect3DSurface9(IDirect3DResource9):
             raise InvalidCallError(f"{where}: the surface has a DC out (ReleaseDC it first)")
         m = self.memory
         info = format_info(self._format)
-        left, top, right, bottom = rect_arg(where, "pRect", pRect, m.width, m.height,
-                                            (info.block_width, info.block_height))
+        left, top, right, bottom = lock_rect_arg(where, pRect, m.width, m.height,
+                                                 (info.block_width, info.block_height))
         bits = m.bits[top // info.block_height:-(-bottom // info.block_height),
                       (left // info.block_width) * info.block_bytes:]
         if flags & D3DLOCK_READONLY:

@@ -95,6 +95,10 @@ class IDirect3DVolume9(SubObjectMixin, IDirect3DResource9):
         bw, bh = info.block_width, info.block_height
         left, top, right, bottom, front, back = box_arg(where, "pBox", pBox, m.width, m.height,
                                                         m.depth, (bw, bh))
+        if right <= left or bottom <= top or back <= front:
+            raise InvalidCallError(f"{where}: pBox ({left}, {top}, {right}, {bottom}, {front}, "
+                                   f"{back}) is empty; a lock box needs Right > Left, Bottom > Top "
+                                   f"and Back > Front")
         bits = m.bits[front:back, top // bh:-(-bottom // bh), (left // bw) * info.block_bytes:]
         if flags & D3DLOCK_READONLY:
             bits = bits.view()

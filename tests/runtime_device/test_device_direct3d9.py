@@ -75,8 +75,8 @@ def test_caps_profiles(d3d):
     hal = d3d.GetDeviceCaps(0, D3DDEVTYPE_HAL)
     assert (ref.DeviceType, hal.DeviceType) == (2, 1)
     assert (ref.DevCaps, hal.DevCaps) == (0x1BFF0, 0x19BFF0)
-    assert (ref.MaxPrimitiveCount, hal.MaxPrimitiveCount) == (0xFFFFF, 0x555555)
-    assert (ref.MaxPointSize, hal.MaxPointSize) == (64.0, 256.0)
+    assert (ref.MaxPrimitiveCount, hal.MaxPrimitiveCount) == (0x555555, 0x555555)
+    assert (ref.MaxPointSize, hal.MaxPointSize) == (256.0, 256.0)
     for caps in (ref, hal):
         assert caps.MaxStreams == 16 and caps.MaxStreamStride == 508
         assert caps.NumSimultaneousRTs == 4 and caps.MaxUserClipPlanes == 6

@@ -27,7 +27,8 @@ def test_recording_goes_only_into_the_block(device):
     assert device.GetRenderState(D3DRS_CULLMODE) == D3DCULL_CCW
     assert device.GetTextureStageState(0, D3DTSS_COLOROP) == D3DTOP_MODULATE
     assert device.GetSamplerState(0, D3DSAMP_MAGFILTER) == D3DTEXF_POINT
-    assert np.array_equal(np.array(device.GetTransform(D3DTS_VIEW)), np.eye(4))
+    # MultiplyTransform is the exception: it reaches the device at once (identity · diag 3)
+    assert np.array_equal(np.array(device.GetTransform(D3DTS_VIEW)), np.diag([3.0, 1, 1, 1]))
     assert device.GetViewport().Width == 64
     assert device.GetTexture(0) is None
     with pytest.raises(InvalidCallError):
@@ -46,7 +47,8 @@ def test_recording_goes_only_into_the_block(device):
     assert device.GetRenderState(D3DRS_CULLMODE) == D3DCULL_NONE
     assert device.GetTextureStageState(0, D3DTSS_COLOROP) == D3DTOP_ADD
     assert device.GetSamplerState(0, D3DSAMP_MAGFILTER) == D3DTEXF_LINEAR
-    assert np.array_equal(np.array(device.GetTransform(D3DTS_VIEW)), np.diag([6.0, 2, 2, 1]))
+    # the block holds the SetTransform only, not the product
+    assert np.array_equal(np.array(device.GetTransform(D3DTS_VIEW)), np.diag([2.0, 2, 2, 1]))
     assert device.GetViewport().Width == 2
     got = device.GetTexture(0)
     assert got is tex

@@ -35,7 +35,7 @@ RS_DEFAULTS = {
 
 def test_render_state_defaults(device, devtype):
     expected = dict(RS_DEFAULTS)
-    expected[166] = f(64.0 if devtype == D3DDEVTYPE_REF else 256.0)
+    expected[166] = f(256.0)        # both devices: MaxPointSize 256 (spec §2)
     got = {state: device.GetRenderState(state) for state in expected}
     assert got == expected
 
@@ -73,7 +73,7 @@ def test_render_state_values(device):
     device.SetRenderState(D3DRS_ZWRITEENABLE, True)
     assert device.GetRenderState(D3DRS_ZWRITEENABLE) == 1
     device.SetRenderState(D3DRS_LIGHTING, 7)
-    assert device.GetRenderState(D3DRS_LIGHTING) == 1
+    assert device.GetRenderState(D3DRS_LIGHTING) == 7           # BOOL states are stored verbatim
     device.SetRenderState(D3DRS_ALPHAREF, 0x1FF)
     assert device.GetRenderState(D3DRS_ALPHAREF) == 0x1FF
     device.SetRenderState(D3DRS_STENCILREF, -1)
@@ -97,7 +97,7 @@ def test_stage_and_sampler_values(device):
     device.SetSamplerState(257, D3DSAMP_MIPMAPLODBIAS, -1.5)
     assert DW2F(device.GetSamplerState(257, D3DSAMP_MIPMAPLODBIAS)) == -1.5
     device.SetSamplerState(256, D3DSAMP_SRGBTEXTURE, 5)
-    assert device.GetSamplerState(256, D3DSAMP_SRGBTEXTURE) == 1
+    assert device.GetSamplerState(256, D3DSAMP_SRGBTEXTURE) == 5   # verbatim
     assert device.GetSamplerState(0, D3DSAMP_SRGBTEXTURE) == 0
 
 
@@ -251,7 +251,7 @@ def test_streams(device):
     assert got == (vb, 16, 20) and vb.refcount == 2
     vb.Release()
     device.SetStreamSource(15, None, 0, 0)
-    assert device.GetStreamSource(15) == (None, 0, 20)
+    assert device.GetStreamSource(15) == (None, 16, 20)         # offset and stride kept
     for args in ((16, vb, 0, 12), (0, vb, 0, 512), (0, vb, 2, 12)):
         with pytest.raises(InvalidCallError):
             device.SetStreamSource(*args)

@@ -21,10 +21,10 @@ FORMATS = [D3DFMT_A8R8G8B8, D3DFMT_R8G8B8, D3DFMT_R5G6B5, D3DFMT_L8, D3DFMT_A16B
 def test_rect_lock_writes_only_the_rect(fmt, w, h, data):
     dev = FakeDevice()
     s = create_offscreen_plain_surface(dev, w, h, fmt, D3DPOOL_SYSTEMMEM)
-    left = data.draw(st.integers(0, w))
-    right = data.draw(st.integers(left, w))
-    top = data.draw(st.integers(0, h))
-    bottom = data.draw(st.integers(top, h))
+    left = data.draw(st.integers(0, w - 1))
+    right = data.draw(st.integers(left + 1, w))
+    top = data.draw(st.integers(0, h - 1))
+    bottom = data.draw(st.integers(top + 1, h))
     bpp = s.memory.pitch // w
     lr = s.LockRect((left, top, right, bottom), 0)
     assert lr.pBits.shape == (bottom - top, s.memory.pitch - left * bpp)

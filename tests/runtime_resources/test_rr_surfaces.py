@@ -81,9 +81,11 @@ def test_bad_lock_rects(dev, rect):
     assert s._locked is False
 
 
-def test_empty_rect_locks_are_valid(dev):
+def test_empty_rect_locks_are_refused(dev):
     s = create_offscreen_plain_surface(dev, 8, 8, D3DFMT_A8R8G8B8, D3DPOOL_SYSTEMMEM)
-    assert s.LockRect((3, 3, 3, 5), 0).pBits.shape == (2, 20)
+    assert hr(s.LockRect, (3, 3, 3, 5), 0) == D3DERR_INVALIDCALL
+    assert s._locked is False
+    assert s.LockRect((3, 3, 4, 5), 0).pBits.shape == (2, 20)
     s.UnlockRect()
 
 
