@@ -21,8 +21,9 @@ Choices where the table left room, and why:
   yet" until the shader stages land (see `runtime/draw.py`), so nothing renders wrongly.
 - Vertex shader float constants: 256 with hardware vertex processing, 8192 with software
   vertex processing. A device created with D3DCREATE_SOFTWARE_VERTEXPROCESSING reports
-  8192 in its own GetDeviceCaps (IDirect3D9.GetDeviceCaps and a MIXED device report 256;
-  a MIXED device in software mode still accepts 8192).
+  8192 in its own GetDeviceCaps; IDirect3D9.GetDeviceCaps and a MIXED device report 256,
+  yet a MIXED device accepts 8192 in either mode (Windows, per Wine's
+  test_vertex_shader_constant).
 """
 
 from __future__ import annotations

@@ -162,8 +162,8 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
     def GetDeviceCaps(self):
         """The caps of this device: IDirect3D9.GetDeviceCaps's for its type, except that a
         device created with D3DCREATE_SOFTWARE_VERTEXPROCESSING reports the software vertex
-        pipeline's 8192 float constants (a MIXED device reports the hardware 256, whatever
-        its current mode)."""
+        pipeline's 8192 float constants (a MIXED device reports the hardware 256, though it
+        accepts 8192 in either mode, as Windows does)."""
         return device_caps(self._devtype, self._behavior_flags)
 
     def GetCreationParameters(self):

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..caps import HARDWARE_VP_VS_CONSTANTS, SOFTWARE_VP_VS_CONSTANTS
 from ..com import ComMeta, IUnknown
+from ..constants import D3DCREATE_MIXED_VERTEXPROCESSING, D3DCREATE_SOFTWARE_VERTEXPROCESSING
 from ..errors import D3D_OK, InvalidCallError
 from .device_states import dword_arg
 
@@ -308,10 +309,15 @@ class DeviceBindingsMixin(metaclass=ComMeta):
 
     # -- shader constants --------------------------------------------------------------------------
     def _const_limit(self, kind: str) -> int:
-        """Register counts (spec §2): VS float 256 (8192 with software vertex processing),
-        PS float 224 for ps_3_0 devices (32 below), int and bool 16."""
+        """Register counts (spec §2): VS float 256 with hardware vertex processing, 8192 on a
+        device created with SOFTWARE or MIXED vertex processing (a MIXED device accepts 8192
+        in either mode, as Windows does: Wine's test_vertex_shader_constant), PS float 224
+        for ps_3_0 devices (32 below), int and bool 16."""
         if kind == "vsf":
-            return SOFTWARE_VP_VS_CONSTANTS if self._software_vp else HARDWARE_VP_VS_CONSTANTS
+            if self._behavior_flags & (D3DCREATE_SOFTWARE_VERTEXPROCESSING
+                                       | D3DCREATE_MIXED_VERTEXPROCESSING):
+                return SOFTWARE_VP_VS_CONSTANTS
+            return HARDWARE_VP_VS_CONSTANTS
         if kind == "psf":
             return 224 if (self._caps.PixelShaderVersion >> 8) & 0xFF >= 3 else 32
         return 16

@@ -3,7 +3,8 @@
 - SetStreamSource(n, NULL, …) keeps the stream's previous offset and stride (Wine's
   test_set_stream_source: after (vb, 4, 32), NULL gives (NULL, 4, 32));
 - vertex shader float constants: 256 with hardware vertex processing, 8192 with software
-  (spec §2), a MIXED device following its current mode;
+  (spec §2); a MIXED device reports 256 and accepts 8192 in either mode (Wine's
+  test_vertex_shader_constant, run on Windows);
 - MultiplyTransform during BeginStateBlock changes the device at once and is not recorded
   (Wine's test_multiply_transform);
 - render, texture-stage and sampler states store any DWORD verbatim; only their use
@@ -96,15 +97,19 @@ def test_software_vp_has_8192_vs_constants(make_device, d3d, devtype):
     assert device.GetVertexShaderConstantF(8184, 8) == values.tolist()
 
 
-def test_mixed_vp_follows_its_current_mode(make_device):
+def test_mixed_vp_reports_256_and_accepts_8192_in_both_modes(make_device):
+    """Windows (Wine's test_vertex_shader_constant): a MIXED device's caps say 256, and
+    registers 256 and 8191 are accepted with software vertex processing off and on."""
     device = make_device(flags=D3DCREATE_MIXED_VERTEXPROCESSING)
     assert device.GetDeviceCaps().MaxVertexShaderConst == 256
     assert device.GetSoftwareVertexProcessing() == 0
-    _check_constant_bound(device, 256)
+    _check_constant_bound(device, 8192)
+    assert device.SetVertexShaderConstantF(256, VS_CONSTANT, 1) == D3D_OK
     device.SetSoftwareVertexProcessing(1)
+    assert device.GetDeviceCaps().MaxVertexShaderConst == 256
     _check_constant_bound(device, 8192)
     device.SetSoftwareVertexProcessing(0)
-    assert hr(device.SetVertexShaderConstantF, 256, VS_CONSTANT, 1) == D3DERR_INVALIDCALL
+    assert device.GetVertexShaderConstantF(8191, 1) == VS_CONSTANT
 
 
 # -- MultiplyTransform and state blocks ------------------------------------------------------
