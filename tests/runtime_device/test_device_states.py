@@ -316,10 +316,12 @@ def test_software_vertex_processing_constants(make_device):
         sw.SetSoftwareVertexProcessing(False)
     mixed = make_device(flags=D3DCREATE_MIXED_VERTEXPROCESSING)
     assert mixed.GetSoftwareVertexProcessing() == 0
-    with pytest.raises(InvalidCallError):
-        mixed.SetVertexShaderConstantF(256, [0] * 4, 1)
+    mixed.SetVertexShaderConstantF(256, [0] * 4, 1)     # Windows: 8192 in either mode
     mixed.SetSoftwareVertexProcessing(True)
-    mixed.SetVertexShaderConstantF(256, [0] * 4, 1)
+    assert mixed.GetSoftwareVertexProcessing() == 1
+    mixed.SetVertexShaderConstantF(8191, [0] * 4, 1)
+    with pytest.raises(InvalidCallError):
+        mixed.SetVertexShaderConstantF(8192, [0] * 4, 1)
 
 
 def test_targets(device):
