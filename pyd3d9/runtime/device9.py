@@ -71,7 +71,7 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         d3d9.AddRef()
         self._d3d9 = d3d9
         self._devtype = devtype
-        self._caps = device_caps(devtype)
+        self._caps = device_caps(devtype, behavior_flags)
         self._focus_window = focus_window
         self._behavior_flags = behavior_flags
         self._children: dict = {}          # id -> child, in creation order
@@ -186,8 +186,13 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         HRESULT GetDeviceCaps(D3DCAPS9* pCaps);
 
         Python: the out-parameter pCaps is the return value (a new D3DCAPS9).
+
+        The caps are IDirect3D9.GetDeviceCaps's for the device type, except that a device
+        created with D3DCREATE_SOFTWARE_VERTEXPROCESSING reports the software vertex
+        pipeline's 8192 float constants (a MIXED device reports the hardware 256, though it
+        accepts 8192 in either mode, as Windows does).
         """
-        return device_caps(self._devtype)
+        return device_caps(self._devtype, self._behavior_flags)
 
     def GetCreationParameters(self):
         """Get the parameters the device was created with.
