@@ -1,0 +1,302 @@
+"""Fixed-function per-vertex lighting in camera space, for all vertices of a draw at once.
+
+Rules: spec §5 "Lighting", §11.1, §12.2-12.3, §12.5; the float32 operation order and the
+open choices are pipeline contract §11.1-11.3, which this module follows column by column
+(numpy float32 arrays, products written out term by term, never ``@``/``np.dot``, whose
+summation order is BLAS's).
+
+`lighting_setup(snapshot, has_normal, has_diffuse, has_specular)` decides once per draw
+which terms exist — which lights of which type, whether specular is computed, which
+colours come from the vertex — and returns a closure that runs only those:
+
+    light = lighting_setup(snapshot, has_normal, has_diffuse, has_specular)
+    normals = transform_normals(object_normals, normal_matrix(snapshot.world[0], snapshot.view))
+    diffuse, specular = light(eye_xyz, normals, vertex_diffuse, vertex_specular)
+
+Arrays: positions and normals ``(N, 3)`` float32, colours ``(N, 4)`` float32 (None when the
+format does not declare them); the results are saturated ``(N, 4)`` float32 arrays.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..caps import device_caps
+from ..constants import (D3DDEVTYPE_HAL, D3DLIGHT_DIRECTIONAL, D3DLIGHT_POINT, D3DLIGHT_SPOT,
+                         D3DMCS_COLOR1, D3DMCS_COLOR2, D3DRS_AMBIENT,
+                         D3DRS_AMBIENTMATERIALSOURCE, D3DRS_COLORVERTEX,
+                         D3DRS_DIFFUSEMATERIALSOURCE, D3DRS_EMISSIVEMATERIALSOURCE,
+                         D3DRS_LOCALVIEWER, D3DRS_NORMALIZENORMALS, D3DRS_SPECULARENABLE,
+                         D3DRS_SPECULARMATERIALSOURCE)
+from ..state import StateSnapshot
+
+__all__ = ["MAX_ACTIVE_LIGHTS", "normalize_rows", "normal_matrix", "transform_normals",
+           "lighting_setup", "lighting_key", "pow_f32"]
+
+_F0 = np.float32(0.0)
+_F1 = np.float32(1.0)
+MAX_ACTIVE_LIGHTS = int(device_caps(D3DDEVTYPE_HAL).MaxActiveLights)
+
+
+def saturate(x: np.ndarray) -> np.ndarray:
+    """Contract `sat`: NaN → 0, else clamp to [0, 1], −0 → +0 (float32)."""
+    return np.where(np.isnan(x) | (x <= _F0), _F0, np.minimum(x, _F1)).astype(np.float32)
+
+
+def pow_f32(x: np.ndarray, p) -> np.ndarray:
+    """Contract §11.1 `pow`: numpy's float64 power of contiguous float32 inputs, rounded once."""
+    base = np.ascontiguousarray(x, dtype=np.float64)
+    expo = np.full(base.shape, float(p), dtype=np.float64)
+    return np.power(base, expo).astype(np.float32)
+
+
+def normalize_rows(v: np.ndarray) -> np.ndarray:
+    """Contract `norm` per row of ``(N, 3)``: `v / sqrt((x·x + y·y) + z·z)`, 0 where the
+    length is not > 0 (zero, NaN, or an overflow to inf gives 0 / inf = 0)."""
+    x, y, z = v[:, 0], v[:, 1], v[:, 2]
+    length = np.sqrt((x * x + y * y) + z * z)
+    good = length > _F0
+    safe = np.where(good, length, _F1)
+    out = np.empty_like(v)
+    for c in range(3):
+        out[:, c] = np.where(good, v[:, c] / safe, _F0)
+    return out
+
+
+def _dot(a: np.ndarray, b) -> np.ndarray:
+    """`(a0·b0 + a1·b1) + a2·b2` per row; `b` is ``(N, 3)`` or a constant 3-vector."""
+    if isinstance(b, np.ndarray) and b.ndim == 2:
+        return (a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1]) + a[:, 2] * b[:, 2]
+    return (a[:, 0] * b[0] + a[:, 1] * b[1]) + a[:, 2] * b[2]
+
+
+def normal_matrix(world, view) -> np.ndarray:
+    """The float32 ``(3, 3)`` normal matrix of `world·view` (contract §11.1): the upper 3×3
+    of `inverse(W·V)ᵀ` (float64, 4×4 inverse), or of `W·V` itself when that is singular."""
+    w = np.asarray(world, dtype=np.float32).astype(np.float64)
+    v = np.asarray(view, dtype=np.float32).astype(np.float64)
+    wv = np.empty((4, 4), dtype=np.float64)
+    for r in range(4):
+        for c in range(4):
+            wv[r, c] = ((w[r, 0] * v[0, c] + w[r, 1] * v[1, c]) + w[r, 2] * v[2, c]) + w[r, 3] * v[3, c]
+    try:
+        with np.errstate(all="ignore"):
+            inv = np.linalg.inv(wv)
+    except np.linalg.LinAlgError:
+        inv = None
+    if inv is not None and np.all(np.isfinite(inv)):
+        return inv.T[:3, :3].astype(np.float32)
+    return wv[:3, :3].astype(np.float32)
+
+
+def transform_normals(n: np.ndarray, nm: np.ndarray) -> np.ndarray:
+    """``(N, 3)`` normals times the 3×3 `nm`: `(n0·M0c + n1·M1c) + n2·M2c` per column."""
+    n = np.asarray(n, dtype=np.float32)
+    nm = np.asarray(nm, dtype=np.float32)
+    out = np.empty((n.shape[0], 3), dtype=np.float32)
+    for c in range(3):
+        out[:, c] = (n[:, 0] * nm[0, c] + n[:, 1] * nm[1, c]) + n[:, 2] * nm[2, c]
+    return out
+
+
+def _vec(c) -> np.ndarray:
+    return np.array(c, dtype=np.float32)
+
+
+def _cos_half(angle: float) -> np.float32:
+    return np.float32(np.cos(np.array([float(np.float32(angle)) * 0.5], dtype=np.float64))[0])
+
+
+def _camera_light(L, view: np.ndarray) -> dict:
+    """Camera-space constants of one light (contract §11.1), as float32 scalars/vectors."""
+    vw = view
+    p = [np.float32(c) for c in L.Position]
+    position = _vec([((p[0] * vw[0, c] + p[1] * vw[1, c]) + p[2] * vw[2, c]) + vw[3, c]
+                     for c in range(3)])
+    d = [np.float32(c) for c in L.Direction]
+    dv = _vec([(d[0] * vw[0, c] + d[1] * vw[1, c]) + d[2] * vw[2, c] for c in range(3)])
+    dn = normalize_rows(dv.reshape(1, 3))[0]
+    kind = int(L.Type)
+    return dict(
+        type=kind, position=position,
+        direction=-dn if kind == D3DLIGHT_DIRECTIONAL else dn,
+        diffuse=_vec(L.Diffuse), specular=_vec(L.Specular), ambient=_vec(L.Ambient),
+        range=np.float32(L.Range), falloff=np.float32(L.Falloff),
+        att=(np.float32(L.Attenuation0), np.float32(L.Attenuation1), np.float32(L.Attenuation2)),
+        cos_theta=_cos_half(L.Theta), cos_phi=_cos_half(L.Phi))
+
+
+def _colour_sources(rs, has_diffuse: bool, has_specular: bool) -> tuple:
+    """(diffuse, ambient, specular, emissive) sources: 'd' vertex diffuse, 's' vertex
+    specular, 'm' material (spec §12.5, contract §11.2)."""
+    out = []
+    for rs_id in (D3DRS_DIFFUSEMATERIALSOURCE, D3DRS_AMBIENTMATERIALSOURCE,
+                  D3DRS_SPECULARMATERIALSOURCE, D3DRS_EMISSIVEMATERIALSOURCE):
+        src = int(rs[rs_id])
+        if rs[D3DRS_COLORVERTEX] and src == D3DMCS_COLOR1 and has_diffuse:
+            out.append("d")
+        elif rs[D3DRS_COLORVERTEX] and src == D3DMCS_COLOR2 and has_specular:
+            out.append("s")
+        else:
+            out.append("m")
+    return tuple(out)
+
+
+def _active_lights(state: StateSnapshot) -> list:
+    return [L for L in state.lights[:MAX_ACTIVE_LIGHTS]
+            if int(L.Type) in (D3DLIGHT_POINT, D3DLIGHT_SPOT, D3DLIGHT_DIRECTIONAL)]
+
+
+def lighting_key(state: StateSnapshot, has_normal: bool, has_diffuse: bool,
+                 has_specular: bool) -> tuple:
+    """The structure the lighting closure is specialised on (for a HAL state-key cache):
+    light types in order, normal present, specular on, local viewer, normalisation, colour
+    sources. Two draws with the same key run the same code with different constants."""
+    rs = state.rs
+    return (tuple(int(L.Type) for L in _active_lights(state)), bool(has_normal),
+            bool(rs[D3DRS_SPECULARENABLE]), bool(rs[D3DRS_LOCALVIEWER]),
+            bool(rs[D3DRS_NORMALIZENORMALS]), _colour_sources(rs, has_diffuse, has_specular),
+            bool(has_specular))
+
+
+def lighting_setup(state: StateSnapshot, has_normal: bool, has_diffuse: bool,
+                   has_specular: bool):
+    """Build the per-draw lighting closure (see the module docstring and contract §11.3).
+
+    The closure is `light(position (N,3), normal (N,3) or None, diffuse (N,4) or None,
+    specular (N,4) or None) -> (diffuse (N,4), specular (N,4))`, all float32.
+    """
+    rs = state.rs
+    view = np.asarray(state.view, dtype=np.float32)
+    lights = [_camera_light(L, view) for L in _active_lights(state)]
+    spec_on = bool(rs[D3DRS_SPECULARENABLE])
+    local_viewer = bool(rs[D3DRS_LOCALVIEWER])
+    normalize = bool(rs[D3DRS_NORMALIZENORMALS])
+    has_normal = bool(has_normal)
+    has_specular = bool(has_specular)
+    v = int(rs[D3DRS_AMBIENT])
+    ga = np.array([(v >> 16) & 255, (v >> 8) & 255, v & 255], dtype=np.float32) / np.float32(255)
+    mat_d, mat_a, mat_s, mat_e, power = state.material
+    material = {"diffuse": _vec(mat_d), "ambient": _vec(mat_a), "specular": _vec(mat_s),
+                "emissive": _vec(mat_e)}
+    power = np.float32(power)
+    src = dict(zip(("diffuse", "ambient", "specular", "emissive"),
+                   _colour_sources(rs, has_diffuse, has_specular)))
+
+    def colour(name, vd, vs, n):
+        s = src[name]
+        if s == "d":
+            return np.asarray(vd, dtype=np.float32)
+        if s == "s":
+            return np.asarray(vs, dtype=np.float32)
+        return np.broadcast_to(material[name], (n, 4))
+
+    def light_terms(lt):
+        """The per-light step: returns f(pos, nrm, eye, amb, dif, spe) updating in place."""
+        kind = lt["type"]
+
+        def factor(pos):
+            """(mask of vertices the light reaches, k, L) for this light."""
+            if kind == D3DLIGHT_DIRECTIONAL:
+                n = pos.shape[0]
+                return None, None, lt["direction"], n
+            dv = lt["position"] - pos
+            l2 = (dv[:, 0] * dv[:, 0] + dv[:, 1] * dv[:, 1]) + dv[:, 2] * dv[:, 2]
+            d = np.sqrt(l2)
+            reach = d <= lt["range"]
+            a0, a1, a2 = lt["att"]
+            den = (a0 + a1 * d) + a2 * l2
+            att = np.where(den > _F0, _F1 / np.where(den > _F0, den, _F1), _F1)
+            pos_d = d > _F0
+            safe_d = np.where(pos_d, d, _F1)
+            L = np.empty_like(dv)
+            for c in range(3):
+                L[:, c] = np.where(pos_d, dv[:, c] / safe_d, _F0)
+            if kind == D3DLIGHT_SPOT:
+                rho = -_dot(L, lt["direction"])
+                inner = rho > lt["cos_theta"]
+                outer = rho <= lt["cos_phi"]
+                ct, cp = lt["cos_theta"], lt["cos_phi"]
+                base = (rho - cp) / (ct - cp)
+                if lt["falloff"] != _F1:
+                    base = pow_f32(base, lt["falloff"])
+                spot = np.where(inner, _F1, base)
+                reach = reach & ~(~inner & outer)
+                k = att * spot
+            else:
+                k = att
+            return reach, k, L, None
+
+        def step(pos, nrm, eye, amb, dif, spe):
+            reach, k, L, n_dir = factor(pos)
+            if reach is None:                       # directional: k = 1, every vertex
+                for c in range(3):
+                    amb[:, c] = amb[:, c] + lt["ambient"][c] * _F1
+            else:
+                for c in range(3):
+                    amb[:, c] = np.where(reach, amb[:, c] + lt["ambient"][c] * k, amb[:, c])
+            if nrm is None:
+                return
+            ndl = _dot(nrm, L)
+            lit = ndl > _F0
+            if reach is not None:
+                lit = lit & reach
+                dk = ndl * k
+            else:
+                dk = ndl * _F1
+            for c in range(3):
+                dif[:, c] = np.where(lit, dif[:, c] + lt["diffuse"][c] * dk, dif[:, c])
+            if eye is None:
+                return
+            Lr = L if isinstance(L, np.ndarray) and L.ndim == 2 else np.broadcast_to(L, nrm.shape)
+            h = normalize_rows(Lr + eye)
+            ndh = _dot(nrm, h)
+            shine = lit & (ndh > _F0)
+            sp = np.ones_like(ndh) if power == _F0 else pow_f32(ndh, power)
+            sk = sp * (k if reach is not None else _F1)
+            for c in range(4):
+                spe[:, c] = np.where(shine, spe[:, c] + lt["specular"][c] * sk, spe[:, c])
+
+        return step
+
+    steps = [light_terms(lt) for lt in lights]
+
+    def light(position, normal, vdiffuse, vspecular):
+        pos = np.asarray(position, dtype=np.float32)
+        n = pos.shape[0]
+        with np.errstate(all="ignore"):
+            nrm = None
+            if has_normal and normal is not None:
+                nrm = np.asarray(normal, dtype=np.float32)
+                if normalize:
+                    nrm = normalize_rows(nrm)
+            eye = None
+            if spec_on and nrm is not None:
+                eye = normalize_rows(-pos) if local_viewer else \
+                    np.broadcast_to(np.array([0.0, 0.0, -1.0], np.float32), (n, 3))
+            amb = np.empty((n, 3), dtype=np.float32)
+            amb[:] = ga
+            dif = np.zeros((n, 3), dtype=np.float32)
+            spe = np.zeros((n, 4), dtype=np.float32) if spec_on else None
+            for step in steps:
+                step(pos, nrm, eye, amb, dif, spe)
+            cd = colour("diffuse", vdiffuse, vspecular, n)
+            ca = colour("ambient", vdiffuse, vspecular, n)
+            ce = colour("emissive", vdiffuse, vspecular, n)
+            out_d = np.empty((n, 4), dtype=np.float32)
+            for c in range(3):
+                out_d[:, c] = (ca[:, c] * amb[:, c] + cd[:, c] * dif[:, c]) + ce[:, c]
+            out_d[:, 3] = cd[:, 3]
+            out_d = saturate(out_d)
+            if spec_on:
+                cs = colour("specular", vdiffuse, vspecular, n)
+                out_s = saturate(cs * spe)
+            elif has_specular and vspecular is not None:
+                out_s = saturate(np.asarray(vspecular, dtype=np.float32))
+            else:
+                out_s = np.empty((n, 4), dtype=np.float32)
+                out_s[:] = (0.0, 0.0, 0.0, 1.0)
+        return out_d, out_s
+
+    return light
+
