@@ -168,7 +168,8 @@ def lighting_setup(state: StateSnapshot, has_normal: bool, has_diffuse: bool,
     """
     rs = state.rs
     view = np.asarray(state.view, dtype=np.float32)
-    lights = [_camera_light(L, view) for L in _active_lights(state)]
+    with np.errstate(all="ignore"):
+        lights = [_camera_light(L, view) for L in _active_lights(state)]
     spec_on = bool(rs[D3DRS_SPECULARENABLE])
     local_viewer = bool(rs[D3DRS_LOCALVIEWER])
     normalize = bool(rs[D3DRS_NORMALIZENORMALS])

@@ -168,8 +168,9 @@ class LightingSetup:
                  has_specular: bool):
         rs = state.rs
         view = [[F32(state.view[r][c]) for c in range(4)] for r in range(4)]
-        self.lights = [_CameraLight(L, view) for L in state.lights[:MAX_ACTIVE_LIGHTS]
-                       if int(L.Type) in (D3DLIGHT_POINT, D3DLIGHT_SPOT, D3DLIGHT_DIRECTIONAL)]
+        with np.errstate(all="ignore"):
+            self.lights = [_CameraLight(L, view) for L in state.lights[:MAX_ACTIVE_LIGHTS]
+                           if int(L.Type) in (D3DLIGHT_POINT, D3DLIGHT_SPOT, D3DLIGHT_DIRECTIONAL)]
         self.has_normal = bool(has_normal)
         self.has_diffuse = bool(has_diffuse)
         self.has_specular = bool(has_specular)
