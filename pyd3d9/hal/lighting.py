@@ -63,6 +63,14 @@ def normalize_rows(v: np.ndarray) -> np.ndarray:
     return out
 
 
+def _norm_cols(x, y, z) -> tuple:
+    """Contract `norm` on three float32 columns (or scalars broadcast against them)."""
+    length = np.sqrt((x * x + y * y) + z * z)
+    good = length > _F0
+    safe = np.where(good, length, _F1)
+    return tuple(np.where(good, c / safe, _F0) for c in (x, y, z))
+
+
 def _dot(a: np.ndarray, b) -> np.ndarray:
     """`(a0·b0 + a1·b1) + a2·b2` per row; `b` is ``(N, 3)`` or a constant 3-vector."""
     if isinstance(b, np.ndarray) and b.ndim == 2:
@@ -193,92 +201,101 @@ def lighting_setup(state: StateSnapshot, has_normal: bool, has_diffuse: bool,
         return np.broadcast_to(material[name], (n, 4))
 
     def light_terms(lt):
-        """The per-light step: returns f(pos, nrm, eye, amb, dif, spe) updating in place."""
+        """The per-light step `step(pos, nrm, eye, amb, dif, spe)`, updating the accumulator
+        columns in place. Vectors are tuples of contiguous float32 columns; a masked update
+        `np.add(a, t, out=a, where=m)` is `a + t` where m holds and `a` elsewhere."""
         kind = lt["type"]
+        ambient, diffuse, specular = lt["ambient"], lt["diffuse"], lt["specular"]
 
         def factor(pos):
-            """(mask of vertices the light reaches, k, L) for this light."""
+            """(mask of vertices the light reaches or None for all, k or None for 1, L)."""
             if kind == D3DLIGHT_DIRECTIONAL:
-                n = pos.shape[0]
-                return None, None, lt["direction"], n
-            dv = lt["position"] - pos
-            l2 = (dv[:, 0] * dv[:, 0] + dv[:, 1] * dv[:, 1]) + dv[:, 2] * dv[:, 2]
+                return None, None, tuple(lt["direction"])
+            lp = lt["position"]
+            dx, dy, dz = lp[0] - pos[0], lp[1] - pos[1], lp[2] - pos[2]
+            l2 = (dx * dx + dy * dy) + dz * dz
             d = np.sqrt(l2)
             reach = d <= lt["range"]
             a0, a1, a2 = lt["att"]
             den = (a0 + a1 * d) + a2 * l2
-            att = np.where(den > _F0, _F1 / np.where(den > _F0, den, _F1), _F1)
+            good = den > _F0
+            att = np.where(good, _F1 / np.where(good, den, _F1), _F1)
             pos_d = d > _F0
             safe_d = np.where(pos_d, d, _F1)
-            L = np.empty_like(dv)
-            for c in range(3):
-                L[:, c] = np.where(pos_d, dv[:, c] / safe_d, _F0)
+            L = tuple(np.where(pos_d, c / safe_d, _F0) for c in (dx, dy, dz))
             if kind == D3DLIGHT_SPOT:
-                rho = -_dot(L, lt["direction"])
-                inner = rho > lt["cos_theta"]
-                outer = rho <= lt["cos_phi"]
+                dn = lt["direction"]
+                rho = -((L[0] * dn[0] + L[1] * dn[1]) + L[2] * dn[2])
                 ct, cp = lt["cos_theta"], lt["cos_phi"]
+                inner = rho > ct
+                outer = rho <= cp
                 base = (rho - cp) / (ct - cp)
                 if lt["falloff"] != _F1:
-                    base = pow_f32(base, lt["falloff"])
+                    # pow only in the penumbra, where it is used; the ufunc is elementwise,
+                    # so the values are those of the whole column
+                    pen = ~inner & ~outer
+                    powered = np.ones_like(base)
+                    powered[pen] = pow_f32(base[pen], lt["falloff"])
+                    base = powered
                 spot = np.where(inner, _F1, base)
-                reach = reach & ~(~inner & outer)
-                k = att * spot
-            else:
-                k = att
-            return reach, k, L, None
+                reach &= inner | ~outer
+                return reach, att * spot, L
+            return reach, att, L
 
         def step(pos, nrm, eye, amb, dif, spe):
-            reach, k, L, n_dir = factor(pos)
-            if reach is None:                       # directional: k = 1, every vertex
-                for c in range(3):
-                    amb[:, c] = amb[:, c] + lt["ambient"][c] * _F1
-            else:
-                for c in range(3):
-                    amb[:, c] = np.where(reach, amb[:, c] + lt["ambient"][c] * k, amb[:, c])
+            reach, k, L = factor(pos)
+            for c in range(3):
+                if reach is None:                    # directional: k = 1, every vertex
+                    amb[c] += ambient[c] * _F1
+                else:
+                    np.add(amb[c], ambient[c] * k, out=amb[c], where=reach)
             if nrm is None:
                 return
-            ndl = _dot(nrm, L)
+            ndl = (nrm[0] * L[0] + nrm[1] * L[1]) + nrm[2] * L[2]
             lit = ndl > _F0
             if reach is not None:
-                lit = lit & reach
+                lit &= reach
                 dk = ndl * k
             else:
                 dk = ndl * _F1
             for c in range(3):
-                dif[:, c] = np.where(lit, dif[:, c] + lt["diffuse"][c] * dk, dif[:, c])
+                np.add(dif[c], diffuse[c] * dk, out=dif[c], where=lit)
             if eye is None:
                 return
-            Lr = L if isinstance(L, np.ndarray) and L.ndim == 2 else np.broadcast_to(L, nrm.shape)
-            h = normalize_rows(Lr + eye)
-            ndh = _dot(nrm, h)
+            h = _norm_cols(L[0] + eye[0], L[1] + eye[1], L[2] + eye[2])
+            ndh = (nrm[0] * h[0] + nrm[1] * h[1]) + nrm[2] * h[2]
             shine = lit & (ndh > _F0)
-            sp = np.ones_like(ndh) if power == _F0 else pow_f32(ndh, power)
-            sk = sp * (k if reach is not None else _F1)
+            sp = np.ones_like(ndh)
+            if power != _F0:
+                sp[shine] = pow_f32(ndh[shine], power)
+            sk = sp * k if reach is not None else sp * _F1
             for c in range(4):
-                spe[:, c] = np.where(shine, spe[:, c] + lt["specular"][c] * sk, spe[:, c])
+                np.add(spe[c], specular[c] * sk, out=spe[c], where=shine)
 
         return step
 
     steps = [light_terms(lt) for lt in lights]
 
     def light(position, normal, vdiffuse, vspecular):
-        pos = np.asarray(position, dtype=np.float32)
-        n = pos.shape[0]
+        pos_rows = np.asarray(position, dtype=np.float32)
+        n = pos_rows.shape[0]
         with np.errstate(all="ignore"):
+            pos = tuple(np.ascontiguousarray(pos_rows[:, c]) for c in range(3))
             nrm = None
             if has_normal and normal is not None:
-                nrm = np.asarray(normal, dtype=np.float32)
+                nr = np.asarray(normal, dtype=np.float32)
+                nrm = tuple(np.ascontiguousarray(nr[:, c]) for c in range(3))
                 if normalize:
-                    nrm = normalize_rows(nrm)
+                    nrm = _norm_cols(*nrm)
             eye = None
             if spec_on and nrm is not None:
-                eye = normalize_rows(-pos) if local_viewer else \
-                    np.broadcast_to(np.array([0.0, 0.0, -1.0], np.float32), (n, 3))
-            amb = np.empty((n, 3), dtype=np.float32)
-            amb[:] = ga
-            dif = np.zeros((n, 3), dtype=np.float32)
-            spe = np.zeros((n, 4), dtype=np.float32) if spec_on else None
+                if local_viewer:
+                    eye = _norm_cols(-pos[0], -pos[1], -pos[2])
+                else:
+                    eye = (_F0, _F0, np.float32(-1.0))
+            amb = [np.full(n, ga[c], dtype=np.float32) for c in range(3)]
+            dif = [np.zeros(n, dtype=np.float32) for _ in range(3)]
+            spe = [np.zeros(n, dtype=np.float32) for _ in range(4)] if spec_on else None
             for step in steps:
                 step(pos, nrm, eye, amb, dif, spe)
             cd = colour("diffuse", vdiffuse, vspecular, n)
@@ -286,12 +303,15 @@ def lighting_setup(state: StateSnapshot, has_normal: bool, has_diffuse: bool,
             ce = colour("emissive", vdiffuse, vspecular, n)
             out_d = np.empty((n, 4), dtype=np.float32)
             for c in range(3):
-                out_d[:, c] = (ca[:, c] * amb[:, c] + cd[:, c] * dif[:, c]) + ce[:, c]
+                out_d[:, c] = (ca[:, c] * amb[c] + cd[:, c] * dif[c]) + ce[:, c]
             out_d[:, 3] = cd[:, 3]
             out_d = saturate(out_d)
             if spec_on:
                 cs = colour("specular", vdiffuse, vspecular, n)
-                out_s = saturate(cs * spe)
+                out_s = np.empty((n, 4), dtype=np.float32)
+                for c in range(4):
+                    out_s[:, c] = cs[:, c] * spe[c]
+                out_s = saturate(out_s)
             elif has_specular and vspecular is not None:
                 out_s = saturate(np.asarray(vspecular, dtype=np.float32))
             else:
