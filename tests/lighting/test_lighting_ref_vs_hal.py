@@ -115,3 +115,30 @@ def test_vertex_blend_ref_equals_hal(mode, indexed, tween, worlds, view, n, data
         re_, rn = r(pos[i], nrm[i], w[i], ri[i], pos1[i], nrm1[i])
         assert np.array_equal(bits(np.array(re_, np.float32)), bits(he[i]))
         assert np.array_equal(bits(np.array(rn, np.float32)), bits(hn[i]))
+
+
+wild = st.floats(width=32, allow_nan=True, allow_infinity=True)
+wild3 = st.tuples(wild, wild, wild)
+wild_lights = st.builds(
+    light, Type=st.sampled_from([1, 2, 3]), Diffuse=st.tuples(wild, wild, wild, wild),
+    Specular=st.tuples(wild, wild, wild, wild), Ambient=st.tuples(wild, wild, wild, wild),
+    Position=wild3, Direction=wild3, Range=wild, Falloff=wild, Attenuation0=wild,
+    Attenuation1=wild, Attenuation2=wild, Theta=wild, Phi=wild)
+
+
+@settings(max_examples=80, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(wild_lights, max_size=4), st.lists(wild3, min_size=1, max_size=4),
+       st.lists(wild3, min_size=1, max_size=4), st.tuples(wild, wild, wild, wild), wild,
+       st.integers(0, 1), st.integers(0, 1))
+def test_lighting_ref_equals_hal_on_non_finite_and_huge_inputs(lights, pos, nrm, colour, power,
+                                                               local, normalize):
+    n = min(len(pos), len(nrm))
+    snap = snapshot(rs={29: 1, 142: local, 143: normalize}, lights=lights,
+                    material=(colour, colour, colour, colour, power))
+    args = (snap, np.array(pos[:n], np.float32), np.array(nrm[:n], np.float32),
+            np.tile(np.float32(colour), (n, 1)), np.tile(np.float32(colour), (n, 1)),
+            True, True, True)
+    rd, rs_ = light_vertices("ref", *args)
+    hd, hs = light_vertices("hal", *args)
+    assert np.array_equal(bits(rd), bits(hd)) and np.array_equal(bits(rs_), bits(hs))
+    assert not np.isnan(rd).any() and not np.isnan(rs_).any()
