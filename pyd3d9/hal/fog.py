@@ -3,7 +3,7 @@
 
 `fog_setup(snapshot, pretransformed)` returns a `HalFog` whose `kind` says where the factor
 comes from (`"none"`, `"table"`, `"vertex"`, `"specular_alpha"`, as REF names them):
-`vertex_factors(eye (N,3))` for the vertex stage, `table_factors(depth (N,))` for the pixel
+`vertex_factors(eye (N,3), clip_z (N,))` for the vertex stage, `table_factors(depth (N,))` for the pixel
 stage (`table_uses_w`: depth is eye w, else device z), and `apply(rgba (N,4), f (N,))`.
 """
 
@@ -80,6 +80,7 @@ class HalFog:
         self.colour = np.array([(c >> 16) & 255, (c >> 8) & 255, c & 255],
                                dtype=np.float32) / np.float32(255)
         self.table_uses_w = uses_w_fog(state.projection)
+        self.vertex_uses_clip_z = not self.table_uses_w and not self.range_fog
         if not rs[D3DRS_FOGENABLE]:
             self.kind = "none"
         elif self.table_mode != D3DFOG_NONE:
@@ -89,13 +90,16 @@ class HalFog:
         else:
             self.kind = "specular_alpha"
 
-    def vertex_factors(self, eye: np.ndarray) -> np.ndarray:
-        """Per-vertex fog from camera-space positions ``(N, 3)``: |z| or the range."""
+    def vertex_factors(self, eye: np.ndarray, clip_z: np.ndarray) -> np.ndarray:
+        """Per-vertex fog from camera-space positions ``(N, 3)`` and clip z ``(N,)``: the
+        range with RANGEFOGENABLE, else clip z for an orthographic projection, else |z|."""
         eye = np.asarray(eye, dtype=np.float32)
         with np.errstate(all="ignore"):
             if self.range_fog:
                 x, y, z = eye[:, 0], eye[:, 1], eye[:, 2]
                 d = np.sqrt((x * x + y * y) + z * z)
+            elif self.vertex_uses_clip_z:
+                d = np.asarray(clip_z, dtype=np.float32)
             else:
                 d = np.abs(eye[:, 2])
         return fog_factors(self.vertex_mode, d, self.start, self.end, self.density)

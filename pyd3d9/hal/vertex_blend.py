@@ -18,7 +18,7 @@ from ..constants import (D3DRS_INDEXEDVERTEXBLENDENABLE, D3DRS_TWEENFACTOR, D3DR
 from ..state import StateSnapshot
 from .lighting import normal_matrix
 
-__all__ = ["blend_indices", "HalVertexBlend", "vertex_blend_setup"]
+__all__ = ["blend_indices", "camera_position", "HalVertexBlend", "vertex_blend_setup"]
 
 _F1 = np.float32(1.0)
 
@@ -60,6 +60,17 @@ def _normals_times(n: np.ndarray, m: np.ndarray) -> np.ndarray:
     else:
         for c in range(3):
             out[:, c] = (n[:, 0] * m[:, 0, c] + n[:, 1] * m[:, 1, c]) + n[:, 2] * m[:, 2, c]
+    return out
+
+
+def camera_position(eye: np.ndarray) -> np.ndarray:
+    """``(N, 3)`` camera-space positions for lighting and fog: eye x, y, z divided by eye w
+    (contract §11.1; exact for affine matrices, where w = 1)."""
+    eye = np.asarray(eye, dtype=np.float32)
+    out = np.empty((eye.shape[0], 3), dtype=np.float32)
+    with np.errstate(all="ignore"):
+        for c in range(3):
+            out[:, c] = eye[:, c] / eye[:, 3]
     return out
 
 

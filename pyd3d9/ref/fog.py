@@ -8,7 +8,7 @@ fog factor f of each pixel comes from (`kind`):
 - `FOG_TABLE`: FOGTABLEMODE ≠ NONE, per pixel from the depth: `table_factor(z_or_w)` with
   the device z (after depth bias) when `table_uses_w` is False, else the eye w = 1/rhw.
 - `FOG_VERTEX`: FOGVERTEXMODE ≠ NONE on transformed vertices: the vertex stage computes
-  `vertex_factor(eye_xyz)` per vertex and the rasterizer interpolates it like a varying.
+  `vertex_factor(eye_xyz, clip_z)` per vertex and the rasterizer interpolates it like a varying.
 - `FOG_SPECULAR_ALPHA`: otherwise (both modes NONE, or pre-transformed vertices with only
   a vertex mode): f is the vertex stage's saturated specular alpha, interpolated.
 
@@ -102,6 +102,9 @@ class FogSetup:
         self.colour = (F32((c >> 16) & 255) / F32(255), F32((c >> 8) & 255) / F32(255),
                        F32(c & 255) / F32(255))
         self.table_uses_w = uses_w_fog(state.projection)
+        # Vertex fog with an orthographic projection (4th column (0, 0, 0, 1)) and no range
+        # fog takes the projected z (contract §11.4, as Wine does and tests on Windows).
+        self.vertex_uses_clip_z = not self.table_uses_w and not self.range_fog
         if not rs[D3DRS_FOGENABLE]:
             self.kind = FOG_NONE
         elif self.table_mode != D3DFOG_NONE:
@@ -111,12 +114,18 @@ class FogSetup:
         else:
             self.kind = FOG_SPECULAR_ALPHA
 
-    def vertex_factor(self, eye) -> np.float32:
-        """Vertex fog of one transformed vertex from its camera-space (x, y, z): the distance
-        is `|z|`, or `sqrt((x·x + y·y) + z·z)` with RANGEFOGENABLE."""
+    def vertex_factor(self, eye, clip_z) -> np.float32:
+        """Vertex fog of one transformed vertex from its camera-space (x, y, z) and its clip
+        z: the distance is `sqrt((x·x + y·y) + z·z)` with RANGEFOGENABLE, else the clip z
+        when the projection is orthographic (`vertex_uses_clip_z`), else `|z|`."""
         x, y, z = F32(eye[0]), F32(eye[1]), F32(eye[2])
         with np.errstate(all="ignore"):
-            d = np.sqrt((x * x + y * y) + z * z) if self.range_fog else abs(z)
+            if self.range_fog:
+                d = np.sqrt((x * x + y * y) + z * z)
+            elif self.vertex_uses_clip_z:
+                d = F32(clip_z)
+            else:
+                d = abs(z)
         return fog_factor(self.vertex_mode, d, self.start, self.end, self.density)
 
     def table_factor(self, depth) -> np.float32:

@@ -26,7 +26,7 @@ from ..constants import (D3DRS_INDEXEDVERTEXBLENDENABLE, D3DRS_TWEENFACTOR, D3DR
 from ..state import StateSnapshot
 from .lighting import normal_matrix, transform_normal
 
-__all__ = ["blend_indices", "VertexBlendSetup", "vertex_blend_setup"]
+__all__ = ["blend_indices", "camera_position", "VertexBlendSetup", "vertex_blend_setup"]
 
 F32 = np.float32
 _ONE = F32(1.0)
@@ -60,6 +60,15 @@ def blend_indices(values, d3dcolor: bool) -> tuple:
     while len(out) < 4:
         out.append(0)
     return tuple(out)
+
+
+def camera_position(eye) -> tuple:
+    """The camera-space position lighting and vertex fog use: `(ex/ew, ey/ew, ez/ew)` of
+    the eye 4-vector (contract §11.1; exact when ew = 1, the affine case). A zero w gives
+    non-finite values, which lighting and fog turn into defined colours."""
+    with np.errstate(all="ignore"):
+        w = F32(eye[3])
+        return (F32(eye[0]) / w, F32(eye[1]) / w, F32(eye[2]) / w)
 
 
 class VertexBlendSetup:

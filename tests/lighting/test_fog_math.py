@@ -22,11 +22,12 @@ def fog(device, snap, pretransformed=False):
     return fog_setup(snap, pretransformed)
 
 
-def vertex_factors(device, f, eyes):
+def vertex_factors(device, f, eyes, clip_z=None):
     eyes = np.asarray(eyes, np.float32)
+    clip_z = np.full(len(eyes), np.nan, np.float32) if clip_z is None else np.asarray(clip_z, np.float32)
     if device == "ref":
-        return np.array([f.vertex_factor(e) for e in eyes], np.float32)
-    return f.vertex_factors(eyes)
+        return np.array([f.vertex_factor(e, z) for e, z in zip(eyes, clip_z)], np.float32)
+    return f.vertex_factors(eyes, clip_z)
 
 
 def table_factors(device, f, depths):
@@ -101,14 +102,20 @@ def test_exp_and_exp2_values(device):
 
 
 @pytest.mark.parametrize("device", DEVICES)
-def test_vertex_fog_distance_z_or_range(device):
+def test_vertex_fog_distance_z_range_or_projected_z(device):
     rs = {RS_FOGENABLE: 1, RS_FOGVERTEXMODE: LINEAR, RS_FOGSTART: 0.0, RS_FOGEND: 10.0}
     eyes = [(3, 4, -5), (0, 0, 2.5)]
-    f = fog(device, snapshot(rs=rs))
+    f = fog(device, snapshot(rs=rs, projection=PERSPECTIVE))
+    assert not f.vertex_uses_clip_z
     assert vertex_factors(device, f, eyes).tolist() == [0.5, 0.75]           # |z|
-    f = fog(device, snapshot(rs={**rs, RS_RANGEFOG: 1}))
-    expected = np.float32(10.0) - np.sqrt(np.float32(50.0))
-    assert vertex_factors(device, f, eyes).tolist() == [expected / np.float32(10), 0.75]
+    for projection in (PERSPECTIVE, ORTHO):                                   # range wins
+        f = fog(device, snapshot(rs={**rs, RS_RANGEFOG: 1}, projection=projection))
+        expected = np.float32(10.0) - np.sqrt(np.float32(50.0))
+        assert vertex_factors(device, f, eyes).tolist() == [expected / np.float32(10), 0.75]
+    # Orthographic projection: the projected z (Wine's ortho fog, checked on Windows).
+    f = fog(device, snapshot(rs=rs, projection=ORTHO))
+    assert f.vertex_uses_clip_z
+    assert vertex_factors(device, f, eyes, [2.5, 7.5]).tolist() == [0.75, 0.25]
 
 
 @pytest.mark.parametrize("device", DEVICES)

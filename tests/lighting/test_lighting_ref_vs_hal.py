@@ -65,18 +65,23 @@ def test_lighting_ref_equals_hal(scene):
        st.floats(0, 2, width=32), st.booleans(), st.booleans(),
        st.lists(st.tuples(finite, finite, finite), min_size=1, max_size=8),
        st.lists(st.tuples(unit, unit, unit, unit), min_size=1, max_size=8),
-       st.floats(-0.5, 1.5, width=32))
+       st.floats(-0.5, 1.5, width=32), st.booleans())
 def test_fog_ref_equals_hal(vmode, tmode, start, end, density, range_fog, pretransformed,
-                            eyes, colours, f_extra):
+                            eyes, colours, f_extra, perspective):
     from pyd3d9.hal.fog import fog_setup as hal_fog
     from pyd3d9.ref.fog import fog_setup as ref_fog
+    projection = np.eye(4, dtype=np.float32)
+    if perspective:
+        projection[2, 3], projection[3, 3] = 1, 0
     snap = snapshot(rs={28: 1, 140: vmode, 35: tmode, 36: float(start), 37: float(end),
-                        38: float(density), 48: int(range_fog), 34: 0x00336699})
+                        38: float(density), 48: int(range_fog), 34: 0x00336699},
+                    projection=projection)
     r, h = ref_fog(snap, pretransformed), hal_fog(snap, pretransformed)
     assert r.kind == h.kind and r.table_uses_w == h.table_uses_w
     eye = np.array(eyes, np.float32)
-    rv = np.array([r.vertex_factor(e) for e in eye], np.float32)
-    assert np.array_equal(bits(rv), bits(h.vertex_factors(eye)))
+    clip_z = eye[:, 2] * np.float32(0.5) + np.float32(0.25)
+    rv = np.array([r.vertex_factor(e, z) for e, z in zip(eye, clip_z)], np.float32)
+    assert np.array_equal(bits(rv), bits(h.vertex_factors(eye, clip_z)))
     depth = np.abs(eye[:, 2])
     rt = np.array([r.table_factor(d) for d in depth], np.float32)
     assert np.array_equal(bits(rt), bits(h.table_factors(depth)))

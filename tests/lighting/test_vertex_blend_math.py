@@ -131,3 +131,16 @@ def test_single_matrix_equals_the_unblended_transform(device, mode):
         ref = row_times_matrix(row_times_matrix((p[0], p[1], p[2], np.float32(1)), _as_rows(world)),
                                _as_rows(view))
         assert np.array_equal(bits(eye[i]), bits(np.array(ref, np.float32)))
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_camera_position_divides_by_w(device):
+    eye = np.float32([[2, 4, 6, 2], [1, 2, 3, 1], [1, 0, 0, 0]])
+    if device == "ref":
+        from pyd3d9.ref.vertex_blend import camera_position
+        got = np.array([camera_position(e) for e in eye], np.float32)
+    else:
+        from pyd3d9.hal.vertex_blend import camera_position
+        got = camera_position(eye)
+    assert got[:2].tolist() == [[1, 2, 3], [1, 2, 3]]
+    assert got[2, 0] == np.inf and np.isnan(got[2, 1])
