@@ -71,13 +71,6 @@ def _norm_cols(x, y, z) -> tuple:
     return tuple(np.where(good, c / safe, _F0) for c in (x, y, z))
 
 
-def _dot(a: np.ndarray, b) -> np.ndarray:
-    """`(a0·b0 + a1·b1) + a2·b2` per row; `b` is ``(N, 3)`` or a constant 3-vector."""
-    if isinstance(b, np.ndarray) and b.ndim == 2:
-        return (a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1]) + a[:, 2] * b[:, 2]
-    return (a[:, 0] * b[0] + a[:, 1] * b[1]) + a[:, 2] * b[2]
-
-
 def normal_matrix(world, view) -> np.ndarray:
     """The float32 ``(3, 3)`` normal matrix of `world·view` (contract §11.1): the upper 3×3
     of `inverse(W·V)ᵀ` (float64, 4×4 inverse), or of `W·V` itself when that is singular."""

@@ -1,8 +1,6 @@
 """REF's scalar lighting, fog and vertex blending equal HAL's vectorised ones bit for bit on
 random lights, materials, states, normals, positions and matrices (contract §11)."""
 
-import math
-
 import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
