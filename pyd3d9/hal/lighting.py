@@ -187,6 +187,10 @@ def lighting_setup(state: StateSnapshot, has_normal: bool, has_diffuse: bool,
 
     def colour(name, vd, vs, n):
         s = src[name]
+        if s != "m" and (vd if s == "d" else vs) is None:
+            which = "COLOR0 (has_diffuse)" if s == "d" else "COLOR1 (has_specular)"
+            raise ValueError(f"lighting: the setup was told the format declares {which} but "
+                             f"the vertex colours passed are None")
         if s == "d":
             return np.asarray(vd, dtype=np.float32)
         if s == "s":

@@ -199,8 +199,14 @@ class LightingSetup:
     def _colour(self, name, vertex_diffuse, vertex_specular):
         src = self.sources[name]
         if src == "vertex_diffuse":
+            if vertex_diffuse is None:
+                raise ValueError("lighting: the setup was told the format declares COLOR0 "
+                                 "(has_diffuse) but the vertex diffuse passed is None")
             return _rgba(vertex_diffuse)
         if src == "vertex_specular":
+            if vertex_specular is None:
+                raise ValueError("lighting: the setup was told the format declares COLOR1 "
+                                 "(has_specular) but the vertex specular passed is None")
             return _rgba(vertex_specular)
         return self.material[name]
 

@@ -7,6 +7,8 @@ from hypothesis import strategies as st
 
 from ffp_math_helpers import bits, light, light_vertices, snapshot
 
+Z4 = (0.0, 0.0, 0.0, 0.0)
+
 finite = st.floats(-4.0, 4.0, width=32)
 unit = st.floats(-0.5, 1.5, width=32)
 positive = st.floats(0.0, 4.0, width=32)
@@ -145,3 +147,51 @@ def test_lighting_ref_equals_hal_on_non_finite_and_huge_inputs(lights, pos, nrm,
     hd, hs = light_vertices("hal", *args)
     assert np.array_equal(bits(rd), bits(hd)) and np.array_equal(bits(rs_), bits(hs))
     assert not np.isnan(rd).any() and not np.isnan(rs_).any()
+
+
+def test_composed_vertex_path_ref_equals_hal():
+    """The intended wiring, blend → camera position → lighting → vertex fog, on a random
+    mesh: REF one vertex at a time equals HAL's columns bit for bit."""
+    from pyd3d9.hal import fog as hfog, lighting as hlit, vertex_blend as hvb
+    from pyd3d9.ref import fog as rfog, lighting as rlit, vertex_blend as rvb
+    rng = np.random.default_rng(11)
+    n = 40
+    worlds = {0: np.diag([1.5, 1.0, 0.5, 1.0]).astype(np.float32),
+              1: rng.uniform(-1, 1, (4, 4)).astype(np.float32)}
+    worlds[1][:, 3] = (0, 0, 0, 1)
+    view = np.eye(4, dtype=np.float32)
+    view[3, 2] = 6
+    proj = np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1.01, 1], [0, 0, -0.1, 0]], np.float32)
+    lights = [light(1, Diffuse=(1, 0.5, 0.25, 1), Specular=(1, 1, 1, 1), Ambient=(0.1, 0.1, 0.1, 0),
+                    Position=(1, 2, -3), Range=50, Attenuation0=0.5, Attenuation1=0.1, index=0),
+              light(2, Diffuse=(0.25, 0.5, 1, 1), Specular=(0.5, 0.5, 0.5, 1), Position=(0, 0, -8),
+                    Direction=(0, 0, 1), Range=50, Attenuation0=1, Falloff=2, Theta=0.4,
+                    Phi=0.9, index=3)]
+    snap = snapshot(rs={151: 1, 29: 1, 143: 1, 28: 1, 140: 3, 36: 2.0, 37: 9.0},
+                    lights=lights, material=((1, 1, 1, 1), (1, 1, 1, 1), (1, 1, 1, 1), Z4, 12.0),
+                    world=worlds, view=view, projection=proj)
+    pos = rng.uniform(-2, 2, (n, 3)).astype(np.float32)
+    nrm = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
+    w = rng.uniform(0, 1, (n, 1)).astype(np.float32)
+    dif = rng.uniform(0, 1, (n, 4)).astype(np.float32)
+
+    hb = hvb.vertex_blend_setup(snap)
+    eye, en = hb(pos, nrm, w)
+    v = hvb.camera_position(eye)
+    clip_z = (((eye[:, 0] * proj[0, 2] + eye[:, 1] * proj[1, 2]) + eye[:, 2] * proj[2, 2])
+              + eye[:, 3] * proj[3, 2])
+    hd, hs = hlit.lighting_setup(snap, True, True, False)(v, en, dif, None)
+    hf = hfog.fog_setup(snap, False).vertex_factors(v, clip_z)
+
+    rb = rvb.vertex_blend_setup(snap)
+    rl = rlit.lighting_setup(snap, True, True, False)
+    rf = rfog.fog_setup(snap, False)
+    for i in range(n):
+        e, en_i = rb(pos[i], nrm[i], w[i])
+        vi = rvb.camera_position(e)
+        cz = ((e[0] * proj[0, 2] + e[1] * proj[1, 2]) + e[2] * proj[2, 2]) + e[3] * proj[3, 2]
+        d, s = rl(vi, en_i, dif[i], None)
+        assert bits(np.array(d, np.float32)).tolist() == bits(hd[i]).tolist()
+        assert bits(np.array(s, np.float32)).tolist() == bits(hs[i]).tolist()
+        assert bits(rf.vertex_factor(vi, cz)).tolist() == bits(hf[i]).tolist()
+    assert 0 < hd[:, 0].max() and 0 < hs[:, 0].max()     # the scene is actually lit

@@ -272,3 +272,10 @@ def test_normal_matrix_is_inverse_transpose_of_world_view():
     expected = np.diag([0.5, 0.25, 2.0]).astype(np.float32)
     assert np.array_equal(np.array(ref_nm(world, view), np.float32), expected)
     assert np.array_equal(hal_nm(world, view), expected)
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_declared_colour_without_values_is_a_clear_error(device):
+    snap = snapshot(lights=[light(DIRECTIONAL, Diffuse=(1, 1, 1, 1))])
+    with pytest.raises(ValueError, match="COLOR0"):
+        light_vertices(device, snap, [(0, 0, 1)], [(0, 0, -1)], None, None, True, True, False)
