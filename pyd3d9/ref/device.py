@@ -2,26 +2,18 @@
 
 A draw walks the primitives in order and each primitive through every stage before the
 next one starts: input assembly → vertex stage → clipping → viewport and snapping →
-rasterization → pixel stage → output merger, one vertex and one pixel at a time. All float
-warnings are silenced for the draw because the contract defines every such result (NaN and
-infinite positions drop primitives, NaN colours saturate to 0, …).
+rasterization into 2×2 quads → pixel stage → output merger, one vertex and one quad at a
+time. A vertex is one value list in the draw's varying layout (`DrawPacket.varyings`,
+contract §2.1), so the stages between the vertex stage and the pixel stage carry whatever
+the layout holds. All float warnings are silenced for the draw because the contract
+defines every such result (NaN and infinite positions drop primitives, NaN colours
+saturate to 0, …).
 
-Choices made here where the contract is silent (REF/HAL decisions, reported to the lead):
-- If any vertex of a clipped polygon fails the viewport transform (non-finite, see
-  raster.ViewportTransform), the whole original triangle is dropped, not only the fan
-  pieces that use that vertex.
-- Each fan piece of a clipped triangle is set up on its own snapped vertices (area, zero-area
-  drop, culling, two-sided stencil face): the pieces keep the original vertex order, so they
-  have the original winding wherever that is defined.
-- With CLIPPING FALSE, transformed positions beyond 2^24 pixels are dropped as
-  pretransformed ones are (contract §4: nothing else bounds them).
-- The covered-pixel rect includes the depth-stencil surface when depth *or* stencil is
-  active (both read that surface).
-- The fragments of wireframe and point fill belong to their triangle: they take its FLAT
-  colours and its face for two-sided stencil. FLAT lines take the first vertex's colours.
-- Line and point depths are `sat`-ed like triangle depths.
-- Not in this issue: lighting (LIGHTING is not read: colours are the vertex colours),
-  vertex blending, fog, texturing, point sprites, shaders.
+The rules this file applies are contract §3 (which clipper, CLIPPING FALSE), §4 (a clipped
+polygon with any vertex failing the viewport transform drops the whole original triangle)
+and §9 (each fan piece set up on its own snapped vertices, keeping the original vertex
+order; wireframe and point-fill fragments take their triangle's FLAT colours and face; the
+covered-pixel rect includes the depth-stencil surface when depth *or* stencil is active).
 """
 
 from __future__ import annotations
@@ -30,29 +22,32 @@ import math
 
 import numpy as np
 
-from ..backend import DrawPacket
+from ..backend import DrawPacket, QuadRecord
+from ..caps import device_caps
+from ..constants import (D3DDEVTYPE_REF, D3DFILL_POINT, D3DPT_LINELIST, D3DPT_LINESTRIP,
+                         D3DPT_POINTLIST, D3DRS_CLIPPING, D3DRS_CLIPPLANEENABLE,
+                         D3DRS_CULLMODE, D3DRS_DEPTHBIAS, D3DRS_FILLMODE, D3DRS_LASTPIXEL,
+                         D3DRS_SCISSORTESTENABLE, D3DRS_SHADEMODE, D3DRS_SLOPESCALEDEPTHBIAS,
+                         D3DRS_SPECULARENABLE, D3DSHADE_FLAT)
 from ..errors import NotAvailableError
 from ..memory import SurfaceMemory
-from ._ids import (D3DDECLUSAGE_TEXCOORD, D3DPT_LINELIST, D3DPT_LINESTRIP, D3DPT_POINTLIST,
-                   D3DRS_CLIPPING, D3DRS_CLIPPLANEENABLE, D3DRS_COLORWRITEENABLE,
-                   D3DRS_CULLMODE, D3DRS_DEPTHBIAS, D3DRS_FILLMODE, D3DRS_LASTPIXEL,
-                   D3DRS_SCISSORTESTENABLE, D3DRS_SHADEMODE, D3DRS_SLOPESCALEDEPTHBIAS,
-                   D3DRS_SPECULARENABLE, D3DSHADE_FLAT)
-from .clip import Clipper, user_planes_to_clip
+from ..varyings import PSIZE
+from .clip import Clipper, PretransformedClipper, user_planes_to_clip
 from .input_assembler import VertexFetcher, primitives, vertex_index
 from .output_merger import OutputMerger, clear
-from .pixel import PixelStage
+from .pixel import OverrideStage, PixelStage
 from .raster import Rasterizer, ViewportTransform
 from .vertex import VertexStage
 
 F32 = np.float32
 _ZERO = F32(0.0)
+NUM_RENDER_TARGETS = device_caps(D3DDEVTYPE_REF).NumSimultaneousRTs
 
 
 def _unclipped_ok(v) -> bool:
     """CLIPPING FALSE (contract §3): a vertex with w ≤ 0 or a non-finite position drops its
     primitive."""
-    return all(math.isfinite(float(c)) for c in v.pos) and v.pos[3] > _ZERO
+    return all(math.isfinite(float(c)) for c in v[:4]) and v[3] > _ZERO
 
 
 def _intersect(a, b):
@@ -60,41 +55,56 @@ def _intersect(a, b):
 
 
 class _Draw:
-    """One draw call: per-draw stage objects, then the primitive loop."""
+    """One draw call: per-draw stage objects, then the primitive loop.
 
-    def __init__(self, packet: DrawPacket):
+    With `records` (a list), the solid-filled triangles' quads are appended to it as
+    `QuadRecord`s and nothing reaches the pixel stage or the output merger.
+    """
+
+    def __init__(self, packet: DrawPacket, pixel_stage_override=None, records=None):
         self.packet = packet
         state = packet.state
         rs = state.rs
+        layout = packet.varyings
         self.pretransformed = packet.pretransformed
-        texcoord_sets = tuple(sorted({e.UsageIndex for e in packet.elements
-                                      if e.Usage == D3DDECLUSAGE_TEXCOORD and e.Type != 17}))
         self.fetcher = VertexFetcher(packet)
-        self.vertex_stage = VertexStage(state, packet.pretransformed, texcoord_sets)
-        self.clipping = bool(rs[D3DRS_CLIPPING]) and not packet.pretransformed
+        self.vertex_stage = VertexStage(state, packet.pretransformed, layout)
+        self.flat = int(rs[D3DRS_SHADEMODE]) == D3DSHADE_FLAT
+        fill_mode = int(rs[D3DRS_FILLMODE])
+        if (packet.primitive_type == D3DPT_POINTLIST or fill_mode == D3DFILL_POINT) and not layout.has(PSIZE):
+            raise ValueError("a draw that rasterizes points needs PSIZE in its varying layout "
+                             "(pyd3d9.varyings.ffp_layout)")
+        clipping = bool(rs[D3DRS_CLIPPING])
         self.clipper = None
-        if self.clipping:
+        if clipping and packet.pretransformed:
+            self.clipper = PretransformedClipper()
+        elif clipping:
             planes = user_planes_to_clip(state.view, state.projection,
                                          state.clip_planes, int(rs[D3DRS_CLIPPLANEENABLE]))
-            self.clipper = Clipper(state.viewport, planes)
+            self.clipper = Clipper.transformed(state.viewport, planes)
         self.viewport = ViewportTransform(state.viewport)
-        rt = packet.render_targets[0] if packet.render_targets else None
-        self.om = OutputMerger(state, rt, packet.depth_stencil, int(rs[D3DRS_COLORWRITEENABLE]))
-        self.pixel = PixelStage(bool(rs[D3DRS_SPECULARENABLE]))
-        rect = self._rect(state, rt, packet.depth_stencil, self.om.uses_depth_surface)
-        om_fragment, shade = self.om.fragment, self.pixel.shade
-
-        def sink(px, py, z, w, attrs, ccw):
-            om_fragment(px, py, z, w, shade(attrs), ccw)
-
+        targets = tuple(packet.render_targets or ())[:NUM_RENDER_TARGETS]
+        self.om = OutputMerger(state, targets, packet.depth_stencil)
+        if pixel_stage_override is not None:
+            self.pixel = OverrideStage(layout, pixel_stage_override, NUM_RENDER_TARGETS)
+        else:
+            self.pixel = PixelStage(layout, bool(rs[D3DRS_SPECULARENABLE]))
+        rt0 = targets[0] if targets else None
+        rect = self._rect(state, rt0, packet.depth_stencil, self.om.uses_depth_surface)
+        self.records = records
+        self.tag = (0, 0)                       # (primitive, fan piece) being rasterized
+        if records is None:
+            sink, fill_sink = self._shade, None
+        else:
+            sink, fill_sink = self._ignore, self._record
         self.raster = Rasterizer(
-            rect, int(rs[D3DRS_CULLMODE]), int(rs[D3DRS_FILLMODE]),
-            int(rs[D3DRS_SHADEMODE]) == D3DSHADE_FLAT, bool(rs[D3DRS_LASTPIXEL]),
-            F32(state.rsf(D3DRS_DEPTHBIAS)), F32(state.rsf(D3DRS_SLOPESCALEDEPTHBIAS)), sink)
+            layout, rect, int(rs[D3DRS_CULLMODE]), fill_mode, self.flat,
+            bool(rs[D3DRS_LASTPIXEL]), F32(state.rsf(D3DRS_DEPTHBIAS)),
+            F32(state.rsf(D3DRS_SLOPESCALEDEPTHBIAS)), sink, fill_sink)
 
     @staticmethod
     def _rect(state, rt: SurfaceMemory | None, ds: SurfaceMemory | None, uses_ds: bool):
-        """Contract §5: viewport ∩ render target ∩ depth surface (if used) ∩ scissor (if on)."""
+        """Contract §5: viewport ∩ render target 0 ∩ depth surface (if used) ∩ scissor (if on)."""
         x, y, w, h = (int(v) for v in state.viewport[:4])
         rect = (x, y, x + w, y + h)
         if rt is not None:
@@ -105,14 +115,37 @@ class _Draw:
             rect = _intersect(rect, tuple(int(v) for v in state.scissor))
         return rect
 
+    # ---- quad sinks ------------------------------------------------------------------
+
+    def _shade(self, qx, qy, mask, values, ddx, ddy, depths, ccw):
+        """Pixel stage on the quad, then the output merger for its covered pixels only
+        (helper pixels are never written, contract §10)."""
+        outputs = self.pixel.shade(values, ddx, ddy, mask)
+        fragment = self.om.fragment
+        for i in range(4):
+            if mask[i]:
+                fragment(qx + (i & 1), qy + (i >> 1), depths[i], values[i][3], outputs[i], ccw)
+
+    def _record(self, qx, qy, mask, values, ddx, ddy, depths, ccw):
+        primitive, piece = self.tag
+        self.records.append(QuadRecord(primitive, piece, qx, qy, mask,
+                                       np.array(values, dtype=F32)))
+
+    @staticmethod
+    def _ignore(*_quad):
+        pass
+
+    # ---- primitive loop --------------------------------------------------------------
+
     def run(self) -> int:
         packet = self.packet
         instances = max(1, packet.instance_count) if self.fetcher.instanced else 1
         for instance in range(instances):
             cache = {}
-            for _k, positions, provoking in primitives(packet.primitive_type, packet.primitive_count):
+            for k, positions, provoking in primitives(packet.primitive_type, packet.primitive_count):
                 verts = [self._vertex(j, instance, cache) for j in positions]
-                flat = self._vertex(provoking, instance, cache).attrs[:8]
+                flat = self._vertex(provoking, instance, cache)
+                self.tag = (instance * packet.primitive_count + k, 0)
                 if packet.primitive_type == D3DPT_POINTLIST:
                     self._point(verts[0])
                 elif packet.primitive_type in (D3DPT_LINELIST, D3DPT_LINESTRIP):
@@ -135,10 +168,10 @@ class _Draw:
     def _screen(self, v):
         if self.pretransformed:
             return self.viewport.pretransformed(v)
-        return self.viewport.transformed(v, limit=not self.clipping)
+        return self.viewport.transformed(v, limit=self.clipper is None)
 
     def _point(self, v):
-        if self.clipping:
+        if self.clipper is not None:
             if not self.clipper.point(v):
                 return
         elif not self.pretransformed and not _unclipped_ok(v):
@@ -148,7 +181,7 @@ class _Draw:
             self.raster.point(sv)
 
     def _line(self, v0, v1, flat):
-        if self.clipping:
+        if self.clipper is not None:
             seg = self.clipper.line(v0, v1)
             if seg is None:
                 return
@@ -160,7 +193,7 @@ class _Draw:
             self.raster.line(s0, s1, flat)
 
     def _triangle(self, verts, flat):
-        if self.clipping:
+        if self.clipper is not None:
             poly = self.clipper.triangle(*verts)
             if poly is None:
                 return
@@ -171,24 +204,53 @@ class _Draw:
         screen = [self._screen(v) for v in poly]
         if any(sv is None for sv in screen):
             return
+        primitive = self.tag[0]
         for k in range(1, len(screen) - 1):
+            self.tag = (primitive, k - 1)
             self.raster.triangle(screen[0], screen[k], screen[k + 1], flat)
 
 
 class RefDevice:
-    """The `Backend` of D3DDEVTYPE_REF (pyd3d9.backend.Backend)."""
+    """The `Backend` of D3DDEVTYPE_REF (pyd3d9.backend.Backend).
+
+    `pixel_stage_override`: None (the default) runs the fixed-function pixel stage. A
+    callable put here replaces the pixel stage for every draw:
+    `stage(layout, values, ddx, ddy) -> colours`, where `values`, `ddx`, `ddy` are float32
+    arrays (n, layout.width) of one quad's pixels (n = 4, QuadRecord order, helper pixels
+    included; position columns (pixel x, pixel y, depth, w)) and `colours` holds up to
+    NumSimultaneousRTs entries, None or an (n, 4) float RGBA array per render-target slot.
+    The output merger writes colour i to render target i (see `pixel.OverrideStage`).
+    """
+
+    def __init__(self):
+        self.pixel_stage_override = None
+
+    @staticmethod
+    def _check(packet: DrawPacket) -> None:
+        if packet.state.vertex_shader is not None or packet.state.pixel_shader is not None:
+            raise NotAvailableError("REF device: vertex and pixel shaders are not implemented "
+                                    "(D3DERR_NOTAVAILABLE instead of drawing something else)")
 
     def draw(self, packet: DrawPacket) -> int:
-        """Draw `packet` into its render target 0 and depth-stencil surface; return the
+        """Draw `packet` into its render targets and depth-stencil surface; return the
         number of samples that passed the depth and stencil tests (contract §8.4).
 
-        Shaders are not implemented in REF yet: a packet with a vertex or pixel shader
-        raises D3DERR_NOTAVAILABLE instead of drawing something else.
+        A packet with a vertex or pixel shader raises NotAvailableError.
         """
-        if packet.state.vertex_shader is not None or packet.state.pixel_shader is not None:
-            raise NotAvailableError("REF device: vertex and pixel shaders are not implemented yet")
+        self._check(packet)
         with np.errstate(all="ignore"):
-            return _Draw(packet).run()
+            return _Draw(packet, self.pixel_stage_override).run()
+
+    def quads(self, packet: DrawPacket) -> list:
+        """Backend.quads: the `QuadRecord`s of the packet's solid-filled triangles (contract
+        §10), in primitive order (instance-major: primitive = instance·primitive_count + k),
+        then fan piece, then (qy, qx); nothing is drawn. Lines, points and wireframe or
+        point-filled triangles give no records."""
+        self._check(packet)
+        records = []
+        with np.errstate(all="ignore"):
+            _Draw(packet, None, records).run()
+        return records
 
     def clear(self, rects: list, flags: int, color: int, z: float, stencil: int,
               render_targets: tuple, depth_stencil: SurfaceMemory | None) -> None:

@@ -1,49 +1,69 @@
 """The output merger, one fragment at a time in primitive order (spec §7 steps 5–9;
 pipeline contract §8), and Clear (spec §7 "Clear", §12.9).
 
-Per fragment: alpha test → stencil and depth tests (with their stencil ops) → occlusion
-count → blend → colour write mask → store. Each fragment reads and writes the surface
-memory itself (read-modify-write of one pixel), so what the next fragment sees is exactly
-the stored, packed value (colour packing is batched per primitive, see `_ColourTarget`,
-which changes nothing in what is stored).
+Per fragment: alpha test (on colour 0) → stencil and depth tests (with their stencil ops)
+→ occlusion count → then, for each bound render target the pixel stage gave a colour,
+blend against that target's stored pixel → its colour write mask (COLORWRITEENABLE for
+RT0, COLORWRITEENABLE1..3 for RT1..3) → store in that target's own format. Each fragment
+reads and writes the surface memory itself (read-modify-write of one pixel), so what the
+next fragment sees is exactly the stored, packed value (colour packing is batched per
+primitive, see `_ColourTarget`, which changes nothing in what is stored).
 
 Layouts come from `pyd3d9.formats`: the colour conversions (`unpack_rgba` / `pack_rgba`,
 memoised per pixel value because they are pure), depth quantization (`depth_to_uint`) and
 the channel descriptors (`format_info`), from which depth and stencil fields are read and
 merged as little-endian integers.
 
-Choices where D3D9 and the contract are silent (REF/HAL decisions):
-- An unknown CMPFUNC behaves as ALWAYS, an unknown stencil op as KEEP, an unknown BLENDOP as
-  ADD, an unknown blend factor as the state's default (SRCBLEND ONE, DESTBLEND ZERO).
-- BOTHSRCALPHA / BOTHINVSRCALPHA given as a *destination* factor mean INVSRCALPHA /
-  SRCALPHA (their destination half, contract §9); as a source factor they override the
-  destination factor (spec §7). The same holds for the separate alpha pair.
-- SRCALPHASAT's `min(As, 1 − Ad)` and the MIN / MAX ops use NaN-propagating minimum /
-  maximum (np.minimum / np.maximum semantics); only float targets can hold NaN.
-- X bits of a colour format are written as `pack_rgba` writes them (all ones) whenever a
-  fragment is written; COLORWRITEENABLE masks only the r, g, b, a fields.
+Rules where D3D9 is silent are contract §9's: an unknown CMPFUNC behaves as ALWAYS, an
+unknown stencil op as KEEP, an unknown BLENDOP as ADD, an unknown blend factor as the
+state's default; BOTHSRCALPHA / BOTHINVSRCALPHA as a destination factor keep their
+destination half; SRCALPHASAT's min and the MIN / MAX ops let NaN through. X bits of a
+colour format are written as `pack_rgba` writes them (all ones) whenever a fragment is
+written; a write mask covers only the r, g, b, a fields. With several render targets the
+same blend state applies to each, against its own stored pixel, as D3D9 specifies for
+devices with D3DPMISCCAPS_MRTPOSTPIXELSHADERBLENDING (contract §8).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..caps import device_caps
+from ..constants import (D3DBLEND_BLENDFACTOR, D3DBLEND_BOTHINVSRCALPHA, D3DBLEND_BOTHSRCALPHA,
+                         D3DBLEND_DESTALPHA, D3DBLEND_DESTCOLOR, D3DBLEND_INVBLENDFACTOR,
+                         D3DBLEND_INVDESTALPHA, D3DBLEND_INVDESTCOLOR, D3DBLEND_INVSRCALPHA,
+                         D3DBLEND_INVSRCCOLOR, D3DBLEND_ONE, D3DBLEND_SRCALPHA,
+                         D3DBLEND_SRCALPHASAT, D3DBLEND_SRCCOLOR, D3DBLEND_ZERO,
+                         D3DBLENDOP_MAX, D3DBLENDOP_MIN, D3DBLENDOP_REVSUBTRACT,
+                         D3DBLENDOP_SUBTRACT, D3DCLEAR_STENCIL, D3DCLEAR_TARGET,
+                         D3DCLEAR_ZBUFFER, D3DCMP_EQUAL, D3DCMP_GREATER, D3DCMP_GREATEREQUAL,
+                         D3DCMP_LESS, D3DCMP_LESSEQUAL, D3DCMP_NEVER, D3DCMP_NOTEQUAL,
+                         D3DDEVTYPE_REF, D3DRS_ALPHABLENDENABLE, D3DRS_ALPHAFUNC,
+                         D3DRS_ALPHAREF, D3DRS_ALPHATESTENABLE, D3DRS_BLENDFACTOR,
+                         D3DRS_BLENDOP, D3DRS_BLENDOPALPHA, D3DRS_CCW_STENCILFAIL,
+                         D3DRS_CCW_STENCILFUNC, D3DRS_CCW_STENCILPASS, D3DRS_CCW_STENCILZFAIL,
+                         D3DRS_COLORWRITEENABLE, D3DRS_COLORWRITEENABLE1,
+                         D3DRS_COLORWRITEENABLE2, D3DRS_COLORWRITEENABLE3, D3DRS_DESTBLEND,
+                         D3DRS_DESTBLENDALPHA, D3DRS_SEPARATEALPHABLENDENABLE, D3DRS_SRCBLEND,
+                         D3DRS_SRCBLENDALPHA, D3DRS_SRGBWRITEENABLE, D3DRS_STENCILENABLE,
+                         D3DRS_STENCILFAIL, D3DRS_STENCILFUNC, D3DRS_STENCILMASK,
+                         D3DRS_STENCILPASS, D3DRS_STENCILREF, D3DRS_STENCILWRITEMASK,
+                         D3DRS_STENCILZFAIL, D3DRS_TWOSIDEDSTENCILMODE, D3DRS_ZENABLE,
+                         D3DRS_ZFUNC, D3DRS_ZWRITEENABLE, D3DSTENCILOP_DECR,
+                         D3DSTENCILOP_DECRSAT, D3DSTENCILOP_INCR, D3DSTENCILOP_INCRSAT,
+                         D3DSTENCILOP_INVERT, D3DSTENCILOP_REPLACE, D3DSTENCILOP_ZERO,
+                         D3DZB_FALSE, D3DZB_USEW)
 from ..formats import (depth_to_uint, format_info, linear_to_srgb, pack_d3dcolor_fill,
                        pack_rgba, unpack_rgba)
 from ..memory import SurfaceMemory
 from ..state import StateSnapshot
-from ._ids import (D3DCLEAR_STENCIL, D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER,
-                   D3DRS_ALPHABLENDENABLE, D3DRS_ALPHAFUNC, D3DRS_ALPHAREF,
-                   D3DRS_ALPHATESTENABLE, D3DRS_BLENDFACTOR, D3DRS_BLENDOP, D3DRS_BLENDOPALPHA,
-                   D3DRS_CCW_STENCILFAIL, D3DRS_CCW_STENCILFUNC, D3DRS_CCW_STENCILPASS,
-                   D3DRS_CCW_STENCILZFAIL, D3DRS_DESTBLEND,
-                   D3DRS_DESTBLENDALPHA, D3DRS_SEPARATEALPHABLENDENABLE, D3DRS_SRCBLEND,
-                   D3DRS_SRCBLENDALPHA, D3DRS_SRGBWRITEENABLE, D3DRS_STENCILENABLE,
-                   D3DRS_STENCILFAIL, D3DRS_STENCILFUNC, D3DRS_STENCILMASK, D3DRS_STENCILPASS,
-                   D3DRS_STENCILREF, D3DRS_STENCILWRITEMASK, D3DRS_STENCILZFAIL,
-                   D3DRS_TWOSIDEDSTENCILMODE, D3DRS_ZENABLE, D3DRS_ZFUNC, D3DRS_ZWRITEENABLE,
-                   D3DZB_FALSE, D3DZB_USEW)
 from .vertex import sat
+
+# The render-target slots a draw writes (D3DCAPS9.NumSimultaneousRTs) and each slot's
+# colour write mask state.
+NUM_RENDER_TARGETS = device_caps(D3DDEVTYPE_REF).NumSimultaneousRTs
+WRITE_MASK_STATES = (D3DRS_COLORWRITEENABLE, D3DRS_COLORWRITEENABLE1,
+                     D3DRS_COLORWRITEENABLE2, D3DRS_COLORWRITEENABLE3)[:NUM_RENDER_TARGETS]
 
 F32 = np.float32
 _ZERO = F32(0.0)
@@ -54,40 +74,40 @@ _255 = F32(255.0)
 
 def compare(func: int, a, b) -> bool:
     """D3DCMPFUNC (spec §7 "Alpha test"): "incoming `a` op reference `b`"."""
-    if func == 1:
+    if func == D3DCMP_NEVER:
         return False
-    if func == 2:
+    if func == D3DCMP_LESS:
         return a < b
-    if func == 3:
+    if func == D3DCMP_EQUAL:
         return a == b
-    if func == 4:
+    if func == D3DCMP_LESSEQUAL:
         return a <= b
-    if func == 5:
+    if func == D3DCMP_GREATER:
         return a > b
-    if func == 6:
+    if func == D3DCMP_NOTEQUAL:
         return a != b
-    if func == 7:
+    if func == D3DCMP_GREATEREQUAL:
         return a >= b
-    return True                      # ALWAYS (8), and unknown values
+    return True                      # ALWAYS, and unknown values (contract §9)
 
 
 def stencil_op(op: int, s: int, ref: int, smax: int) -> int:
     """D3DSTENCILOP (spec §7): the new stencil value before the write mask."""
-    if op == 2:                      # ZERO
+    if op == D3DSTENCILOP_ZERO:
         return 0
-    if op == 3:                      # REPLACE
+    if op == D3DSTENCILOP_REPLACE:
         return ref
-    if op == 4:                      # INCRSAT
+    if op == D3DSTENCILOP_INCRSAT:
         return min(s + 1, smax)
-    if op == 5:                      # DECRSAT
+    if op == D3DSTENCILOP_DECRSAT:
         return max(s - 1, 0)
-    if op == 6:                      # INVERT
+    if op == D3DSTENCILOP_INVERT:
         return ~s & smax
-    if op == 7:                      # INCR (wraps)
+    if op == D3DSTENCILOP_INCR:      # wraps
         return (s + 1) & smax
-    if op == 8:                      # DECR (wraps)
+    if op == D3DSTENCILOP_DECR:      # wraps
         return (s - 1) & smax
-    return s                         # KEEP (1), and unknown values
+    return s                         # KEEP, and unknown values (contract §9)
 
 
 def _d3dcolor_floats(c: int) -> tuple:
@@ -100,59 +120,61 @@ def blend_factor(factor: int, src, dst, constant, default: int) -> tuple:
     """The 4 components of D3DBLEND `factor` (spec §7 "Blending"); BOTH* as SRC/INVSRCALPHA."""
     rs, gs, bs, as_ = src
     rd, gd, bd, ad = dst
-    if factor == 1:
+    if factor == D3DBLEND_ZERO:
         return (_ZERO,) * 4
-    if factor == 2:
+    if factor == D3DBLEND_ONE:
         return (_ONE,) * 4
-    if factor == 3:
+    if factor == D3DBLEND_SRCCOLOR:
         return src
-    if factor == 4:
+    if factor == D3DBLEND_INVSRCCOLOR:
         return (_ONE - rs, _ONE - gs, _ONE - bs, _ONE - as_)
-    if factor in (5, 12):
+    if factor in (D3DBLEND_SRCALPHA, D3DBLEND_BOTHSRCALPHA):
         return (as_,) * 4
-    if factor in (6, 13):
+    if factor in (D3DBLEND_INVSRCALPHA, D3DBLEND_BOTHINVSRCALPHA):
         return (_ONE - as_,) * 4
-    if factor == 7:
+    if factor == D3DBLEND_DESTALPHA:
         return (ad,) * 4
-    if factor == 8:
+    if factor == D3DBLEND_INVDESTALPHA:
         return (_ONE - ad,) * 4
-    if factor == 9:
+    if factor == D3DBLEND_DESTCOLOR:
         return dst
-    if factor == 10:
+    if factor == D3DBLEND_INVDESTCOLOR:
         return (_ONE - rd, _ONE - gd, _ONE - bd, _ONE - ad)
-    if factor == 11:
+    if factor == D3DBLEND_SRCALPHASAT:
         f = np.minimum(as_, _ONE - ad)
         return (f, f, f, _ONE)
-    if factor == 14:
+    if factor == D3DBLEND_BLENDFACTOR:
         return constant
-    if factor == 15:
+    if factor == D3DBLEND_INVBLENDFACTOR:
         return tuple(_ONE - c for c in constant)
     return blend_factor(default, src, dst, constant, default)
 
 
 def _factor_pair(src_blend: int, dst_blend: int):
-    """Spec §7: BOTHSRCALPHA (12) as the source factor means (SRCALPHA, INVSRCALPHA) and
-    BOTHINVSRCALPHA (13) means (INVSRCALPHA, SRCALPHA), overriding the destination.
+    """Spec §7: BOTHSRCALPHA as the source factor means (SRCALPHA, INVSRCALPHA) and
+    BOTHINVSRCALPHA means (INVSRCALPHA, SRCALPHA), overriding the destination.
     Set as the destination factor (D3D9 defines them only for SRCBLEND) they keep their
-    destination meaning: 12 gives INVSRCALPHA, 13 gives SRCALPHA (contract §9)."""
-    if src_blend == 12:
-        return 5, 6
-    if src_blend == 13:
-        return 6, 5
-    return src_blend, {12: 6, 13: 5}.get(dst_blend, dst_blend)
+    destination meaning: BOTHSRCALPHA gives INVSRCALPHA, BOTHINVSRCALPHA gives SRCALPHA
+    (contract §9)."""
+    if src_blend == D3DBLEND_BOTHSRCALPHA:
+        return D3DBLEND_SRCALPHA, D3DBLEND_INVSRCALPHA
+    if src_blend == D3DBLEND_BOTHINVSRCALPHA:
+        return D3DBLEND_INVSRCALPHA, D3DBLEND_SRCALPHA
+    return src_blend, {D3DBLEND_BOTHSRCALPHA: D3DBLEND_INVSRCALPHA,
+                       D3DBLEND_BOTHINVSRCALPHA: D3DBLEND_SRCALPHA}.get(dst_blend, dst_blend)
 
 
 def blend_op(op: int, s, fs, d, fd):
     """D3DBLENDOP on one channel (spec §7); MIN / MAX ignore the factors."""
-    if op == 2:
+    if op == D3DBLENDOP_SUBTRACT:
         return s * fs - d * fd
-    if op == 3:
+    if op == D3DBLENDOP_REVSUBTRACT:
         return d * fd - s * fs
-    if op == 4:
+    if op == D3DBLENDOP_MIN:
         return np.minimum(s, d)
-    if op == 5:
+    if op == D3DBLENDOP_MAX:
         return np.maximum(s, d)
-    return s * fs + d * fd
+    return s * fs + d * fd           # ADD, and unknown values (contract §9)
 
 
 class _ColourTarget:
@@ -267,14 +289,22 @@ class _DepthStencil:
 
 
 class OutputMerger:
-    """Contract §8 for one draw: `fragment(...)` per covered pixel; `count` = samples passed."""
+    """Contract §8 for one draw: `fragment(...)` per covered pixel; `count` = samples passed.
 
-    def __init__(self, state: StateSnapshot, render_target: SurfaceMemory | None,
-                 depth_stencil: SurfaceMemory | None, write_mask: int):
+    `render_targets` are the draw's NumSimultaneousRTs slots (SurfaceMemory or None). A
+    target only limits the covered-pixel rect when it is RT0 (see RefDevice); a fragment
+    outside a smaller RT1..3 is not written to that target.
+    """
+
+    def __init__(self, state: StateSnapshot, render_targets: tuple,
+                 depth_stencil: SurfaceMemory | None):
         rs = state.rs
         self.count = 0
-        self.rt = _ColourTarget(render_target) if render_target is not None else None
-        self.write_mask = write_mask & 0xF
+        self.targets = []            # (slot, _ColourTarget, write mask), bound slots only
+        for slot, surface in enumerate(tuple(render_targets)[:NUM_RENDER_TARGETS]):
+            if surface is not None:
+                mask = int(rs[WRITE_MASK_STATES[slot]]) & 0xF
+                self.targets.append((slot, _ColourTarget(surface), mask))
         self.ds = _DepthStencil(depth_stencil) if depth_stencil is not None else None
 
         self.alpha_test = bool(rs[D3DRS_ALPHATESTENABLE])
@@ -325,12 +355,14 @@ class OutputMerger:
         """True when the draw reads or writes the depth-stencil surface (limits the rect)."""
         return self.depth or self.stencil
 
-    def fragment(self, px: int, py: int, z, w, colour, ccw: bool) -> None:
-        """Contract §8 steps 1–6 for one fragment."""
-        r, g, b, a = colour
-        # 1. Alpha test on the 8-bit scale.
-        if self.alpha_test:
-            a8 = int(sat(a) * _255 + _HALF)
+    def fragment(self, px: int, py: int, z, w, colours, ccw: bool) -> None:
+        """Contract §8 steps 1–6 for one fragment; `colours[i]` is the RGBA for render
+        target i (None or absent: the pixel stage gave target i no colour)."""
+        colour0 = colours[0] if colours else None
+        # 1. Alpha test on the 8-bit scale, with colour 0's alpha (a pixel stage that gives
+        #    no colour 0 has nothing to test).
+        if self.alpha_test and colour0 is not None:
+            a8 = int(sat(colour0[3]) * _255 + _HALF)
             if not compare(self.alpha_func, a8, self.alpha_ref):
                 return
         # 2./3. Depth test, then stencil with its ops (contract §8 steps 2-3).
@@ -360,33 +392,41 @@ class OutputMerger:
             return
         # 4. Occlusion count.
         self.count += 1
-        # 5./6. Blend and write.
-        if self.rt is None or self.write_mask == 0:
-            return
+        # 5./6. Per target with a colour: blend, write mask, store.
+        for slot, target, write_mask in self.targets:
+            if slot >= len(colours) or colours[slot] is None or write_mask == 0:
+                continue
+            if px >= target.surface.width or py >= target.surface.height:
+                continue
+            self._write(target, px, py, colours[slot], write_mask)
+
+    def _write(self, target, px: int, py: int, colour, write_mask: int) -> None:
+        """Contract §8 steps 5–6 on one target: sRGB, blend against its stored pixel, mask."""
+        r, g, b, a = colour
         if self.srgb:
             r, g, b = (F32(c) for c in linear_to_srgb(np.array([r, g, b], dtype=np.float32)))
-        old = self.rt.read_bytes(px, py)
+        old = target.read_bytes(px, py)
         if self.blend:
             src = (r, g, b, a)
-            dst = self.rt.unpack(old)
-            fs_c = blend_factor(self.colour_pair[0], src, dst, self.blend_constant, 2)
-            fd_c = blend_factor(self.colour_pair[1], src, dst, self.blend_constant, 1)
+            dst = target.unpack(old)
+            fs_c = blend_factor(self.colour_pair[0], src, dst, self.blend_constant, D3DBLEND_ONE)
+            fd_c = blend_factor(self.colour_pair[1], src, dst, self.blend_constant, D3DBLEND_ZERO)
             if self.alpha_pair == self.colour_pair:
                 fs_a, fd_a = fs_c[3], fd_c[3]
             else:
-                fs_a = blend_factor(self.alpha_pair[0], src, dst, self.blend_constant, 2)[3]
-                fd_a = blend_factor(self.alpha_pair[1], src, dst, self.blend_constant, 1)[3]
+                fs_a = blend_factor(self.alpha_pair[0], src, dst, self.blend_constant, D3DBLEND_ONE)[3]
+                fd_a = blend_factor(self.alpha_pair[1], src, dst, self.blend_constant, D3DBLEND_ZERO)[3]
             op = self.colour_op
             r = blend_op(op, r, fs_c[0], dst[0], fd_c[0])
             g = blend_op(op, g, fs_c[1], dst[1], fd_c[1])
             b = blend_op(op, b, fs_c[2], dst[2], fd_c[2])
             a = blend_op(self.alpha_op, a, fs_a, dst[3], fd_a)
-        self.rt.write(px, py, (r, g, b, a), old, self.write_mask)
+        target.write(px, py, (r, g, b, a), old, write_mask)
 
     def finish(self) -> None:
         """Store the colour writes still pending (end of a primitive, end of the draw)."""
-        if self.rt is not None:
-            self.rt.flush()
+        for _slot, target, _mask in self.targets:
+            target.flush()
 
 
 def clear(rects: list, flags: int, color: int, z: float, stencil: int,

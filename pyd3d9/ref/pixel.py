@@ -1,25 +1,75 @@
-"""The fixed-function pixel stage (spec §7 steps 2–3; pipeline contract §7).
+"""The pixel stage, one 2×2 quad at a time (spec §7 steps 2–3; pipeline contract §7, §10).
 
-This issue has no texturing: the stage colour is the interpolated diffuse, and
-SPECULARENABLE adds the interpolated specular, `rgb = sat(rgb + specular.rgb)` with alpha
-from the diffuse. Texture stages (spec §7 "Texture stages 0–7") and fog come later here.
+`shade(values, ddx, ddy, mask)` takes a quad from the rasterizer (four value lists in the
+draw's varying layout, its coarse derivatives, which pixels are fragments) and returns, for
+each of the four pixels, a tuple of colours by render-target slot (colour 0 for RT0, …; a
+slot the stage gives no colour to is None or absent), or None for a pixel it does not
+shade. The output merger writes each colour to its own target (contract §8).
+
+The fixed-function stage reads its varyings by (semantic, index) from the layout: the
+colour is the interpolated diffuse (`COLOR` 0), and SPECULARENABLE adds the interpolated
+specular (`COLOR` 1), `rgb = sat(rgb + specular.rgb)` with alpha from the diffuse. It
+produces colour 0 only (contract §8: the FFP writes render target 0 only). A fixed-function
+colour depends on its own pixel's values alone, so helper pixels, which only supply
+derivatives (§10), are not shaded.
+
+`OverrideStage` puts a caller's callable in the stage's place (`RefDevice.pixel_stage_override`).
 """
 
 from __future__ import annotations
 
+import numpy as np
+
+from ..varyings import COLOR, VaryingLayout
 from .vertex import sat
+
+F32 = np.float32
 
 
 class PixelStage:
-    """`shade(attrs) -> (r, g, b, a)` for one fragment's interpolated attributes."""
+    """The fixed-function pixel stage of contract §7 for one draw."""
 
-    def __init__(self, specular_enable: bool):
-        self.specular_enable = specular_enable
+    def __init__(self, layout: VaryingLayout, specular_enable: bool):
+        self.diffuse = layout.offset(COLOR, 0)
+        self.specular = layout.offset(COLOR, 1) if specular_enable else None
 
-    def shade(self, attrs) -> tuple:
-        r, g, b, a = attrs[0], attrs[1], attrs[2], attrs[3]
-        if self.specular_enable:
-            r = sat(r + attrs[4])
-            g = sat(g + attrs[5])
-            b = sat(b + attrs[6])
-        return r, g, b, a
+    def shade(self, values, ddx, ddy, mask) -> list:
+        return [self._colour(v) if m else None for v, m in zip(values, mask)]
+
+    def _colour(self, v) -> tuple:
+        d = self.diffuse
+        r, g, b, a = v[d], v[d + 1], v[d + 2], v[d + 3]
+        s = self.specular
+        if s is not None:
+            r = sat(r + v[s])
+            g = sat(g + v[s + 1])
+            b = sat(b + v[s + 2])
+        return ((r, g, b, a),)
+
+
+class OverrideStage:
+    """A caller-supplied pixel stage (`RefDevice.pixel_stage_override`).
+
+    The callable is `stage(layout, values, ddx, ddy) -> colours`: `values`, `ddx` and `ddy`
+    are float32 arrays of shape (n, layout.width), one row per pixel (REF passes one quad,
+    n = 4, rows in QuadRecord order, helper pixels included; `ddx` and `ddy` repeat the
+    quad's derivatives on every row); `colours` is a sequence of at most NumSimultaneousRTs
+    entries, entry i None (no colour for render target i) or an (n, 4) RGBA float array.
+    Only the rows of the quad's covered pixels reach the output merger.
+    """
+
+    def __init__(self, layout: VaryingLayout, stage, max_targets: int):
+        self.layout = layout
+        self.stage = stage
+        self.max_targets = max_targets
+
+    def shade(self, values, ddx, ddy, mask) -> list:
+        n = len(values)
+        out = self.stage(self.layout, np.array(values, dtype=F32),
+                         np.array([ddx] * n, dtype=F32), np.array([ddy] * n, dtype=F32))
+        if len(out) > self.max_targets:
+            raise ValueError(f"pixel_stage_override returned {len(out)} colours; the device "
+                             f"has {self.max_targets} render-target slots (NumSimultaneousRTs)")
+        slots = [None if c is None else np.asarray(c, dtype=F32).reshape(n, 4) for c in out]
+        return [tuple(None if c is None else tuple(c[i]) for c in slots) if m else None
+                for i, m in enumerate(mask)]

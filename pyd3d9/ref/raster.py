@@ -1,10 +1,24 @@
 """Viewport transform, snapping, triangle setup and rasterization of triangles, lines and
-points, one pixel at a time (spec §6; pipeline contract §4–§6).
+points into 2×2 quads (spec §6; pipeline contract §4–§6, §10).
 
 Fixed point is Python ints (16.8, `SUBPIXEL_BITS` = 8): exact, so no edge function can
-overflow. Float attribute math is np.float32 scalars in the contract's order. Every
-covered pixel is handed, in scanline order, to `sink(px, py, z, w, attrs, ccw)` at once;
-`ccw` says the primitive is a counter-clockwise triangle (two-sided stencil).
+overflow. Float math is np.float32 scalars in the contract's order.
+
+Everything the rasterizer produces is a quad, handed at once to
+`sink(qx, qy, mask, values, ddx, ddy, depths, ccw)`:
+- `qx, qy` the quad's top-left pixel (even), `mask` four booleans in the order
+  (qx, qy), (qx+1, qy), (qx, qy+1), (qx+1, qy+1): which pixels are fragments; the others
+  are helper pixels (contract §10), evaluated but never written;
+- `values` the four pixels' value lists in the varying layout, position columns holding
+  (pixel x, pixel y, depth before bias and `sat`, w); `ddx`, `ddy` the quad's coarse
+  derivatives of every column (contract §10);
+- `depths` the four depths the output merger tests (bias added, `sat`-ed);
+- `ccw` the triangle is counter-clockwise (two-sided stencil).
+
+Triangles give their quads in (qy, qx) order, every quad with at least one covered pixel.
+Lines give one quad per line pixel, in the line's pixel order, its other three pixels
+taking the line's attribute rule at their own pixel (so an x-major line has ddy = 0 on
+every varying). Points give the quads of their square, every pixel with the vertex's values.
 
 The bounding box of every primitive is clamped to the allowed rect before any loop, so a
 huge primitive costs at most the rect, and one outside it costs nothing.
@@ -17,7 +31,8 @@ import math
 import numpy as np
 
 from ..backend import SUBPIXEL_SCALE
-from ._ids import D3DCULL_CCW, D3DCULL_CW, D3DFILL_POINT, D3DFILL_WIREFRAME
+from ..constants import D3DCULL_CCW, D3DCULL_CW, D3DFILL_POINT, D3DFILL_WIREFRAME
+from ..varyings import PSIZE, VaryingLayout
 from .vertex import sat
 
 F32 = np.float32
@@ -31,6 +46,8 @@ _MIN_DEPTH_RANGE = F32(0.001)
 MAX_UNCLIPPED_COORD = float(1 << 24)
 S = SUBPIXEL_SCALE                      # 256: one pixel in fixed point
 HALF_PIXEL = SUBPIXEL_SCALE // 2        # 128
+# The four pixels of a quad, as offsets from its top-left pixel, in QuadRecord order.
+QUAD_OFFSETS = ((0, 0), (1, 0), (0, 1), (1, 1))
 
 
 def _finite(x) -> bool:
@@ -46,14 +63,22 @@ def _ceil_div(a: int, b: int) -> int:
     return -((-a) // b)
 
 
+def derivatives(values: list) -> tuple:
+    """Contract §10 coarse derivatives of a quad's four value lists: (ddx, ddy), each
+    `a(qx+1, qy) − a(qx, qy)` and `a(qx, qy+1) − a(qx, qy)` per column (float32)."""
+    v0, v1, v2 = values[0], values[1], values[2]
+    return [b - a for a, b in zip(v0, v1)], [c - a for a, c in zip(v0, v2)]
+
+
 class ScreenVertex:
-    """A vertex after the viewport transform: fixed-point (xf, yf), float32 z and rhw."""
+    """A vertex after the viewport transform: fixed-point (xf, yf), float32 z and rhw, and
+    its value list (the layout's columns; the position columns are not read again)."""
 
-    __slots__ = ("xf", "yf", "z", "rhw", "attrs", "psize")
+    __slots__ = ("xf", "yf", "z", "rhw", "values")
 
-    def __init__(self, xf, yf, z, rhw, attrs, psize):
+    def __init__(self, xf, yf, z, rhw, values):
         self.xf, self.yf, self.z, self.rhw = xf, yf, z, rhw
-        self.attrs, self.psize = attrs, psize
+        self.values = values
 
 
 class ViewportTransform:
@@ -69,23 +94,22 @@ class ViewportTransform:
             max_z = self.min_z + _MIN_DEPTH_RANGE
         self.z_range = max_z - self.min_z
 
-    def transformed(self, v, limit: bool):
+    def transformed(self, v: list, limit: bool):
         """A clip-space vertex to screen, or None (non-finite; or beyond 2^24 if `limit`).
 
         `rhw = 1/w; xs = (x·rhw + 1)·(W·0.5) + X; ys = (1 − y·rhw)·(H·0.5) + Y;
         zs = (z·rhw)·(MaxZ − MinZ) + MinZ`.
         """
-        x, y, z, w = v.pos
+        x, y, z, w = v[0], v[1], v[2], v[3]
         rhw = _ONE / w
         xs = (x * rhw + _ONE) * self.half_w + self.x
         ys = (_ONE - y * rhw) * self.half_h + self.y
         zs = (z * rhw) * self.z_range + self.min_z
         return self._snapped(xs, ys, zs, rhw, v, limit)
 
-    def pretransformed(self, v):
+    def pretransformed(self, v: list):
         """POSITIONT (x, y, z, rhw) are already screen values (contract §2, §4)."""
-        xs, ys, zs, rhw = v.pos
-        return self._snapped(xs, ys, zs, rhw, v, True)
+        return self._snapped(v[0], v[1], v[2], v[3], v, True)
 
     @staticmethod
     def _snapped(xs, ys, zs, rhw, v, limit):
@@ -93,45 +117,63 @@ class ViewportTransform:
             return None
         if limit and (abs(float(xs)) > MAX_UNCLIPPED_COORD or abs(float(ys)) > MAX_UNCLIPPED_COORD):
             return None
-        return ScreenVertex(snap(xs), snap(ys), zs, rhw, v.attrs, v.psize)
+        return ScreenVertex(snap(xs), snap(ys), zs, rhw, v)
 
 
-def perspective(ls, rhws, attr_lists, flat_colours):
-    """Contract §5: `q_i = l_i·rhw_i`, `s = (q0 + q1) + q2`,
-    `attr = ((q0·a0 + q1·a1) + q2·a2) / s`; linear weights when s is 0 or not finite.
-    Works for 2 (lines) or 3 (triangles) vertices. Returns (attrs, s).
-    With `flat_colours` (8 floats), attributes 0–7 are replaced by them (SHADEMODE FLAT).
+class Interpolator:
+    """Contract §5 attribute interpolation over the layout's non-position columns.
+
+    `values(ls, verts, px, py, z, flat)`: `q_i = l_i·rhw_i`, `s = (q0 + q1) + q2`,
+    `a = ((q0·a0 + q1·a1) + q2·a2) / s` per column (linear weights when s is 0 or not
+    finite), for 2 (lines) or 3 (triangles) vertices. Under SHADEMODE FLAT the layout's
+    flat columns (`VaryingLayout.flat_columns`, the colours) come from `flat`, the
+    provoking vertex's value list. The position columns become (px, py, z, 1/s).
     """
-    qs = [l * r for l, r in zip(ls, rhws)]
-    s = qs[0] + qs[1]
-    if len(qs) == 3:
-        s = s + qs[2]
-    if s == _ZERO or not _finite(s):
-        weights, div = ls, None
-    else:
-        weights, div = qs, s
-    n = len(attr_lists[0])
-    start = 8 if flat_colours is not None else 0
-    out = list(flat_colours) if flat_colours is not None else []
-    if len(weights) == 3:
-        w0, w1, w2 = weights
-        a0, a1, a2 = attr_lists
-        for k in range(start, n):
-            v = (w0 * a0[k] + w1 * a1[k]) + w2 * a2[k]
-            out.append(v / div if div is not None else v)
-    else:
-        w0, w1 = weights
-        a0, a1 = attr_lists
-        for k in range(start, n):
-            v = w0 * a0[k] + w1 * a1[k]
-            out.append(v / div if div is not None else v)
-    return out, s
+
+    def __init__(self, layout: VaryingLayout, flat_shading: bool):
+        flat_cols = set(layout.flat_columns()) if flat_shading else set()
+        self.width = layout.width
+        self.smooth = tuple(k for k in range(4, layout.width) if k not in flat_cols)
+        self.flat = tuple(sorted(flat_cols))
+
+    def values(self, ls, verts, px, py, z, flat) -> list:
+        rhws = [v.rhw for v in verts]
+        qs = [l * r for l, r in zip(ls, rhws)]
+        s = qs[0] + qs[1]
+        if len(qs) == 3:
+            s = s + qs[2]
+        if s == _ZERO or not _finite(s):
+            weights, div = ls, None
+        else:
+            weights, div = qs, s
+        out = [None] * self.width
+        out[0], out[1], out[2], out[3] = F32(px), F32(py), z, _ONE / s
+        for k in self.flat:
+            out[k] = flat[k]
+        if len(weights) == 3:
+            w0, w1, w2 = weights
+            a0, a1, a2 = verts[0].values, verts[1].values, verts[2].values
+            for k in self.smooth:
+                v = (w0 * a0[k] + w1 * a1[k]) + w2 * a2[k]
+                out[k] = v / div if div is not None else v
+        else:
+            w0, w1 = weights
+            a0, a1 = verts[0].values, verts[1].values
+            for k in self.smooth:
+                v = w0 * a0[k] + w1 * a1[k]
+                out[k] = v / div if div is not None else v
+        return out
 
 
 class Rasterizer:
-    """Per-draw raster state: the allowed rect and the states of contract §5–§6."""
+    """Per-draw raster state: the allowed rect and the states of contract §5–§6, §10.
 
-    def __init__(self, rect, cull_mode, fill_mode, flat, last_pixel, depth_bias, slope_bias, sink):
+    `sink` receives every quad; `fill_sink` (default: `sink`) the quads of solid-filled
+    triangles, so that `RefDevice.quads` can collect exactly those.
+    """
+
+    def __init__(self, layout, rect, cull_mode, fill_mode, flat, last_pixel, depth_bias,
+                 slope_bias, sink, fill_sink=None):
         self.rect = rect                      # (x0, y0, x1, y1), half-open pixel rect
         self.cull_mode = cull_mode
         self.fill_mode = fill_mode
@@ -140,11 +182,15 @@ class Rasterizer:
         self.depth_bias = depth_bias
         self.slope_bias = slope_bias
         self.sink = sink
+        self.fill_sink = fill_sink or sink
+        self.interp = Interpolator(layout, flat)
+        self.psize_col = layout.offset(PSIZE) if layout.has(PSIZE) else None
 
     # ---- triangles -------------------------------------------------------------------
 
-    def triangle(self, v0: ScreenVertex, v1: ScreenVertex, v2: ScreenVertex, flat_colours):
-        """Setup (area, culling), then the fill mode (contract §5)."""
+    def triangle(self, v0: ScreenVertex, v1: ScreenVertex, v2: ScreenVertex, flat_values):
+        """Setup (area, culling), then the fill mode (contract §5). `flat_values`: the
+        provoking vertex's value list (SHADEMODE FLAT)."""
         area = (v1.xf - v0.xf) * (v2.yf - v0.yf) - (v2.xf - v0.xf) * (v1.yf - v0.yf)
         if area == 0:
             return
@@ -153,17 +199,16 @@ class Rasterizer:
         if self.cull_mode == D3DCULL_CW and area > 0:
             return
         ccw = area < 0
-        colours = flat_colours if self.flat else None
         if self.fill_mode == D3DFILL_POINT:
             for v in (v0, v1, v2):
-                self._point(v, colours, ccw)
+                self._point(v, flat_values if self.flat else None, ccw)
             return
         bias = self._depth_bias(v0, v1, v2)
         if self.fill_mode == D3DFILL_WIREFRAME:
             for a, b in ((v0, v1), (v1, v2), (v2, v0)):
-                self._line(a, b, colours, bias, ccw)
+                self._line(a, b, flat_values, bias, ccw)
             return
-        self._fill(v0, v1, v2, area, colours, bias, ccw)
+        self._fill(v0, v1, v2, area, flat_values, bias, ccw)
 
     def _depth_bias(self, v0, v1, v2):
         """Contract §5 depth bias: `DEPTHBIAS + SLOPESCALEDEPTHBIAS·max(|dzdx|, |dzdy|)`,
@@ -171,8 +216,8 @@ class Rasterizer:
 
         Returns None when both bias states are 0 (no bias term at all, so a degenerate
         float32 `a` cannot turn an unbiased depth into NaN), and skips the slope term when
-        SLOPESCALEDEPTHBIAS is 0 (so `0·inf` never occurs). A NaN slope propagates
-        (max keeps NaN) and the later `sat` makes z 0.
+        SLOPESCALEDEPTHBIAS is 0 (so `0·inf` never occurs; contract §9). A NaN slope
+        propagates (max keeps NaN) and the later `sat` makes z 0.
         """
         if self.depth_bias == _ZERO and self.slope_bias == _ZERO:
             return None
@@ -188,8 +233,9 @@ class Rasterizer:
         slope = np.maximum(abs(dzdx), abs(dzdy))
         return self.depth_bias + self.slope_bias * slope
 
-    def _fill(self, v0, v1, v2, area, colours, bias, ccw):
-        """Solid fill: integer edge functions with the top-left rule (contract §5)."""
+    def _fill(self, v0, v1, v2, area, flat_values, bias, ccw):
+        """Solid fill in 2×2 quads: integer edge functions with the top-left rule
+        (contract §5), every pixel of a quad with a covered pixel evaluated (§10)."""
         verts = (v0, v1, v2)
         # e_i is E over the edge opposite vertex i, in the original order:
         # e0 = E(v1→v2), e1 = E(v2→v0), e2 = E(v0→v1).  For the coverage test each edge is
@@ -208,53 +254,48 @@ class Rasterizer:
             threshold = 0 if (top or left) else 1    # oriented E > 0, or E == 0 on top/left
             edges.append((cx, cy, c0, threshold))
         x0, y0, x1, y1 = self.rect
-        min_x = min(v.xf for v in verts)
-        max_x = max(v.xf for v in verts)
-        min_y = min(v.yf for v in verts)
-        max_y = max(v.yf for v in verts)
-        px_lo = max(x0, _ceil_div(min_x, S))
-        px_hi = min(x1 - 1, max_x // S)
-        py_lo = max(y0, _ceil_div(min_y, S))
-        py_hi = min(y1 - 1, max_y // S)
+        px_lo = max(x0, _ceil_div(min(v.xf for v in verts), S))
+        px_hi = min(x1 - 1, max(v.xf for v in verts) // S)
+        py_lo = max(y0, _ceil_div(min(v.yf for v in verts), S))
+        py_hi = min(y1 - 1, max(v.yf for v in verts) // S)
         if px_lo > px_hi or py_lo > py_hi:
             return
         fa = float(area)
-        rhws = (v0.rhw, v1.rhw, v2.rhw)
         zs = (v0.z, v1.z, v2.z)
-        attr_lists = (v0.attrs, v1.attrs, v2.attrs)
-        (cx0, cy0, c00, t0), (cx1, cy1, c01, t1), (cx2, cy2, c02, t2) = edges
-        step0, step1, step2 = cx0 * S, cx1 * S, cx2 * S
-        sink = self.sink
-        for py in range(py_lo, py_hi + 1):
-            sy = py * S
-            sx = px_lo * S
-            e0 = cx0 * sx + cy0 * sy + c00
-            e1 = cx1 * sx + cy1 * sy + c01
-            e2 = cx2 * sx + cy2 * sy + c02
-            for px in range(px_lo, px_hi + 1):
-                if sign * e0 >= t0 and sign * e1 >= t1 and sign * e2 >= t2:
+        values_at = self.interp.values
+        sink = self.fill_sink
+        for qy in range(py_lo & ~1, py_hi + 1, 2):
+            for qx in range(px_lo & ~1, px_hi + 1, 2):
+                es, mask = [], []
+                for ox, oy in QUAD_OFFSETS:
+                    px, py = qx + ox, qy + oy
+                    e = [cx * (px * S) + cy * (py * S) + c0 for cx, cy, c0, _t in edges]
+                    es.append(e)
+                    mask.append(x0 <= px < x1 and y0 <= py < y1
+                                and all(sign * ei >= t for ei, (_cx, _cy, _c0, t) in zip(e, edges)))
+                if not any(mask):
+                    continue
+                values, depths = [], []
+                for (ox, oy), (e0, e1, e2) in zip(QUAD_OFFSETS, es):
                     l0 = F32(float(e0) / fa)
                     l1 = F32(float(e1) / fa)
                     l2 = F32(float(e2) / fa)
                     z = (l0 * zs[0] + l1 * zs[1]) + l2 * zs[2]
-                    if bias is not None:
-                        z = z + bias
-                    attrs, s = perspective((l0, l1, l2), rhws, attr_lists, colours)
-                    sink(px, py, sat(z), _ONE / s, attrs, ccw)
-                e0 += step0
-                e1 += step1
-                e2 += step2
+                    values.append(values_at((l0, l1, l2), verts, qx + ox, qy + oy, z, flat_values))
+                    depths.append(sat(z + bias) if bias is not None else sat(z))
+                ddx, ddy = derivatives(values)
+                sink(qx, qy, tuple(mask), values, ddx, ddy, depths, ccw)
 
     # ---- lines -----------------------------------------------------------------------
 
-    def line(self, v0: ScreenVertex, v1: ScreenVertex, flat_colours):
+    def line(self, v0: ScreenVertex, v1: ScreenVertex, flat_values):
         """A LINELIST / LINESTRIP segment: never culled, no depth bias (contract §6)."""
-        self._line(v0, v1, flat_colours if self.flat else None, None, False)
+        self._line(v0, v1, flat_values, None, False)
 
-    def _line(self, v0, v1, colours, bias, ccw):
+    def _line(self, v0, v1, flat_values, bias, ccw):
         """Contract §6 lines. x-major when |dx| ≥ |dy| (dx ≠ 0), else y-major; the minor
-        coordinate of each column (row) is rounded exactly in integers.
-        """
+        coordinate of each column (row) is rounded exactly in integers. Each line pixel is
+        the one fragment of its quad; the quad's pixels take the rule of §10."""
         dx, dy = v1.xf - v0.xf, v1.yf - v0.yf
         if dx == 0 and dy == 0:
             return
@@ -281,24 +322,38 @@ class Rasterizer:
         num_sign = 1 if d_major > 0 else -1
         den = num_sign * S * d_major
         fd = float(d_major)
-        rhws = (v0.rhw, v1.rhw)
-        attr_lists = (v0.attrs, v1.attrs)
+        verts = (v0, v1)
         z0, z1 = v0.z, v1.z
-        sink = self.sink
+        values_at = self.interp.values
+
+        def at(m):
+            """Value list (position x, y still to set) and depth at major coordinate m."""
+            t = F32(float(m * S - a0) / fd)
+            l0, l1 = _ONE - t, t
+            z = l0 * z0 + l1 * z1
+            return values_at((l0, l1), verts, 0, 0, z, flat_values), z
+
         for m in range(m_lo, m_hi + 1):
-            off = m * S - a0
-            num = b0 * d_major + off * d_minor + HALF_PIXEL * d_major
+            num = b0 * d_major + (m * S - a0) * d_minor + HALF_PIXEL * d_major
             n = (num_sign * num) // den
             if n < minor_lo or n >= minor_hi:
                 continue
-            t = F32(float(off) / fd)
-            l0, l1 = _ONE - t, t
-            z = l0 * z0 + l1 * z1
-            if bias is not None:
-                z = z + bias
-            attrs, s = perspective((l0, l1), rhws, attr_lists, colours)
             px, py = (m, n) if x_major else (n, m)
-            sink(px, py, sat(z), _ONE / s, attrs, ccw)
+            qx, qy = px & ~1, py & ~1
+            q_major = qx if x_major else qy
+            rule = {q_major: at(q_major), q_major + 1: at(q_major + 1)}
+            values, mask, depths = [], [], []
+            for ox, oy in QUAD_OFFSETS:
+                x, y = qx + ox, qy + oy
+                vals, z = rule[x if x_major else y]
+                vals = list(vals)
+                vals[0], vals[1] = F32(x), F32(y)
+                values.append(vals)
+                is_pixel = x == px and y == py
+                mask.append(is_pixel)
+                depths.append((sat(z + bias) if bias is not None else sat(z)) if is_pixel else None)
+            ddx, ddy = derivatives(values)
+            self.sink(qx, qy, tuple(mask), values, ddx, ddy, depths, ccw)
 
     # ---- points ----------------------------------------------------------------------
 
@@ -306,12 +361,13 @@ class Rasterizer:
         """A POINTLIST point: never culled (contract §6)."""
         self._point(v, None, False)
 
-    def _point(self, v, colours, ccw):
+    def _point(self, v, flat_values, ccw):
         """Contract §6: half side `h = floor(float64(S)·128 + 0.5)`; pixels with
-        `xf − h ≤ px·256 < xf + h` (same in y); attributes and depth are the vertex's.
-        Point fill of a FLAT-shaded triangle uses the triangle's provoking colours
-        (`colours`), as its solid and wireframe fills do (REF/HAL choice)."""
-        size = v.psize
+        `xf − h ≤ px·256 < xf + h` (same in y); values and depth are the vertex's, so the
+        derivatives of every varying are 0 (§10). Point fill of a FLAT-shaded triangle
+        uses the triangle's provoking colours (`flat_values`), as its solid and wireframe
+        fills do (contract §9)."""
+        size = v.values[self.psize_col]
         if not _finite(size):
             return
         h = math.floor(float(size) * 128.0 + 0.5)
@@ -322,9 +378,23 @@ class Rasterizer:
         py_hi = min(y1 - 1, _ceil_div(v.yf + h, S) - 1)
         if px_lo > px_hi or py_lo > py_hi:
             return
-        z = sat(v.z)
-        w = _ONE / v.rhw
-        attrs = v.attrs if colours is None else list(colours) + v.attrs[8:]
-        for py in range(py_lo, py_hi + 1):
-            for px in range(px_lo, px_hi + 1):
-                self.sink(px, py, z, w, list(attrs), ccw)
+        depth = sat(v.z)
+        base = list(v.values)
+        base[2], base[3] = v.z, _ONE / v.rhw
+        if flat_values is not None:
+            for k in self.interp.flat:
+                base[k] = flat_values[k]
+        for qy in range(py_lo & ~1, py_hi + 1, 2):
+            for qx in range(px_lo & ~1, px_hi + 1, 2):
+                values, mask = [], []
+                for ox, oy in QUAD_OFFSETS:
+                    x, y = qx + ox, qy + oy
+                    vals = list(base)
+                    vals[0], vals[1] = F32(x), F32(y)
+                    values.append(vals)
+                    mask.append(px_lo <= x <= px_hi and py_lo <= y <= py_hi)
+                if not any(mask):
+                    continue
+                ddx, ddy = derivatives(values)
+                depths = [depth if m_ else None for m_ in mask]
+                self.sink(qx, qy, tuple(mask), values, ddx, ddy, depths, ccw)

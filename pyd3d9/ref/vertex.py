@@ -1,16 +1,13 @@
-"""The fixed-function vertex stage without lighting, one vertex at a time (spec §5,
-pipeline contract §2).
+"""The fixed-function vertex stage, one vertex at a time (spec §5; pipeline contract §2).
 
-Output is a `Vertex`: a position (clip space, or screen space when pretransformed) and a
-flat list of float32 attributes laid out as
+A processed vertex is one flat list of float32 values laid out by the draw's
+`VaryingLayout` (`pyd3d9.varyings`, contract §2.1): the position first (clip space, or
+screen space for pretransformed vertices), then every other varying at its offset. This
+stage is where the layout is filled; clipping and interpolation carry every column alike,
+and the pixel stage reads what it needs by (semantic, index).
 
-    [0:4] diffuse RGBA   [4:8] specular RGBA   [8:] 4 floats per declared TEXCOORD set
-
-so that clipping and interpolation treat every attribute alike.
-
-Not done yet in this stage (later issues): lighting (the LIGHTING state is not read;
-colours are the vertex colours, as with LIGHTING FALSE), vertex blending (world matrix 0
-only), texture-coordinate generation and texture transforms, vertex fog.
+The stage implements contract §2 as it stands: lighting is not read (colours are the vertex
+colours, as with LIGHTING FALSE), World matrix 0 only, texture coordinates pass through.
 """
 
 from __future__ import annotations
@@ -18,51 +15,38 @@ from __future__ import annotations
 import numpy as np
 
 from ..caps import device_caps
-from ..constants import D3DDEVTYPE_REF
+from ..constants import (D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT,
+                         D3DDECLUSAGE_PSIZE, D3DDECLUSAGE_TEXCOORD, D3DDEVTYPE_REF,
+                         D3DRS_POINTSCALE_A, D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C,
+                         D3DRS_POINTSCALEENABLE, D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX,
+                         D3DRS_POINTSIZE_MIN)
 from ..state import StateSnapshot
-from ._ids import (D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT,
-                   D3DDECLUSAGE_PSIZE, D3DDECLUSAGE_TEXCOORD, D3DRS_POINTSCALE_A,
-                   D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C, D3DRS_POINTSCALEENABLE,
-                   D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN)
+from ..varyings import COLOR, POSITION, PSIZE, TEXCOORD, VaryingLayout
 
 F32 = np.float32
 _ZERO = F32(0.0)
 _ONE = F32(1.0)
 # REF's D3DCAPS9.MaxPointSize, read from the caps profile so the two cannot drift apart.
 MAX_POINT_SIZE = F32(device_caps(D3DDEVTYPE_REF).MaxPointSize)
-# Missing FFP colour inputs (contract §1, spec §11.4): white diffuse, black specular with alpha 1.
+# Missing FFP inputs (contract §1, spec §11.4): white diffuse, black specular with alpha 1,
+# texture coordinates 0.
 DEFAULT_DIFFUSE = (_ONE, _ONE, _ONE, _ONE)
 DEFAULT_SPECULAR = (_ZERO, _ZERO, _ZERO, _ONE)
 DEFAULT_POSITION = (_ZERO, _ZERO, _ZERO, _ONE)
+DEFAULT_TEXCOORD = (_ZERO, _ZERO, _ZERO, _ZERO)
 
 
 def sat(x):
     """Contract `sat`: 0 for NaN, else clamp to [0, 1] (float32 in, float32 out).
 
     −0 becomes +0, as `pyd3d9.formats.saturate` defines it, so that a float render target
-    never stores a negative zero from a saturated colour (REF/HAL choice, reported).
+    never stores a negative zero from a saturated colour.
     """
     if x != x or x <= _ZERO:
         return _ZERO
     if x > _ONE:
         return _ONE
     return x
-
-
-class Vertex:
-    """One processed vertex.
-
-    `pos`: clip (x, y, z, w) for transformed vertices, screen (x, y, z, rhw) for
-    pretransformed ones. `attrs`: the attribute list described in the module docstring.
-    `psize`: the clamped point side in pixels (contract §6), used only for points.
-    """
-
-    __slots__ = ("pos", "attrs", "psize")
-
-    def __init__(self, pos, attrs, psize):
-        self.pos = pos
-        self.attrs = attrs
-        self.psize = psize
 
 
 def _as_rows(m) -> list:
@@ -77,11 +61,15 @@ def row_times_matrix(p, m) -> tuple:
 
 
 class VertexStage:
-    """Per-draw constants of the vertex stage, and `process(elements) -> Vertex`."""
+    """Per-draw constants of the vertex stage, and `process(elements) -> list`."""
 
-    def __init__(self, state: StateSnapshot, pretransformed: bool, texcoord_sets: tuple):
+    def __init__(self, state: StateSnapshot, pretransformed: bool, layout: VaryingLayout):
         self.pretransformed = pretransformed
-        self.texcoord_sets = texcoord_sets
+        self.layout = layout
+        for v in layout:
+            if v.semantic not in (POSITION, COLOR, PSIZE, TEXCOORD) or (
+                    v.semantic == COLOR and v.index > 1):
+                raise ValueError(f"the fixed-function vertex stage produces no {v.semantic}{v.index}")
         self.world = _as_rows(state.world[0])
         self.view = _as_rows(state.view)
         self.proj = _as_rows(state.projection)
@@ -90,15 +78,16 @@ class VertexStage:
         self.point_min = F32(state.rsf(D3DRS_POINTSIZE_MIN))
         self.point_max = min(F32(state.rsf(D3DRS_POINTSIZE_MAX)), MAX_POINT_SIZE)
         # Point scaling needs eye space, which pretransformed vertices do not have: it is
-        # applied to transformed vertices only (documented REF/HAL choice).
+        # applied to transformed vertices only (contract §9).
         self.point_scale = bool(rs[D3DRS_POINTSCALEENABLE]) and not pretransformed
         self.scale_a = F32(state.rsf(D3DRS_POINTSCALE_A))
         self.scale_b = F32(state.rsf(D3DRS_POINTSCALE_B))
         self.scale_c = F32(state.rsf(D3DRS_POINTSCALE_C))
         self.viewport_height = F32(state.viewport[3])
 
-    def process(self, el: dict) -> Vertex:
-        """Spec §5 / contract §2 for one decoded vertex (`el` from the input assembler)."""
+    def process(self, el: dict) -> list:
+        """Spec §5 / contract §2 for one decoded vertex (`el` from the input assembler):
+        the vertex's values in layout order."""
         if self.pretransformed:
             pos = el.get((D3DDECLUSAGE_POSITIONT, 0), DEFAULT_POSITION)
             eye = None
@@ -108,15 +97,20 @@ class VertexStage:
             world = row_times_matrix(p, self.world)
             eye = row_times_matrix(world, self.view)
             pos = row_times_matrix(eye, self.proj)
-        # Colour outputs are saturated (spec §12.13); the same holds for pretransformed
-        # colours, since the FFP colour interpolators carry [0, 1] values (REF/HAL choice).
-        diffuse = el.get((D3DDECLUSAGE_COLOR, 0), DEFAULT_DIFFUSE)
-        specular = el.get((D3DDECLUSAGE_COLOR, 1), DEFAULT_SPECULAR)
-        attrs = [sat(c) for c in diffuse] + [sat(c) for c in specular]
-        for s in self.texcoord_sets:
-            attrs.extend(el[(D3DDECLUSAGE_TEXCOORD, s)])
-        psize_el = el.get((D3DDECLUSAGE_PSIZE, 0))
-        return Vertex(pos, attrs, self._point_size(psize_el, eye))
+        out = []
+        for v in self.layout:
+            if v.semantic == POSITION:
+                out.extend(pos)
+            elif v.semantic == COLOR:
+                # Colour outputs are saturated (spec §12.13), pretransformed ones too
+                # (contract §9: the FFP colour interpolators carry [0, 1] values).
+                default = DEFAULT_DIFFUSE if v.index == 0 else DEFAULT_SPECULAR
+                out.extend(sat(c) for c in el.get((D3DDECLUSAGE_COLOR, v.index), default))
+            elif v.semantic == PSIZE:
+                out.append(self._point_size(el.get((D3DDECLUSAGE_PSIZE, 0)), eye))
+            else:                                            # TEXCOORD: passes through
+                out.extend(el.get((D3DDECLUSAGE_TEXCOORD, v.index), DEFAULT_TEXCOORD)[:v.components])
+        return out
 
     def _point_size(self, psize_el, eye):
         """Spec §5 "Point size": Si, optional distance scaling, then the clamp.

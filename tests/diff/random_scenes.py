@@ -252,6 +252,9 @@ def _clip_planes(params, rng, view):
     return planes
 
 
+TL_Z_CLIPPING = False
+
+
 def _set_states(dev, params):
     ds, sn, out, ra = params["depth_states"], params["stencil"], params["output"], params["raster"]
     rs = dev.SetRenderState
@@ -306,7 +309,10 @@ def _set_states(dev, params):
     for state, value in zip((D3DRS_POINTSCALE_A, D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C), ra["point_abc"]):
         rs(state, value)
     t = params["transform"]
-    rs(D3DRS_CLIPPING, int(t["clipping"]))
+    # Pretransformed scenes draw with CLIPPING FALSE unless TL_Z_CLIPPING: REF z-clips
+    # pretransformed vertices (contract §3) before HAL does (test_diff_random_states'
+    # test_random_states_pretransformed_z_clipping holds the two against each other).
+    rs(D3DRS_CLIPPING, int(t["clipping"] and (params["transformed"] or TL_Z_CLIPPING)))
     if t["viewport"] is not None:
         x, y, w, h, min_z, max_z = t["viewport"]
         dev.SetViewport(D3DVIEWPORT9(x, y, w, h, min_z, max_z))

@@ -13,7 +13,7 @@ import os
 import sys
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 sys.path.insert(0, os.path.dirname(__file__))
@@ -46,6 +46,17 @@ def test_random_states_screen_grid(params, tmp_path):
     """Pretransformed vertices on a 1, 1/2 or 1/4 pixel grid: ties of the top-left, line and
     point rules, zero-area triangles, and (sometimes) huge, infinite and NaN coordinates."""
     _check(params, tmp_path, "screen-grid")
+
+
+@pytest.mark.xfail(reason="HAL z-clipping of pretransformed vertices lands with the HAL branch",
+                   strict=True)
+@settings(EXAMPLES, derandomize=True, database=None, phases=[Phase.generate])   # no shrinking
+@given(params=rs.scene_params(transformed=st.just(False)))
+def test_random_states_pretransformed_z_clipping(params, tmp_path, monkeypatch):
+    """Pretransformed scenes with CLIPPING as drawn (mostly TRUE): z in [-0.2, 1.2] and the
+    extreme values are z-clipped (contract §3, "Pretransformed vertices")."""
+    monkeypatch.setattr(rs, "TL_Z_CLIPPING", True)
+    _check(params, tmp_path, "pretransformed-z-clipping")
 
 
 @EXAMPLES

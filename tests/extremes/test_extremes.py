@@ -324,15 +324,26 @@ def _depth_tri(z, colour=0xFFFFFFFF):
     return _rhw([(-0.5, -0.5, z, 1, colour), (16.5, -0.5, z, 1, colour), (-0.5, 16.5, z, 1, colour)])
 
 
-@pytest.mark.parametrize("z,clear_z,zfunc,drawn", [
-    (1.0, 1.0, D3DCMP_LESS, False), (1.0, 1.0, D3DCMP_LESSEQUAL, True), (0.0, 0.0, D3DCMP_LESS, False),
-    (0.0, 0.0, D3DCMP_LESSEQUAL, True), (0.0, 1.0, D3DCMP_LESS, True), (1.5, 1.0, D3DCMP_EQUAL, True),
-    (-0.5, 0.0, D3DCMP_EQUAL, True), (1.0, 0.0, D3DCMP_GREATER, True),
-], ids=["1-less", "1-lessequal", "0-less", "0-lessequal", "0-vs-1", "1.5-sat", "-0.5-sat", "1-greater-0"])
+# Pretransformed z outside [0, 1] saturates with CLIPPING FALSE; with CLIPPING TRUE it is
+# z-clipped (contract §3, "Pretransformed vertices"), which HAL_TL_CLIP marks below.
+HAL_TL_CLIP = pytest.mark.xfail(reason="HAL z-clipping of pretransformed vertices lands with "
+                                       "the HAL branch", strict=True)
+
+
+@pytest.mark.parametrize("z,clear_z,zfunc,clipping,drawn", [
+    (1.0, 1.0, D3DCMP_LESS, 1, False), (1.0, 1.0, D3DCMP_LESSEQUAL, 1, True),
+    (0.0, 0.0, D3DCMP_LESS, 1, False), (0.0, 0.0, D3DCMP_LESSEQUAL, 1, True),
+    (0.0, 1.0, D3DCMP_LESS, 1, True), (1.5, 1.0, D3DCMP_EQUAL, 0, True),
+    (-0.5, 0.0, D3DCMP_EQUAL, 0, True), (1.0, 0.0, D3DCMP_GREATER, 1, True),
+    pytest.param(1.5, 1.0, D3DCMP_ALWAYS, 1, False, marks=HAL_TL_CLIP),
+    pytest.param(-0.5, 0.0, D3DCMP_ALWAYS, 1, False, marks=HAL_TL_CLIP),
+], ids=["1-less", "1-lessequal", "0-less", "0-lessequal", "0-vs-1", "1.5-sat", "-0.5-sat",
+        "1-greater-0", "1.5-clipped", "-0.5-clipped"])
 @pytest.mark.parametrize("depth", [D3DFMT_D24S8, D3DFMT_D16, D3DFMT_D32F_LOCKABLE], ids=["D24S8", "D16", "D32F"])
-def test_depth_exactly_0_and_1(tmp_path, z, clear_z, zfunc, drawn, depth):
+def test_depth_exactly_0_and_1(tmp_path, z, clear_z, zfunc, clipping, drawn, depth):
     def scene(dev):
         dev.SetRenderState(D3DRS_ZFUNC, zfunc)
+        dev.SetRenderState(D3DRS_CLIPPING, clipping)
         draw_up(dev, D3DPT_TRIANGLELIST, _depth_tri(z), RHW_DIFFUSE)
     cmp = both(scene, tmp_path, clear_z=clear_z, depth=depth)
     assert cmp.ref.pixel(2, 2) == (0xFFFFFFFF if drawn else CLEAR)

@@ -12,6 +12,7 @@ import pytest
 
 from packets_ref import (A8R8G8B8, POINTLIST, TL_DECL, TL_STRIDE, TRIANGLELIST, X8R8G8B8,
                          packet, pixels32, snapshot, surface, tl_vertices)
+from pyd3d9.constants import D3DRS_CLIPPING
 from pyd3d9.formats import float_to_half_bits
 from pyd3d9.ref.device import RefDevice
 
@@ -291,7 +292,7 @@ def test_depth_codes(fmt, bpp, z, expected):
     ds = surface(fmt, 4, 4)
     ds.bits[...] = 0xFF if fmt != D32F_LOCKABLE else 0     # start far (or 0.0 for D32F)
     rt = argb_target(0)
-    point(rt, z=z, ds=ds, states=rs(ZENABLE=1, ZFUNC=ALWAYS))
+    point(rt, z=z, ds=ds, states={**rs(ZENABLE=1, ZFUNC=ALWAYS), D3DRS_CLIPPING: 0})
     stencil_bits = {D15S1: 0x1, D24S8: 0xFF, D24FS8: 0xFF}.get(fmt, 0)
     assert int.from_bytes(ds.bits[1, bpp:2 * bpp].tobytes(), "little") & ~stencil_bits == expected
 

@@ -46,14 +46,19 @@ def draw_xyz(verts, rs=None, projection=None, ds=None):
 GOOD_TL = [(0, 0, 0.5, 1, WHITE), (4, 0, 0.5, 1, WHITE), (0, 4, 0.5, 1, WHITE)]
 
 
+@pytest.mark.parametrize("clipping", [0, 1])
 @pytest.mark.parametrize("bad", [NAN, INF, -INF, 1e30, -1e30])
-def test_pretransformed_bad_positions_drop_only_their_triangle(bad):
+def test_pretransformed_bad_positions_drop_only_their_triangle(bad, clipping):
     for i in range(3):
         for axis in range(4):
+            if clipping and axis == 2 and abs(bad) == 1e30:
+                continue        # a finite z far outside [0, 1] is z-clipped: test_ref_tlclip
             tri = [list(v) for v in GOOD_TL]
             tri[i][axis] = bad
-            rt, n = draw_tl([tuple(v) for v in tri] + GOOD_TL, count=2)
-            # A huge z or rhw is still finite: the triangle is drawn (z saturates).
+            rt, n = draw_tl([tuple(v) for v in tri] + GOOD_TL, count=2, rs={RS_CLIPPING: clipping})
+            # A huge z or rhw is still finite: the triangle is drawn (z saturates without
+            # clipping; with clipping rhw = 1e30 is inside both z planes and rhw = -1e30 has
+            # no homogeneous form, so neither is z-clipped, contract §3).
             drawn_anyway = axis in (2, 3) and abs(bad) == 1e30
             assert n == (20 if drawn_anyway else 10)
 
@@ -126,7 +131,8 @@ def test_depth_exactly_zero_and_one():
     RefDevice().clear([(0, 0, SIZE, SIZE)], 2, 0, 1.0, 0, (), ds)
     _, n = draw_tl([(0, 0, 1.0, 1, WHITE), (4, 0, 1.0, 1, WHITE), (0, 4, 1.0, 1, WHITE)], ds=ds)
     assert n == 10 and int(ds.bits[0, :2].view("<u2")[0]) == 65535
-    _, n = draw_tl([(0, 0, 7.0, 1, WHITE), (4, 0, 7.0, 1, WHITE), (0, 4, -3.0, 1, WHITE)], ds=ds)
+    _, n = draw_tl([(0, 0, 7.0, 1, WHITE), (4, 0, 7.0, 1, WHITE), (0, 4, -3.0, 1, WHITE)], ds=ds,
+                   rs={RS_CLIPPING: 0})
     assert n == 10                                        # out-of-range z saturates
 
 
