@@ -117,16 +117,16 @@ class _Draw:
 
     # ---- quad sinks ------------------------------------------------------------------
 
-    def _shade(self, qx, qy, mask, values, ddx, ddy, depths, ccw):
+    def _shade(self, qx, qy, mask, values, depths, ccw):
         """Pixel stage on the quad, then the output merger for its covered pixels only
         (helper pixels are never written, contract §10)."""
-        outputs = self.pixel.shade(values, ddx, ddy, mask)
+        outputs = self.pixel.shade(values, mask)
         fragment = self.om.fragment
         for i in range(4):
             if mask[i]:
                 fragment(qx + (i & 1), qy + (i >> 1), depths[i], values[i][3], outputs[i], ccw)
 
-    def _record(self, qx, qy, mask, values, ddx, ddy, depths, ccw):
+    def _record(self, qx, qy, mask, values, depths, ccw):
         primitive, piece = self.tag
         self.records.append(QuadRecord(primitive, piece, qx, qy, mask,
                                        np.array(values, dtype=F32)))

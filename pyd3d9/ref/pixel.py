@@ -1,7 +1,7 @@
 """The pixel stage, one 2×2 quad at a time (spec §7 steps 2–3; pipeline contract §7, §10).
 
-`shade(values, ddx, ddy, mask)` takes a quad from the rasterizer (four value lists in the
-draw's varying layout, its coarse derivatives, which pixels are fragments) and returns, for
+`shade(values, mask)` takes a quad from the rasterizer (four value lists in the draw's
+varying layout, in QuadRecord order, and which pixels are fragments) and returns, for
 each of the four pixels, a tuple of colours by render-target slot (colour 0 for RT0, …; a
 slot the stage gives no colour to is None or absent), or None for a pixel it does not
 shade. The output merger writes each colour to its own target (contract §8).
@@ -10,8 +10,8 @@ The fixed-function stage reads its varyings by (semantic, index) from the layout
 colour is the interpolated diffuse (`COLOR` 0), and SPECULARENABLE adds the interpolated
 specular (`COLOR` 1), `rgb = sat(rgb + specular.rgb)` with alpha from the diffuse. It
 produces colour 0 only (contract §8: the FFP writes render target 0 only). A fixed-function
-colour depends on its own pixel's values alone, so helper pixels, which only supply
-derivatives (§10), are not shaded.
+colour depends on its own pixel's values alone and reads no derivative, so helper pixels,
+which only supply derivatives (§10), are not shaded by it.
 
 `OverrideStage` puts a caller's callable in the stage's place (`RefDevice.pixel_stage_override`).
 """
@@ -26,6 +26,13 @@ from .vertex import sat
 F32 = np.float32
 
 
+def derivatives(values: list) -> tuple:
+    """Contract §10 coarse derivatives of a quad's four value lists: (ddx, ddy), each
+    `a(qx+1, qy) − a(qx, qy)` and `a(qx, qy+1) − a(qx, qy)` per column (float32)."""
+    v0, v1, v2 = values[0], values[1], values[2]
+    return [b - a for a, b in zip(v0, v1)], [c - a for a, c in zip(v0, v2)]
+
+
 class PixelStage:
     """The fixed-function pixel stage of contract §7 for one draw."""
 
@@ -33,7 +40,7 @@ class PixelStage:
         self.diffuse = layout.offset(COLOR, 0)
         self.specular = layout.offset(COLOR, 1) if specular_enable else None
 
-    def shade(self, values, ddx, ddy, mask) -> list:
+    def shade(self, values, mask) -> list:
         return [self._colour(v) if m else None for v, m in zip(values, mask)]
 
     def _colour(self, v) -> tuple:
@@ -63,8 +70,9 @@ class OverrideStage:
         self.stage = stage
         self.max_targets = max_targets
 
-    def shade(self, values, ddx, ddy, mask) -> list:
+    def shade(self, values, mask) -> list:
         n = len(values)
+        ddx, ddy = derivatives(values)
         out = self.stage(self.layout, np.array(values, dtype=F32),
                          np.array([ddx] * n, dtype=F32), np.array([ddy] * n, dtype=F32))
         if len(out) > self.max_targets:

@@ -5,13 +5,13 @@ Fixed point is Python ints (16.8, `SUBPIXEL_BITS` = 8): exact, so no edge functi
 overflow. Float math is np.float32 scalars in the contract's order.
 
 Everything the rasterizer produces is a quad, handed at once to
-`sink(qx, qy, mask, values, ddx, ddy, depths, ccw)`:
+`sink(qx, qy, mask, values, depths, ccw)`:
 - `qx, qy` the quad's top-left pixel (even), `mask` four booleans in the order
   (qx, qy), (qx+1, qy), (qx, qy+1), (qx+1, qy+1): which pixels are fragments; the others
   are helper pixels (contract §10), evaluated but never written;
 - `values` the four pixels' value lists in the varying layout, position columns holding
-  (pixel x, pixel y, depth before bias and `sat`, w); `ddx`, `ddy` the quad's coarse
-  derivatives of every column (contract §10);
+  (pixel x, pixel y, depth before bias and `sat`, w), from which the pixel stage takes the
+  quad's derivatives (`pixel.derivatives`, contract §10);
 - `depths` the four depths the output merger tests (bias added, `sat`-ed);
 - `ccw` the triangle is counter-clockwise (two-sided stencil).
 
@@ -61,13 +61,6 @@ def snap(coord) -> int:
 
 def _ceil_div(a: int, b: int) -> int:
     return -((-a) // b)
-
-
-def derivatives(values: list) -> tuple:
-    """Contract §10 coarse derivatives of a quad's four value lists: (ddx, ddy), each
-    `a(qx+1, qy) − a(qx, qy)` and `a(qx, qy+1) − a(qx, qy)` per column (float32)."""
-    v0, v1, v2 = values[0], values[1], values[2]
-    return [b - a for a, b in zip(v0, v1)], [c - a for a, c in zip(v0, v2)]
 
 
 class ScreenVertex:
@@ -123,11 +116,12 @@ class ViewportTransform:
 class Interpolator:
     """Contract §5 attribute interpolation over the layout's non-position columns.
 
-    `values(ls, verts, px, py, z, flat)`: `q_i = l_i·rhw_i`, `s = (q0 + q1) + q2`,
+    `triangle(verts, flat)` / `line(verts, flat)` give, for one primitive, the function
+    `(weights…, px, py, z) -> value list`: `q_i = l_i·rhw_i`, `s = (q0 + q1) + q2`,
     `a = ((q0·a0 + q1·a1) + q2·a2) / s` per column (linear weights when s is 0 or not
-    finite), for 2 (lines) or 3 (triangles) vertices. Under SHADEMODE FLAT the layout's
-    flat columns (`VaryingLayout.flat_columns`, the colours) come from `flat`, the
-    provoking vertex's value list. The position columns become (px, py, z, 1/s).
+    finite). Under SHADEMODE FLAT the layout's flat columns (`VaryingLayout.flat_columns`,
+    the colours) come from `flat`, the provoking vertex's value list. The position columns
+    become (px, py, z, 1/s).
     """
 
     def __init__(self, layout: VaryingLayout, flat_shading: bool):
@@ -136,33 +130,49 @@ class Interpolator:
         self.smooth = tuple(k for k in range(4, layout.width) if k not in flat_cols)
         self.flat = tuple(sorted(flat_cols))
 
-    def values(self, ls, verts, px, py, z, flat) -> list:
-        rhws = [v.rhw for v in verts]
-        qs = [l * r for l, r in zip(ls, rhws)]
-        s = qs[0] + qs[1]
-        if len(qs) == 3:
-            s = s + qs[2]
-        if s == _ZERO or not _finite(s):
-            weights, div = ls, None
-        else:
-            weights, div = qs, s
+    def _template(self, flat) -> list:
         out = [None] * self.width
-        out[0], out[1], out[2], out[3] = F32(px), F32(py), z, _ONE / s
         for k in self.flat:
             out[k] = flat[k]
-        if len(weights) == 3:
-            w0, w1, w2 = weights
-            a0, a1, a2 = verts[0].values, verts[1].values, verts[2].values
-            for k in self.smooth:
-                v = (w0 * a0[k] + w1 * a1[k]) + w2 * a2[k]
-                out[k] = v / div if div is not None else v
-        else:
-            w0, w1 = weights
-            a0, a1 = verts[0].values, verts[1].values
-            for k in self.smooth:
-                v = w0 * a0[k] + w1 * a1[k]
-                out[k] = v / div if div is not None else v
         return out
+
+    def triangle(self, verts, flat):
+        r0, r1, r2 = verts[0].rhw, verts[1].rhw, verts[2].rhw
+        a0, a1, a2 = verts[0].values, verts[1].values, verts[2].values
+        smooth, template = self.smooth, self._template(flat)
+
+        def values(l0, l1, l2, px, py, z) -> list:
+            q0, q1, q2 = l0 * r0, l1 * r1, l2 * r2
+            s = (q0 + q1) + q2
+            out = list(template)
+            out[0], out[1], out[2], out[3] = F32(px), F32(py), z, _ONE / s
+            if s == _ZERO or not _finite(s):
+                for k in smooth:
+                    out[k] = (l0 * a0[k] + l1 * a1[k]) + l2 * a2[k]
+            else:
+                for k in smooth:
+                    out[k] = ((q0 * a0[k] + q1 * a1[k]) + q2 * a2[k]) / s
+            return out
+        return values
+
+    def line(self, verts, flat):
+        r0, r1 = verts[0].rhw, verts[1].rhw
+        a0, a1 = verts[0].values, verts[1].values
+        smooth, template = self.smooth, self._template(flat)
+
+        def values(l0, l1, px, py, z) -> list:
+            q0, q1 = l0 * r0, l1 * r1
+            s = q0 + q1
+            out = list(template)
+            out[0], out[1], out[2], out[3] = F32(px), F32(py), z, _ONE / s
+            if s == _ZERO or not _finite(s):
+                for k in smooth:
+                    out[k] = l0 * a0[k] + l1 * a1[k]
+            else:
+                for k in smooth:
+                    out[k] = (q0 * a0[k] + q1 * a1[k]) / s
+            return out
+        return values
 
 
 class Rasterizer:
@@ -261,30 +271,36 @@ class Rasterizer:
         if px_lo > px_hi or py_lo > py_hi:
             return
         fa = float(area)
-        zs = (v0.z, v1.z, v2.z)
-        values_at = self.interp.values
+        z0, z1, z2 = v0.z, v1.z, v2.z
+        values_at = self.interp.triangle(verts, flat_values)
         sink = self.fill_sink
+        (cx0, cy0, c00, t0), (cx1, cy1, c01, t1), (cx2, cy2, c02, t2) = edges
+        # Edge values step by (cx·256, cy·256) from one pixel to the next.
+        dx0, dx1, dx2, dy0, dy1, dy2 = cx0 * S, cx1 * S, cx2 * S, cy0 * S, cy1 * S, cy2 * S
         for qy in range(py_lo & ~1, py_hi + 1, 2):
+            rows_in = (y0 <= qy < y1, y0 <= qy + 1 < y1)
             for qx in range(px_lo & ~1, px_hi + 1, 2):
-                es, mask = [], []
-                for ox, oy in QUAD_OFFSETS:
-                    px, py = qx + ox, qy + oy
-                    e = [cx * (px * S) + cy * (py * S) + c0 for cx, cy, c0, _t in edges]
-                    es.append(e)
-                    mask.append(x0 <= px < x1 and y0 <= py < y1
-                                and all(sign * ei >= t for ei, (_cx, _cy, _c0, t) in zip(e, edges)))
-                if not any(mask):
+                cols_in = (x0 <= qx < x1, x0 <= qx + 1 < x1)
+                e0 = cx0 * (qx * S) + cy0 * (qy * S) + c00
+                e1 = cx1 * (qx * S) + cy1 * (qy * S) + c01
+                e2 = cx2 * (qx * S) + cy2 * (qy * S) + c02
+                pixels = ((e0, e1, e2), (e0 + dx0, e1 + dx1, e2 + dx2),
+                          (e0 + dy0, e1 + dy1, e2 + dy2),
+                          (e0 + dx0 + dy0, e1 + dx1 + dy1, e2 + dx2 + dy2))
+                mask = tuple(cols_in[i & 1] and rows_in[i >> 1] and sign * p0 >= t0
+                             and sign * p1 >= t1 and sign * p2 >= t2
+                             for i, (p0, p1, p2) in enumerate(pixels))
+                if not (mask[0] or mask[1] or mask[2] or mask[3]):
                     continue
                 values, depths = [], []
-                for (ox, oy), (e0, e1, e2) in zip(QUAD_OFFSETS, es):
-                    l0 = F32(float(e0) / fa)
-                    l1 = F32(float(e1) / fa)
-                    l2 = F32(float(e2) / fa)
-                    z = (l0 * zs[0] + l1 * zs[1]) + l2 * zs[2]
-                    values.append(values_at((l0, l1, l2), verts, qx + ox, qy + oy, z, flat_values))
-                    depths.append(sat(z + bias) if bias is not None else sat(z))
-                ddx, ddy = derivatives(values)
-                sink(qx, qy, tuple(mask), values, ddx, ddy, depths, ccw)
+                for i, (p0, p1, p2) in enumerate(pixels):
+                    l0 = F32(float(p0) / fa)
+                    l1 = F32(float(p1) / fa)
+                    l2 = F32(float(p2) / fa)
+                    z = (l0 * z0 + l1 * z1) + l2 * z2
+                    values.append(values_at(l0, l1, l2, qx + (i & 1), qy + (i >> 1), z))
+                    depths.append((sat(z + bias) if bias is not None else sat(z)) if mask[i] else None)
+                sink(qx, qy, mask, values, depths, ccw)
 
     # ---- lines -----------------------------------------------------------------------
 
@@ -322,16 +338,15 @@ class Rasterizer:
         num_sign = 1 if d_major > 0 else -1
         den = num_sign * S * d_major
         fd = float(d_major)
-        verts = (v0, v1)
         z0, z1 = v0.z, v1.z
-        values_at = self.interp.values
+        values_at = self.interp.line((v0, v1), flat_values)
 
         def at(m):
             """Value list (position x, y still to set) and depth at major coordinate m."""
             t = F32(float(m * S - a0) / fd)
             l0, l1 = _ONE - t, t
             z = l0 * z0 + l1 * z1
-            return values_at((l0, l1), verts, 0, 0, z, flat_values), z
+            return values_at(l0, l1, 0, 0, z), z
 
         for m in range(m_lo, m_hi + 1):
             num = b0 * d_major + (m * S - a0) * d_minor + HALF_PIXEL * d_major
@@ -352,8 +367,7 @@ class Rasterizer:
                 is_pixel = x == px and y == py
                 mask.append(is_pixel)
                 depths.append((sat(z + bias) if bias is not None else sat(z)) if is_pixel else None)
-            ddx, ddy = derivatives(values)
-            self.sink(qx, qy, tuple(mask), values, ddx, ddy, depths, ccw)
+            self.sink(qx, qy, tuple(mask), values, depths, ccw)
 
     # ---- points ----------------------------------------------------------------------
 
@@ -395,6 +409,5 @@ class Rasterizer:
                     mask.append(px_lo <= x <= px_hi and py_lo <= y <= py_hi)
                 if not any(mask):
                     continue
-                ddx, ddy = derivatives(values)
                 depths = [depth if m_ else None for m_ in mask]
-                self.sink(qx, qy, tuple(mask), values, ddx, ddy, depths, ccw)
+                self.sink(qx, qy, tuple(mask), values, depths, ccw)
