@@ -6,7 +6,6 @@ interpolated value below is exact."""
 import struct
 
 import numpy as np
-import pytest
 
 from packets_ref import (A8R8G8B8, COLOR, D16, FLOAT2, FLOAT4, LINELIST, POINTLIST, POSITIONT,
                          TEXCOORD, TRIANGLELIST, packet, pixels32, snapshot, surface)
