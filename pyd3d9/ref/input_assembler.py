@@ -13,7 +13,12 @@ from typing import Iterator
 import numpy as np
 
 from ..backend import DECLTYPE_SIZE, DrawPacket
-from ..constants import (D3DDECLTYPE_UNUSED, D3DPT_LINELIST, D3DPT_LINESTRIP, D3DPT_POINTLIST,
+from ..constants import (D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_DEC3N, D3DDECLTYPE_FLOAT1,
+                         D3DDECLTYPE_FLOAT4, D3DDECLTYPE_FLOAT16_2, D3DDECLTYPE_FLOAT16_4,
+                         D3DDECLTYPE_SHORT2, D3DDECLTYPE_SHORT2N, D3DDECLTYPE_SHORT4,
+                         D3DDECLTYPE_SHORT4N, D3DDECLTYPE_UBYTE4, D3DDECLTYPE_UBYTE4N,
+                         D3DDECLTYPE_UDEC3, D3DDECLTYPE_UNUSED, D3DDECLTYPE_USHORT2N,
+                         D3DDECLTYPE_USHORT4N, D3DPT_LINELIST, D3DPT_LINESTRIP, D3DPT_POINTLIST,
                          D3DPT_TRIANGLEFAN, D3DPT_TRIANGLELIST, D3DPT_TRIANGLESTRIP,
                          D3DSTREAMSOURCE_INDEXEDDATA, D3DSTREAMSOURCE_INSTANCEDATA)
 
@@ -43,37 +48,37 @@ def decode_element(decl_type: int, raw) -> tuple:
     and w = 1 (the top two bits are ignored).
     """
     t = decl_type
-    if 0 <= t <= 3:                                   # FLOAT1..FLOAT4
-        return _fill(struct.unpack_from("<%df" % (t + 1), raw))
-    if t == 4:                                        # D3DCOLOR
+    if D3DDECLTYPE_FLOAT1 <= t <= D3DDECLTYPE_FLOAT4:
+        return _fill(struct.unpack_from("<%df" % (t - D3DDECLTYPE_FLOAT1 + 1), raw))
+    if t == D3DDECLTYPE_D3DCOLOR:
         b, g, r, a = raw[0], raw[1], raw[2], raw[3]
         return (F32(r) / _255, F32(g) / _255, F32(b) / _255, F32(a) / _255)
-    if t == 5:                                        # UBYTE4
+    if t == D3DDECLTYPE_UBYTE4:
         return tuple(F32(raw[i]) for i in range(4))
-    if t == 6:                                        # SHORT2
+    if t == D3DDECLTYPE_SHORT2:
         return _fill(struct.unpack_from("<2h", raw))
-    if t == 7:                                        # SHORT4
+    if t == D3DDECLTYPE_SHORT4:
         return _fill(struct.unpack_from("<4h", raw))
-    if t == 8:                                        # UBYTE4N
+    if t == D3DDECLTYPE_UBYTE4N:
         return tuple(F32(raw[i]) / _255 for i in range(4))
-    if t == 9:                                        # SHORT2N
+    if t == D3DDECLTYPE_SHORT2N:
         return _fill([F32(s) / _32767 for s in struct.unpack_from("<2h", raw)])
-    if t == 10:                                       # SHORT4N
+    if t == D3DDECLTYPE_SHORT4N:
         return tuple(F32(s) / _32767 for s in struct.unpack_from("<4h", raw))
-    if t == 11:                                       # USHORT2N
+    if t == D3DDECLTYPE_USHORT2N:
         return _fill([F32(u) / _65535 for u in struct.unpack_from("<2H", raw)])
-    if t == 12:                                       # USHORT4N
+    if t == D3DDECLTYPE_USHORT4N:
         return tuple(F32(u) / _65535 for u in struct.unpack_from("<4H", raw))
-    if t in (13, 14):                                 # UDEC3, DEC3N
+    if t in (D3DDECLTYPE_UDEC3, D3DDECLTYPE_DEC3N):
         (word,) = struct.unpack_from("<I", raw)
         fields = [(word >> shift) & 0x3FF for shift in (0, 10, 20)]
-        if t == 13:
+        if t == D3DDECLTYPE_UDEC3:
             return (F32(fields[0]), F32(fields[1]), F32(fields[2]), _ONE)
         signed = [f - 1024 if f & 0x200 else f for f in fields]
         return (F32(signed[0]) / _511, F32(signed[1]) / _511, F32(signed[2]) / _511, _ONE)
-    if t == 15:                                       # FLOAT16_2
+    if t == D3DDECLTYPE_FLOAT16_2:
         return _fill(struct.unpack_from("<2e", raw))
-    if t == 16:                                       # FLOAT16_4
+    if t == D3DDECLTYPE_FLOAT16_4:
         return _fill(struct.unpack_from("<4e", raw))
     raise ValueError(f"D3DDECLTYPE {t} has no decoding")
 

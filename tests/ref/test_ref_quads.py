@@ -7,11 +7,11 @@ import struct
 
 import numpy as np
 
-from packets_ref import (A8R8G8B8, COLOR, D16, FLOAT2, FLOAT4, LINELIST, POINTLIST, POSITIONT,
+from packets_ref import (A8R8G8B8, COLOR, D16, FLOAT1, FLOAT2, FLOAT3, FLOAT4, LINELIST, POINTLIST, POSITIONT,
                          TEXCOORD, TRIANGLELIST, packet, pixels32, snapshot, surface)
 from pyd3d9.backend import VertexElement
-from pyd3d9.constants import (D3DRS_POINTSIZE, D3DRS_SCISSORTESTENABLE, D3DRS_ZENABLE,
-                              D3DRS_ZFUNC, D3DCMP_ALWAYS)
+from pyd3d9.constants import (D3DCMP_ALWAYS, D3DRS_POINTSIZE, D3DRS_SCISSORTESTENABLE,
+                              D3DRS_SHADEMODE, D3DRS_ZENABLE, D3DRS_ZFUNC, D3DSHADE_FLAT)
 from pyd3d9.ref.device import RefDevice
 
 # POSITIONT, FLOAT4 diffuse, FLOAT2 texcoord 0: layout POSITION 0-3, COLOR0 4-7, COLOR1 8-11
@@ -194,3 +194,24 @@ def test_point_quads_have_zero_derivatives():
     expect[1:3, 1:3] = 0xFF8040FF
     np.testing.assert_array_equal(pixels32(rt), expect)
 
+
+
+def test_layout_order_and_flat_shading_of_colours_only():
+    # Declared TEXCOORD1 (FLOAT3) before TEXCOORD0 (FLOAT1): the layout puts set 0 (1 float,
+    # column 12) before set 1 (3 floats, columns 13-15). SHADEMODE FLAT takes diffuse and
+    # specular from the provoking vertex 0, and still interpolates the texcoords.
+    decl = (VertexElement(0, 0, FLOAT4, 0, POSITIONT, 0), VertexElement(0, 16, FLOAT4, 0, COLOR, 0),
+            VertexElement(0, 32, FLOAT3, 0, TEXCOORD, 1), VertexElement(0, 44, FLOAT1, 0, TEXCOORD, 0))
+    rows = [((0, 0, 0.5, 1), (0.5, 0.25, 0.75, 1), (0, 0, 1), (0,)),
+            ((8, 0, 0.5, 1), (1, 0, 0, 1), (8, 0, 1), (2,)),
+            ((0, 8, 0.5, 1), (0, 1, 0, 0), (0, 4, 1), (-4,))]
+    raw = b"".join(struct.pack("<4f4f3f1f", *p, *c, *t1, *t0) for p, c, t1, t0 in rows)
+    state = snapshot(16, 16, {D3DRS_SHADEMODE: D3DSHADE_FLAT})
+    pk = packet(raw, decl, 48, TRIANGLELIST, 1, surface(A8R8G8B8, 16, 16), state)
+    assert [(v.semantic, v.index, v.components) for v in pk.varyings] == [
+        ("POSITION", 0, 4), ("COLOR", 0, 4), ("COLOR", 1, 4), ("TEXCOORD", 0, 1), ("TEXCOORD", 1, 3)]
+    rec = RefDevice().quads(pk)[5]           # quads (0..6, 0), (0, 2), then (2, 2): all covered
+    assert (rec.qx, rec.qy, rec.mask) == (2, 2, (T, T, T, T))
+    # Pixel (3, 2): l1 = 3/8, l2 = 2/8: t0 = 2·3/8 − 4·2/8 = −0.25, t1 = (3, 1, 1).
+    np.testing.assert_array_equal(rec.values[1], np.float32(
+        [3, 2, 0.5, 1, 0.5, 0.25, 0.75, 1, 0, 0, 0, 1, -0.25, 3, 1, 1]))
