@@ -21,6 +21,8 @@ Depth (:mod:`.depth`)
     ``depth_to_uint(fmt, z)`` quantizes z to the stored code (compare codes, not floats);
     ``uint_to_depth``; ``read_depth_stencil`` / ``write_depth_stencil`` with a pixel mask and
     the stencil write mask.
+Palettes (:mod:`.palette`)
+    ``unpack_palettized(fmt, bits, w, h, palette)`` for P8 / A8P8 through 256 PALETTEENTRYs.
 DXT (:mod:`.dxt`) and images (:mod:`.image`)
     ``decode_dxt`` / ``encode_dxt``; ``surface_to_image``, ``image_to_rgba``, ``save_png``.
 """
@@ -36,6 +38,7 @@ from .dxt import DXT_FORMATS, decode_dxt, encode_dxt
 from .half import float_to_half_bits, half_bits_to_float
 from .image import image_to_rgba, save_png, surface_to_image
 from .pack import LUMA_WEIGHTS, pack_rect, pack_rgba, unpack_rect, unpack_rgba
+from .palette import palette_array, unpack_palettized
 from .srgb import linear_to_srgb, srgb_to_linear
 from .unorm import float_to_snorm, float_to_unorm, saturate, snorm_to_float, unorm_to_float
 
@@ -51,4 +54,5 @@ __all__ = [
     "read_depth_stencil", "write_depth_stencil",
     "DXT_FORMATS", "decode_dxt", "encode_dxt",
     "surface_to_image", "image_to_rgba", "save_png",
+    "unpack_palettized", "palette_array",
 ]

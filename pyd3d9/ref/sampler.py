@@ -1,0 +1,303 @@
+"""The REF sampler: one texture sample at a time, exactly as contract §12 writes it.
+
+Every arithmetic step is a float32 operation on ``np.float32`` scalars (each rounds), integer
+texel coordinates are Python integers, and the LOD's log2 is decided exactly with rational
+arithmetic.  The HAL twin (`pyd3d9/hal/sampler.py`) is vectorised and independent; the two
+must agree bit for bit.
+
+Interface: :func:`sample` ``(image, ss, coord, ddx, ddy, bias=0.0, lod=None)`` → a tuple of
+four float32 (r, g, b, a).  `image` is a :class:`pyd3d9.texels.TexelImage` (decoded levels,
+sRGB already applied when SRGBTEXTURE is set, see :class:`pyd3d9.texels.TexelCache`), `ss`
+the sampler's DWORD row indexed by D3DSAMP id (``StateSnapshot.ss[slot]``).
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+__all__ = ["sample", "SamplerStates", "read_states"]
+
+F = np.float32
+_WRAP, _MIRROR, _CLAMP, _BORDER, _MIRRORONCE = 1, 2, 3, 4, 5
+_POINT, _LINEAR, _ANISO = 1, 2, 3
+_MIP_NONE, _MIP_POINT, _MIP_LINEAR = 0, 1, 2
+_LIMIT = F(2.0 ** 40)
+_R_ZERO, _R_INF = -(1 << 30), 1 << 30
+
+
+class SamplerStates:
+    """The sampler states of one sampler, decoded as contract §12 says."""
+
+    def __init__(self, ss):
+        def dw(i):
+            return int(ss[i]) & 0xFFFFFFFF
+        self.address = tuple(m if m in (1, 2, 3, 4, 5) else _WRAP for m in (dw(1), dw(2), dw(3)))
+        c = dw(4)
+        self.border = tuple(F(v) / F(255) for v in ((c >> 16) & 255, (c >> 8) & 255, c & 255,
+                                                     (c >> 24) & 255))
+        self.mag = _filter(dw(5))
+        self.min = _filter(dw(6))
+        mip = dw(7)
+        self.mip = mip if mip in (_MIP_POINT, _MIP_LINEAR) else _MIP_NONE
+        self.bias = np.array([dw(8)], dtype=np.uint32).view(np.float32)[0]
+        self.max_mip = dw(9)
+        self.max_aniso = min(max(dw(10), 1), 16)
+        self.srgb = dw(11) != 0
+
+
+def read_states(ss) -> SamplerStates:
+    """Decode a sampler's DWORD row (indexed by D3DSAMP id)."""
+    return SamplerStates(ss)
+
+
+def _filter(v: int) -> int:
+    if v in (2, 6, 7):
+        return _LINEAR
+    if v == 3:
+        return _ANISO
+    return _POINT
+
+
+# --- fixed point and addressing -------------------------------------------------------------
+
+def _snap(x) -> int:
+    """X = floor(x·256 + 0.5) after NaN → 0 and clamping to ±2^40."""
+    x = F(x)
+    if x != x:
+        x = F(0)
+    x = min(max(x, -_LIMIT), _LIMIT)
+    return math.floor(float(x) * 256.0 + 0.5)
+
+
+def _bias256(b) -> int:
+    b = F(b)
+    if b != b:
+        return 0
+    b = min(max(float(b), -2.0 ** 20), 2.0 ** 20)
+    return math.floor(b * 256.0 + 0.5)
+
+
+def _address(i: int, n: int, mode: int):
+    """The texel index on an axis of size n, or None for the border colour."""
+    if mode == _WRAP:
+        return i % n
+    if mode == _MIRROR:
+        k = i % (2 * n)
+        return k if k < n else 2 * n - 1 - k
+    if mode == _CLAMP:
+        return min(max(i, 0), n - 1)
+    if mode == _MIRRORONCE:
+        k = -1 - i if i < 0 else i
+        return min(k, n - 1)
+    return i if 0 <= i < n else None
+
+
+def _sizes(level: np.ndarray) -> tuple:
+    """(w, h) of a 2D level, (w, h, d) of a volume level."""
+    if level.ndim == 3:
+        return level.shape[1], level.shape[0]
+    return level.shape[2], level.shape[1], level.shape[0]
+
+
+def _fetch(level, idx, modes, border):
+    sizes = _sizes(level)
+    where = []
+    for i, n, m in zip(idx, sizes, modes):
+        a = _address(i, n, m)
+        if a is None:
+            return border
+        where.append(a)
+    texel = level[tuple(reversed(where))]
+    return tuple(F(c) for c in texel)
+
+
+def _lerp(a, b, f):
+    return tuple(x if (f == 0 or x == y) else x + f * (y - x) for x, y in zip(a, b))
+
+
+def _sample_level(level, coord, linear: bool, modes, border):
+    sizes = _sizes(level)
+    if not linear:
+        idx = [_snap(F(c) * F(n)) >> 8 for c, n in zip(coord, sizes)]
+        return _fetch(level, idx, modes, border)
+    snapped = [_snap(F(c) * F(n) - F(0.5)) for c, n in zip(coord, sizes)]
+    i0 = [x >> 8 for x in snapped]
+    w = [F(x & 255) / F(256) for x in snapped]
+
+    def plane(k):
+        def t(du, dv):
+            idx = [i0[0] + du, i0[1] + dv] + ([] if k is None else [i0[2] + k])
+            return _fetch(level, idx, modes, border)
+        return _lerp(_lerp(t(0, 0), t(1, 0), w[0]), _lerp(t(0, 1), t(1, 1), w[0]), w[1])
+
+    if len(coord) == 2:
+        return plane(None)
+    return _lerp(plane(0), plane(1), w[2])
+
+
+# --- LOD --------------------------------------------------------------------------------------
+
+def _log2_256(rho) -> int:
+    """R = floor(256·log2(rho) + 1/2) exactly, for float32 rho (contract §12)."""
+    if rho != rho:
+        return 0
+    if rho == 0:
+        return _R_ZERO
+    if math.isinf(rho):
+        return _R_INF
+    mant, exp = math.frexp(float(rho))
+    m, e = Fraction(mant) * 2, exp - 1            # rho = m·2^e, 1 ≤ m < 2
+    p = m ** 512
+    k = round(256 * math.log2(float(m)))
+    while p < Fraction(2) ** (2 * k - 1):          # m < 2^((2k−1)/512): k too large
+        k -= 1
+    while p >= Fraction(2) ** (2 * k + 1):         # m ≥ 2^((2k+1)/512): k too small
+        k += 1
+    return 256 * e + k
+
+
+def _length(d, sizes):
+    acc = None
+    for c, n in zip(d, sizes):
+        t = F(c) * F(n)
+        acc = t * t if acc is None else acc + t * t
+    return np.sqrt(acc)
+
+
+# --- cube faces -------------------------------------------------------------------------------
+
+# face -> (sc component, sc sign, tc component, tc sign), spec §7's table; ma is the major axis.
+_CUBE = {0: (2, -1, 1, -1), 1: (2, 1, 1, -1), 2: (0, 1, 2, 1),
+         3: (0, 1, 2, -1), 4: (0, 1, 1, -1), 5: (0, -1, 1, -1)}
+
+
+def cube_face(r):
+    """(face, axis, sc, tc, ma) of a direction (ties by spec §11.6: X, then Y)."""
+    r = [F(c) for c in r]
+    ax, ay, az = abs(r[0]), abs(r[1]), abs(r[2])
+    if ax >= ay and ax >= az:
+        axis = 0
+    elif ay >= az:
+        axis = 1
+    else:
+        axis = 2
+    face = 2 * axis + (1 if r[axis] < 0 else 0)
+    return face, axis
+
+
+def _signed(v, s):
+    return v if s > 0 else -v
+
+
+def _cube(coord, ddx, ddy):
+    r = [F(c) for c in coord]
+    face, axis = cube_face(r)
+    cs, ss_, ct, st = _CUBE[face]
+    m = abs(r[axis])
+    qs = _signed(r[cs], ss_) / m
+    qt = _signed(r[ct], st) / m
+    uv = ((qs + F(1)) * F(0.5), (qt + F(1)) * F(0.5))
+
+    def face_d(d):
+        if d is None:
+            return None
+        d = [F(c) for c in d]
+        dm = d[axis] if face % 2 == 0 else -d[axis]
+        du = ((_signed(d[cs], ss_) - qs * dm) / m) * F(0.5)
+        dv = ((_signed(d[ct], st) - qt * dm) / m) * F(0.5)
+        return (du, dv)
+
+    return face, uv, face_d(ddx), face_d(ddy)
+
+
+# --- the sample -------------------------------------------------------------------------------
+
+def sample(image, ss, coord, ddx=None, ddy=None, bias=0.0, lod=None):
+    """One filtered texel: float32 (r, g, b, a).
+
+    `coord` is (u, v), (u, v, w) for a volume or the direction (rx, ry, rz) for a cube map;
+    `ddx`, `ddy` its quad derivatives (contract §10) or None (then R = 0); `bias` the shader
+    bias of ``texldb`` (added to MIPMAPLODBIAS); `lod` an explicit LOD (``texldl``) that
+    replaces the derivatives.
+    """
+    st = states = read_states(ss) if not isinstance(ss, SamplerStates) else ss
+    with np.errstate(all="ignore"):
+        if image.kind == "cube":
+            face, coord, ddx, ddy = _cube(coord, ddx, ddy)
+            levels, modes = image.faces[face], (_CLAMP, _CLAMP)
+        else:
+            coord = tuple(F(c) for c in coord)
+            levels, modes = image.faces[0], states.address[:len(coord)]
+        return _filtered_sample(levels, image.lod, st, coord, ddx, ddy, bias, lod, modes)
+
+
+def _filtered_sample(levels, tex_lod, st, coord, ddx, ddy, bias, lod, modes):
+    last = len(levels) - 1
+    if st.mip == _MIP_NONE:
+        b = min(tex_lod, last)
+    else:
+        b = min(max(st.max_mip, tex_lod), last)
+    n, major = 1, None
+    if lod is not None:
+        r = _snap_lod(lod)
+    elif ddx is None or ddy is None:
+        r = 0
+    else:
+        sizes = _sizes(levels[b])
+        lx, ly = _length(ddx, sizes), _length(ddy, sizes)
+        if lx != lx or ly != ly:
+            rho = F("nan")
+        else:
+            hi, lo = max(lx, ly), min(lx, ly)
+            rho = hi
+            if _ANISO in (st.mag, st.min) and hi != 0:
+                a = st.max_aniso
+                ratio = hi / lo if lo != 0 else F("inf")
+                if lo == 0 or ratio >= F(a):
+                    n = a
+                elif ratio != ratio:
+                    n = 1
+                else:
+                    n = int(math.ceil(float(ratio)))
+                rho = hi / F(n)
+            major = ddx if lx >= ly else ddy
+        r = _log2_256(rho)
+    L = r + _bias256(st.bias) + _bias256(bias)
+    filt = st.mag if L <= 0 else st.min
+    border = st.border
+
+    def at(c, linear):
+        return _mip(levels, b, last, st.mip, L, c, linear, modes, border)
+
+    if filt == _ANISO and n > 1:
+        acc = None
+        for k in range(n):
+            t = F(2 * k + 1 - n) / F(2 * n)
+            c = tuple(F(ci) + t * F(di) for ci, di in zip(coord, major))
+            s = at(c, True)
+            acc = s if acc is None else tuple(x + y for x, y in zip(acc, s))
+        return tuple(x / F(n) for x in acc)
+    return at(coord, filt != _POINT)
+
+
+def _snap_lod(lod) -> int:
+    return _bias256(lod)
+
+
+def _mip(levels, b, last, mip, L, coord, linear, modes, border):
+    if mip == _MIP_NONE:
+        return _sample_level(levels[b], coord, linear, modes, border)
+    if mip == _MIP_POINT:
+        level = b + min(max((L + 128) >> 8, 0), last - b)
+        return _sample_level(levels[level], coord, linear, modes, border)
+    lc = min(max(L, 0), 256 * (last - b))
+    l0 = b + (lc >> 8)
+    l1 = min(l0 + 1, last)
+    f = F(lc & 255) / F(256)
+    s0 = _sample_level(levels[l0], coord, linear, modes, border)
+    if f == 0:
+        return s0
+    return _lerp(s0, _sample_level(levels[l1], coord, linear, modes, border), f)

@@ -1,0 +1,136 @@
+"""Decoded texture levels for the samplers, computed once per content of the memory.
+
+Both samplers (`pyd3d9/ref/sampler.py`, `pyd3d9/hal/sampler.py`) read texels as float32
+RGBA; decoding the surface bytes through :mod:`pyd3d9.formats` for every draw would cost far
+more than most draws.  :class:`TexelCache` keeps the decoded levels of each
+:class:`~pyd3d9.memory.TextureMemory` and decodes again only when the bytes changed.
+
+Whether the bytes changed: a memory object with an integer ``generation`` attribute (bumped
+by whoever writes it) is trusted by that number; otherwise the cache keeps a copy of the raw
+bytes and compares it (a memcmp, far cheaper than decoding, and exact).
+
+This is shared *data* preparation (DESIGN §2), like the format tables: the filtering that
+reads these arrays is implemented separately by each device.
+"""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InvalidCallError
+from .formats import format_info, srgb_to_linear, unpack_palettized, unpack_rgba
+from .formats.descriptors import FormatKind
+
+__all__ = ["TexelImage", "TexelCache", "decode_levels"]
+
+
+@dataclass(frozen=True, eq=False)
+class TexelImage:
+    """A texture as a sampler reads it.
+
+    `kind` is "2d", "cube" or "volume"; ``faces[f][level]`` is a read-only float32 array
+    ``(h, w, 4)`` (volume: ``(d, h, w, 4)``); 2D and volume textures have one face, cube maps
+    six (+X, −X, +Y, −Y, +Z, −Z).  `lod` is the texture's SetLOD value.
+    """
+
+    kind: str
+    faces: tuple
+    lod: int = 0
+
+    @property
+    def level_count(self) -> int:
+        return len(self.faces[0])
+
+
+def _decode_surface(fmt: int, mem, palette) -> np.ndarray:
+    if format_info(fmt).kind is FormatKind.PALETTIZED:
+        if palette is None:
+            raise InvalidCallError(f"{format_info(fmt).name} texels need the device's palette")
+        return unpack_palettized(fmt, mem.bits, mem.width, mem.height, palette)
+    return unpack_rgba(fmt, mem.bits, mem.width, mem.height)
+
+
+def _decode_level(fmt: int, mem, srgb: bool, palette) -> np.ndarray:
+    if hasattr(mem, "depth"):      # VolumeMemory: one 2D decode per slice
+        rows = mem.bits.shape[1]
+        texels = np.stack([_decode_surface(fmt, _Slice(mem.width, mem.height, mem.bits[z, :rows]),
+                                           palette) for z in range(mem.depth)])
+    else:
+        texels = _decode_surface(fmt, mem, palette)
+    if srgb:
+        texels[..., :3] = srgb_to_linear(texels[..., :3])
+    texels.flags.writeable = False
+    return texels
+
+
+@dataclass
+class _Slice:
+    width: int
+    height: int
+    bits: np.ndarray
+
+
+def decode_levels(memory, srgb: bool = False, palette=None) -> TexelImage:
+    """Decode every level of every face of a TextureMemory (no caching).
+
+    `srgb` linearises r, g, b per texel (SRGBTEXTURE, contract §12); `palette` is the
+    device's current palette for P8 / A8P8 (see :func:`pyd3d9.formats.palette_array`).
+    """
+    faces = tuple(tuple(_decode_level(memory.format, lv, srgb, palette) for lv in face)
+                  for face in memory.levels)
+    return TexelImage(memory.kind, faces, int(memory.lod))
+
+
+def _raw_bytes(memory) -> tuple:
+    return tuple(lv.bits for face in memory.levels for lv in face)
+
+
+def _version(memory):
+    gens = tuple(getattr(lv, "generation", None) for face in memory.levels for lv in face)
+    return None if None in gens else gens
+
+
+class TexelCache:
+    """Decoded levels per (memory, SRGBTEXTURE, palette), decoded again when bytes change.
+
+    Entries die with their memory object (weak references), so a released texture does not
+    keep its decoded copy alive.
+    """
+
+    def __init__(self):
+        self._entries: dict = {}
+
+    def get(self, memory, srgb: bool = False, palette=None) -> TexelImage:
+        """The TexelImage of `memory` (a TextureMemory) as sampled with these settings."""
+        srgb = bool(srgb)
+        pal_key = None if palette is None else np.asarray(palette, dtype=np.uint8).tobytes()
+        key = (id(memory), srgb, pal_key)
+        entry = self._entries.get(key)
+        version = _version(memory)
+        if entry is not None:
+            ref, stamp, image = entry
+            if ref() is memory and self._same(memory, stamp, version):
+                if image.lod != memory.lod:
+                    image = TexelImage(image.kind, image.faces, int(memory.lod))
+                    self._entries[key] = (ref, stamp, image)
+                return image
+        image = decode_levels(memory, srgb, palette)
+        stamp = version if version is not None else tuple(b.copy() for b in _raw_bytes(memory))
+        self._entries[key] = (weakref.ref(memory, lambda _r, k=key: self._entries.pop(k, None)),
+                              stamp, image)
+        return image
+
+    @staticmethod
+    def _same(memory, stamp, version) -> bool:
+        if version is not None:
+            return stamp == version
+        raw = _raw_bytes(memory)
+        return (isinstance(stamp, tuple) and len(stamp) == len(raw)
+                and all(isinstance(a, np.ndarray) and a.shape == b.shape and np.array_equal(a, b)
+                        for a, b in zip(stamp, raw)))
+
+    def __len__(self) -> int:
+        return len(self._entries)
