@@ -26,6 +26,8 @@ from .formats.descriptors import FormatKind
 
 __all__ = ["TexelImage", "TexelCache", "decode_levels"]
 
+_SRGBTEXTURE = 11      # D3DSAMP_SRGBTEXTURE
+
 
 @dataclass(frozen=True, eq=False)
 class TexelImage:
@@ -122,6 +124,10 @@ class TexelCache:
         self._entries[key] = (weakref.ref(memory, lambda _r, k=key: self._entries.pop(k, None)),
                               stamp, image)
         return image
+
+    def for_sampler(self, memory, ss, palette=None) -> TexelImage:
+        """The TexelImage a sampler with DWORD row `ss` reads (SRGBTEXTURE = ``ss[11]``)."""
+        return self.get(memory, srgb=int(ss[_SRGBTEXTURE]) != 0, palette=palette)
 
     @staticmethod
     def _same(memory, stamp, version) -> bool:

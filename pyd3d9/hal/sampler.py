@@ -138,15 +138,18 @@ class _Level:
             (arr.shape[2], arr.shape[1], arr.shape[0])
         self.modes = modes
         self.border = border
+        self.flat = arr.reshape(-1, 4)
+        self.strides = (1, self.sizes[0], self.sizes[0] * self.sizes[1])
 
     def fetch(self, idx):
-        where, inside = [], None
-        for i, n, m in zip(idx, self.sizes, self.modes):
+        """Texels at integer indices (one int64 array per axis), addressed per axis."""
+        flat, inside = None, None
+        for i, n, m, step in zip(idx, self.sizes, self.modes, self.strides):
             a, ok = _address(i, n, m)
-            where.append(a)
+            flat = a if flat is None else flat + a * step
             if ok is not None:
                 inside = ok if inside is None else inside & ok
-        texels = self.arr[tuple(reversed(where))]
+        texels = np.take(self.flat, flat, axis=0)
         if inside is not None:
             texels = np.where(inside[:, None], texels, self.border)
         return texels

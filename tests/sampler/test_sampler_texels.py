@@ -150,3 +150,14 @@ def test_cache_trusts_a_generation_counter_when_memory_has_one():
     assert cache.get(tex) is first
     mem.generation = 1
     assert cache.get(tex).faces[0][0][0, 0, 0] == 1.0
+
+
+def test_cache_for_sampler_reads_srgbtexture_from_the_state_row():
+    mid = np.array([[128, 128, 128, 255]], dtype=np.uint8)
+    tex = TextureMemory("2d", 21, [[surface(21, mid, 1)]])
+    cache = TexelCache()
+    plain = cache.for_sampler(tex, states())
+    lin = cache.for_sampler(tex, states(SRGBTEXTURE=100))
+    assert plain.faces[0][0][0, 0, 0] == F(128 / 255)
+    assert lin.faces[0][0][0, 0, 0] < plain.faces[0][0][0, 0, 0]
+    assert cache.for_sampler(tex, states(SRGBTEXTURE=1)) is lin
