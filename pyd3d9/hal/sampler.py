@@ -112,8 +112,9 @@ def _snap(x: np.ndarray) -> np.ndarray:
 
 def _address(i: np.ndarray, n: int, mode: int):
     """(index, inside) arrays: the addressed index and False where the border colour applies."""
+    pow2 = n & (n - 1) == 0           # int64 two's complement: i & (n − 1) is i mod n
     if mode == _MIRROR:
-        k = np.mod(i, 2 * n)
+        k = (i & (2 * n - 1)) if pow2 else np.mod(i, 2 * n)
         return np.where(k < n, k, 2 * n - 1 - k), None
     if mode == _CLAMP:
         return np.clip(i, 0, n - 1), None
@@ -121,12 +122,18 @@ def _address(i: np.ndarray, n: int, mode: int):
         return np.minimum(np.where(i < 0, -1 - i, i), n - 1), None
     if mode == _BORDER:
         return np.clip(i, 0, n - 1), (i >= 0) & (i < n)
-    return np.mod(i, n), None
+    return ((i & (n - 1)) if pow2 else np.mod(i, n)), None
 
 
 def _blend(a: np.ndarray, b: np.ndarray, f: np.ndarray) -> np.ndarray:
     f = f[:, None]
-    return np.where((f == 0) | (a == b), a, a + f * (b - a))
+    out = np.subtract(b, a)
+    out *= f
+    out += a
+    keep = a == b
+    keep |= f == 0
+    np.copyto(out, a, where=keep)
+    return out
 
 
 class _Level:
@@ -347,19 +354,29 @@ def _general(key, border, modes, image, coords, ddx, ddy, bias, lod):
         f = (lc & 255).astype(np.float32) / F(256)
 
     def levels_at(sel, cc, level, lin):
+        """Samples of fragments `sel` at coordinates `cc`, each at its (face, level[sel])."""
         out = np.empty((len(sel), 4), dtype=np.float32)
         groups = face[sel] * 64 + level[sel]
-        for g in np.unique(groups):
-            m = groups == g
+        first = groups[0] if len(groups) else 0
+        if (groups == first).all():
+            order, starts, keys = None, [0, len(sel)], [first]
+        else:
+            order = np.argsort(groups, kind="stable")
+            keys, starts = np.unique(groups[order], return_index=True)
+            starts = list(starts) + [len(sel)]
+        for j, g in enumerate(keys):
+            rows = slice(starts[j], starts[j + 1]) if order is None else order[starts[j]:starts[j + 1]]
             lv = _Level(image.faces[int(g) // 64][int(g) % 64], modes, border)
-            cm = cc[m]
-            lm = lin[m]
-            part = np.empty((len(cm), 4), dtype=np.float32)
-            if lm.any():
+            cm, lm = cc[rows], lin[rows]
+            if lm.all():
+                out[rows] = lv.linear(cm)
+            elif not lm.any():
+                out[rows] = lv.point(cm)
+            else:
+                part = np.empty((len(cm), 4), dtype=np.float32)
                 part[lm] = lv.linear(cm[lm])
-            if (~lm).any():
                 part[~lm] = lv.point(cm[~lm])
-            out[m] = part
+                out[rows] = part
         return out
 
     def filtered(sel, cc, lin):
