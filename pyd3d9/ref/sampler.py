@@ -150,13 +150,22 @@ def _log2_256(rho) -> int:
         return _R_INF
     mant, exp = math.frexp(float(rho))
     m, e = Fraction(mant) * 2, exp - 1            # rho = m·2^e, 1 ≤ m < 2
+    v = 256 * math.log2(float(m)) + 0.5
+    k = math.floor(v)
+    if 1e-6 < v - k < 1 - 1e-6:
+        # float64 log2 is within a few ulps (< 1e-12 here): k is certain away from a boundary.
+        return 256 * e + k
+    return 256 * e + exact_fraction_step(m, k)
+
+
+def exact_fraction_step(m: Fraction, k: int) -> int:
+    """The k with 2^((2k−1)/512) ≤ m < 2^((2k+1)/512), by rational arithmetic from a guess."""
     p = m ** 512
-    k = round(256 * math.log2(float(m)))
     while p < Fraction(2) ** (2 * k - 1):          # m < 2^((2k−1)/512): k too large
         k -= 1
     while p >= Fraction(2) ** (2 * k + 1):         # m ≥ 2^((2k+1)/512): k too small
         k += 1
-    return 256 * e + k
+    return k
 
 
 def _length(d, sizes):

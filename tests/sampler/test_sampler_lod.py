@@ -132,3 +132,14 @@ def test_log2_rounding_boundaries_on_both_devices():
                ddy=[(0, float(below) / 512), (0, float(t) / 512)])
     assert out[0, 0] == 0.0 and out[1, 0] == F(1 / 256) * F(1 / 16)
     del row
+
+
+def test_ref_exact_step_agrees_with_hal_table_at_every_boundary():
+    from pyd3d9.hal.sampler import _THRESHOLDS
+    from pyd3d9.ref.sampler import _log2_256, exact_fraction_step
+    for k, t in enumerate(_THRESHOLDS, start=1):
+        below = np.nextafter(t, np.float32(0))
+        for m, want in ((t, k), (below, k - 1)):
+            for guess in (want - 1, want, want + 1):
+                assert exact_fraction_step(Fraction(float(m)), guess) == want
+            assert _log2_256(m) == want == int(log2_256(np.array([m]))[0])
