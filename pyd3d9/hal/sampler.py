@@ -18,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InvalidCallError
+
 __all__ = ["SamplerKey", "sampler_key", "build_sampler"]
 
 F = np.float32
@@ -48,7 +50,11 @@ def _filter_kind(v: int) -> int:
 
 def sampler_key(kind: str, ss) -> SamplerKey:
     """The key of sampler state row `ss` (indexed by D3DSAMP id) for a texture of `kind`."""
+    if kind not in ("2d", "cube", "volume"):
+        raise InvalidCallError(f"texture kind must be '2d', 'cube' or 'volume', got {kind!r}")
     row = [int(v) & 0xFFFFFFFF for v in ss]
+    if len(row) < 12:
+        raise InvalidCallError(f"a sampler state row needs D3DSAMP ids 0 … 11, got {len(row)} values")
     addr = tuple(m if 1 <= m <= 5 else _WRAP for m in row[1:4])
     if kind == "cube":
         addr = (_CLAMP, _CLAMP, _CLAMP)
@@ -268,7 +274,7 @@ def _build(key: SamplerKey):
 
         def single_level(image, coords, ddx=None, ddy=None, bias=None, lod=None):
             lv = _Level(image.faces[0][_base_level(key, image)], modes, border)
-            c = np.asarray(coords, dtype=np.float32)
+            c = _as_coords(coords, dims)
             with np.errstate(all="ignore"):
                 return lv.linear(c) if linear else lv.point(c)
         return single_level
@@ -284,7 +290,7 @@ def _clamped_point_sampler(dims: int):
         arr = image.faces[0][min(image.lod, image.level_count - 1)]
         sizes = (arr.shape[1], arr.shape[0]) if dims == 2 else (arr.shape[2], arr.shape[1],
                                                                   arr.shape[0])
-        c = np.asarray(coords, dtype=np.float32)
+        c = _as_coords(coords, dims)
         with np.errstate(all="ignore"):
             idx = [np.clip(_snap(c[:, j] * F(n)) >> 8, 0, n - 1) for j, n in enumerate(sizes)]
         return arr[tuple(reversed(idx))]
@@ -299,11 +305,23 @@ def _lengths(d: np.ndarray, sizes) -> np.ndarray:
     return np.sqrt(acc)
 
 
-def _general(key, border, modes, image, coords, ddx, ddy, bias, lod):
+def _as_coords(coords, dims: int, what: str = "coords") -> np.ndarray:
     c = np.asarray(coords, dtype=np.float32)
+    if c.ndim != 2 or c.shape[1] != dims:
+        raise InvalidCallError(f"{what} must be an (n, {dims}) float array for this texture, "
+                               f"got shape {c.shape}")
+    return c
+
+
+def _general(key, border, modes, image, coords, ddx, ddy, bias, lod):
+    dims = 2 if key.kind == "2d" else 3
+    c = _as_coords(coords, dims)
     count = len(c)
-    ddx = None if ddx is None else np.asarray(ddx, dtype=np.float32)
-    ddy = None if ddy is None else np.asarray(ddy, dtype=np.float32)
+    ddx = None if ddx is None else _as_coords(ddx, dims, "ddx")
+    ddy = None if ddy is None else _as_coords(ddy, dims, "ddy")
+    for what, d in (("ddx", ddx), ("ddy", ddy)):
+        if d is not None and len(d) != len(c):
+            raise InvalidCallError(f"{what} has {len(d)} rows for {len(c)} coordinates")
     if key.kind == "cube":
         face, c, ddx, ddy = _cube(c, ddx, ddy)
     else:

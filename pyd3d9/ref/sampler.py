@@ -18,6 +18,8 @@ from fractions import Fraction
 
 import numpy as np
 
+from ..errors import InvalidCallError
+
 __all__ = ["sample", "SamplerStates", "read_states"]
 
 F = np.float32
@@ -233,6 +235,11 @@ def sample(image, ss, coord, ddx=None, ddy=None, bias=0.0, lod=None):
     replaces the derivatives.
     """
     st = states = read_states(ss) if not isinstance(ss, SamplerStates) else ss
+    dims = 2 if image.kind == "2d" else 3
+    for what, v in (("coord", coord), ("ddx", ddx), ("ddy", ddy)):
+        if v is not None and len(v) != dims:
+            raise InvalidCallError(f"{what} needs {dims} components for a {image.kind} texture, "
+                                   f"got {len(v)}")
     with np.errstate(all="ignore"):
         if image.kind == "cube":
             face, coord, ddx, ddy = _cube(coord, ddx, ddy)

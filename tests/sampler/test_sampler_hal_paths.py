@@ -52,3 +52,20 @@ def test_cube_and_volume_always_agree_without_derivatives():
                                                      MAGFILTER=2)):
         both(cube, ss, r)
         both(vol, ss, r)
+
+
+def test_bad_arguments_are_invalid_calls():
+    from pyd3d9.errors import InvalidCallError
+    from pyd3d9.ref.sampler import sample
+    img = image2d(np.zeros((2, 2, 4), np.float32))
+    with pytest.raises(InvalidCallError, match="kind"):
+        build_sampler("3d", states())
+    with pytest.raises(InvalidCallError, match="state row"):
+        build_sampler("2d", [0, 1, 1])
+    for ss in (states(), states(ADDRESSU=3, ADDRESSV=3), states(MIPFILTER=1)):
+        with pytest.raises(InvalidCallError, match=r"\(n, 2\)"):
+            build_sampler("2d", ss)(img, np.zeros((4, 3), np.float32))
+    with pytest.raises(InvalidCallError, match="ddx"):
+        build_sampler("2d", states(MIPFILTER=1))(img, np.zeros((4, 2)), np.zeros(4), np.zeros((4, 2)))
+    with pytest.raises(InvalidCallError, match="coord needs 2"):
+        sample(img, states(), (0.5, 0.5, 0.5))
