@@ -5,19 +5,15 @@ one of them; those are decided for the whole draw with a few array comparisons. 
 primitives that cross a plane are clipped, all together: Sutherland–Hodgman runs over the
 polygons' vertex slots (a loop of at most 15 steps per plane), each step vectorized over
 every crossing polygon, with float32 arithmetic in the contract's order.  New vertices are
-appended to the vertex table, so later stages treat clipped and unclipped vertices alike.
+appended to the vertex table (whole rows: every varying of the layout is interpolated), so
+later stages treat clipped and unclipped vertices alike.
 
-Decisions (reported to the lead):
-  - A vertex is *inside* a plane when ``d >= 0`` (a NaN distance, possible only from
-    infinite positions, is therefore outside); trivial rejection needs ``d < 0`` for all
-    vertices of one plane, exactly as written.
-  - User clip planes: the contract writes ``plane_world · inverse(World·View·Proj)ᵀ``, but a
-    plane given in *world* space (as it says, and as D3D9 documents for the FFP) reaches clip
-    space through View·Proj only — World maps object to world space.  HAL uses
-    ``plane_world · inverse(View·Proj)ᵀ`` (float64, rounded to float32); the two agree
-    whenever World is the identity.  A singular View·Proj leaves the planes unapplied.
-  - Clipped fan pieces are later culled by their own snapped area (they keep the original
-    winding by construction; only the sign of the area can tell a rasterizer the winding).
+A vertex is *inside* a plane when ``d >= 0`` (a NaN distance, possible only from infinite
+positions, is therefore outside); trivial rejection needs ``d < 0`` for all vertices of one
+plane.  User planes reach clip space through ``inverse(View·Proj)ᵀ`` (contract §3).
+Clipped fan pieces keep the original winding; each is culled by its own snapped area (§9).
+Pretransformed vertices are clipped against 0 ≤ z ≤ 1 in homogeneous form when
+D3DRS_CLIPPING is TRUE (`clip_pretransformed`, /work/notes/tlclip.md).
 """
 
 from __future__ import annotations
@@ -26,10 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import D3DRS_CLIPPLANEENABLE
 from .vertex import W, X, Y, Z
 
 _F32 = np.float32
-RS_CLIPPLANEENABLE = 152
 
 
 @dataclass
@@ -37,12 +33,24 @@ class ClipResult:
     """Primitives that survive clipping, in drawing order.
 
     `table` is the vertex table with clipped vertices appended; `prims` rows of it;
-    `prim_id` the original primitive number (for flat-shading colours and ordering).
+    `prim_id` the original primitive number (for flat-shading colours and ordering);
+    `piece` the fan-piece number within the primitive (0 for an unclipped one; None when
+    nothing was clipped: all 0).
     """
 
     table: np.ndarray
     prims: np.ndarray
     prim_id: np.ndarray
+    piece: np.ndarray | None = None
+
+    def select(self, keep) -> ClipResult:
+        """The primitives `keep` (an index array or mask), in order."""
+        return ClipResult(self.table, self.prims[keep], self.prim_id[keep],
+                          None if self.piece is None else self.piece[keep])
+
+    def pieces(self) -> np.ndarray:
+        """`piece` as an array."""
+        return np.zeros(self.prims.shape[0], np.int64) if self.piece is None else self.piece
 
 
 def clip_planes(snapshot, width: int, height: int) -> list:
@@ -57,7 +65,7 @@ def clip_planes(snapshot, width: int, height: int) -> list:
         lambda v: gy * v[:, W] - v[:, Y],
         lambda v: gy * v[:, W] + v[:, Y],
     ]
-    enabled = int(snapshot.rs[RS_CLIPPLANEENABLE]) & 0x3F
+    enabled = int(snapshot.rs[D3DRS_CLIPPLANEENABLE]) & 0x3F
     if enabled:
         vp = snapshot.view.astype(np.float64) @ snapshot.projection.astype(np.float64)
         try:
@@ -84,13 +92,14 @@ def _intersect(vin: np.ndarray, vout: np.ndarray, din: np.ndarray, dout: np.ndar
     return vin + t[:, None] * (vout - vin)
 
 
-def _clip_polygons(poly: np.ndarray, count: np.ndarray, planes: list):
+def _clip_polygons(poly: np.ndarray, count: np.ndarray, planes: list, src: np.ndarray):
     """Sutherland–Hodgman for many convex polygons at once.
 
     `poly` is (n, slots, columns) with `count` valid vertices each.  Each plane walks the
     edges (v_k, v_k+1) cyclically from k = 0, emitting v_k when inside and the intersection
     when the edge crosses — the scalar algorithm of the contract, with the loop running over
-    vertex *slots* (at most 3 + planes) instead of over polygons.
+    vertex *slots* (at most 3 + planes) instead of over polygons.  `src` (n, slots) holds
+    the table row each slot's vertex was copied from (−1 for a vertex made by clipping).
     """
     n = poly.shape[0]
     rows = np.arange(n)
@@ -98,6 +107,7 @@ def _clip_polygons(poly: np.ndarray, count: np.ndarray, planes: list):
         slots = poly.shape[1]
         d = plane(poly.reshape(n * slots, -1)).reshape(n, slots)
         out = np.zeros((n, slots + 1, poly.shape[2]), dtype=poly.dtype)
+        out_src = np.full((n, slots + 1), -1, dtype=np.int64)
         fill = np.zeros(n, dtype=np.int64)
         for k in range(slots):
             live = k < count
@@ -109,6 +119,7 @@ def _clip_polygons(poly: np.ndarray, count: np.ndarray, planes: list):
             keep = live & ink
             r = np.flatnonzero(keep)
             out[r, fill[r]] = poly[r, k]
+            out_src[r, fill[r]] = src[r, k]
             fill += keep
             r = np.flatnonzero(live & (ink != inj))
             if r.size:
@@ -119,13 +130,16 @@ def _clip_polygons(poly: np.ndarray, count: np.ndarray, planes: list):
                 dout = np.where(ink[r], dj[r], dk[r])
                 out[r, fill[r]] = _intersect(vin, vout, din, dout)
                 fill[r] += 1
-        poly, count = out, fill
-    return poly, count
+        poly, count, src = out, fill, out_src
+    return poly, count, src
 
 
 def _clip_segments(a: np.ndarray, b: np.ndarray, planes: list):
-    """Segments (n, columns) clipped plane by plane; returns (a, b, alive)."""
+    """Segments (n, columns) clipped plane by plane; returns (a, b, alive, a_moved,
+    b_moved), the last two saying which endpoints were replaced by an intersection."""
     alive = np.ones(a.shape[0], dtype=bool)
+    a_moved = np.zeros(a.shape[0], dtype=bool)
+    b_moved = np.zeros(a.shape[0], dtype=bool)
     for plane in planes:
         da, db = plane(a), plane(b)
         ina, inb = da >= 0, db >= 0
@@ -133,14 +147,20 @@ def _clip_segments(a: np.ndarray, b: np.ndarray, planes: list):
         r = np.flatnonzero(alive & ina & ~inb)
         if r.size:
             b[r] = _intersect(a[r], b[r], da[r], db[r])
+            b_moved[r] = True
         r = np.flatnonzero(alive & inb & ~ina)
         if r.size:
             a[r] = _intersect(b[r], a[r], db[r], da[r])
-    return a, b, alive
+            a_moved[r] = True
+    return a, b, alive, a_moved, b_moved
 
 
-def clip(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray, planes: list) -> ClipResult:
-    """Clip the primitives (rows of `table`, k = 1, 2 or 3 vertices each) by `planes`."""
+def clip(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray, planes: list):
+    """Clip the primitives (rows of `table`, k = 1, 2 or 3 vertices each) by `planes`.
+
+    Returns the `ClipResult` and, for the rows it appended, the table row each is a copy of
+    (−1 for a vertex made by clipping), or None when nothing was appended.
+    """
     k = prims.shape[1]
     with np.errstate(all="ignore"):
         pos = table[:, 0:4]
@@ -149,7 +169,7 @@ def clip(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray, planes: list
         # per vertex: inside every plane; bit p set when outside plane p
         all_in = (d >= 0).all(axis=1)
         if all_in.all() and not nan_vertex.any():           # the usual mesh in full view
-            return ClipResult(table, prims, prim_id)
+            return ClipResult(table, prims, prim_id), None
         out_bits = np.zeros(d.shape[0], dtype=np.int32)
         for p in range(d.shape[1]):                          # at most 12 planes
             out_bits |= (d[:, p] < 0).astype(np.int32) << p
@@ -163,23 +183,29 @@ def clip(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray, planes: list
         accept &= ~nan_prim
         reject = (rejected_by != 0) | nan_prim
         if k == 1:                                          # points are kept or dropped
-            return ClipResult(table, prims[accept], prim_id[accept])
+            return ClipResult(table, prims[accept], prim_id[accept]), None
         crossing = np.flatnonzero(~accept & ~reject)
         if crossing.size == 0:
-            return ClipResult(table, prims[accept], prim_id[accept])
+            return ClipResult(table, prims[accept], prim_id[accept]), None
         base = table.shape[0]
         if k == 2:
-            a, b, alive = _clip_segments(table[prims[crossing, 0]], table[prims[crossing, 1]], planes)
+            a, b, alive, a_moved, b_moved = _clip_segments(table[prims[crossing, 0]],
+                                                           table[prims[crossing, 1]], planes)
             m = int(alive.sum())
             new_rows = np.stack([a[alive], b[alive]], axis=1).reshape(2 * m, table.shape[1])
+            src_a = np.where(a_moved, -1, prims[crossing, 0])[alive]
+            src_b = np.where(b_moved, -1, prims[crossing, 1])[alive]
+            sources = np.stack([src_a, src_b], axis=1).reshape(2 * m)
             new_prims = base + np.arange(2 * m, dtype=np.int64).reshape(m, 2)
             new_ids = prim_id[crossing[alive]]
             new_piece = np.zeros(m, np.int64)
         else:
-            poly, count = _clip_polygons(table[prims[crossing]], np.full(crossing.size, 3), planes)
+            poly, count, src = _clip_polygons(table[prims[crossing]], np.full(crossing.size, 3),
+                                              planes, prims[crossing].copy())
             count = np.where(count >= 3, count, 0)
             live = np.arange(poly.shape[1])[None, :] < count[:, None]
             new_rows = poly[live]                            # polygon by polygon, in order
+            sources = src[live]
             first = base + np.cumsum(count) - count          # row of u0 of each polygon
             pieces = np.maximum(count - 2, 0)
             owner = np.repeat(np.arange(crossing.size), pieces)
@@ -189,13 +215,13 @@ def clip(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray, planes: list
             new_ids = prim_id[crossing[owner]]
             new_piece = piece
     if new_prims.shape[0] == 0:
-        return ClipResult(table, prims[accept], prim_id[accept])
+        return ClipResult(table, prims[accept], prim_id[accept]), None
     table = np.concatenate([table, new_rows.astype(np.float32)])
     ids = np.concatenate([prim_id[accept], new_ids])
     piece = np.concatenate([np.zeros(int(accept.sum()), np.int64), new_piece])
     all_prims = np.concatenate([prims[accept], new_prims])
     order = np.lexsort((piece, ids))
-    return ClipResult(table, all_prims[order], ids[order])
+    return ClipResult(table, all_prims[order], ids[order], piece[order]), sources
 
 
 def drop_unclippable(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray) -> ClipResult:
@@ -205,3 +231,51 @@ def drop_unclippable(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray) 
         bad = ~np.isfinite(pos).all(axis=1) | ~(pos[:, W] > 0)
     keep = ~bad[prims].any(axis=1)
     return ClipResult(table, prims[keep], prim_id[keep])
+
+
+_TL_PLANES = [lambda v: v[:, Z], lambda v: v[:, W] - v[:, Z]]
+
+
+def clip_pretransformed(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray) -> ClipResult:
+    """Pretransformed vertices clipped against 0 ≤ z ≤ 1 (/work/notes/tlclip.md).
+
+    Each vertex with a finite rhw > 0 gets its homogeneous form ``h = (xs·w, ys·w, zs·w, w)``
+    with ``w = 1/rhw``; the near (``h.z``) and far (``h.w − h.z``) planes clip the
+    primitives as in contract §3.  A primitive with a vertex of finite rhw ≤ 0 is not
+    z-clipped, nor is one with a non-finite position value (snapping drops it, §4): both
+    pass as they are.  Kept original vertices keep their screen values bit for bit; a vertex
+    made by clipping gets ``rhw' = 1/h.w`` and ``(xs', ys', zs') = h.xyz·rhw'``.
+    """
+    n = table.shape[0]
+    with np.errstate(all="ignore"):
+        pos = table[:, 0:4]
+        finite = np.isfinite(pos).all(axis=1)
+        rhw = pos[:, W]
+        homogeneous = finite & (rhw > 0)
+        if not homogeneous.any():
+            return ClipResult(table, prims, prim_id)
+        w = np.float32(1.0) / rhw
+        h = table.copy()
+        h[:, X], h[:, Y], h[:, Z], h[:, W] = pos[:, X] * w, pos[:, Y] * w, pos[:, Z] * w, w
+        exempt = ~homogeneous[prims].all(axis=1)
+        if exempt.any():
+            keep = np.flatnonzero(~exempt)
+            res, sources = clip(h, prims[keep], prim_id[keep], _TL_PLANES)
+        else:
+            res, sources = clip(h, prims, prim_id, _TL_PLANES)
+        new = res.table[n:]
+        if new.shape[0]:
+            rhw_new = np.float32(1.0) / new[:, W]
+            new = new.copy()
+            new[:, X], new[:, Y], new[:, Z] = new[:, X] * rhw_new, new[:, Y] * rhw_new, new[:, Z] * rhw_new
+            new[:, W] = rhw_new
+            copied = sources >= 0
+            new[copied] = table[sources[copied]]
+        out_table = np.concatenate([table, new]) if new.shape[0] else table
+    if not exempt.any():
+        return ClipResult(out_table, res.prims, res.prim_id, res.piece)
+    ids = np.concatenate([res.prim_id, prim_id[exempt]])
+    piece = np.concatenate([res.pieces(), np.zeros(int(exempt.sum()), np.int64)])
+    order = np.lexsort((piece, ids))
+    return ClipResult(out_table, np.concatenate([res.prims, prims[exempt]])[order], ids[order],
+                      piece[order])

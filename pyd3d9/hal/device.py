@@ -1,10 +1,14 @@
-"""`D3DDEVTYPE_HAL`: the vectorized numpy device (issue 4).
+"""`D3DDEVTYPE_HAL`: the vectorized numpy device.
 
-`HalDevice.draw` looks up the specialised pipeline of the packet's state key (see
-`keys.py`, `cache.py`) and runs it; `clear` fills rects of the targets with whole-array
-writes.  Both follow docs/pipeline-contract.md bit for bit, so REF and HAL draw the same
-images; this device only gets there by batching: no Python loop per pixel, and none per
-primitive on the hot path (only primitives that cross a clip plane are clipped one by one).
+`HalDevice.draw` looks up the composed pipeline of the packet's state key (see `keys.py`,
+`cache.py`) and runs it; `clear` fills rects of the targets with whole-array writes.  Both
+follow docs/pipeline-contract.md bit for bit, so REF and HAL draw the same images; this
+device only gets there by batching: no Python loop per pixel, and none per primitive on the
+hot path (only primitives that cross a clip plane are clipped one by one).
+
+The key of a draw is computed once per state: it is remembered for the last snapshot object
+(the runtime hands the same snapshot to every draw until a state changes) and, across
+snapshots, by the bytes of the render states and the packet's few other selecting fields.
 """
 
 from __future__ import annotations
@@ -12,31 +16,87 @@ from __future__ import annotations
 import numpy as np
 
 from ..backend import DrawPacket
+from ..caps import device_caps
+from ..constants import D3DCLEAR_STENCIL, D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3DDEVTYPE_HAL
 from ..formats import depth_to_uint, format_info, pack_d3dcolor_fill, write_depth_stencil
 from ..memory import SurfaceMemory
 from .cache import PipelineCache
 from .keys import make_key
+from .options import HalOptions
 from .target import merge_field, pixel_words
 
-D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3DCLEAR_STENCIL = 1, 2, 4
-
-#: The HAL caps' MaxPointSize (spec §2, HAL column).
-HAL_MAX_POINT_SIZE = 256.0
+#: Distinct key inputs remembered by `HalDevice._key` before the memo starts afresh.
+_KEY_MEMO_LIMIT = 1024
 
 
 class HalDevice:
-    """The fast backend; one instance per device, holding its pipeline cache."""
+    """The fast backend; one instance per device, holding its pipeline cache.
 
-    def __init__(self, max_point_size: float = HAL_MAX_POINT_SIZE):
-        self.cache = PipelineCache(max_point_size)
+    `options` (a `HalOptions`) chooses how HAL batches and short-cuts its work, never what it
+    draws; assigning it drops the built pipelines.  `pixel_stage_override` (None by default)
+    replaces the fixed-function pixel stage of every draw: a callable
+    ``override(layout, values) -> [rgba or None per render-target slot]`` as
+    `pixel.build_pixel_stage` documents; the shader pipeline plugs pixel shaders in there.
+    """
+
+    def __init__(self, max_point_size: float | None = None, options: HalOptions | None = None):
+        caps = device_caps(D3DDEVTYPE_HAL)
+        self.max_point_size = float(caps.MaxPointSize if max_point_size is None else max_point_size)
+        self.render_target_slots = int(caps.NumSimultaneousRTs)
+        self.pixel_stage_override = None
+        self._options = options or HalOptions()
+        self.cache = PipelineCache(self.max_point_size, self._options)
+        self._last_snapshot = None
+        self._last_inputs = None
+        self._last_key = None
+        self._keys: dict = {}
+
+    @property
+    def options(self) -> HalOptions:
+        """The `HalOptions` the pipelines are built with."""
+        return self._options
+
+    @options.setter
+    def options(self, value: HalOptions) -> None:
+        self._options = value
+        self.cache = PipelineCache(self.max_point_size, value)
+        self._last_snapshot = self._last_key = None
+        self._keys.clear()
+
+    def _key(self, packet: DrawPacket, derivatives: bool = False):
+        """The packet's `PipelineKey`, computed once per distinct state."""
+        override = self.pixel_stage_override
+        rts = packet.render_targets
+        ds = packet.depth_stencil
+        inputs = (packet.primitive_type, packet.pretransformed, packet.varyings,
+                  tuple(None if m is None else m.format for m in rts),
+                  None if ds is None else ds.format, derivatives, override)
+        snapshot = packet.state
+        if snapshot is self._last_snapshot and inputs == self._last_inputs:
+            return self._last_key
+        memo = (snapshot.rs.tobytes(), inputs)
+        key = self._keys.get(memo)
+        if key is None:
+            if len(self._keys) >= _KEY_MEMO_LIMIT:
+                self._keys.clear()
+            key = self._keys[memo] = make_key(packet, self.render_target_slots,
+                                              derivatives or self._options.always_quads, override)
+        self._last_snapshot, self._last_inputs, self._last_key = snapshot, inputs, key
+        return key
 
     def draw(self, packet: DrawPacket) -> int:
-        """Draw the packet into its targets; return the occlusion count."""
-        return self.cache.get(make_key(packet)).draw(packet)
+        """Backend.draw: draw the packet into its targets; return the occlusion count."""
+        return self.cache.get(self._key(packet)).draw(packet)
+
+    def quads(self, packet: DrawPacket) -> list:
+        """Backend.quads: the packet's `QuadRecord`s from the quad rasterizer, nothing drawn."""
+        return self.cache.get(self._key(packet, derivatives=True)).quads(packet)
 
     def clear(self, rects: list, flags: int, color: int, z: float, stencil: int,
               render_targets: tuple, depth_stencil: SurfaceMemory | None) -> None:
-        """Fill `rects` (half-open, already clipped) of the targets `flags` names."""
+        """Backend.clear: fill `rects` (half-open, already clipped) of the targets `flags`
+        names (D3DCLEAR_TARGET every bound render target, ZBUFFER / STENCIL the depth-stencil
+        surface)."""
         for x1, y1, x2, y2 in rects:
             if flags & D3DCLEAR_TARGET:
                 for mem in render_targets:

@@ -4,17 +4,16 @@ Every declared element is decoded for *all* vertices of the draw in one numpy pa
 byte address of each vertex's element is computed as an array, the bytes are gathered into
 an ``(n, size)`` uint8 block and reinterpreted by spec §4's table (contract §1).
 
-Decisions where the contract leaves room (reported to the lead):
-  - An element whose bytes ``[addr, addr + size)`` are not all inside its stream's buffer
-    reads as zero bytes (the check is per element, not per whole stride).
-  - Instancing is active only for indexed draws whose stream 0 has INDEXEDDATA (spec §4:
-    "instancing only applies to indexed draws"); then an INSTANCEDATA stream with divisor d
-    reads element ``instance // d``.  Otherwise every stream is indexed by the vertex number.
+Contract §1 and §9: an element whose bytes ``[addr, addr + size)`` are not all inside its
+stream's buffer reads as zero bytes (decided per element, not per whole stride).
+Instancing is active only for indexed draws whose stream 0 has INDEXEDDATA (spec §4); then
+an INSTANCEDATA stream with divisor d reads element ``instance // d``.  Otherwise every
+stream is indexed by the vertex number.
 
 An indexed draw (without instancing) decodes each *referenced* vertex once, not once per
 index: a closed mesh names every vertex about six times, and the vertex stage is a pure
 function of the vertex, so its table rows are shared through the primitives' row numbers
-(`DEDUPLICATE_INDEXED`).
+(`HalOptions.deduplicate_indexed`).
 """
 
 from __future__ import annotations
@@ -24,19 +23,25 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..backend import DECLTYPE_SIZE, DrawPacket, vertex_count
+from ..constants import (D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_DEC3N, D3DDECLTYPE_FLOAT4,
+                         D3DDECLTYPE_FLOAT16_2, D3DDECLTYPE_FLOAT16_4, D3DDECLTYPE_SHORT2,
+                         D3DDECLTYPE_SHORT2N, D3DDECLTYPE_SHORT4, D3DDECLTYPE_SHORT4N,
+                         D3DDECLTYPE_UBYTE4, D3DDECLTYPE_UBYTE4N, D3DDECLTYPE_UDEC3,
+                         D3DDECLTYPE_USHORT2N, D3DDECLTYPE_USHORT4N, D3DPT_LINELIST,
+                         D3DPT_LINESTRIP, D3DPT_POINTLIST, D3DPT_TRIANGLEFAN, D3DPT_TRIANGLELIST,
+                         D3DPT_TRIANGLESTRIP, D3DSTREAMSOURCE_INDEXEDDATA,
+                         D3DSTREAMSOURCE_INSTANCEDATA)
 from ..formats.half import half_bits_to_float
 
-INDEXEDDATA = 1 << 30
-INSTANCEDATA = 2 << 30
+INDEXEDDATA = int(D3DSTREAMSOURCE_INDEXEDDATA)
+INSTANCEDATA = int(D3DSTREAMSOURCE_INSTANCEDATA)
 
 _F32 = np.float32
 #: Declaration types whose decoded components always lie in [0, 1] (no NaN): D3DCOLOR,
 #: UBYTE4N, USHORT2N, USHORT4N; colours read from them need no saturation.
-UNIT_RANGE_TYPES = frozenset((4, 8, 11, 12))
+UNIT_RANGE_TYPES = frozenset((D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_UBYTE4N, D3DDECLTYPE_USHORT2N,
+                              D3DDECLTYPE_USHORT4N))
 _DEFAULT = np.array([0.0, 0.0, 0.0, 1.0], dtype=np.float32)
-#: Whether indexed draws decode and transform each referenced vertex once (off only to test
-#: that it changes nothing).
-DEDUPLICATE_INDEXED = True
 
 
 def referenced_vertices(local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -87,32 +92,32 @@ def decode_element(raw: np.ndarray, decltype: int) -> np.ndarray:
     n = raw.shape[0]
     out = np.tile(_DEFAULT, (n, 1))
     raw = np.ascontiguousarray(raw)
-    if decltype <= 3:                                  # FLOAT1-4
+    if decltype <= D3DDECLTYPE_FLOAT4:                 # FLOAT1-4
         k = decltype + 1
         out[:, :k] = raw.view("<f4").reshape(n, k)
-    elif decltype == 4:                                # D3DCOLOR: bytes B, G, R, A
+    elif decltype == D3DDECLTYPE_D3DCOLOR:             # bytes B, G, R, A
         out[:] = _normalized(raw[:, [2, 1, 0, 3]], 255.0)
-    elif decltype == 5:                                # UBYTE4
+    elif decltype == D3DDECLTYPE_UBYTE4:
         out[:] = raw.astype(np.float32)
-    elif decltype == 8:                                # UBYTE4N
+    elif decltype == D3DDECLTYPE_UBYTE4N:
         out[:] = _normalized(raw, 255.0)
-    elif decltype in (6, 7, 9, 10):                    # SHORT2/4, SHORT2N/4N
-        k = 2 if decltype in (6, 9) else 4
+    elif decltype in (D3DDECLTYPE_SHORT2, D3DDECLTYPE_SHORT4, D3DDECLTYPE_SHORT2N, D3DDECLTYPE_SHORT4N):
+        k = 2 if decltype in (D3DDECLTYPE_SHORT2, D3DDECLTYPE_SHORT2N) else 4
         s = raw.view("<i2").reshape(n, k)
-        out[:, :k] = _normalized(s, 32767.0) if decltype in (9, 10) else s.astype(np.float32)
-    elif decltype in (11, 12):                         # USHORT2N/4N
-        k = 2 if decltype == 11 else 4
+        out[:, :k] = _normalized(s, 32767.0) if decltype in (D3DDECLTYPE_SHORT2N, D3DDECLTYPE_SHORT4N) else s.astype(np.float32)
+    elif decltype in (D3DDECLTYPE_USHORT2N, D3DDECLTYPE_USHORT4N):
+        k = 2 if decltype == D3DDECLTYPE_USHORT2N else 4
         out[:, :k] = _normalized(raw.view("<u2").reshape(n, k), 65535.0)
-    elif decltype in (13, 14):                         # UDEC3, DEC3N
+    elif decltype in (D3DDECLTYPE_UDEC3, D3DDECLTYPE_DEC3N):
         word = raw.view("<u4").reshape(n).astype(np.int64)
         fields = np.stack([(word >> s) & 0x3FF for s in (0, 10, 20)], axis=1)
-        if decltype == 13:
+        if decltype == D3DDECLTYPE_UDEC3:
             out[:, :3] = fields.astype(np.float32)
         else:
             signed = np.where(fields >= 512, fields - 1024, fields)
             out[:, :3] = _normalized(signed, 511.0)
-    elif decltype in (15, 16):                         # FLOAT16_2/4
-        k = 2 if decltype == 15 else 4
+    elif decltype in (D3DDECLTYPE_FLOAT16_2, D3DDECLTYPE_FLOAT16_4):
+        k = 2 if decltype == D3DDECLTYPE_FLOAT16_2 else 4
         out[:, :k] = half_bits_to_float(raw.view("<u2").reshape(n, k))
     return out
 
@@ -144,26 +149,27 @@ def primitive_vertices(primitive_type: int, count: int) -> tuple[np.ndarray, np.
     3k / k / k+1 (spec §11.6), i.e. the first vertex of a strip triangle in stream order.
     """
     k = np.arange(count, dtype=np.int64)
-    if primitive_type == 1:
+    if primitive_type == D3DPT_POINTLIST:
         return k[:, None], np.zeros(count, np.int64)
-    if primitive_type == 2:
+    if primitive_type == D3DPT_LINELIST:
         return np.stack([2 * k, 2 * k + 1], 1), np.zeros(count, np.int64)
-    if primitive_type == 3:
+    if primitive_type == D3DPT_LINESTRIP:
         return np.stack([k, k + 1], 1), np.zeros(count, np.int64)
-    if primitive_type == 4:
+    if primitive_type == D3DPT_TRIANGLELIST:
         return np.stack([3 * k, 3 * k + 1, 3 * k + 2], 1), np.zeros(count, np.int64)
-    if primitive_type == 5:
+    if primitive_type == D3DPT_TRIANGLESTRIP:
         odd = (k & 1) == 1
         tri = np.stack([np.where(odd, k + 1, k), np.where(odd, k, k + 1), k + 2], 1)
         return tri, np.where(odd, 1, 0).astype(np.int64)
-    if primitive_type == 6:
+    if primitive_type == D3DPT_TRIANGLEFAN:
         tri = np.stack([np.zeros_like(k), k + 1, k + 2], 1)
         return tri, np.ones(count, np.int64)
     raise ValueError(f"primitive type {primitive_type}")
 
 
-def assemble(packet: DrawPacket) -> Assembled:
-    """Decode every element of every vertex of the packet and list its primitives."""
+def assemble(packet: DrawPacket, deduplicate: bool = True) -> Assembled:
+    """Decode every element of every vertex of the packet and list its primitives; an
+    indexed draw decodes each referenced vertex once when `deduplicate`."""
     nv = vertex_count(packet.primitive_type, packet.primitive_count)
     if packet.indices is not None:
         local = packet.base_vertex_index + np.asarray(packet.indices, dtype=np.int64)[:nv]
@@ -174,7 +180,7 @@ def assemble(packet: DrawPacket) -> Assembled:
                   and (s0.frequency & INDEXEDDATA) != 0)
     n_inst = max(1, int(packet.instance_count)) if instancing else 1
     row_of = None                          # row of the table of each local vertex, if shared
-    if packet.indices is not None and not instancing and DEDUPLICATE_INDEXED and local.shape[0]:
+    if packet.indices is not None and not instancing and deduplicate and local.shape[0]:
         local, row_of = referenced_vertices(local)
     vert = np.tile(local, n_inst)
     instance = np.repeat(np.arange(n_inst, dtype=np.int64), local.shape[0])

@@ -1,11 +1,14 @@
 """The HAL state key: the part of a draw's state that decides *which code runs*.
 
-Two draws with equal keys run the same specialised pipeline (built once, see `cache.py`);
+Two draws with equal keys run the same composed pipeline (built once, see `cache.py`);
 values that only feed numbers into that code — matrices, viewport, ALPHAREF, STENCILREF and
 masks, BLENDFACTOR, depth-bias amounts, point sizes — stay out of the key, so changing them
-never rebuilds anything.  States a stage does not use are normalised away (e.g. the blend
+never rebuilds anything.  States a stage does not use are normalised away (the blend
 factors when ALPHABLENDENABLE is off, the stencil ops when STENCILENABLE is off, the ZFUNC
 when there is no depth test), so they cannot split the cache either.
+
+The key is made of per-stage sub-keys (`vertex_key`, `raster_key`, `pixel_key`,
+`merger_key` below): each stage is built from its own sub-key only.
 """
 
 from __future__ import annotations
@@ -13,21 +16,31 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from ..backend import DrawPacket
+from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIREFRAME,
+                         D3DPT_LINELIST, D3DPT_LINESTRIP, D3DPT_POINTLIST, D3DPT_TRIANGLELIST,
+                         D3DRS_ALPHABLENDENABLE, D3DRS_ALPHAFUNC, D3DRS_ALPHATESTENABLE,
+                         D3DRS_BLENDOP, D3DRS_BLENDOPALPHA, D3DRS_CCW_STENCILFAIL,
+                         D3DRS_CCW_STENCILFUNC, D3DRS_CCW_STENCILPASS, D3DRS_CCW_STENCILZFAIL,
+                         D3DRS_CLIPPING, D3DRS_COLORWRITEENABLE, D3DRS_COLORWRITEENABLE1,
+                         D3DRS_COLORWRITEENABLE2, D3DRS_COLORWRITEENABLE3, D3DRS_CULLMODE,
+                         D3DRS_DEPTHBIAS, D3DRS_DESTBLEND, D3DRS_DESTBLENDALPHA,
+                         D3DRS_FILLMODE, D3DRS_LASTPIXEL, D3DRS_SEPARATEALPHABLENDENABLE,
+                         D3DRS_SHADEMODE, D3DRS_SLOPESCALEDEPTHBIAS, D3DRS_SPECULARENABLE,
+                         D3DRS_SRCBLEND, D3DRS_SRCBLENDALPHA, D3DRS_SRGBWRITEENABLE,
+                         D3DRS_STENCILENABLE, D3DRS_STENCILFAIL, D3DRS_STENCILFUNC,
+                         D3DRS_STENCILPASS, D3DRS_STENCILZFAIL, D3DRS_TWOSIDEDSTENCILMODE,
+                         D3DRS_ZENABLE, D3DRS_ZFUNC, D3DRS_ZWRITEENABLE, D3DCMP_ALWAYS,
+                         D3DSHADE_FLAT, D3DZB_TRUE, D3DZB_USEW)
 from ..formats import format_info
-
-# Render-state ids used by the HAL pipeline (spec §8.1).
-ZENABLE, FILLMODE, SHADEMODE, ZWRITEENABLE, ALPHATESTENABLE, LASTPIXEL = 7, 8, 9, 14, 15, 16
-SRCBLEND, DESTBLEND, CULLMODE, ZFUNC, ALPHAREF, ALPHAFUNC = 19, 20, 22, 23, 24, 25
-ALPHABLENDENABLE, SPECULARENABLE = 27, 29
-STENCILENABLE, STENCILFAIL, STENCILZFAIL, STENCILPASS, STENCILFUNC = 52, 53, 54, 55, 56
-STENCILREF, STENCILMASK, STENCILWRITEMASK = 57, 58, 59
-CLIPPING, COLORWRITEENABLE, BLENDOP, SCISSORTESTENABLE = 136, 168, 171, 174
-SLOPESCALEDEPTHBIAS, TWOSIDEDSTENCILMODE = 175, 185
-CCW_STENCILFAIL, CCW_STENCILZFAIL, CCW_STENCILPASS, CCW_STENCILFUNC = 186, 187, 188, 189
-BLENDFACTOR, SRGBWRITEENABLE, DEPTHBIAS = 193, 194, 195
-SEPARATEALPHABLENDENABLE, SRCBLENDALPHA, DESTBLENDALPHA, BLENDOPALPHA = 206, 207, 208, 209
+from ..varyings import VaryingLayout
 
 POINTS, LINES, TRIANGLES = "points", "lines", "triangles"
+#: How positions reach the rasterizer (contract §2–§3; /work/notes/tlclip.md for TLCLIP).
+CLIP, NOCLIP, PRETRANSFORMED, TLCLIP = "clip", "noclip", "pretransformed", "tlclip"
+
+#: COLORWRITEENABLE state of each render-target slot (contract §8.6).
+COLORWRITE_STATES = (D3DRS_COLORWRITEENABLE, D3DRS_COLORWRITEENABLE1,
+                     D3DRS_COLORWRITEENABLE2, D3DRS_COLORWRITEENABLE3)
 
 
 class PipelineKey(NamedTuple):
@@ -37,7 +50,7 @@ class PipelineKey(NamedTuple):
     fill: int                 # 1 point, 2 wireframe, 3 solid (triangles only, else 0)
     cull: int                 # 1 none, 2 cw, 3 ccw (triangles only, else 1)
     flat: bool
-    transform: str            # "pretransformed", "clip" or "noclip"
+    transform: str            # CLIP, NOCLIP, PRETRANSFORMED or TLCLIP
     lastpixel: bool
     specular: bool
     depth_bias: bool
@@ -49,66 +62,98 @@ class PipelineKey(NamedTuple):
     stencil: tuple | None     # (func, fail, zfail, pass, ccw tuple or None)
     blend: tuple | None       # (src, dest, op, src_a, dest_a, op_a)
     srgb: bool
-    colour_write: int         # COLORWRITEENABLE & 0xF (0: no colour write at all)
-    colour_format: int
+    colour_slots: tuple       # ((slot, format, COLORWRITEENABLEn & 0xF), ...) written targets
+    layout: VaryingLayout     # the draw's varyings (pyd3d9.varyings)
+    derivatives: bool         # rasterize triangles in 2×2 quads with helpers (contract §10)
+    pixel_stage: object       # None: the fixed-function pixel stage; else the override
+
+    # -- sub-keys: what each stage is built from ----------------------------------------
+    def vertex_key(self) -> tuple:
+        return (self.transform, self.layout, self.flat)
+
+    def raster_key(self) -> tuple:
+        return (self.primitive, self.fill, self.cull, self.lastpixel, self.depth,
+                self.depth_bias, self.derivatives)
+
+    def pixel_key(self) -> tuple:
+        return (self.specular, self.layout, self.pixel_stage)
+
+    def merger_key(self) -> tuple:
+        return (self.alpha_func, self.depth, self.zfunc, self.zwrite, self.stencil,
+                self.blend, self.srgb, self.colour_slots)
 
 
-def _primitive(packet: DrawPacket) -> str:
+def primitive_class(primitive_type: int) -> str:
     """The class of primitive the packet lists (triangles stay triangles whatever the fill
     mode: `fill` tells the rasterizer how to draw them)."""
-    if packet.primitive_type == 1:
+    if primitive_type == D3DPT_POINTLIST:
         return POINTS
-    if packet.primitive_type in (2, 3):
+    if primitive_type in (D3DPT_LINELIST, D3DPT_LINESTRIP):
         return LINES
     return TRIANGLES
 
 
-def make_key(packet: DrawPacket) -> PipelineKey:
-    """The key of `packet`'s state (see the module docstring for what is left out)."""
+def _float_nonzero(rs, state: int) -> bool:
+    """Whether the float render state `state` (its DWORD as IEEE float32) is not ±0."""
+    return (int(rs[state]) & 0x7FFFFFFF) != 0
+
+
+def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
+             pixel_stage=None) -> PipelineKey:
+    """The key of `packet`'s state (see the module docstring for what is left out).
+
+    `slots` is the device's NumSimultaneousRTs; the fixed-function pixel stage writes
+    render target 0 only (contract §8), a `pixel_stage` override every bound target.
+    `derivatives` selects the 2×2 quad rasterizer (contract §10).
+    """
     rs = packet.state.rs
-    tri = packet.primitive_type >= 4
-    fill = int(rs[FILLMODE]) if tri else 0
-    if tri and fill not in (1, 2, 3):
-        fill = 3
-    prim = _primitive(packet)
+    tri = packet.primitive_type >= D3DPT_TRIANGLELIST
+    fill = int(rs[D3DRS_FILLMODE]) if tri else 0
+    if tri and fill not in (D3DFILL_POINT, D3DFILL_WIREFRAME, D3DFILL_SOLID):
+        fill = D3DFILL_SOLID
     ds = packet.depth_stencil
     ds_info = format_info(ds.format) if ds is not None else None
     depth = None
-    zenable = int(rs[ZENABLE])
-    if ds_info is not None and ds_info.depth_bits and zenable in (1, 2):
-        depth = "z" if zenable == 1 else "w"
+    zenable = int(rs[D3DRS_ZENABLE])
+    if ds_info is not None and ds_info.depth_bits and zenable in (D3DZB_TRUE, D3DZB_USEW):
+        depth = "z" if zenable == D3DZB_TRUE else "w"
     stencil = None
-    if ds_info is not None and ds_info.stencil_bits and rs[STENCILENABLE]:
+    if ds_info is not None and ds_info.stencil_bits and rs[D3DRS_STENCILENABLE]:
         ccw = None
-        if rs[TWOSIDEDSTENCILMODE] and tri:
-            ccw = (int(rs[CCW_STENCILFUNC]), int(rs[CCW_STENCILFAIL]),
-                   int(rs[CCW_STENCILZFAIL]), int(rs[CCW_STENCILPASS]))
-        stencil = (int(rs[STENCILFUNC]), int(rs[STENCILFAIL]), int(rs[STENCILZFAIL]),
-                   int(rs[STENCILPASS]), ccw)
+        if rs[D3DRS_TWOSIDEDSTENCILMODE] and tri:
+            ccw = (int(rs[D3DRS_CCW_STENCILFUNC]), int(rs[D3DRS_CCW_STENCILFAIL]),
+                   int(rs[D3DRS_CCW_STENCILZFAIL]), int(rs[D3DRS_CCW_STENCILPASS]))
+        stencil = (int(rs[D3DRS_STENCILFUNC]), int(rs[D3DRS_STENCILFAIL]),
+                   int(rs[D3DRS_STENCILZFAIL]), int(rs[D3DRS_STENCILPASS]), ccw)
+    targets = packet.render_targets[:slots] if pixel_stage is not None else packet.render_targets[:1]
+    colour_slots = tuple((i, rt.format, int(rs[COLORWRITE_STATES[i]]) & 0xF)
+                         for i, rt in enumerate(targets)
+                         if rt is not None and int(rs[COLORWRITE_STATES[i]]) & 0xF)
     blend = None
-    if rs[ALPHABLENDENABLE]:
-        src, dst, op = int(rs[SRCBLEND]), int(rs[DESTBLEND]), int(rs[BLENDOP])
-        if rs[SEPARATEALPHABLENDENABLE]:
-            blend = (src, dst, op, int(rs[SRCBLENDALPHA]), int(rs[DESTBLENDALPHA]), int(rs[BLENDOPALPHA]))
+    if rs[D3DRS_ALPHABLENDENABLE] and colour_slots:
+        src, dst, op = int(rs[D3DRS_SRCBLEND]), int(rs[D3DRS_DESTBLEND]), int(rs[D3DRS_BLENDOP])
+        if rs[D3DRS_SEPARATEALPHABLENDENABLE]:
+            blend = (src, dst, op, int(rs[D3DRS_SRCBLENDALPHA]), int(rs[D3DRS_DESTBLENDALPHA]),
+                     int(rs[D3DRS_BLENDOPALPHA]))
         else:
             blend = (src, dst, op, src, dst, op)
-    rt = packet.render_targets[0]
-    bias = tri and fill != 1 and (packet.state.rsf(DEPTHBIAS) != 0.0
-                                  or packet.state.rsf(SLOPESCALEDEPTHBIAS) != 0.0)
+    bias = tri and fill != D3DFILL_POINT and (_float_nonzero(rs, D3DRS_DEPTHBIAS)
+                                              or _float_nonzero(rs, D3DRS_SLOPESCALEDEPTHBIAS))
     if packet.pretransformed:
-        transform = "pretransformed"
+        transform = TLCLIP if rs[D3DRS_CLIPPING] else PRETRANSFORMED
     else:
-        transform = "clip" if rs[CLIPPING] else "noclip"
+        transform = CLIP if rs[D3DRS_CLIPPING] else NOCLIP
     return PipelineKey(
-        primitive=prim, fill=fill, cull=int(rs[CULLMODE]) if tri else 1,
-        flat=int(rs[SHADEMODE]) == 1, transform=transform,
-        lastpixel=bool(rs[LASTPIXEL]), specular=bool(rs[SPECULARENABLE]),
+        primitive=primitive_class(packet.primitive_type), fill=fill,
+        cull=int(rs[D3DRS_CULLMODE]) if tri else D3DCULL_NONE,
+        flat=int(rs[D3DRS_SHADEMODE]) == D3DSHADE_FLAT, transform=transform,
+        lastpixel=bool(rs[D3DRS_LASTPIXEL]), specular=bool(rs[D3DRS_SPECULARENABLE]),
         depth_bias=bool(bias and depth is not None),
-        alpha_func=int(rs[ALPHAFUNC]) if rs[ALPHATESTENABLE] else None,
-        depth=depth, zfunc=int(rs[ZFUNC]) if depth else 8,
-        zwrite=bool(rs[ZWRITEENABLE]) and depth is not None,
+        alpha_func=int(rs[D3DRS_ALPHAFUNC]) if rs[D3DRS_ALPHATESTENABLE] else None,
+        depth=depth, zfunc=int(rs[D3DRS_ZFUNC]) if depth else D3DCMP_ALWAYS,
+        zwrite=bool(rs[D3DRS_ZWRITEENABLE]) and depth is not None,
         depth_format=ds.format if ds is not None else 0,
-        stencil=stencil, blend=blend if rt is not None else None,
-        srgb=bool(rs[SRGBWRITEENABLE]) and rt is not None,
-        colour_write=(int(rs[COLORWRITEENABLE]) & 0xF) if rt is not None else 0,
-        colour_format=rt.format if rt is not None else 0)
+        stencil=stencil, blend=blend, srgb=bool(rs[D3DRS_SRGBWRITEENABLE]) and bool(colour_slots),
+        colour_slots=colour_slots, layout=packet.varyings,
+        derivatives=bool(derivatives) and tri and fill == D3DFILL_SOLID,
+        pixel_stage=pixel_stage)

@@ -21,14 +21,13 @@ The work is split in phases that do not feed each other:
    against the *stored* value (packed words unpacked), then is packed and stored — the same
    bits as a per-fragment pack/unpack.
 
-Decisions (reported to the lead):
-  - Stencil: REPLACE writes ``ref & (2^bits − 1)``; INCRSAT/DECRSAT saturate and INCR/DECR
-    wrap within the format's stencil bits; INVERT flips those bits.  The comparison uses
-    ``ref & mask`` and ``s & mask`` with 8-bit ref and mask, as the contract writes.
-  - BOTHSRCALPHA / BOTHINVSRCALPHA as a *source* factor override the destination factor;
-    given as a destination factor (not documented) they mean (1 − As) and As respectively.
-  - SRGBWRITEENABLE uses `pyd3d9.formats.linear_to_srgb` (float64 formula, rounded once).
-  - MIN/MAX use numpy's NaN-propagating minimum/maximum (the packer then writes NaN as 0).
+Per contract §8: stencil REPLACE writes ``ref & (2^bits − 1)``; INCRSAT/DECRSAT saturate
+and INCR/DECR wrap within the format's stencil bits; INVERT flips them; BOTHSRCALPHA /
+BOTHINVSRCALPHA as a source factor override the destination factor and keep their
+destination meaning as DESTBLEND (§9); SRGBWRITEENABLE uses `formats.linear_to_srgb`;
+MIN/MAX let NaN through (the packer writes it as 0).  Every bound render target that the
+pixel stage gives a colour is written through the same path (§8.6): blend against its own
+stored pixels, its own COLORWRITEENABLEn mask, packed to its own format.
 """
 
 from __future__ import annotations
@@ -37,8 +36,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import (D3DRS_ALPHAREF, D3DRS_BLENDFACTOR, D3DRS_STENCILMASK,
+                         D3DRS_STENCILREF, D3DRS_STENCILWRITEMASK)
 from ..formats import d3dcolor_to_rgba, linear_to_srgb
-from .keys import ALPHAREF, BLENDFACTOR, STENCILMASK, STENCILREF, STENCILWRITEMASK
 
 _F32 = np.float32
 _F0, _F1 = _F32(0.0), _F32(1.0)
@@ -105,9 +105,9 @@ class MergeValues:
 
 def merge_values(rs: np.ndarray) -> MergeValues:
     """ALPHAREF, STENCILREF and the masks cut to 8 bits (spec §12.10), BLENDFACTOR / 255."""
-    return MergeValues(int(rs[ALPHAREF]) & 0xFF, int(rs[STENCILREF]) & 0xFF,
-                       int(rs[STENCILMASK]) & 0xFF, int(rs[STENCILWRITEMASK]) & 0xFF,
-                       d3dcolor_to_rgba(int(rs[BLENDFACTOR])).astype(_F32))
+    return MergeValues(int(rs[D3DRS_ALPHAREF]) & 0xFF, int(rs[D3DRS_STENCILREF]) & 0xFF,
+                       int(rs[D3DRS_STENCILMASK]) & 0xFF, int(rs[D3DRS_STENCILWRITEMASK]) & 0xFF,
+                       d3dcolor_to_rgba(int(rs[D3DRS_BLENDFACTOR])).astype(_F32))
 
 
 # ----------------------------------------------------------------------------- blending
@@ -233,10 +233,6 @@ def _last_of_runs(start: np.ndarray) -> np.ndarray:
     return last
 
 
-#: Mean fragments per primitive from which a batch is merged primitive by primitive (a
-#: Python step per primitive costs about as much as sorting a few thousand fragments).
-PRIMITIVE_LAYER_MIN = 4096
-
 UNIQUE, BY_PIXEL, BY_PRIMITIVE = "unique", "pixel", "primitive"
 
 
@@ -254,10 +250,11 @@ def _stable_argsort(keys: np.ndarray) -> np.ndarray:
     return order[np.argsort(high, kind="stable")]
 
 
-def fragment_order(pix: np.ndarray, seq: np.ndarray):
+def fragment_order(pix: np.ndarray, seq: np.ndarray, primitive_layer_min: int = 4096):
     """How a batch is merged: ``(order, mode)`` with `order` an index array (or
     ``slice(None)``) giving the working order of the fragments.  `seq` must be
     non-decreasing: the rasterizers emit fragments in primitive order.
+    `primitive_layer_min` is `HalOptions.primitive_layer_min`.
 
     - BY_PRIMITIVE: few big primitives (full-screen layers, depth-complex quads): fragments
       as they come, and each primitive is one layer — a primitive covers a pixel at most
@@ -267,7 +264,7 @@ def fragment_order(pix: np.ndarray, seq: np.ndarray):
     - BY_PIXEL: many small overlapping primitives: stable radix sort by pixel, i.e. order
       by (pixel, sequence); layer k is every pixel's k-th fragment.
     """
-    if pix.shape[0] >= PRIMITIVE_LAYER_MIN * (int(seq[-1]) - int(seq[0]) + 1):
+    if pix.shape[0] >= primitive_layer_min * (int(seq[-1]) - int(seq[0]) + 1):
         return slice(None), BY_PRIMITIVE
     if np.bincount(pix).max() <= 1:
         return slice(None), UNIQUE
@@ -316,10 +313,13 @@ def _select(order, mask: np.ndarray):
 # ----------------------------------------------------------------------------- the merger
 
 class OutputMerger:
-    """The merger specialised for one `PipelineKey` (built once per key by the cache)."""
+    """The merger specialised for one `PipelineKey` (built once per key by the cache).
 
-    def __init__(self, key):
+    Only the key's merger fields are read (`PipelineKey.merger_key`)."""
+
+    def __init__(self, key, primitive_layer_min: int = 4096):
         self.key = key
+        self.primitive_layer_min = primitive_layer_min
         self.depth = key.depth is not None
         self.stencil = key.stencil
         zf = key.zfunc
@@ -396,11 +396,11 @@ class OutputMerger:
         return spass, np.where(spass & dpass, stencil_op(zpass, s, ref, bits), out)
 
     # -- colour ------------------------------------------------------------------------
-    def _write_colour(self, pix, rgba, target, values, layers):
+    def _write_colour(self, pix, rgba, target, colour_write, values, layers):
         """Write colours of passing fragments in working order; without blending `pix` holds
         only the last fragment of each pixel, with blending `layers()` gives the layers."""
         key = self.key
-        mask = target.write_mask_words(key.colour_write)
+        mask = target.write_mask_words(colour_write)
         if key.srgb:
             rgba = rgba.copy()
             rgba[:, 0:3] = linear_to_srgb(rgba[:, 0:3])
@@ -414,8 +414,10 @@ class OutputMerger:
             target.store(p, target.pack(out), mask)
 
     # -- everything --------------------------------------------------------------------
-    def run(self, frags, shade, colour_target, ds, values) -> int:
-        """Merge fragments (`frags`: pix, seq, z, ccw; `shade(sel)` gives colours).
+    def run(self, frags, shade, colour_targets, ds, values) -> int:
+        """Merge fragments (`frags`: pix, seq, z, ccw; `shade(sel)` gives one colour per
+        render-target slot, or None).  `colour_targets` lists (slot, `ColourTarget`,
+        COLORWRITEENABLEn) of the targets written.
 
         Returns the occlusion count (fragments passing alpha, depth and stencil tests).
         """
@@ -423,13 +425,15 @@ class OutputMerger:
         n = frags.pix.shape[0]
         if n == 0:
             return 0
-        order, mode = fragment_order(frags.pix, frags.seq)
+        order, mode = fragment_order(frags.pix, frags.seq, self.primitive_layer_min)
         rgba = None
         if key.alpha_func is not None:
             rgba = shade(order)
-            a8 = alpha_byte(rgba[:, 3])
-            keep = compare(key.alpha_func, a8, values.alpha_ref)
-            order, rgba = _select(order, keep), rgba[keep]
+            if rgba[0] is not None:                # the alpha test reads colour 0 (§8.1)
+                a8 = alpha_byte(rgba[0][:, 3])
+                keep = compare(key.alpha_func, a8, values.alpha_ref)
+                order = _select(order, keep)
+                rgba = [None if c is None else c[keep] for c in rgba]
         pix = frags.pix[order]
         seq = frags.seq[order] if mode == BY_PRIMITIVE else None
         if self.depth or self.stencil is not None:
@@ -449,19 +453,19 @@ class OutputMerger:
         else:
             passed = np.ones(pix.shape[0], dtype=bool)
         count = int(passed.sum())
-        if colour_target is None or key.colour_write == 0 or count == 0:
+        if not colour_targets or count == 0:
             return count
         every = passed.all()
         sel = _select(order, passed)
         ppix = pix if every else pix[passed]
         pseq = seq if seq is None or every else seq[passed]
-        colours = rgba if rgba is None or every else rgba[passed]
+        colours = rgba if rgba is None or every else [None if c is None else c[passed] for c in rgba]
         if self.blender is None:               # only the last passing fragment can show
             last = last_writers(mode, ppix, pseq)
             if last is not None:
                 sel = _select(sel, last)
                 ppix = ppix[last]
-                colours = colours[last] if colours is not None else None
+                colours = [None if c is None else c[last] for c in colours] if colours is not None else None
             if colours is None and mode == BY_PIXEL:
                 # the survivors hit distinct pixels, so any order will do: primitive order
                 # makes shading's gathers sequential instead of scattered by pixel
@@ -471,6 +475,8 @@ class OutputMerger:
                 ppix = frags.pix[sel]
         if colours is None:
             colours = shade(sel)
-        self._write_colour(ppix, colours, colour_target, values,
-                           lambda: merge_layers(mode, ppix, pseq))
+        for slot, target, colour_write in colour_targets:
+            if slot < len(colours) and colours[slot] is not None:
+                self._write_colour(ppix, colours[slot], target, colour_write, values,
+                                   lambda: merge_layers(mode, ppix, pseq))
         return count

@@ -1,24 +1,21 @@
-"""One specialised HAL pipeline: the stages a `PipelineKey` selects, composed once.
+"""One HAL pipeline: the stages a `PipelineKey` selects, each built once from its sub-key.
 
-`Pipeline.draw` runs input assembly → vertex stage → clipping → viewport/snap → setup and
-rasterization → depth → output merger for a whole draw, every stage vectorized over the
-draw's vertices, primitives or fragments.  What the key switches off is never called (no
-clipper for pretransformed input, no bias, no w, no stencil, no blender, no shading of
-hidden fragments).  A draw runs in cache-sized batches of consecutive primitives; big
-depth-tested triangles first drop the samples that already fail a monotone depth test
-(`raster.early_depth_cull`), whole pieces of rows at a time where a coarse bound of the
-stored depth allows, so hidden layers are not even enumerated, let alone interpolated.
+`Pipeline.__init__` builds the stages — geometry (input assembly, vertex stage, clipper for
+the key's transform), rasterizer (points, lines, or triangles in the key's fill mode, with
+or without 2×2 quads), depth (`depth.DepthStage`), pixel stage and output merger — and
+`Pipeline.draw` only calls them, for a whole draw at once, every stage vectorized over the
+draw's vertices, primitives or fragments.  What the key switches off is never built nor
+branched on per draw (no clipper for pretransformed input without clipping, no bias, no w,
+no stencil, no blender, no shading of hidden fragments).  A draw runs in cache-sized
+batches of consecutive primitives (`HalOptions.fragment_batch`); big depth-tested triangles
+first drop the samples that already fail a monotone depth test (`depth.early_depth_cull`),
+whole pieces of rows at a time where a coarse bound of the stored depth allows.
 
-Decisions (reported to the lead):
-  - The allowed rect also includes the depth-stencil surface when only the stencil test is
-    on (the stencil buffer has to exist under every pixel written).
-  - LINES with SHADEMODE FLAT take the first vertex's colours; WIREFRAME and POINT fill of
-    a FLAT triangle take the triangle's provoking colours, and two-sided stencil uses the
-    triangle's winding for its edges and points too.
-  - Wireframe of a clipped triangle draws the edges of each fan piece.
-  - Depth of lines and points is `sat`-ed like triangle depth.
-  - A sliver whose solid fill covers no sample still draws its wireframe edges and its
-    point-fill vertices (contract §9).
+Settled in docs/pipeline-contract.md: the covered-pixel rect includes the depth surface when
+only the stencil test is on (§9); flat lines take the first vertex's colours and wireframe
+or point fill the triangle's (§5, §9); wireframe of a clipped triangle draws each fan
+piece (§9); line and point depths are `sat`-ed (§9); a sliver whose solid fill covers no
+sample still draws its edges (§9).
 """
 
 from __future__ import annotations
@@ -27,26 +24,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..backend import DrawPacket
-from .clip import ClipResult, clip, clip_planes, drop_unclippable
+from ..backend import DrawPacket, QuadRecord
+from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIREFRAME,
+                         D3DRS_SCISSORTESTENABLE)
+from ..varyings import PSIZE
+from .clip import ClipResult, clip, clip_planes, clip_pretransformed, drop_unclippable
+from .depth import DepthStage, DepthStencilTarget
 from .input_assembler import assemble
-from .keys import (DEPTHBIAS, LINES, POINTS, SCISSORTESTENABLE, SLOPESCALEDEPTHBIAS,
-                   PipelineKey)
+from .keys import CLIP, LINES, NOCLIP, POINTS, TLCLIP, PipelineKey
+from .options import HalOptions
 from .output_merger import OutputMerger, merge_values
-from .pixel import RUN_SHADING_MIN, ShadingSource, shade
-from .raster import (early_depth_cull, interpolate_depth, max_columns, min_columns,
-                     rasterize_lines, rasterize_points, rasterize_triangles, setup_triangles,
-                     to_screen, triangle_depth_bias)
-from .target import ColourTarget, DepthStencilTarget
-from .vertex import COLOURS, PSIZE, process_vertices
+from .pixel import ShadingSource, build_pixel_stage
+from .quads import quad_depth_and_w, triangle_quads
+from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points,
+                     rasterize_triangles, setup_triangles, to_screen)
+from .target import ColourTarget
+from .vertex import process_vertices
 
 _F32 = np.float32
-#: Upper bound (estimated from bounding boxes) of the fragments rasterized and merged at once.
-#: Every stage is a chain of memory-bound numpy passes, so batches whose working arrays stay
-#: in the CPU caches run faster per fragment (measured 1.3–1.7× against 4M-fragment batches
-#: on the bench scenes, and the sphere scene ~10 % faster at 2¹⁷ than at 2¹⁸ with soup100k,
-#: blend8 and depth50 unchanged), while the Python cost per batch stays small at this size.
-FRAGMENT_BATCH = 1 << 17
 
 
 @dataclass
@@ -61,12 +56,27 @@ class FragmentArrays:
     ccw: np.ndarray | None
 
 
+@dataclass
+class Batch:
+    """One batch's fragments before depth quantization: pixels, owners (primitive numbers
+    within the batch), depth z (after bias, before `sat`) or None, w or None, facing, and
+    `shade(sel)` giving the colour per render-target slot of fragments `sel`."""
+
+    pix: np.ndarray
+    owner: np.ndarray
+    z: np.ndarray | None
+    w: np.ndarray | None
+    ccw: np.ndarray | None
+    shade: object
+
+
 def _intersect(a, b):
     return (max(a[0], b[0]), max(a[1], b[1]), min(a[2], b[2]), min(a[3], b[3]))
 
 
 def allowed_rect(packet: DrawPacket, key: PipelineKey):
-    """Viewport ∩ render target ∩ depth surface (when tested) ∩ scissor (when enabled)."""
+    """Viewport ∩ render targets written ∩ depth surface (when tested) ∩ scissor (when
+    enabled): the covered-pixel rect of contract §5."""
     st = packet.state
     vx, vy, vw, vh = (int(v) for v in st.viewport[:4])
     rect = (vx, vy, vx + vw, vy + vh)
@@ -74,65 +84,42 @@ def allowed_rect(packet: DrawPacket, key: PipelineKey):
     ds = packet.depth_stencil
     if rt is not None:
         rect = _intersect(rect, (0, 0, rt.width, rt.height))
+    for slot, _fmt, _mask in key.colour_slots:
+        mem = packet.render_targets[slot]
+        rect = _intersect(rect, (0, 0, mem.width, mem.height))
     if ds is not None and (key.depth is not None or key.stencil is not None or rt is None):
         rect = _intersect(rect, (0, 0, ds.width, ds.height))
     if rt is None and ds is None:
         return None
-    if st.rs[SCISSORTESTENABLE]:
+    if st.rs[D3DRS_SCISSORTESTENABLE]:
         rect = _intersect(rect, tuple(int(v) for v in st.scissor))
     if rect[0] >= rect[2] or rect[1] >= rect[3]:
         return None
     return rect
 
 
-#: Mean clamped bbox (pixels) from which triangles are depth-culled before interpolation:
-#: big triangles drawn over each other (depth complexity) lose most samples to the test,
-#: while for small ones the extra test costs about what it saves (measured on the bench).
-EARLY_CULL_MIN_AREA = 1024
-
-
-#: Whether a triangle draw with back-face culling on drops the triangles setup rejects
-#: (culled, degenerate, invalid, covering no pixel centre) before it is cut into batches (off
-#: only to test that it changes nothing): a closed mesh loses half its triangles to culling,
-#: and without them it needs fewer batches, each with fewer triangles to bound and set up
-#: (the sphere scene: ~20 % faster).  With CULL_NONE few triangles go, and the extra setup
-#: pass costs more than it saves (soup100k: ~8 % slower), so it is not done.
-CULL_BEFORE_BATCHING = True
-_CULL_NONE = 1
-
-
-#: Whether the early depth cull first rejects whole row pieces against the draw's
-#: `target.CoarseDepth` (off only to test that it changes nothing).
-COARSE_DEPTH_CULL = True
-
-
-def _big_triangles(bbox: np.ndarray) -> bool:
-    """Whether the triangles' clamped bboxes average at least `EARLY_CULL_MIN_AREA` pixels."""
-    if bbox.shape[0] == 0:
-        return False
-    area = (bbox[:, 2] - bbox[:, 0] + 1) * (bbox[:, 3] - bbox[:, 1] + 1)
-    return float(area.mean()) >= EARLY_CULL_MIN_AREA
-
-
-def touched_rect(res: ClipResult, scr, rect: tuple, points: bool):
+def touched_rect(res: ClipResult, scr, rect: tuple, psize_column: int | None):
     """`rect` cut to the pixels the draw's primitives can reach, or None if none.
 
     The working arrays (and their copy-out and write-back) then cover what a draw can touch,
     not the whole target: a small draw on a big target costs what it draws.  Samples of a
     triangle lie inside its vertices' box; a line's rounded minor coordinate can leave it by
-    less than a pixel, a point by its half size — hence the margins.  Only vertices that
-    can be drawn at all (finite, within range) count.
+    less than a pixel, a point by its half size (`psize_column`, for points) — hence the
+    margins.  Only vertices that can be drawn at all (finite, within range) count.
     """
     rows = res.prims.reshape(-1)
-    ok = scr.valid[rows]
-    if not ok.any():
+    if rows.shape[0] == 0:
         return None
-    rows = rows[ok]
+    ok = scr.valid[rows]
+    if not ok.all():
+        if not ok.any():
+            return None
+        rows = rows[ok]
     xf, yf = scr.xf[rows], scr.yf[rows]
     margin = 1
-    if points:
+    if psize_column is not None:
         with np.errstate(invalid="ignore"):
-            size = res.table[rows, PSIZE]
+            size = res.table[rows, psize_column]
             size = size[np.isfinite(size)]
         margin += int(np.ceil(float(np.abs(size).max(initial=0.0)) / 2.0)) + 1
     box = (int(xf.min()) // 256 - margin, int(yf.min()) // 256 - margin,
@@ -153,8 +140,7 @@ def drop_unusable_triangles(res: ClipResult, scr) -> ClipResult:
         return res
     dropped = np.zeros(int(res.prim_id.max()) + 1, dtype=bool)
     dropped[res.prim_id[bad]] = True
-    keep = ~dropped[res.prim_id]
-    return ClipResult(res.table, res.prims[keep], res.prim_id[keep])
+    return res.select(~dropped[res.prim_id])
 
 
 def _pixel_index(x: np.ndarray, y: np.ndarray, rect: tuple) -> np.ndarray:
@@ -162,133 +148,215 @@ def _pixel_index(x: np.ndarray, y: np.ndarray, rect: tuple) -> np.ndarray:
     return (y - rect[1]) * (rect[2] - rect[0]) + (x - rect[0])
 
 
-def w_buffer_far(projection: np.ndarray) -> np.float32:
-    """``zfar = _43 / (1 − _33)`` in float64, then float32; 1 if not finite (contract §8.2)."""
-    with np.errstate(all="ignore"):
-        zfar = np.float64(projection[3, 2]) / (1.0 - np.float64(projection[2, 2]))
-    return _F32(zfar) if np.isfinite(_F32(zfar)) else _F32(1.0)
+def _positions(pix, rect, owner, bary, zs, rhw):
+    """``position(sel)`` of fragments: (pixel x, pixel y, depth before bias, w) rows, as the
+    pixel-stage override sees them (`pixel.build_pixel_stage`)."""
+    width = rect[2] - rect[0]
+
+    def position(sel):
+        p, o = pix[sel], owner[sel]
+        out = np.empty((p.shape[0], 4), dtype=_F32)
+        out[:, 0] = p % width + rect[0]
+        out[:, 1] = p // width + rect[1]
+        with np.errstate(all="ignore"):
+            if bary is None:
+                out[:, 2] = zs[o, 0]
+                out[:, 3] = _F32(1.0) / rhw[o, 0]
+            else:
+                b = bary[:, sel]
+                z = b[0] * zs[o, 0] + b[1] * zs[o, 1]
+                s = b[0] * rhw[o, 0] + b[1] * rhw[o, 1]
+                if b.shape[0] == 3:
+                    z, s = z + b[2] * zs[o, 2], s + b[2] * rhw[o, 2]
+                out[:, 2] = z
+                out[:, 3] = _F32(1.0) / s
+        return out
+    return position
+
+
+def _clipper(transform: str):
+    """The clipping stage for the key's transform: ``(table, asm, snapshot) -> ClipResult``."""
+    if transform == CLIP:
+        return lambda table, asm, st: clip(table, asm.prims, asm.prim_id,
+                                           clip_planes(st, int(st.viewport[2]), int(st.viewport[3])))[0]
+    if transform == NOCLIP:
+        return lambda table, asm, st: drop_unclippable(table, asm.prims, asm.prim_id)
+    if transform == TLCLIP:
+        return lambda table, asm, st: clip_pretransformed(table, asm.prims, asm.prim_id)
+    return lambda table, asm, st: ClipResult(table, asm.prims, asm.prim_id)
 
 
 class Pipeline:
     """The stages for one key; `draw` returns the occlusion count."""
 
-    def __init__(self, key: PipelineKey, max_point_size: float):
+    def __init__(self, key: PipelineKey, max_point_size: float, options: HalOptions | None = None):
         self.key = key
+        self.options = options = options or HalOptions()
         self.max_point_size = max_point_size
-        self.merger = OutputMerger(key)
+        layout = key.layout
+        self.clipper = _clipper(key.transform)
+        self.flat_columns = layout.flat_columns() if key.flat else ()
+        self.psize_column = layout.offset(PSIZE) if layout.has(PSIZE) else None
+        self.depth = DepthStage(key, options)
+        self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage)
+        self.merger = OutputMerger(key, options.primitive_layer_min)
+        self.two_sided = key.stencil is not None and key.stencil[4] is not None
+        self.cull_first = (options.cull_before_batching and key.primitive == "triangles"
+                           and key.cull != D3DCULL_NONE)
+        if key.primitive == POINTS:
+            self.fragments = self._point_list
+        elif key.primitive == LINES:
+            self.fragments = self._line_list
+        elif key.fill == D3DFILL_SOLID:
+            self.fragments = self._solid_quads if (key.derivatives or options.always_quads) \
+                else self._solid
+        elif key.fill == D3DFILL_WIREFRAME:
+            self.fragments = self._wireframe
+        else:
+            self.fragments = self._point_fill
 
     # -- geometry ---------------------------------------------------------------------
     def _geometry(self, packet: DrawPacket):
-        key = self.key
+        """(clipped primitives, flat colours per primitive or None, screen values)."""
         st = packet.state
-        asm = assemble(packet)
+        asm = assemble(packet, self.options.deduplicate_indexed)
         table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
-                                 self.max_point_size, asm.unit_range)
-        if key.transform == "clip":
-            res = clip(table, asm.prims, asm.prim_id,
-                       clip_planes(st, int(st.viewport[2]), int(st.viewport[3])))
-        elif key.transform == "noclip":
-            res = drop_unclippable(table, asm.prims, asm.prim_id)
-        else:
-            res = ClipResult(table, asm.prims, asm.prim_id)
-        flat = table[asm.provoking, COLOURS] if key.flat else None
-        return res, flat
+                                 self.max_point_size, self.key.layout, asm.unit_range)
+        res = self.clipper(table, asm, st)
+        flat = table[asm.provoking][:, list(self.flat_columns)] if self.flat_columns else None
+        scr = to_screen(res.table, st.viewport, packet.pretransformed)
+        if self.key.primitive not in (POINTS, LINES):
+            res = drop_unusable_triangles(res, scr)
+        return res, flat, scr
+
+    def _source(self, owner, bary, table, rows, rhw, flat):
+        return ShadingSource(owner, bary, table, rows, rhw, flat, self.flat_columns,
+                             self.options.run_shading_min)
+
+    def _shader(self, src, position):
+        stage = self.pixel_stage
+        return lambda sel: stage(src, sel, position)
 
     # -- rasterization per primitive class ---------------------------------------------
-    def _triangles(self, packet, res, scr, flat, rect, ds):
-        key = self.key
+    def _setup(self, res, scr, rect):
         rows = res.prims
-        ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect,
-                                   solid=key.fill == 3)
+        ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], self.key.cull,
+                                   rect, solid=self.key.fill == D3DFILL_SOLID)
         rows = rows[ts.keep]
-        two_sided = key.stencil is not None and key.stencil[4] is not None
-        ccw_tri = np.asarray(ts.area < 0, dtype=bool) if two_sided else None
-        flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
+        ccw_tri = np.asarray(ts.area < 0, dtype=bool) if self.two_sided else None
         zs = scr.zs[rows]
-        z_k = [np.ascontiguousarray(zs[:, i]) for i in range(3)]
-        bias = None
-        if key.depth_bias and key.depth == "z":
-            st = packet.state
-            bias = triangle_depth_bias(scr.xf[rows], scr.yf[rows], zs, st.rsf(DEPTHBIAS),
-                                       st.rsf(SLOPESCALEDEPTHBIAS))
-        if key.fill == 3:
-            cull = None
-            if key.depth == "z" and key.stencil is None and _big_triangles(ts.bbox):
-                coarse = ds.coarse_depth(largest=key.zfunc in (2, 4)) if COARSE_DEPTH_CULL else None
-                cull = early_depth_cull(zs, bias, key.zfunc, ds.quantize, ds.depth, coarse)
-            fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect, cull)
-            owner, l = fr.owner, fr.bary
-            src = ShadingSource(owner, l, res.table, rows, scr.rhw[rows], flat_tri)
-            z = None
-            if key.depth == "z":
-                z = interpolate_depth(l, z_k, owner, RUN_SHADING_MIN)
-                if bias is not None:
-                    with np.errstate(all="ignore"):
-                        z = z + bias[owner]
-            w = None
-            if key.depth == "w":
-                r0, r1, r2 = (r[owner] for r in src.rhw_per_vertex)
-                with np.errstate(all="ignore"):
-                    w = _F32(1.0) / ((l[0] * r0 + l[1] * r1) + l[2] * r2)
-            return fr.pix, owner, z, w, src, ccw_tri[owner] if two_sided else None
+        bias = self.depth.triangle_bias(scr.xf[rows], scr.yf[rows], zs, self.bias_values)
+        return ts, huge, rows, ccw_tri, zs, bias
+
+    def _solid(self, packet, res, scr, flat, rect, ds):
+        ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect)
+        flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
+        cull = self.depth.early_cull(zs, bias, ts.bbox, ds)
+        fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect, cull)
+        owner, l = fr.owner, fr.bary
+        rhw = scr.rhw[rows]
+        src = self._source(owner, l, res.table, rows, rhw, flat_tri)
+        z, w = self.depth.triangle_fragments(l, zs, rhw, owner, bias)
+        return Batch(fr.pix, owner, z, w, ccw_tri[owner] if ccw_tri is not None else None,
+                     self._shader(src, _positions(fr.pix, rect, owner, l, zs, rhw)))
+
+    def _quads(self, res, scr, rect, allowed, flat):
+        """Set-up triangles and their 2×2 quads (contract §10), with the shading source of
+        every quad pixel (helpers included)."""
+        ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect)
+        flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
+        fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect, None)
+        xs, ys = scr.xf[res.prims][ts.keep], scr.yf[res.prims][ts.keep]
+        q = triangle_quads(xs, ys, ts.area, fr.owner, fr.pix, rect, allowed)
+        rhw = scr.rhw[rows]
+        src = self._source(q.pixel_owner, q.bary, res.table, rows, rhw, flat_tri)
+        return ts, rows, ccw_tri, zs, bias, q, rhw, src
+
+    def _solid_quads(self, packet, res, scr, flat, rect, ds):
+        """Solid triangles through the quad path: every quad pixel is shaded (so derivatives
+        exist for the whole quad), only covered pixels reach the output merger."""
+        ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, self.allowed, flat)
+        all_owner = q.pixel_owner
+        every = np.arange(all_owner.shape[0])
+        qpix = _pixel_index(q.px, q.py, rect)
+        colours = self.pixel_stage(src, every, _positions(qpix, rect, all_owner, q.bary, zs, rhw))
+        cov = np.flatnonzero(q.covered)
+        colours = [None if c is None else c[cov] for c in colours]
+        owner = all_owner[cov]
+        z, w = self.depth.triangle_fragments(q.bary[:, cov], zs, rhw, owner, bias)
+        return Batch(qpix[cov], owner, z, w, ccw_tri[owner] if ccw_tri is not None else None,
+                     lambda sel: [None if c is None else c[sel] for c in colours])
+
+    def _edges(self, res, scr, rect):
+        ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect)
         edges = np.stack([rows[:, [0, 1]], rows[:, [1, 2]], rows[:, [2, 0]]], axis=1).reshape(-1, 2)
         tri_of = np.repeat(np.arange(rows.shape[0], dtype=np.int64), 3)
-        flat_e = flat_tri[tri_of] if flat_tri is not None else None
-        if key.fill == 2:
-            pix, owner, z, w, src = self._line_fragments(edges, scr, res.table, flat_e, rect)
-            if z is not None and bias is not None:
-                with np.errstate(all="ignore"):
-                    z = z + bias[tri_of[owner]]
-            return pix, owner, z, w, src, ccw_tri[tri_of[owner]] if two_sided else None
-        verts = rows.reshape(-1, 1)
-        pix, owner, z, w, src = self._point_fragments(verts, scr, res.table, flat_e, rect)
-        return pix, owner, z, w, src, ccw_tri[tri_of[owner]] if two_sided else None
+        return ts, rows, ccw_tri, bias, edges, tri_of
 
-    def _line_fragments(self, rows, scr, table, flat, rect):
-        key = self.key
+    def _wireframe(self, packet, res, scr, flat, rect, ds):
+        ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect)
+        flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
+        b = self._lines(edges, scr, res.table, flat_e, rect)
+        if b.z is not None and bias is not None:
+            with np.errstate(all="ignore"):
+                b.z = b.z + bias[tri_of[b.owner]]
+        if ccw_tri is not None:
+            b.ccw = ccw_tri[tri_of[b.owner]]
+        return b
+
+    def _point_fill(self, packet, res, scr, flat, rect, ds):
+        ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect)
+        flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
+        b = self._points(rows.reshape(-1, 1), scr, res.table, flat_e, rect)
+        if ccw_tri is not None:
+            b.ccw = ccw_tri[tri_of[b.owner]]
+        return b
+
+    def _line_list(self, packet, res, scr, flat, rect, ds):
+        return self._lines(res.prims, scr, res.table, flat[res.prim_id] if flat is not None else None,
+                           rect)
+
+    def _point_list(self, packet, res, scr, flat, rect, ds):
+        return self._points(res.prims, scr, res.table, None, rect)
+
+    def _lines(self, rows, scr, table, flat, rect):
         ok = scr.valid[rows].all(axis=1)[:, None]
         xf, yf = np.where(ok, scr.xf[rows], 0), np.where(ok, scr.yf[rows], 0)  # invalid: empty
-        fr = rasterize_lines(xf[:, 0], yf[:, 0], xf[:, 1], yf[:, 1], key.lastpixel, rect)
+        fr = rasterize_lines(xf[:, 0], yf[:, 0], xf[:, 1], yf[:, 1], self.key.lastpixel, rect)
         owner = fr.owner
         l = np.stack([_F32(1.0) - fr.t, fr.t])
-        src = ShadingSource(owner, l, table, rows, scr.rhw[rows], flat)
-        z = w = None
-        if key.depth == "z":
-            z0, z1 = scr.zs[rows[owner, 0]], scr.zs[rows[owner, 1]]
-            with np.errstate(all="ignore"):
-                z = l[0] * z0 + l[1] * z1
-        elif key.depth == "w":
-            r0, r1 = (r[owner] for r in src.rhw_per_vertex)
-            with np.errstate(all="ignore"):
-                w = _F32(1.0) / (l[0] * r0 + l[1] * r1)
-        return _pixel_index(fr.x, fr.y, rect), owner, z, w, src
+        rhw, zs = scr.rhw[rows], scr.zs[rows]
+        src = self._source(owner, l, table, rows, rhw, flat)
+        z, w = self.depth.line_fragments(l, zs, rhw, owner)
+        pix = _pixel_index(fr.x, fr.y, rect)
+        return Batch(pix, owner, z, w, None, self._shader(src, _positions(pix, rect, owner, l, zs, rhw)))
 
-    def _point_fragments(self, rows, scr, table, flat, rect):
-        key = self.key
-        ok = scr.valid[rows[:, 0]]
+    def _points(self, rows, scr, table, flat, rect):
         v = rows[:, 0]
+        ok = scr.valid[v]
+        size = table[v, self.psize_column] if self.psize_column is not None else np.full(v.shape, np.nan)
         owner, x, y = rasterize_points(np.where(ok, scr.xf[v], 0), np.where(ok, scr.yf[v], 0),
-                                       np.where(ok, table[v, PSIZE], np.nan), rect)
-        src = ShadingSource(owner, None, table, rows, scr.rhw[rows], flat)
-        z = scr.zs[v][owner] if key.depth == "z" else None
-        w = None
-        if key.depth == "w":
-            with np.errstate(all="ignore"):
-                w = _F32(1.0) / scr.rhw[v][owner]
-        return _pixel_index(x, y, rect), owner, z, w, src
+                                       np.where(ok, size, np.nan), rect)
+        rhw, zs = scr.rhw[rows], scr.zs[rows]
+        src = self._source(owner, None, table, rows, rhw, flat)
+        z, w = self.depth.point_fragments(zs, rhw, owner)
+        pix = _pixel_index(x, y, rect)
+        return Batch(pix, owner, z, w, None, self._shader(src, _positions(pix, rect, owner, None, zs, rhw)))
 
     # -- batching -----------------------------------------------------------------------
     def _batches(self, res: ClipResult, scr, rect):
         """Consecutive runs of primitives whose estimated fragment count (clamped bbox area)
-        stays under `FRAGMENT_BATCH`, so memory stays bounded whatever the overdraw.  Runs are
-        merged one after another into the same working arrays, which is the in-order result."""
+        stays under `HalOptions.fragment_batch`, so memory stays bounded whatever the
+        overdraw.  Runs are merged one after another into the same working arrays, which is
+        the in-order result."""
         prims = res.prims
         n = prims.shape[0]
         if n == 0:
             return
+        limit = self.options.fragment_batch
         xf, yf = scr.xf[prims], scr.yf[prims]
         if prims.shape[1] == 1:
-            size = res.table[prims[:, 0], PSIZE].astype(np.float64)
+            size = res.table[prims[:, 0], self.psize_column].astype(np.float64)
             size = np.where(np.isfinite(size), np.abs(size), 0)
             side = np.minimum(size + 2, max(rect[2] - rect[0], rect[3] - rect[1]))
             weight = side * side
@@ -306,62 +374,78 @@ class Pipeline:
             else:
                 weight = (x1 - x0 + 1) * (y1 - y0 + 1)
         cum = np.cumsum(weight.astype(np.float64))
-        if cum[-1] <= FRAGMENT_BATCH:
+        if cum[-1] <= limit:
             yield res
             return
-        cuts = np.unique(np.searchsorted(cum, np.arange(FRAGMENT_BATCH, cum[-1], FRAGMENT_BATCH)))
+        cuts = np.unique(np.searchsorted(cum, np.arange(limit, cum[-1], limit)))
         edges = [0] + [int(c) for c in cuts if 0 < c < n] + [n]
         for a, b in zip(edges[:-1], edges[1:]):
-            yield ClipResult(res.table, prims[a:b], res.prim_id[a:b])
-
-    def _fragments(self, packet, res, scr, flat, rect, ds):
-        key = self.key
-        if key.primitive == POINTS:
-            return self._point_fragments(res.prims, scr, res.table, None, rect) + (None,)
-        if key.primitive == LINES:
-            fl = flat[res.prim_id] if flat is not None else None
-            return self._line_fragments(res.prims, scr, res.table, fl, rect) + (None,)
-        return self._triangles(packet, res, scr, flat, rect, ds)
+            yield res.select(slice(a, b))
 
     # -- the draw ---------------------------------------------------------------------
     def draw(self, packet: DrawPacket) -> int:
+        """Draw the packet into its targets; return the occlusion count."""
         key = self.key
         rect = allowed_rect(packet, key)
         if rect is None or packet.primitive_count <= 0:
             return 0
+        self.allowed = rect
         st = packet.state
-        res, flat = self._geometry(packet)
-        scr = to_screen(res.table, st.viewport, packet.pretransformed)
-        if key.primitive not in (POINTS, LINES):
-            res = drop_unusable_triangles(res, scr)
-        rect = touched_rect(res, scr, rect, key.primitive == POINTS or key.fill == 1)
+        res, flat, scr = self._geometry(packet)
+        rect = touched_rect(res, scr, rect, self.psize_column
+                            if key.primitive == POINTS or key.fill == D3DFILL_POINT else None)
         if rect is None:
             return 0
-        rt_mem = packet.render_targets[0]
         ds = DepthStencilTarget(packet.depth_stencil, rect) if (key.depth or key.stencil) else None
-        colour = ColourTarget(rt_mem, rect) if (rt_mem is not None and key.colour_write) else None
+        colour = [(slot, ColourTarget(packet.render_targets[slot], rect), mask)
+                  for slot, _fmt, mask in key.colour_slots]
         values = merge_values(st.rs)
-        if CULL_BEFORE_BATCHING and key.primitive not in (POINTS, LINES) and key.cull != _CULL_NONE:
+        self.bias_values = self.depth.bias_values(st)
+        if self.cull_first and res.prims.shape[0] > self.options.small_draw_triangles:
             rows = res.prims
             ts, _ = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect,
-                                    solid=key.fill == 3)
+                                    solid=key.fill == D3DFILL_SOLID)
             if ts.keep.shape[0] < rows.shape[0]:
-                res = ClipResult(res.table, rows[ts.keep], res.prim_id[ts.keep])
-        zfar = w_buffer_far(st.projection) if key.depth == "w" else None
+                res = res.select(ts.keep)
+        zfar = self.depth.far(st)
         count = 0
         for batch in self._batches(res, scr, rect):
-            pix, owner, z, w, src, ccw = self._fragments(packet, batch, scr, flat, rect, ds)
-            zq = None
-            with np.errstate(all="ignore"):
-                if key.depth == "z":               # quantize saturates (NaN → 0, clamp)
-                    zq = ds.quantize(z)
-                elif key.depth == "w":
-                    zq = ds.quantize(w / zfar)
-            frags = FragmentArrays(pix, owner, zq, ccw)
-            count += self.merger.run(frags, lambda sel, src=src: shade(src, sel, key.specular),
-                                     colour, ds, values)
-        if colour is not None:
-            colour.write_back()
+            b = self.fragments(packet, batch, scr, flat, rect, ds)
+            frags = FragmentArrays(b.pix, b.owner, self.depth.quantize(ds, b.z, b.w, zfar), b.ccw)
+            count += self.merger.run(frags, b.shade, colour, ds, values)
+        for _slot, target, _mask in colour:
+            target.write_back()
         if ds is not None:
             ds.write_back()
         return count
+
+    # -- inspection -------------------------------------------------------------------
+    def quads(self, packet: DrawPacket) -> list:
+        """The `QuadRecord`s of the packet's solid triangles (`Backend.quads`): the quad
+        path of `draw` without the output merger, every quad pixel's varyings reported."""
+        key = self.key
+        rect = allowed_rect(packet, key)
+        if rect is None or packet.primitive_count <= 0 or key.primitive != "triangles" \
+                or key.fill != D3DFILL_SOLID:
+            return []
+        res, flat, scr = self._geometry(packet)
+        if res.prims.shape[0] == 0:
+            return []
+        self.bias_values = self.depth.bias_values(packet.state)
+        piece = res.pieces()
+        ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, rect, flat)
+        n = q.px.shape[0]
+        layout = key.layout
+        values = np.empty((n, layout.width), dtype=_F32)
+        values[:, 0] = q.px
+        values[:, 1] = q.py
+        values[:, 2], values[:, 3] = quad_depth_and_w(q, zs, rhw)
+        if layout.width > 4:
+            values[:, 4:] = src.values(tuple(range(4, layout.width)), slice(None)).T
+        values = values.reshape(-1, 4, layout.width)
+        covered = q.covered.reshape(-1, 4)
+        ids, pieces = res.prim_id[ts.keep], piece[ts.keep]
+        return [QuadRecord(int(ids[o]), int(pieces[o]), int(x), int(y),
+                           tuple(bool(c) for c in covered[i]), values[i])
+                for i, (o, x, y) in enumerate(zip(q.owner.tolist(), q.qx.tolist(), q.qy.tolist()))]
+

@@ -1,33 +1,44 @@
-"""The pixel stage for this issue (contract §7): interpolated diffuse (+ specular).
+"""The pixel stage (contract §7) and the varyings it reads (contract §5 interpolation).
 
 Shading is *lazy*: the output merger asks for the colours of exactly the fragments that
 need them (those that survive the depth/stencil tests, or all of them when the alpha test
 needs alpha first), so hidden fragments cost nothing here.
 
-A `ShadingSource` holds what a fragment's colour is computed from: the owning primitive's
-vertex colours and rhw (perspective-correct weights, contract §5), or the primitive's flat
-colours, or (points) the vertex's own colours.
+A `ShadingSource` holds what a fragment's varyings are computed from: the owning
+primitive's vertex rows of the vertex table and their rhw (perspective-correct weights), the
+primitive's provoking values of the `flat_shaded` varyings under D3DSHADE_FLAT, or (points)
+the vertex's own values.  Varyings are addressed by (semantic, index) through the draw's
+`VaryingLayout`, so the pixel stage never knows a column number.
+
+A pixel stage is built once per pipeline (`build_pixel_stage`) and maps the fragments
+`sel` to one colour per render-target slot: a list of float32 ``(n, 4)`` arrays or None
+(slot not written).  The fixed-function stage writes slot 0 only (contract §8); a
+`pixel_stage_override` on the device (see `HalDevice`) replaces it and may write all four.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from .raster import owner_runs
-from .vertex import COLOURS, saturate
+from ..varyings import COLOR, VaryingLayout
+from .runs import owner_runs
+from .vertex import saturate
+
+_F32 = np.float32
 
 
 @dataclass
 class ShadingSource:
-    """What the colours of a batch of fragments are computed from.
+    """What the varyings of a batch of fragments are computed from.
 
     Per fragment: `owner` (the primitive) and `bary` (k, F) weights (None for points).
-    Per primitive: `rows` (P, k), its vertices' rows of the vertex `table` (whose colour
-    columns are read), `rhw` (P, k), and `flat` (P, 8) colours replacing interpolation when
-    SHADEMODE is FLAT.  Colours are gathered channel-major, ``(channels, fragments)``, so the
-    interpolation runs on contiguous rows (about twice as fast as on (fragments, channels)).
+    Per primitive: `rows` (P, k), its vertices' rows of the vertex `table`, `rhw` (P, k),
+    and `flat` (P, len(flat_columns)) provoking values of the layout's flat columns when
+    SHADEMODE is FLAT (else None).  Values are gathered channel-major, ``(channels,
+    fragments)``, so the interpolation runs on contiguous rows (about twice as fast as on
+    (fragments, channels)).  `run_min` is `HalOptions.run_shading_min`.
     """
 
     owner: np.ndarray
@@ -36,24 +47,72 @@ class ShadingSource:
     rows: np.ndarray
     rhw: np.ndarray
     flat: np.ndarray | None
+    flat_columns: tuple = ()
+    run_min: int = 1024
+    _per_vertex: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self):
-        self._per_vertex = {}
         self.rhw_per_vertex = [np.ascontiguousarray(self.rhw[:, i]) for i in range(self.rows.shape[1])]
 
-    def per_vertex(self, columns: int) -> list:
-        """The first `columns` colours (diffuse rgba, specular rgba) of each of the k
-        vertices, as contiguous ``(columns, P)`` arrays."""
-        if columns not in self._per_vertex:
-            self._per_vertex[columns] = [
-                np.ascontiguousarray(self.table[self.rows[:, i], COLOURS.start:COLOURS.start + columns].T)
+    def per_vertex(self, columns: tuple) -> list:
+        """Table `columns` of each of the k vertices, as contiguous ``(len(columns), P)``."""
+        got = self._per_vertex.get(columns)
+        if got is None:
+            cols = slice(columns[0], columns[-1] + 1) if _contiguous(columns) else list(columns)
+            got = self._per_vertex[columns] = [
+                np.ascontiguousarray(self.table[self.rows[:, i], cols].T)
                 for i in range(self.rows.shape[1])]
-        return self._per_vertex[columns]
+        return got
+
+    def values(self, columns: tuple, sel) -> np.ndarray:
+        """The table `columns` of fragments `sel`, interpolated (contract §5), or the
+        provoking vertex's values for flat columns under FLAT, as ``(len(columns), n)``."""
+        if self.flat is None or not self.flat_columns:
+            return self._interpolated(columns, sel)
+        flat_pos = {c: i for i, c in enumerate(self.flat_columns)}
+        flat = tuple(c for c in columns if c in flat_pos)
+        if len(flat) == len(columns):
+            owner = self.owner[sel]
+            return np.ascontiguousarray(self.flat[owner][:, [flat_pos[c] for c in columns]].T)
+        out = np.empty((len(columns), _count(self.owner, sel)), dtype=_F32)
+        smooth = tuple(c for c in columns if c not in flat_pos)
+        if flat:
+            owner = self.owner[sel]
+            out[[columns.index(c) for c in flat]] = self.flat[owner][:, [flat_pos[c] for c in flat]].T
+        out[[columns.index(c) for c in smooth]] = self._interpolated(smooth, sel)
+        return out
+
+    def _interpolated(self, columns: tuple, sel) -> np.ndarray:
+        owner = self.owner[sel]                 # `sel` may be slice(None): then a free view
+        per_vertex = self.per_vertex(columns)
+        if self.bary is None:
+            return np.take(per_vertex[0], owner, axis=1)
+        bary = self.bary[:, sel]
+        plan = owner_runs(owner, self.run_min)
+        if plan is not None and plan[0] == "long":
+            runs = plan[1]
+            out = np.empty((len(columns), owner.shape[0]), dtype=_F32)
+            for a, b in zip(runs[:-1], runs[1:]):
+                p = int(owner[a])
+                out[:, a:b] = interpolate(bary[:, a:b], [r[p:p + 1] for r in self.rhw_per_vertex],
+                                          [v[:, p:p + 1] for v in per_vertex])
+            return out
+        if plan is None:
+            values = [np.take(v, owner, axis=1) for v in per_vertex]
+            rhw = [r[owner] for r in self.rhw_per_vertex]
+        else:
+            _, first, length = plan
+            values = [np.repeat(v[:, first], length, axis=1) for v in per_vertex]
+            rhw = [np.repeat(r[first], length) for r in self.rhw_per_vertex]
+        return interpolate(bary, rhw, values)
 
 
-#: Fragments per run of one primitive from which colours are interpolated run by run, with
-#: the primitive's vertex values broadcast rather than gathered for every fragment.
-RUN_SHADING_MIN = 1024
+def _contiguous(columns: tuple) -> bool:
+    return columns == tuple(range(columns[0], columns[0] + len(columns)))
+
+
+def _count(owner: np.ndarray, sel) -> int:
+    return owner[sel].shape[0]
 
 
 def _columns(v: np.ndarray, idx: np.ndarray) -> np.ndarray:
@@ -86,42 +145,47 @@ def interpolate(bary: np.ndarray, rhw: list, values: list) -> np.ndarray:
     return out
 
 
-def fragment_colours(src: ShadingSource, sel, columns: int) -> np.ndarray:
-    """The first `columns` of (diffuse rgba, specular rgba) of fragments `sel`, as (c, n)."""
-    owner = src.owner[sel]                 # `sel` may be slice(None): then a free view
-    if src.flat is not None:
-        return np.ascontiguousarray(src.flat[owner, :columns].T)
-    per_vertex = src.per_vertex(columns)
-    if src.bary is None:
-        return np.take(per_vertex[0], owner, axis=1)
-    bary = src.bary[:, sel]
-    plan = owner_runs(owner, RUN_SHADING_MIN)
-    if plan is not None and plan[0] == "long":
-        runs = plan[1]
-        out = np.empty((columns, owner.shape[0]), dtype=np.float32)
-        for a, b in zip(runs[:-1], runs[1:]):
-            p = int(owner[a])
-            out[:, a:b] = interpolate(bary[:, a:b], [r[p:p + 1] for r in src.rhw_per_vertex],
-                                      [v[:, p:p + 1] for v in per_vertex])
-        return out
-    if plan is None:
-        values = [np.take(v, owner, axis=1) for v in per_vertex]
-        rhw = [r[owner] for r in src.rhw_per_vertex]
-    else:
-        _, first, length = plan
-        values = [np.repeat(v[:, first], length, axis=1) for v in per_vertex]
-        rhw = [np.repeat(r[first], length) for r in src.rhw_per_vertex]
-    return interpolate(bary, rhw, values)
+def columns_of(layout: VaryingLayout, semantic: str, index: int) -> tuple:
+    """The vertex-table columns of varying (semantic, index) of `layout`."""
+    s = layout.slice(semantic, index)
+    return tuple(range(s.start, s.stop))
 
 
-def shade(src: ShadingSource, sel, specular: bool) -> np.ndarray:
-    """The pixel colour (n, 4) of fragments `sel`: diffuse, ``rgb = sat(rgb + spec.rgb)``.
+def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None):
+    """The pixel stage for a pipeline: ``stage(src, sel, position) -> [colour per slot]``.
 
-    The result is the transposed view of a channel-major array (each channel contiguous).
+    Fixed function (contract §7): colour = interpolated diffuse (`COLOR` 0); with
+    SPECULARENABLE ``rgb = sat(rgb + specular.rgb)``, alpha from diffuse; slot 0 only.
+    `position(sel)` gives the fragments' (x, y, z, w) rows, needed by an override only.
+
+    An `override` is called as ``override(layout, values)`` with `values` the float32
+    ``(n, layout.width)`` varyings of the fragments, the position columns holding (pixel x,
+    pixel y, interpolated depth before bias and saturation, interpolated w) as in
+    `QuadRecord`; it returns up to four entries (slot 0..3), each a float32 ``(n, 4)`` RGBA
+    array or None for a slot it does not write.
     """
-    c = fragment_colours(src, sel, 8 if specular else 4)
-    rgba = c[0:4]
-    if specular:
-        with np.errstate(all="ignore"):
-            rgba[0:3] = saturate(rgba[0:3] + c[4:7])
-    return rgba.T
+    if override is not None:
+        rest = tuple(range(4, layout.width))
+
+        def override_stage(src: ShadingSource, sel, position):
+            pos = position(sel)
+            values = np.empty((pos.shape[0], layout.width), dtype=_F32)
+            values[:, 0:4] = pos
+            if rest:
+                values[:, 4:] = src.values(rest, sel).T
+            out = override(layout, values)
+            return [None if c is None else np.asarray(c, dtype=_F32).reshape(-1, 4)
+                    for c in list(out)[:4]]
+        return override_stage
+    diffuse = columns_of(layout, COLOR, 0)
+    spec = columns_of(layout, COLOR, 1) if specular else ()
+    cols = diffuse + spec
+
+    def ffp_stage(src: ShadingSource, sel, position):
+        c = src.values(cols, sel)
+        rgba = c[0:4]
+        if specular:
+            with np.errstate(all="ignore"):
+                rgba[0:3] = saturate(rgba[0:3] + c[4:7])
+        return [rgba.T]
+    return ffp_stage

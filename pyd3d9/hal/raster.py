@@ -28,7 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..backend import SUBPIXEL_SCALE
-from .target import COARSE_CHUNK
+from .depth import COARSE_CHUNK
+from .runs import REPEAT_RUN_MIN
 
 _F32 = np.float32
 _HUGE = 1 << 29           # snapped |coordinate| from which int64 edge products could overflow
@@ -160,11 +161,6 @@ _SIGN, _LAST, _PX0, _PY0, _ROWS = 21, 22, 23, 24, 25
 #: their clamped bbox below 2²⁹ (|c| ≤ 4·ext² + 512·ext + 2), so they run in int32: the row
 #: and sample passes are memory-bound, and half-width integers halve their traffic.
 _INT32_EXTENT = 1 << 13
-
-#: Average run length from which ``np.repeat`` of per-run values beats a gather per element:
-#: about 2.5× faster at 16 per run and more beyond, but slower below ~10 (per-run overhead).
-REPEAT_RUN_MIN = 12
-
 
 def _triangle_parameters(sx, sy, area, bbox):
     """Per triangle, the integers the row pass needs, as rows of one ``(26, T)`` array.
@@ -349,130 +345,6 @@ def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
     order = np.argsort(owner, kind="stable")
     return TriangleFragments(owner[order], np.concatenate([p[1] for p in parts])[order],
                              np.concatenate([p[2] for p in parts], axis=1)[:, order])
-
-
-def owner_runs(owner: np.ndarray, minimum: int):
-    """How per-primitive values are best spread over fragments in primitive order, from
-    one scan for the runs of equal `owner`: ``("long", [0, …, n])`` (run boundaries) when
-    the runs average at least `minimum` fragments — then values are cheaper broadcast run
-    by run than gathered fragment by fragment; ``("repeat", first, length)`` (each run's
-    owner and length, so ``v[owner]`` equals ``np.repeat(v[first], length)``) when they
-    average at least `REPEAT_RUN_MIN`; else None (gather)."""
-    n = owner.shape[0]
-    if n < REPEAT_RUN_MIN:
-        return None
-    cuts = np.flatnonzero(owner[1:] != owner[:-1]) + 1
-    runs = cuts.size + 1
-    if n >= minimum * runs:
-        return "long", [0, *cuts.tolist(), n]
-    if n >= REPEAT_RUN_MIN * runs:
-        bounds = np.concatenate(([0], cuts, [n]))
-        return "repeat", owner[bounds[:-1]], np.diff(bounds)
-    return None
-
-
-def interpolate_depth(bary: np.ndarray, z_k: list, owner: np.ndarray, minimum: int) -> np.ndarray:
-    """Contract §5 depth ``(l0·z0 + l1·z1) + l2·z2`` of every fragment (float32), with the
-    vertex depths `z_k` per triangle broadcast run by run when runs are long, repeated
-    when they are medium (`owner_runs`)."""
-    plan = owner_runs(owner, minimum)
-    with np.errstate(all="ignore"):
-        if plan is None or plan[0] == "repeat":
-            if plan is None:
-                z0, z1, z2 = (z[owner] for z in z_k)
-            else:
-                z0, z1, z2 = (np.repeat(z[plan[1]], plan[2]) for z in z_k)
-            return (bary[0] * z0 + bary[1] * z1) + bary[2] * z2
-        runs = plan[1]
-        out = np.empty(owner.shape[0], dtype=_F32)
-        for a, b in zip(runs[:-1], runs[1:]):
-            p = int(owner[a])
-            z0, z1, z2 = (z[p:p + 1] for z in z_k)
-            np.add(bary[0, a:b] * z0 + bary[1, a:b] * z1, bary[2, a:b] * z2, out=out[a:b])
-        return out
-
-
-class DepthCull:
-    """Which samples of which triangles can still pass a monotone depth test (see
-    `early_depth_cull`): `code` per triangle is the best code any of its samples can have,
-    and `test` (np.less, np.less_equal, np.greater or np.greater_equal) the ZFUNC.  It is
-    compared with the stored codes (`samples`), and first with their `CoarseDepth` bounds
-    per piece of row (`pieces`), so that whole pieces are dropped before their samples are
-    even enumerated."""
-
-    def __init__(self, code: np.ndarray, test, stored: np.ndarray, coarse=None):
-        self.code, self.test, self.stored, self.coarse = code, test, stored, coarse
-
-    def subset(self, sel: np.ndarray) -> DepthCull:
-        """The same cull for triangles renumbered as ``sel[t]``."""
-        return DepthCull(self.code[sel], self.test, self.stored, self.coarse)
-
-    def samples(self, pix: np.ndarray, tri: np.ndarray) -> np.ndarray:
-        """Mask of samples (pixel in the rect, triangle) that can still pass."""
-        return self.test(self.code[tri], self.stored[pix])
-
-    def pieces(self, row: np.ndarray, piece: np.ndarray, tri: np.ndarray) -> np.ndarray:
-        """Mask of row pieces (row and `COARSE_CHUNK` piece in the rect, triangle) holding
-        a sample that can still pass: the piece's bound is the stored code most in favour."""
-        return self.test(self.code[tri], self.coarse.current()[row, piece])
-
-
-def early_depth_cull(zs: np.ndarray, bias: np.ndarray | None, zfunc: int, quantize,
-                     stored: np.ndarray, coarse=None) -> DepthCull | None:
-    """A `rasterize_triangles` cull for a monotone depth test without stencil, or None.
-
-    With ZFUNC LESS/LESSEQUAL (GREATER/GREATEREQUAL) the stored depth can only fall (rise)
-    while a draw runs, and a fragment failing the test without stencil changes nothing — no
-    write, no count.  A sample whose *lowest possible* code already fails against the depth
-    stored now therefore fails when its turn comes, and need not be interpolated at all.
-    The bound per triangle: the interpolated ``(l0·z0 + l1·z1) + l2·z2`` uses weights in
-    [0, 1] summing to 1 within 3 float32 ulps, so it lies within ``[min zi, max zi]``
-    widened by a few ulps of ``max |zi|`` (2⁻²⁰ relative, 2⁻¹²⁶ absolute here, far more
-    than needed); the bias addition likewise; `quantize` (which saturates) is monotone.
-    Non-finite vertex depths give no bound (nothing is culled for that triangle).
-    `coarse` (a `target.CoarseDepth` of `stored`, its bound the largest code per piece for
-    LESS/LESSEQUAL, the smallest for the others) adds the rejection of whole row pieces.
-    """
-    if zfunc not in (2, 4, 5, 7):
-        return None
-    z = zs.astype(np.float64)
-    lo, hi = z.min(axis=1), z.max(axis=1)
-    slack = np.abs(z).max(axis=1) * 2.0 ** -20 + 2.0 ** -126
-    lo, hi = lo - slack, hi + slack
-    if bias is not None:
-        b = bias.astype(np.float64)
-        lo = lo + b - (np.abs(lo) + np.abs(b)) * 2.0 ** -20 - 2.0 ** -126
-        hi = hi + b + (np.abs(hi) + np.abs(b)) * 2.0 ** -20 + 2.0 ** -126
-    with np.errstate(invalid="ignore"):
-        ok = np.isfinite(lo) & np.isfinite(hi)
-    falling = zfunc in (2, 4)
-    if falling:
-        bound = np.where(ok, lo, -1.0).astype(_F32)
-        bound = np.where(bound > np.where(ok, lo, -1.0), np.nextafter(bound, _F32(-np.inf)), bound)
-    else:
-        bound = np.where(ok, hi, 2.0).astype(_F32)
-        bound = np.where(bound < np.where(ok, hi, 2.0), np.nextafter(bound, _F32(np.inf)), bound)
-    test = {2: np.less, 4: np.less_equal, 5: np.greater, 7: np.greater_equal}[zfunc]
-    return DepthCull(quantize(bound), test, stored, coarse)
-
-
-def triangle_depth_bias(xf, yf, zs, depth_bias: float, slope_bias: float) -> np.ndarray:
-    """Per-triangle bias term ``DEPTHBIAS + SLOPESCALEDEPTHBIAS·max(|dz/dx|, |dz/dy|)``.
-
-    Pixel coordinates ``Xi = float32(xf/256)``; the slope term is left out when
-    SLOPESCALEDEPTHBIAS is 0 (so a degenerate float area cannot turn 0·inf into NaN).
-    """
-    db = _F32(depth_bias)
-    if slope_bias == 0.0:
-        return np.full(xf.shape[0], db, dtype=_F32)
-    X = (xf / 256.0).astype(_F32)
-    Y = (yf / 256.0).astype(_F32)
-    z0, z1, z2 = zs[:, 0], zs[:, 1], zs[:, 2]
-    with np.errstate(all="ignore"):
-        a = (X[:, 1] - X[:, 0]) * (Y[:, 2] - Y[:, 0]) - (X[:, 2] - X[:, 0]) * (Y[:, 1] - Y[:, 0])
-        dzdx = ((z1 - z0) * (Y[:, 2] - Y[:, 0]) - (z2 - z0) * (Y[:, 1] - Y[:, 0])) / a
-        dzdy = ((z2 - z0) * (X[:, 1] - X[:, 0]) - (z1 - z0) * (X[:, 2] - X[:, 0])) / a
-        return db + _F32(slope_bias) * np.maximum(np.abs(dzdx), np.abs(dzdy))
 
 
 # ----------------------------------------------------------------------------- lines

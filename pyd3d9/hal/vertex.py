@@ -1,20 +1,19 @@
 """The fixed-function vertex stage without lighting, for all vertices at once (contract §2).
 
-Output is one float32 table ``(N, VERTEX_COLUMNS)`` per draw, whose columns every later
-stage (clipper, rasterizer, pixel stage) indexes by the names below.  Clipping interpolates
-whole rows, so "every attribute" of contract §3 is simply every column.
+Output is one float32 table ``(N, layout.width)`` per draw, laid out by the draw's
+`VaryingLayout` (pyd3d9.varyings): position first (clip x, y, z, w, or screen x, y, z, rhw
+for pretransformed vertices), then each varying at its offset.  Clipping interpolates whole
+rows and the pixel stage reads varyings by (semantic, index), so no stage knows a column
+number; adding a varying means adding it to the layout and writing it here.
 
 Matrix products are written out column by column in the contract's order
 ``((p0·M0c + p1·M1c) + p2·M2c) + p3·M3c`` — never ``@``/``np.dot``, whose BLAS summation
 order differs and would break bit-exact agreement with REF.
 
-Decisions (reported to the lead):
-  - LIGHTING is outside this issue: the vertex colours are used whatever D3DRS_LIGHTING says.
-  - Colours are saturated for pretransformed vertices too (the FFP colour outputs are
-    saturated, spec §12.13, and XYZRHW data still flows through the FFP colour path).
-  - Point scale (spec §5) in float32: ``De = sqrt((ex·ex + ey·ey) + ez·ez)``,
-    ``Ss = (Vh·Si)·sqrt(1 / ((A + B·De) + C·(De·De)))``; pretransformed points are never
-    scaled (they have no eye space).  The clamp is ``min(max(S, MIN), min(MAX, caps))``.
+Colours are saturated for pretransformed vertices too (contract §9).  Point scale (spec §5)
+in float32: ``De = sqrt((ex·ex + ey·ey) + ez·ez)``,
+``Ss = (Vh·Si)·sqrt(1 / ((A + B·De) + C·(De·De)))``; pretransformed points are never scaled
+(they have no eye space).  The clamp is contract §6's ``max(MIN, min(S, MAX'))``.
 """
 
 from __future__ import annotations
@@ -22,19 +21,19 @@ from __future__ import annotations
 import numpy as np
 
 from .. import state as st
+from ..constants import (D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT,
+                         D3DDECLUSAGE_PSIZE, D3DDECLUSAGE_TEXCOORD, D3DRS_POINTSCALE_A,
+                         D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C, D3DRS_POINTSCALEENABLE,
+                         D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN)
+from ..varyings import COLOR, PSIZE, TEXCOORD, VaryingLayout
 
+#: The position columns of every vertex table (the layout's first varying).
 X, Y, Z, W = 0, 1, 2, 3
-DIFFUSE = slice(4, 8)
-SPECULAR = slice(8, 12)
-PSIZE = 12
-VERTEX_COLUMNS = 13
-COLOURS = slice(4, 12)
-
-RS_POINTSIZE, RS_POINTSIZE_MIN, RS_POINTSCALEENABLE = 154, 155, 157
-RS_POINTSCALE_A, RS_POINTSCALE_B, RS_POINTSCALE_C, RS_POINTSIZE_MAX = 158, 159, 160, 166
 
 _F0 = np.float32(0.0)
 _F1 = np.float32(1.0)
+#: Missing FFP colours (contract §1): diffuse opaque white, specular opaque black.
+_COLOUR_DEFAULTS = {0: (1.0, 1.0, 1.0, 1.0), 1: (0.0, 0.0, 0.0, 1.0)}
 
 
 def row_times_matrix(v: np.ndarray, m: np.ndarray) -> np.ndarray:
@@ -47,7 +46,7 @@ def row_times_matrix(v: np.ndarray, m: np.ndarray) -> np.ndarray:
 
 
 def saturate(x: np.ndarray) -> np.ndarray:
-    """Contract `sat`: NaN → 0, else clamp to [0, 1] (float32)."""
+    """Contract `sat`: NaN → 0, else clamp to [0, 1] (float32); ``maximum(−0, +0)`` is +0."""
     return np.where(np.isnan(x), _F0, np.minimum(np.maximum(x, _F0), _F1))
 
 
@@ -61,37 +60,52 @@ def _colour(attrs: dict, unit_range: frozenset, key: tuple, default: tuple) -> n
 
 def _point_size(snapshot: st.StateSnapshot, attrs: dict, eye: np.ndarray | None, n: int,
                 max_point_size: float) -> np.ndarray:
-    if (4, 0) in attrs:
-        size = attrs[(4, 0)][:, 0].copy()
+    if (D3DDECLUSAGE_PSIZE, 0) in attrs:
+        size = attrs[(D3DDECLUSAGE_PSIZE, 0)][:, 0].copy()
     else:
-        size = np.full(n, snapshot.rsf(RS_POINTSIZE), dtype=np.float32)
-    if eye is not None and snapshot.rs[RS_POINTSCALEENABLE]:
-        a, b, c = (np.float32(snapshot.rsf(s)) for s in (RS_POINTSCALE_A, RS_POINTSCALE_B,
-                                                         RS_POINTSCALE_C))
+        size = np.full(n, snapshot.rsf(D3DRS_POINTSIZE), dtype=np.float32)
+    if eye is not None and snapshot.rs[D3DRS_POINTSCALEENABLE]:
+        a, b, c = (np.float32(snapshot.rsf(s)) for s in (D3DRS_POINTSCALE_A, D3DRS_POINTSCALE_B,
+                                                         D3DRS_POINTSCALE_C))
         de = np.sqrt((eye[:, 0] * eye[:, 0] + eye[:, 1] * eye[:, 1]) + eye[:, 2] * eye[:, 2])
         vh = np.float32(snapshot.viewport[3])
         size = (vh * size) * np.sqrt(_F1 / ((a + b * de) + c * (de * de)))
-    lo = np.float32(snapshot.rsf(RS_POINTSIZE_MIN))
-    hi = np.minimum(np.float32(snapshot.rsf(RS_POINTSIZE_MAX)), np.float32(max_point_size))
+    lo = np.float32(snapshot.rsf(D3DRS_POINTSIZE_MIN))
+    hi = np.minimum(np.float32(snapshot.rsf(D3DRS_POINTSIZE_MAX)), np.float32(max_point_size))
     # max(MIN, min(S, MAX')): when POINTSIZE_MIN exceeds the effective maximum, MIN wins
     # (contract §6 "Points").
     return np.maximum(np.minimum(size, hi), lo)
 
 
 def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransformed: bool,
-                     max_point_size: float, unit_range: frozenset = frozenset()) -> np.ndarray:
-    """The vertex table: clip position (or screen x, y, z, rhw), diffuse, specular, size."""
-    out = np.zeros((n, VERTEX_COLUMNS), dtype=np.float32)
+                     max_point_size: float, layout: VaryingLayout,
+                     unit_range: frozenset = frozenset()) -> np.ndarray:
+    """The vertex table ``(n, layout.width)``: every varying of `layout` for every vertex.
+
+    `attrs` maps (D3DDECLUSAGE, usage index) to the decoded float32 ``(n, 4)`` elements.
+    """
+    out = np.empty((n, layout.width), dtype=np.float32)
     with np.errstate(all="ignore"):
         eye = None
         if pretransformed:
-            out[:, 0:4] = attrs.get((9, 0), np.zeros((n, 4), np.float32))
+            pos = attrs.get((D3DDECLUSAGE_POSITIONT, 0))
+            out[:, 0:4] = 0.0 if pos is None else pos
         else:
-            p = attrs.get((0, 0), np.zeros((n, 4), np.float32)).copy()
+            p = attrs.get((D3DDECLUSAGE_POSITION, 0))
+            p = np.zeros((n, 4), np.float32) if p is None else p.copy()
             p[:, 3] = _F1                         # the position's w is ignored (spec §12.7)
             eye = row_times_matrix(row_times_matrix(p, snapshot.world[0]), snapshot.view)
             out[:, 0:4] = row_times_matrix(eye, snapshot.projection)
-        out[:, DIFFUSE] = _colour(attrs, unit_range, (10, 0), (1.0, 1.0, 1.0, 1.0))
-        out[:, SPECULAR] = _colour(attrs, unit_range, (10, 1), (0.0, 0.0, 0.0, 1.0))
-        out[:, PSIZE] = _point_size(snapshot, attrs, eye, n, max_point_size)
+        for v, at in zip(layout.varyings[1:], layout.offsets[1:]):
+            cols = slice(at, at + v.components)
+            if v.semantic == COLOR:
+                out[:, cols] = _colour(attrs, unit_range, (D3DDECLUSAGE_COLOR, v.index),
+                                       _COLOUR_DEFAULTS.get(v.index, (0.0, 0.0, 0.0, 1.0)))
+            elif v.semantic == PSIZE:
+                out[:, at] = _point_size(snapshot, attrs, eye, n, max_point_size)
+            elif v.semantic == TEXCOORD:
+                tc = attrs.get((D3DDECLUSAGE_TEXCOORD, v.index))
+                out[:, cols] = 0.0 if tc is None else tc[:, :v.components]
+            else:
+                raise ValueError(f"the fixed-function vertex stage has no output {v}")
     return out

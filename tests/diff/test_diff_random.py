@@ -7,6 +7,7 @@ shrink towards empty pictures).
 """
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -73,9 +74,7 @@ def test_random_transformed_soup(soup, tmp_path):
                          clear_z=soup["clear_z"], count_samples=True)
 
 
-@SETTINGS
-@given(soup=soups)
-def test_random_pretransformed_soup(soup, tmp_path):
+def _pretransformed_soup(soup, tmp_path, clipping: bool):
     rng = np.random.default_rng(soup["seed"])
     n, size = 3 * soup["triangles"], soup["size"] // 2 + 8
     verts = np.zeros(n, fvf_dtype(RHW_DIFFUSE))
@@ -87,6 +86,23 @@ def test_random_pretransformed_soup(soup, tmp_path):
 
     def scene(dev):
         _states(dev, soup)
+        dev.SetRenderState(D3DRS_CLIPPING, int(clipping))
         draw_up(dev, D3DPT_TRIANGLELIST, verts, RHW_DIFFUSE)
     assert_devices_match(scene, out_dir=tmp_path, name="screen-soup", width=size, height=size,
                          clear_z=soup["clear_z"], count_samples=True)
+
+
+@SETTINGS
+@given(soup=soups)
+def test_random_pretransformed_soup(soup, tmp_path):
+    """Depths beyond [0, 1] are drawn with CLIPPING FALSE (depth clamped); with CLIPPING
+    TRUE they are z-clipped, which `test_random_pretransformed_soup_z_clipped` covers."""
+    _pretransformed_soup(soup, tmp_path, clipping=soup["z"] != (-0.5, 1.5))
+
+
+@SETTINGS
+@given(soup=soups.map(lambda s: {**s, "z": (-0.5, 1.5)}))
+@pytest.mark.xfail(strict=True, reason="REF z-clipping of pretransformed vertices lands with "
+                                       "the REF branch")
+def test_random_pretransformed_soup_z_clipped(soup, tmp_path):
+    _pretransformed_soup(soup, tmp_path, clipping=True)

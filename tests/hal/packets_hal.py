@@ -71,7 +71,7 @@ def vertex_bytes(rows, layout: str) -> tuple[np.ndarray, int]:
 
 def packet(prim: int, count: int, snapshot, rt, ds=None, *, verts=None, layout="ffffc",
            elements=TL, data=None, stride=None, indices=None, base_vertex=0, start_vertex=0,
-           instance_count=1, streams=None, pretransformed=None) -> DrawPacket:
+           instance_count=1, streams=None, pretransformed=None, render_targets=None) -> DrawPacket:
     if streams is None:
         if data is None:
             data, stride = vertex_bytes(verts, layout)
@@ -81,7 +81,8 @@ def packet(prim: int, count: int, snapshot, rt, ds=None, *, verts=None, layout="
     return DrawPacket(prim, count, tuple(elements), tuple(streams), start_vertex,
                       None if indices is None else np.asarray(indices, np.int64), base_vertex,
                       instance_count, pretransformed, 0, snapshot,
-                      (rt, None, None, None), ds, ffp_layout(elements, prim, snapshot.rs))
+                      render_targets or (rt, None, None, None), ds,
+                      ffp_layout(elements, prim, snapshot.rs))
 
 
 def pixels32(mem: SurfaceMemory) -> np.ndarray:

@@ -170,7 +170,7 @@ def test_vectorized_clipper_equals_scalar_sutherland_hodgman():
     s = state(W, H, {152: 3}, clip_planes=[(1.0, 0.5, 0.0, 0.2), (-0.3, 1.0, 0.2, 0.5)])
     planes = clip_planes(s, 2, 2)                 # a 2×2 viewport: the guard band planes bite
     prims = np.arange(3 * n, dtype=np.int64).reshape(n, 3)
-    res = clip(table, prims, np.arange(n, dtype=np.int64), planes)
+    res, _ = clip(table, prims, np.arange(n, dtype=np.int64), planes)
     expect = []
     for p in range(n):
         poly = _scalar_sutherland_hodgman([table[i] for i in prims[p]], planes)

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from packets_hal import argb, packet, state, surface
 
-import pyd3d9.hal.pipeline as pipeline
-import pyd3d9.hal.raster as raster
+import pyd3d9.hal.depth as depth
+from pyd3d9.hal.depth import COARSE_CHUNK, CoarseDepth
 from pyd3d9.hal.device import HalDevice
-from pyd3d9.hal.target import COARSE_CHUNK, CoarseDepth
+from pyd3d9.hal.options import HalOptions
 
 W, H = 75, 41               # not a multiple of COARSE_CHUNK: the last piece is partial
 
@@ -30,14 +30,14 @@ def _quads(seed: int, n: int, zs=None):
     return verts
 
 
-def _render(monkeypatch, mode: str, rs: dict, verts, fmt: int, viewport=None, scissor=None):
-    monkeypatch.setattr(pipeline, "COARSE_DEPTH_CULL", mode == "coarse")
-    monkeypatch.setattr(pipeline, "EARLY_CULL_MIN_AREA", 1 << 40 if mode == "none" else 0)
-    monkeypatch.setattr(pipeline, "FRAGMENT_BATCH", 1500)      # many batches per draw
+def _render(mode: str, rs: dict, verts, fmt: int, viewport=None, scissor=None):
     rt, ds = surface(21, W, H), surface(fmt, W, H)
-    dev = HalDevice()
+    dev = HalDevice(options=HalOptions(coarse_depth_cull=mode == "coarse",
+                                       early_cull_min_area=1 << 40 if mode == "none" else 0,
+                                       fragment_batch=1500))       # many batches per draw
     dev.clear([(0, 0, W, H)], 7, 0xFF102030, 0.9, 0, (rt, None, None, None), ds)
-    snap = state(W, H, rs, viewport=viewport, scissor=scissor)
+    # CLIPPING FALSE: the pretransformed depths beyond [0, 1] reach the depth test
+    snap = state(W, H, {136: 0, **rs}, viewport=viewport, scissor=scissor)
     counts = [dev.draw(packet(4, 12, snap, rt, ds, verts=verts[k:k + 36]))
               for k in range(0, len(verts), 36)]
     return counts, rt.bits.tobytes(), ds.bits.tobytes()
@@ -52,18 +52,18 @@ def test_coarse_cull_changes_nothing(monkeypatch, fmt, rs):
     reject pieces (depth beyond [0, 1], NaN and infinities included; GREATER scenes start
     from a cleared 0.9, so their later quads pass)."""
     rejected = []
-    real = raster.DepthCull.pieces
+    real = depth.DepthCull.pieces
 
     def recording(self, row, piece, tri):
         keep = real(self, row, piece, tri)
         rejected.append(int((~keep).sum()))
         return keep
-    monkeypatch.setattr(raster.DepthCull, "pieces", recording)
+    monkeypatch.setattr(depth.DepthCull, "pieces", recording)
     verts = _quads(fmt + len(rs), 24, list(np.linspace(-0.2, 1.2, 15)) +
                    [float("nan"), float("inf"), float("-inf")])
     scissor = (7, 3, W - 5, H - 2) if 174 in rs else None
     viewport = (3, 2, W - 3, H - 2, 0.0, 1.0) if 174 in rs else None
-    out = {mode: _render(monkeypatch, mode, rs, verts, fmt, viewport, scissor)
+    out = {mode: _render(mode, rs, verts, fmt, viewport, scissor)
            for mode in ("coarse", "fine", "none")}
     assert sum(rejected) > 0 and sum(out["coarse"][0]) > 0
     assert out["coarse"] == out["fine"] == out["none"]
@@ -72,7 +72,7 @@ def test_coarse_cull_changes_nothing(monkeypatch, fmt, rs):
 @pytest.mark.parametrize("largest", [True, False])
 def test_coarse_bound_follows_writes(largest):
     """After writes through `write_depth`, the bound read is the max (min) of each piece."""
-    from pyd3d9.hal.target import DepthStencilTarget
+    from pyd3d9.hal.depth import DepthStencilTarget
     w, h = 2 * COARSE_CHUNK + 5, 9
     ds = DepthStencilTarget(surface(75, w + 3, h + 2), (3, 2, w + 3, h + 2))
     rng = np.random.default_rng(int(largest))

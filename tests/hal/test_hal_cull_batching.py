@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import pyd3d9.hal.pipeline as pipeline
+from pyd3d9.hal.options import HalOptions
 from pyd3d9.bench.scenes import SCENES
 from pyd3d9.constants import *
 from pyd3d9.testing import HeadlessDevice, render_on, vertices
@@ -19,15 +20,22 @@ FVF = D3DFVF_XYZ | D3DFVF_DIFFUSE
 W, H = 48, 36
 
 
-def _set(monkeypatch, early: bool):
-    monkeypatch.setattr(pipeline, "CULL_BEFORE_BATCHING", early)
-    monkeypatch.setattr(pipeline, "FRAGMENT_BATCH", 300)        # many batches per draw
+class _Options:
+    """Draw on HAL with the early drop on or off, in many batches per draw, small draws
+    included (`small_draw_triangles` 0)."""
+
+    def __init__(self, early: bool):
+        self.options = HalOptions(cull_before_batching=early, fragment_batch=300,
+                                  small_draw_triangles=0)
+
+    def __call__(self, device):
+        device._backend.options = self.options
 
 
-def _render_sphere(monkeypatch, early: bool, fill: int):
-    _set(monkeypatch, early)
+def _render_sphere(early: bool, fill: int):
     scene = SCENES["sphere"](W, H)
     with HeadlessDevice(D3DDEVTYPE_HAL, W, H, D3DFMT_A8R8G8B8, D3DFMT_D24S8) as target:
+        _Options(early)(target.device)
         prepared = scene.prepare(target.device)
         target.clear(0xFF000000)
 
@@ -42,10 +50,10 @@ def _render_sphere(monkeypatch, early: bool, fill: int):
 
 @pytest.mark.parametrize("fill", [D3DFILL_SOLID, D3DFILL_WIREFRAME, D3DFILL_POINT],
                          ids=["solid", "wireframe", "point"])
-def test_sphere_unchanged(monkeypatch, fill):
-    on = _render_sphere(monkeypatch, True, fill)
+def test_sphere_unchanged(fill):
+    on = _render_sphere(True, fill)
     assert on[1] > 0
-    assert on == _render_sphere(monkeypatch, False, fill)
+    assert on == _render_sphere(False, fill)
 
 
 def _scene(seed: int, cull: int, fill: int, rs: dict):
@@ -58,7 +66,9 @@ def _scene(seed: int, cull: int, fill: int, rs: dict):
     indices = rng.integers(0, n, 3 * 60).astype(np.uint16)
     indices[:6] = [5, 5, 6, 7, 8, 7]                      # degenerate triangles too
 
-    def scene(dev):
+    def scene(dev, options=None):
+        if options is not None:
+            options(dev)
         dev.SetRenderState(D3DRS_LIGHTING, 0)
         dev.SetRenderState(D3DRS_CULLMODE, cull)
         dev.SetRenderState(D3DRS_FILLMODE, fill)
@@ -81,12 +91,12 @@ TWO_SIDED = {D3DRS_STENCILENABLE: 1, D3DRS_TWOSIDEDSTENCILMODE: 1,
 @pytest.mark.parametrize("fill", [D3DFILL_SOLID, D3DFILL_WIREFRAME, D3DFILL_POINT],
                          ids=["solid", "wireframe", "point"])
 @pytest.mark.parametrize("cull", [D3DCULL_NONE, D3DCULL_CW, D3DCULL_CCW], ids=["none", "cw", "ccw"])
-def test_mesh_unchanged(monkeypatch, cull, fill, rs):
+def test_mesh_unchanged(cull, fill, rs):
     scene = _scene(cull * 10 + fill, cull, fill, rs)
     out = {}
     for early in (True, False):
-        _set(monkeypatch, early)
-        r = render_on(D3DDEVTYPE_HAL, scene, W, H, count_samples=True)
+        r = render_on(D3DDEVTYPE_HAL, lambda dev: scene(dev, _Options(early)), W, H,
+                      count_samples=True)
         out[early] = (r.raw.tobytes(), r.samples)
     assert out[True][1] > 0
     assert out[True] == out[False]
@@ -121,9 +131,9 @@ def test_clip_all_inside_shortcut():
     table[:, 2], table[:, 3] = 0.5, 1.0
     prims = rng.integers(0, 12, (20, 3))
     planes = clip_planes(state(16, 16), 16, 16)
-    fast = clip(table, prims, np.arange(20), planes)
+    fast, _ = clip(table, prims, np.arange(20), planes)
     assert fast.prims is prims and fast.table is table
     crossing = np.concatenate([table, [[5.0, 0, 0.5, 1] + [0] * 9]]).astype(np.float32)
-    general = clip(crossing, np.concatenate([prims, [[0, 1, 12]]]), np.arange(21), planes)
+    general, _ = clip(crossing, np.concatenate([prims, [[0, 1, 12]]]), np.arange(21), planes)
     assert (general.prims[:20] == prims).all() and general.prim_id[:20].tolist() == list(range(20))
     assert general.prims.shape[0] > 20

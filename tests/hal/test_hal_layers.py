@@ -12,7 +12,10 @@ from packets_hal import surface
 from pyd3d9.hal.keys import PipelineKey
 from pyd3d9.hal.output_merger import MergeValues, OutputMerger, alpha_byte, compare, stencil_op
 from pyd3d9.hal.pipeline import FragmentArrays
-from pyd3d9.hal.target import ColourTarget, DepthStencilTarget
+from pyd3d9.hal.depth import DepthStencilTarget
+from pyd3d9.hal.target import ColourTarget
+from pyd3d9.state import default_render_states
+from pyd3d9.varyings import ffp_layout
 
 W, H = 6, 5
 
@@ -21,7 +24,9 @@ def _key(**kw):
     base = dict(primitive="triangles", fill=3, cull=1, flat=False, transform="pretransformed",
                 lastpixel=True, specular=False, depth_bias=False, alpha_func=None, depth="z",
                 zfunc=4, zwrite=True, depth_format=75, stencil=None, blend=None, srgb=False,
-                colour_write=0xF, colour_format=21)
+                colour_slots=((0, 21, kw.pop("colour_write", 0xF)),),
+                layout=ffp_layout((), 4, default_render_states(256.0, True)), derivatives=False,
+                pixel_stage=None)
     base.update(kw)
     return PipelineKey(**base)
 
@@ -75,7 +80,7 @@ def _oracle(key, pix, seq, zq, ccw, rgba, rt, ds, values):
         count += 1
         src = rgba[f:f + 1]
         out = src if om.blender is None else om.blender(src, col.unpack(col.words[[p]]), values.blend_factor)
-        col.store(np.array([p]), col.pack(out), col.write_mask_words(key.colour_write))
+        col.store(np.array([p]), col.pack(out), col.write_mask_words(key.colour_slots[0][2]))
     return count, col.words.copy(), dst.depth.copy(), dst.stencil.copy()
 
 
@@ -107,7 +112,7 @@ def test_layered_merge_equals_sequential_oracle(case):
     col = ColourTarget(rt, (0, 0, W, H))
     dst = DepthStencilTarget(ds, (0, 0, W, H)) if (key.depth or key.stencil) else None
     frags = FragmentArrays(pix, seq, zq if key.depth else None, ccw)
-    n = OutputMerger(key).run(frags, lambda sel: rgba[sel], col, dst, values)
+    n = OutputMerger(key).run(frags, lambda sel: [rgba[sel]], [(0, col, key.colour_slots[0][2])], dst, values)
     assert n == expect[0]
     assert (col.words == expect[1]).all()
     if dst is not None:

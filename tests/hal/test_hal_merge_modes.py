@@ -7,6 +7,7 @@ import pytest
 from packets_hal import argb, packet, state, surface
 
 import pyd3d9.hal.output_merger as om
+from pyd3d9.hal.options import HalOptions
 from pyd3d9.hal.device import HalDevice
 
 W = H = 20
@@ -39,18 +40,13 @@ def _scene(seed: int, n: int):
     return verts
 
 
-def _draw(rs: dict, verts, minimum: int):
-    old = om.PRIMITIVE_LAYER_MIN
-    om.PRIMITIVE_LAYER_MIN = minimum
-    try:
-        rt, ds = surface(21, W, H), surface(75, W, H)
-        dev = HalDevice()
-        dev.clear([(0, 0, W, H)], 7, 0xFF102030, 0.6, 2, (rt, None, None, None), ds)
-        counts = [dev.draw(packet(4, len(part) // 3, state(W, H, rs), rt, ds, verts=part))
-                  for part in (verts[:30], verts[30:])]
-        return counts, rt.bits.tobytes(), ds.bits.tobytes()
-    finally:
-        om.PRIMITIVE_LAYER_MIN = old
+def _draw(rs: dict, verts, minimum: int, batch: int = 1 << 17):
+    rt, ds = surface(21, W, H), surface(75, W, H)
+    dev = HalDevice(options=HalOptions(primitive_layer_min=minimum, fragment_batch=batch))
+    dev.clear([(0, 0, W, H)], 7, 0xFF102030, 0.6, 2, (rt, None, None, None), ds)
+    counts = [dev.draw(packet(4, len(part) // 3, state(W, H, rs), rt, ds, verts=part))
+              for part in (verts[:30], verts[30:])]
+    return counts, rt.bits.tobytes(), ds.bits.tobytes()
 
 
 @pytest.mark.parametrize("name", sorted(STATES))
@@ -63,21 +59,19 @@ def test_strategies_agree(name):
 
 
 @pytest.mark.parametrize("name", ["depth-less", "depth-notequal", "stencil-two-sided", "blend-srcalpha"])
-def test_one_primitive_per_batch_agrees(monkeypatch, name):
+def test_one_primitive_per_batch_agrees(name):
     """Batches of a single primitive (whose layers and last writers are trivial) merge as
     the pixel-sorted batches of the whole draw do."""
-    import pyd3d9.hal.pipeline as pipeline
     verts = _scene(len(name), 24)
     by_pixel = _draw(STATES[name], verts, 1 << 40)
-    monkeypatch.setattr(pipeline, "FRAGMENT_BATCH", 1)
-    assert _draw(STATES[name], verts, 1) == by_pixel
+    assert _draw(STATES[name], verts, 1, batch=1) == by_pixel
 
 
 def test_primitive_layers_used_for_big_primitives(monkeypatch):
     """A draw of few big overlapping primitives takes the primitive path, without sorting."""
     seen = []
     real = om.fragment_order
-    monkeypatch.setattr(om, "fragment_order", lambda pix, seq: seen.append(real(pix, seq)) or seen[-1])
+    monkeypatch.setattr(om, "fragment_order", lambda *a: seen.append(real(*a)) or seen[-1])
     big = [(-1.0, -1.0), (900.0, -1.0), (-1.0, 900.0)]
     verts = [(x, y, z, 1.0, 0xFF00FF00) for z in (0.5, 0.4) for x, y in big]
     rt, ds = surface(21, 128, 128), surface(75, 128, 128)
@@ -91,8 +85,6 @@ def test_primitive_layers_used_for_big_primitives(monkeypatch):
 def test_run_shading_agrees_with_gathered_shading(monkeypatch, rs):
     """Colours and depths interpolated run by run (vertex values broadcast) equal the
     gathered ones, the linear fallback for s = 0 or non-finite included (rhw 0, inf, < 0)."""
-    import pyd3d9.hal.pipeline as pipeline
-    import pyd3d9.hal.pixel as px
     from packets_hal import TL_SPEC
     rng = np.random.default_rng(7)
     rhws = [1.0, 0.5, 0.0, float("inf"), -2.0, 3.0]
@@ -101,11 +93,9 @@ def test_run_shading_agrees_with_gathered_shading(monkeypatch, rs):
               argb(*(int(v) for v in rng.integers(0, 256, 4)))) for _ in range(60)]
     out = []
     for minimum in (1, 1 << 40):
-        monkeypatch.setattr(px, "RUN_SHADING_MIN", minimum)
-        monkeypatch.setattr(pipeline, "RUN_SHADING_MIN", minimum)
         rt, ds = surface(21, W, H), surface(75, W, H)
         HalDevice().clear([(0, 0, W, H)], 6, 0, 0.7, 0, (rt, None, None, None), ds)
-        n = HalDevice().draw(packet(4, 20, state(W, H, rs), rt, ds, verts=verts, layout="ffffcc",
+        n = HalDevice(options=HalOptions(run_shading_min=minimum)).draw(packet(4, 20, state(W, H, rs), rt, ds, verts=verts, layout="ffffcc",
                                     elements=TL_SPEC))
         out.append((n, rt.bits.tobytes(), ds.bits.tobytes()))
     assert out[0][0] > 0 and out[0] == out[1]
@@ -117,8 +107,7 @@ def test_run_shading_agrees_with_gathered_shading(monkeypatch, rs):
 def test_early_depth_cull_changes_nothing(monkeypatch, fmt, rs):
     """Big overlapping triangles (depth beyond [0, 1], NaN and infinities included) draw the
     same bits and counts with the early depth cull as without it, and it does cull."""
-    import pyd3d9.hal.pipeline as pipeline
-    import pyd3d9.hal.raster as raster
+    import pyd3d9.hal.depth as depth
     rng = np.random.default_rng(fmt + len(rs))
     zs = list(rng.uniform(-0.2, 1.2, 30)) + [float("nan"), float("inf"), float("-inf")]
     verts = []
@@ -128,21 +117,20 @@ def test_early_depth_cull_changes_nothing(monkeypatch, fmt, rs):
                    z + float(rng.uniform(-0.05, 0.05)), 1.0,
                    argb(*(int(v) for v in rng.integers(0, 256, 4)))) for _ in range(3)]
     culled = []
-    real = raster.DepthCull.samples
+    real = depth.DepthCull.samples
 
     def recording(self, pix, tri):
         keep = real(self, pix, tri)
         culled.append(int((~keep).sum()))
         return keep
-    monkeypatch.setattr(raster.DepthCull, "samples", recording)
-    monkeypatch.setattr(pipeline, "COARSE_DEPTH_CULL", False)
+    monkeypatch.setattr(depth.DepthCull, "samples", recording)
     out = []
     for minimum in (0, 1 << 40):
-        monkeypatch.setattr(pipeline, "EARLY_CULL_MIN_AREA", minimum)
         rt, ds = surface(21, 2 * W, 2 * H), surface(fmt, 2 * W, 2 * H)
-        dev = HalDevice()
+        dev = HalDevice(options=HalOptions(early_cull_min_area=minimum, coarse_depth_cull=False))
         dev.clear([(0, 0, 2 * W, 2 * H)], 7, 0, 0.8, 0, (rt, None, None, None), ds)
-        counts = [dev.draw(packet(4, 10, state(2 * W, 2 * H, rs), rt, ds, verts=verts[k:k + 30]))
+        counts = [dev.draw(packet(4, 10, state(2 * W, 2 * H, {136: 0, **rs}), rt, ds,  # no z clip
+                                  verts=verts[k:k + 30]))
                   for k in range(0, len(verts), 30)]
         out.append((counts, rt.bits.tobytes(), ds.bits.tobytes()))
     assert sum(culled) > 0 and sum(out[0][0]) > 0
@@ -162,7 +150,7 @@ def test_touched_rect_changes_nothing(monkeypatch, prim, count, rs):
     out = []
     for cut in (True, False):
         if not cut:
-            monkeypatch.setattr(pipeline, "touched_rect", lambda res, scr, rect, points: rect)
+            monkeypatch.setattr(pipeline, "touched_rect", lambda res, scr, rect, psize: rect)
         rt, ds = surface(21, 2 * W, 2 * H), surface(75, 2 * W, 2 * H)
         dev = HalDevice()
         dev.clear([(0, 0, 2 * W, 2 * H)], 7, 0xFF203040, 0.8, 0, (rt, None, None, None), ds)

@@ -350,7 +350,7 @@ def test_lines_equal_column_by_column_oracle(lastpixel):
 
 
 def test_owner_runs_plans_broadcast_repeat_or_gather():
-    from pyd3d9.hal.raster import REPEAT_RUN_MIN, owner_runs
+    from pyd3d9.hal.runs import REPEAT_RUN_MIN, owner_runs
     m = REPEAT_RUN_MIN
     owner = np.repeat([3, 0, 3, 7], [m, m + 3, m + 1, m - 2])       # average above m
     kind, first, length = owner_runs(owner, 1024)

@@ -25,9 +25,9 @@ def _scene(w, h, n, seed):
     return v.view(np.uint8).reshape(-1).copy(), 20
 
 
-def _render(rs, w=64, h=48, n=300, seed=3, fmt=21):
+def _render(rs, w=64, h=48, n=300, seed=3, fmt=21, options=None):
     rt, ds = surface(fmt, w, h), surface(75, w, h)
-    dev = HalDevice()
+    dev = HalDevice(options=options)
     dev.clear([(0, 0, w, h)], 7, argb(255, 10, 20, 30), 1.0, 0, (rt, None, None, None), ds)
     data, stride = _scene(w, h, n, seed)
     count = dev.draw(packet(4, n, state(w, h, rs), rt, ds, data=data, stride=stride))
@@ -71,17 +71,16 @@ def test_cache_reuses_pipeline_and_ignores_values():
     dev.draw(packet(4, 1, state(8, 8, {7: 0, 27: 1}), rt, verts=verts))
     assert dev.cache.misses == 2
     # states a disabled stage would read do not split the key
-    a = make_key(packet(4, 1, state(8, 8, {19: 5}), rt, verts=verts))
-    b = make_key(packet(4, 1, state(8, 8, {19: 9}), rt, verts=verts))
+    a = make_key(packet(4, 1, state(8, 8, {19: 5}), rt, verts=verts), 4)
+    b = make_key(packet(4, 1, state(8, 8, {19: 9}), rt, verts=verts), 4)
     assert a == b
 
 
 @pytest.mark.parametrize("rs", [{}, {27: 1, 19: 5, 20: 6}, {52: 1, 55: 7, 14: 0}, {8: 2}, {8: 1, 154: 3.0}])
-def test_batched_merge_equals_one_batch(monkeypatch, rs):
-    from pyd3d9.hal import pipeline
+def test_batched_merge_equals_one_batch(rs):
+    from pyd3d9.hal.options import HalOptions
     whole = _render(rs)
-    monkeypatch.setattr(pipeline, "FRAGMENT_BATCH", 700)
-    batched = _render(rs)
+    batched = _render(rs, options=HalOptions(fragment_batch=700))
     assert whole[0] == batched[0] and (whole[1] == batched[1]).all() and (whole[2] == batched[2]).all()
 
 

@@ -10,9 +10,9 @@ import math
 import numpy as np
 import pytest
 
-import pyd3d9.hal.input_assembler as input_assembler
 from pyd3d9.constants import *
 from pyd3d9.hal.input_assembler import referenced_vertices
+from pyd3d9.hal.options import HalOptions
 from pyd3d9.testing import render_on, vertices
 from pyd3d9.testing.matrices import look_at_lh, perspective_fov_lh
 
@@ -50,30 +50,33 @@ def _scene(pt: int, shade: int, verts, indices):
     return scene
 
 
-def _render(monkeypatch, shared: bool, devtype: int, scene):
-    monkeypatch.setattr(input_assembler, "DEDUPLICATE_INDEXED", shared)
-    out = render_on(devtype, scene, W, H, count_samples=True)
+def _render(shared: bool, devtype: int, scene):
+    def with_options(dev):
+        if devtype == D3DDEVTYPE_HAL:
+            dev._backend.options = HalOptions(deduplicate_indexed=shared)
+        scene(dev)
+    out = render_on(devtype, with_options, W, H, count_samples=True)
     return out.raw.tobytes(), out.samples
 
 
 @pytest.mark.parametrize("shade", [D3DSHADE_GOURAUD, D3DSHADE_FLAT], ids=["gouraud", "flat"])
 @pytest.mark.parametrize("pt", [D3DPT_TRIANGLELIST, D3DPT_TRIANGLESTRIP, D3DPT_TRIANGLEFAN,
                                 D3DPT_LINELIST, D3DPT_LINESTRIP, D3DPT_POINTLIST])
-def test_sharing_changes_nothing(monkeypatch, pt, shade):
+def test_sharing_changes_nothing(pt, shade):
     verts, indices = _mesh(pt * 7 + shade)
     scene = _scene(pt, shade, verts, indices)
-    on = _render(monkeypatch, True, D3DDEVTYPE_HAL, scene)
-    off = _render(monkeypatch, False, D3DDEVTYPE_HAL, scene)
+    on = _render(True, D3DDEVTYPE_HAL, scene)
+    off = _render(False, D3DDEVTYPE_HAL, scene)
     assert on[1] > 0
     assert on == off
 
 
-def test_sharing_matches_ref(monkeypatch):
+def test_sharing_matches_ref():
     verts, indices = _mesh(3)
     scene = _scene(D3DPT_TRIANGLELIST, D3DSHADE_GOURAUD, verts, indices)
-    hal = _render(monkeypatch, True, D3DDEVTYPE_HAL, scene)
+    hal = _render(True, D3DDEVTYPE_HAL, scene)
     assert hal[1] > 0
-    assert hal == _render(monkeypatch, True, D3DDEVTYPE_REF, scene)
+    assert hal == _render(True, D3DDEVTYPE_REF, scene)
 
 
 @pytest.mark.parametrize("local", [np.array([5, 3, 5, 9, 3, 3]), np.array([-4, 2, -4, 0]),

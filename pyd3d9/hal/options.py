@@ -1,0 +1,65 @@
+"""`HalOptions`: the speed/accuracy knobs of the HAL device, in one documented place.
+
+Every field has an exact default: with the defaults HAL draws exactly what the pipeline
+contract says (docs/pipeline-contract.md), bit for bit as REF.  The switches below only
+choose *how* HAL gets there (batch sizes, shortcuts); turning one off or moving a threshold
+changes speed, never a picture, and the HAL tests draw with them set both ways to prove it.
+A knob that would trade accuracy for speed belongs here too, and must say so in its field
+documentation and default to exact.
+
+The options are read when a pipeline is built; `HalDevice.options` drops the built
+pipelines when it is assigned, so a new value takes effect at the next draw.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class HalOptions:
+    """How the HAL device batches and short-cuts its work (all exact; see the module)."""
+
+    #: Upper bound of the fragments (estimated from clamped bounding boxes) rasterized and
+    #: merged at once.  Every stage is a chain of memory-bound numpy passes, so batches whose
+    #: arrays stay in the CPU caches run faster per fragment (1.3–1.7× against 4M-fragment
+    #: batches on the bench scenes); smaller batches pay more Python overhead per fragment.
+    fragment_batch: int = 1 << 17
+
+    #: Mean clamped bbox (pixels) from which depth-tested triangles are depth-culled before
+    #: interpolation (`depth.early_depth_cull`): big overlapping triangles lose most samples
+    #: to the test; for small ones the extra test costs about what it saves.  0 culls always,
+    #: a huge value never.
+    early_cull_min_area: int = 1024
+
+    #: Whether the early depth cull first rejects whole row pieces against the draw's
+    #: `depth.CoarseDepth` (depth50: about 2× faster); off changes nothing but speed.
+    coarse_depth_cull: bool = True
+
+    #: Whether a triangle draw with back-face culling drops the triangles setup rejects before
+    #: it is cut into batches: a closed mesh loses half its triangles to culling and then
+    #: needs fewer, smaller batches (sphere: ~20 % faster).  With CULL_NONE few triangles go,
+    #: so it is not done there.  Draws of at most `small_draw_triangles` skip it too.
+    cull_before_batching: bool = True
+
+    #: Whether indexed draws decode and transform each referenced vertex once (a closed mesh
+    #: names each vertex about six times); off transforms once per index.
+    deduplicate_indexed: bool = True
+
+    #: Fragments per run of one primitive from which depth and varyings are interpolated run
+    #: by run with the primitive's vertex values broadcast instead of gathered per fragment.
+    run_shading_min: int = 1024
+
+    #: Mean fragments per primitive from which the output merger merges a batch primitive by
+    #: primitive instead of sorting by pixel (a Python step per primitive costs about as much
+    #: as sorting a few thousand fragments).
+    primitive_layer_min: int = 4096
+
+    #: Triangle count up to which a draw is small: it skips the separate cull-before-batching
+    #: pass (its setup is done once, with the rasterization) and the batch estimate.
+    small_draw_triangles: int = 64
+
+    #: Rasterize triangles in 2×2 quads with helper pixels (contract §10) even when the state
+    #: needs no derivatives.  The pictures are the same (helpers write nothing); it is slower.
+    #: Normally the quad path runs only when the pipeline key asks for derivatives.
+    always_quads: bool = False
