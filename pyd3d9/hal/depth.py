@@ -85,7 +85,7 @@ def early_depth_cull(zs: np.ndarray, bias: np.ndarray | None, zfunc: int, quanti
     `coarse` (a `target.CoarseDepth` of `stored`, its bound the largest code per piece for
     LESS/LESSEQUAL, the smallest for the others) adds the rejection of whole row pieces.
     """
-    if zfunc not in (2, 4, 5, 7):
+    if zfunc not in (D3DCMP_LESS, D3DCMP_LESSEQUAL, D3DCMP_GREATER, D3DCMP_GREATEREQUAL):
         return None
     z = zs.astype(np.float64)
     lo, hi = z.min(axis=1), z.max(axis=1)
@@ -97,14 +97,15 @@ def early_depth_cull(zs: np.ndarray, bias: np.ndarray | None, zfunc: int, quanti
         hi = hi + b + (np.abs(hi) + np.abs(b)) * 2.0 ** -20 + 2.0 ** -126
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(lo) & np.isfinite(hi)
-    falling = zfunc in (2, 4)
+    falling = zfunc in (D3DCMP_LESS, D3DCMP_LESSEQUAL)
     if falling:
         bound = np.where(ok, lo, -1.0).astype(_F32)
         bound = np.where(bound > np.where(ok, lo, -1.0), np.nextafter(bound, _F32(-np.inf)), bound)
     else:
         bound = np.where(ok, hi, 2.0).astype(_F32)
         bound = np.where(bound < np.where(ok, hi, 2.0), np.nextafter(bound, _F32(np.inf)), bound)
-    test = {2: np.less, 4: np.less_equal, 5: np.greater, 7: np.greater_equal}[zfunc]
+    test = {D3DCMP_LESS: np.less, D3DCMP_LESSEQUAL: np.less_equal, D3DCMP_GREATER: np.greater,
+            D3DCMP_GREATEREQUAL: np.greater_equal}[zfunc]
     return DepthCull(quantize(bound), test, stored, coarse)
 
 

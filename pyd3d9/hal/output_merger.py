@@ -36,8 +36,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import (D3DRS_ALPHAREF, D3DRS_BLENDFACTOR, D3DRS_STENCILMASK,
-                         D3DRS_STENCILREF, D3DRS_STENCILWRITEMASK)
+from ..constants import (D3DBLENDOP_MAX, D3DBLENDOP_MIN, D3DBLENDOP_REVSUBTRACT,
+                         D3DBLENDOP_SUBTRACT, D3DBLEND_BLENDFACTOR, D3DBLEND_BOTHINVSRCALPHA,
+                         D3DBLEND_BOTHSRCALPHA, D3DBLEND_DESTALPHA, D3DBLEND_DESTCOLOR,
+                         D3DBLEND_INVBLENDFACTOR, D3DBLEND_INVDESTALPHA, D3DBLEND_INVDESTCOLOR,
+                         D3DBLEND_INVSRCALPHA, D3DBLEND_INVSRCCOLOR, D3DBLEND_ONE,
+                         D3DBLEND_SRCALPHA, D3DBLEND_SRCALPHASAT, D3DBLEND_SRCCOLOR,
+                         D3DBLEND_ZERO, D3DCMP_ALWAYS, D3DCMP_EQUAL, D3DCMP_GREATER,
+                         D3DCMP_GREATEREQUAL, D3DCMP_LESS, D3DCMP_LESSEQUAL, D3DCMP_NEVER,
+                         D3DCMP_NOTEQUAL, D3DSTENCILOP_DECR, D3DSTENCILOP_DECRSAT,
+                         D3DSTENCILOP_INCR, D3DSTENCILOP_INCRSAT, D3DSTENCILOP_INVERT,
+                         D3DSTENCILOP_REPLACE, D3DSTENCILOP_ZERO, D3DRS_ALPHAREF,
+                         D3DRS_BLENDFACTOR, D3DRS_STENCILMASK, D3DRS_STENCILREF,
+                         D3DRS_STENCILWRITEMASK)
 from ..formats import d3dcolor_to_rgba, linear_to_srgb
 
 _F32 = np.float32
@@ -48,19 +59,19 @@ _SENTINEL = np.int64(1 << 33)
 def compare(func: int, a, b) -> np.ndarray:
     """D3DCMPFUNC: "incoming a op reference b"."""
     shape = np.broadcast_shapes(np.shape(a), np.shape(b))
-    if func == 1:
+    if func == D3DCMP_NEVER:
         return np.zeros(shape, dtype=bool)
-    if func == 2:
+    if func == D3DCMP_LESS:
         return a < b
-    if func == 3:
+    if func == D3DCMP_EQUAL:
         return a == b
-    if func == 4:
+    if func == D3DCMP_LESSEQUAL:
         return a <= b
-    if func == 5:
+    if func == D3DCMP_GREATER:
         return a > b
-    if func == 6:
+    if func == D3DCMP_NOTEQUAL:
         return a != b
-    if func == 7:
+    if func == D3DCMP_GREATEREQUAL:
         return a >= b
     return np.ones(shape, dtype=bool)
 
@@ -75,19 +86,19 @@ def stencil_op(op: int, s: np.ndarray, ref: int, bits: int) -> np.ndarray:
     """The new stencil value of D3DSTENCILOP `op` (before the write mask)."""
     top = (1 << bits) - 1
     s = s.astype(np.int64)
-    if op == 2:
+    if op == D3DSTENCILOP_ZERO:
         return np.zeros_like(s)
-    if op == 3:
+    if op == D3DSTENCILOP_REPLACE:
         return np.full_like(s, ref & top)
-    if op == 4:
+    if op == D3DSTENCILOP_INCRSAT:
         return np.minimum(s + 1, top)
-    if op == 5:
+    if op == D3DSTENCILOP_DECRSAT:
         return np.maximum(s - 1, 0)
-    if op == 6:
+    if op == D3DSTENCILOP_INVERT:
         return ~s & top
-    if op == 7:
+    if op == D3DSTENCILOP_INCR:
         return (s + 1) & top
-    if op == 8:
+    if op == D3DSTENCILOP_DECR:
         return (s - 1) & top
     return s
 
@@ -117,71 +128,71 @@ def _factor(kind: int, src: np.ndarray, dst: np.ndarray, bf: np.ndarray, dest_si
     n = src.shape[0]
     As = src[:, 3:4]
     Ad = dst[:, 3:4]
-    if kind == 1:
+    if kind == D3DBLEND_ZERO:
         return np.zeros((n, 4), _F32)
-    if kind == 3:
+    if kind == D3DBLEND_SRCCOLOR:
         return src
-    if kind == 4:
+    if kind == D3DBLEND_INVSRCCOLOR:
         return _F1 - src
-    if kind == 5:
+    if kind == D3DBLEND_SRCALPHA:
         return np.broadcast_to(As, (n, 4))
-    if kind == 6 or (kind == 12 and dest_side):
+    if kind == D3DBLEND_INVSRCALPHA or (kind == D3DBLEND_BOTHSRCALPHA and dest_side):
         return np.broadcast_to(_F1 - As, (n, 4))
-    if kind == 7:
+    if kind == D3DBLEND_DESTALPHA:
         return np.broadcast_to(Ad, (n, 4))
-    if kind == 8:
+    if kind == D3DBLEND_INVDESTALPHA:
         return np.broadcast_to(_F1 - Ad, (n, 4))
-    if kind == 9:
+    if kind == D3DBLEND_DESTCOLOR:
         return dst
-    if kind == 10:
+    if kind == D3DBLEND_INVDESTCOLOR:
         return _F1 - dst
-    if kind == 11:
+    if kind == D3DBLEND_SRCALPHASAT:
         f = np.minimum(As, _F1 - Ad)
         out = np.broadcast_to(f, (n, 4)).copy()
         out[:, 3] = _F1
         return out
-    if kind == 12:
+    if kind == D3DBLEND_BOTHSRCALPHA:
         return np.broadcast_to(As, (n, 4))
-    if kind == 13:
+    if kind == D3DBLEND_BOTHINVSRCALPHA:
         return np.broadcast_to(As if dest_side else _F1 - As, (n, 4))
-    if kind == 14:
+    if kind == D3DBLEND_BLENDFACTOR:
         return np.broadcast_to(bf, (n, 4))
-    if kind == 15:
+    if kind == D3DBLEND_INVBLENDFACTOR:
         return np.broadcast_to(_F1 - bf, (n, 4))
     return np.ones((n, 4), _F32)
 
 
 def _apply_op(op: int, src, fs, dst, fd):
-    if op == 2:
+    if op == D3DBLENDOP_SUBTRACT:
         return src * fs - dst * fd
-    if op == 3:
+    if op == D3DBLENDOP_REVSUBTRACT:
         return dst * fd - src * fs
-    if op == 4:
+    if op == D3DBLENDOP_MIN:
         return np.minimum(src, dst)
-    if op == 5:
+    if op == D3DBLENDOP_MAX:
         return np.maximum(src, dst)
     return src * fs + dst * fd
 
 
 def _pair(src_kind: int, dst_kind: int) -> tuple[int, int]:
     """BOTHSRCALPHA / BOTHINVSRCALPHA as the source factor override the destination."""
-    if src_kind == 12:
-        return 5, 6
-    if src_kind == 13:
-        return 6, 5
+    if src_kind == D3DBLEND_BOTHSRCALPHA:
+        return D3DBLEND_SRCALPHA, D3DBLEND_INVSRCALPHA
+    if src_kind == D3DBLEND_BOTHINVSRCALPHA:
+        return D3DBLEND_INVSRCALPHA, D3DBLEND_SRCALPHA
     return src_kind, dst_kind
 
 
 def _known(kind: int, default: int) -> int:
     """D3DBLEND `kind`, or its state's default (ONE as a source, ZERO as a destination
     factor) when it is no D3DBLEND value (contract: unknown enum values)."""
-    return kind if 1 <= kind <= 15 else default
+    return kind if D3DBLEND_ZERO <= kind <= D3DBLEND_INVBLENDFACTOR else default
 
 
 def make_blender(blend: tuple):
     """A function ``(src, dst, blend_factor) -> result`` (n, 4) specialised for the key."""
-    s_rgb, d_rgb = _pair(_known(blend[0], 2), _known(blend[1], 1))
-    s_a, d_a = _pair(_known(blend[3], 2), _known(blend[4], 1))
+    s_rgb, d_rgb = _pair(_known(blend[0], D3DBLEND_ONE), _known(blend[1], D3DBLEND_ZERO))
+    s_a, d_a = _pair(_known(blend[3], D3DBLEND_ONE), _known(blend[4], D3DBLEND_ZERO))
     op_rgb, op_a = blend[2], blend[5]
     same = (s_rgb, d_rgb, op_rgb) == (s_a, d_a, op_a)
 
@@ -324,7 +335,9 @@ class OutputMerger:
         self.stencil = key.stencil
         zf = key.zfunc
         self.prefix = (self.depth and self.stencil is None
-                       and (not key.zwrite or zf in (1, 2, 3, 4, 5, 7, 8)))
+                       and (not key.zwrite or zf in (D3DCMP_NEVER, D3DCMP_LESS, D3DCMP_EQUAL,
+                                                     D3DCMP_LESSEQUAL, D3DCMP_GREATER,
+                                                     D3DCMP_GREATEREQUAL, D3DCMP_ALWAYS)))
         self.blender = make_blender(key.blend) if key.blend is not None else None
 
     # -- depth / stencil -------------------------------------------------------------
@@ -334,14 +347,14 @@ class OutputMerger:
         key = self.key
         func = key.zfunc
         init = initial[pix]
-        if unique or not key.zwrite or func in (1, 3, 8):
+        if unique or not key.zwrite or func in (D3DCMP_NEVER, D3DCMP_EQUAL, D3DCMP_ALWAYS):
             return compare(func, zq, init)         # both uint32 codes: no widening needed
         z = zq.astype(np.int64)                    # room for the sentinel and mirroring
         init = init.astype(np.int64)
-        if func in (5, 7):                      # running maximum: mirror the codes
+        if func in (D3DCMP_GREATER, D3DCMP_GREATEREQUAL):   # running maximum: mirror the codes
             z = 0xFFFFFFFF - z
             init = 0xFFFFFFFF - init
-            func = 2 if func == 5 else 4
+            func = D3DCMP_LESS if func == D3DCMP_GREATER else D3DCMP_LESSEQUAL
         rank, start, group = _ranks(pix)
         offset = (group[-1] - group) * _SENTINEL if group.size else group
         incl = np.minimum.accumulate(z + offset) - offset

@@ -354,6 +354,9 @@ class Pipeline:
         if n == 0:
             return
         limit = self.options.fragment_batch
+        if prims.shape[1] != 1 and n * (rect[2] - rect[0] + 1) * (rect[3] - rect[1] + 1) <= limit:
+            yield res                    # every weight below is at most the rect's (w+1)(h+1)
+            return
         xf, yf = scr.xf[prims], scr.yf[prims]
         if prims.shape[1] == 1:
             size = res.table[prims[:, 0], self.psize_column].astype(np.float64)
@@ -422,7 +425,7 @@ class Pipeline:
     # -- inspection -------------------------------------------------------------------
     def quads(self, packet: DrawPacket) -> list:
         """The `QuadRecord`s of the packet's solid triangles (`Backend.quads`): the quad
-        path of `draw` without the output merger, every quad pixel's varyings reported."""
+        path of `draw` without the output merger, with the varyings of every quad pixel."""
         key = self.key
         rect = allowed_rect(packet, key)
         if rect is None or packet.primitive_count <= 0 or key.primitive != "triangles" \

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..backend import SUBPIXEL_SCALE
+from ..constants import D3DCULL_CCW, D3DCULL_CW
 from .depth import COARSE_CHUNK
 from .runs import REPEAT_RUN_MIN
 
@@ -121,9 +122,9 @@ def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int
             - (hx[:, 2] - hx[:, 0]) * (hy[:, 1] - hy[:, 0])
         area[huge_rows] = (huge_area > 0).astype(np.int64) - (huge_area < 0).astype(np.int64)
     keep = ok & (area != 0)
-    if cull == 3:
+    if cull == D3DCULL_CCW:
         keep &= area > 0
-    elif cull == 2:
+    elif cull == D3DCULL_CW:
         keep &= area < 0
     rx0, ry0, rx1, ry1 = rect
     bbox = np.stack([np.maximum(_ceil256(xmin), rx0), np.maximum(_ceil256(ymin), ry0),

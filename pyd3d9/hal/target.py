@@ -1,4 +1,4 @@
-"""The render target and depth-stencil region a draw works on, held as working arrays.
+"""The render-target region a draw works on, held as working words (depth: `depth.py`).
 
 A draw touches only pixels inside its allowed rect (viewport ∩ targets ∩ scissor).  That
 rect is copied out once into flat per-pixel arrays, the output merger reads and writes those
@@ -9,10 +9,8 @@ format up to A32B32G32R32F is a handful of integer fields; unpacking and packing
 :mod:`pyd3d9.formats`' number conversions (UNORM rule, float16, float32), channel by channel,
 following the format descriptor — the same conversions `pack_rgba` / `unpack_rgba` use, so a
 pixel written here reads back exactly as the formats package would write it.  As in
-`pack_rgba`, X bits are written as ones with every colour write.
-
-Depth is held as the format's stored codes (uint32, compared as integers, see
-:mod:`pyd3d9.formats.depth`) and stencil as uint8.
+`pack_rgba`, X bits are written as ones with every colour write.  `pixel_words` and
+`merge_field` give depth-stencil words the same treatment (used by `depth.py` and clears).
 """
 
 from __future__ import annotations

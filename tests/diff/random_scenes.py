@@ -214,7 +214,10 @@ def _fill_vertices(params, rng, n, dtype, to_object):
     else:
         centre = np.array([w, h]) / 2
         verts["position"][:, :2] = centre + rng.uniform(-1, 1, (n, 2)) * centre * spread
-        verts["position"][:, 2] = rng.uniform(-0.2, 1.2, n)
+        # CLIPPING TRUE z-clips pretransformed vertices (/work/notes/tlclip.md): depths
+        # beyond [0, 1] are drawn there only by `tl_z_outside` scenes
+        z_clipped = params["transform"]["clipping"] and not params.get("tl_z_outside")
+        verts["position"][:, 2] = rng.uniform(*((0.0, 1.0) if z_clipped else (-0.2, 1.2)), n)
         verts["position"][:, 3] = rng.uniform(0.125, 4.0, n)
         if params["grid"] is not None:
             g = params["grid"]
@@ -222,6 +225,9 @@ def _fill_vertices(params, rng, n, dtype, to_object):
             verts["position"][:, 2] = np.round(verts["position"][:, 2] * 8) / 8
     if params["extreme"]:
         odd = rng.random((n, 4 if not params["transformed"] else 3)) < 0.06
+        if not params["transformed"] and params["transform"]["clipping"] \
+                and not params.get("tl_z_outside"):
+            odd[:, 2] = False                     # no wild depth under z clipping (see above)
         wild = rng.choice(np.array([1e7, -3e7, 1e30, np.inf, -np.inf, np.nan, 0.0, -0.5], np.float32), odd.shape)
         verts["position"][odd] = wild[odd]
     if "psize" in dtype.names:

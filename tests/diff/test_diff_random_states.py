@@ -57,6 +57,16 @@ def test_random_states_transformed(params, tmp_path):
 
 
 @EXAMPLES
+@given(params=rs.scene_params(transformed=st.just(False)).map(
+    lambda p: {**p, "tl_z_outside": True, "transform": {**p["transform"], "clipping": True}}))
+@pytest.mark.xfail(strict=True, reason="REF z-clipping of pretransformed vertices lands with "
+                                       "the REF branch")
+def test_random_states_pretransformed_z_clipped(params, tmp_path):
+    """Pretransformed depths beyond [0, 1] with CLIPPING TRUE (z-clipped, tlclip.md)."""
+    _check(params, tmp_path, "tl-z-clipped")
+
+
+@EXAMPLES
 @given(params=rs.scene_params(primitives=st.sampled_from([D3DPT_POINTLIST, D3DPT_LINELIST, D3DPT_LINESTRIP])))
 def test_random_states_points_and_lines(params, tmp_path):
     """Points of random POINTSIZE / PSIZE / POINTSCALEENABLE, lines with LASTPIXEL."""

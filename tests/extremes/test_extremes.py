@@ -331,11 +331,28 @@ def _depth_tri(z, colour=0xFFFFFFFF):
 ], ids=["1-less", "1-lessequal", "0-less", "0-lessequal", "0-vs-1", "1.5-sat", "-0.5-sat", "1-greater-0"])
 @pytest.mark.parametrize("depth", [D3DFMT_D24S8, D3DFMT_D16, D3DFMT_D32F_LOCKABLE], ids=["D24S8", "D16", "D32F"])
 def test_depth_exactly_0_and_1(tmp_path, z, clear_z, zfunc, drawn, depth):
+    """Depths beyond [0, 1] are `sat`-ed with CLIPPING FALSE (with CLIPPING TRUE the
+    pretransformed triangle is z-clipped away: `test_pretransformed_depth_beyond_is_clipped`)."""
     def scene(dev):
         dev.SetRenderState(D3DRS_ZFUNC, zfunc)
+        if not 0.0 <= z <= 1.0:
+            dev.SetRenderState(D3DRS_CLIPPING, 0)
         draw_up(dev, D3DPT_TRIANGLELIST, _depth_tri(z), RHW_DIFFUSE)
     cmp = both(scene, tmp_path, clear_z=clear_z, depth=depth)
     assert cmp.ref.pixel(2, 2) == (0xFFFFFFFF if drawn else CLEAR)
+
+
+@pytest.mark.parametrize("z", [1.5, -0.5], ids=["far", "near"])
+@pytest.mark.xfail(strict=True, reason="REF z-clipping of pretransformed vertices lands with "
+                                       "the REF branch")
+def test_pretransformed_depth_beyond_is_clipped(tmp_path, z):
+    """/work/notes/tlclip.md: CLIPPING TRUE rejects a pretransformed triangle wholly beyond
+    z = 1 (or before z = 0)."""
+    def scene(dev):
+        dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_ALWAYS)
+        draw_up(dev, D3DPT_TRIANGLELIST, _depth_tri(z), RHW_DIFFUSE)
+    cmp = both(scene, tmp_path)
+    assert cmp.hal.pixel(2, 2) == CLEAR
 
 
 @pytest.mark.parametrize("z", [0.0, 1.0], ids=["near", "far"])
