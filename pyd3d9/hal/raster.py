@@ -110,11 +110,14 @@ def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int
     xmin, xmax = min_columns(xf), max_columns(xf)
     ymin, ymax = min_columns(yf), max_columns(yf)
     big = (np.maximum(-xmin, xmax) >= _HUGE) | (np.maximum(-ymin, ymax) >= _HUGE)
-    area = np.zeros(xf.shape[0], dtype=np.int64)
     small = ok & ~big
     x0, x1, x2 = xf[:, 0], xf[:, 1], xf[:, 2]
     y0, y1, y2 = yf[:, 0], yf[:, 1], yf[:, 2]
-    area[small] = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))[small]
+    if small.all():                          # the usual draw: one pass, no masked copy
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+    else:
+        area = np.zeros(xf.shape[0], dtype=np.int64)
+        area[small] = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))[small]
     huge_rows = np.flatnonzero(ok & big)
     if huge_rows.size:                       # exact areas in Python integers, signs in `area`
         hx, hy = xf[huge_rows].astype(object), yf[huge_rows].astype(object)
@@ -189,20 +192,20 @@ def _triangle_parameters(sx, sy, area, bbox):
     X0 = (bbox[:, 0] * SUBPIXEL_SCALE).astype(dt)
     Y0 = (bbox[:, 1] * SUBPIXEL_SCALE).astype(dt)
     params = np.empty((26, n), dtype=dt)
-    for k in range(3):
-        a, b = (k + 1) % 3, (k + 2) % 3
-        ax, ay = sx[a], sy[a]
-        ex, ey = sx[b] - ax, sy[b] - ay
-        sex, sey = s * ex, s * ey
-        nb = ~(((sey == 0) & (sex > 0)) | (sey < 0))
-        d = -sey * SUBPIXEL_SCALE
-        params[_CORNER + k] = sex * (Y0 - ay) - sey * (X0 - ax) - nb
-        params[_RSTEP + k] = sex * SUBPIXEL_SCALE
-        params[_DABS + k] = np.where(d == 0, zero_div, np.abs(d))
-        params[_MLO + k] = np.where(d > 0, -1, 0) - np.where(d == 0, big, 0)
-        params[_HOFF + k] = np.where(d < 0, 0, big)
-        params[_NB + k] = nb
-        params[_DE + k] = -ey * SUBPIXEL_SCALE
+    # all three edges at once, row k of each (3, T) array being edge k: from vertex
+    # (k + 1) % 3 to vertex (k + 2) % 3
+    ax, ay = sx[[1, 2, 0]], sy[[1, 2, 0]]
+    ex, ey = sx[[2, 0, 1]] - ax, sy[[2, 0, 1]] - ay
+    sex, sey = s * ex, s * ey
+    nb = ~(((sey == 0) & (sex > 0)) | (sey < 0))
+    d = -sey * SUBPIXEL_SCALE
+    params[_CORNER:_CORNER + 3] = sex * (Y0 - ay) - sey * (X0 - ax) - nb
+    params[_RSTEP:_RSTEP + 3] = sex * SUBPIXEL_SCALE
+    params[_DABS:_DABS + 3] = np.where(d == 0, zero_div, np.abs(d))
+    params[_MLO:_MLO + 3] = np.where(d > 0, -1, 0) - np.where(d == 0, big, 0)
+    params[_HOFF:_HOFF + 3] = np.where(d < 0, 0, big)
+    params[_NB:_NB + 3] = nb
+    params[_DE:_DE + 3] = -ey * SUBPIXEL_SCALE
     params[_SIGN] = s
     params[_LAST] = bbox[:, 2] - bbox[:, 0]
     params[_PX0], params[_PY0] = bbox[:, 0], bbox[:, 1]

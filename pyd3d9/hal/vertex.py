@@ -37,12 +37,11 @@ _COLOUR_DEFAULTS = {0: (1.0, 1.0, 1.0, 1.0), 1: (0.0, 0.0, 0.0, 1.0)}
 
 
 def row_times_matrix(v: np.ndarray, m: np.ndarray) -> np.ndarray:
-    """``v · M`` for float32 rows ``(n, 4)``, summed left to right as the contract writes it."""
+    """``v · M`` for float32 rows ``(n, 4)``, summed left to right as the contract writes it:
+    element (i, c) is ``((v_i0·M0c + v_i1·M1c) + v_i2·M2c) + v_i3·M3c``, every column at once
+    (a column of `v` broadcast against a row of `M`)."""
     m = np.asarray(m, dtype=np.float32)
-    out = np.empty_like(v)
-    for c in range(4):
-        out[:, c] = ((v[:, 0] * m[0, c] + v[:, 1] * m[1, c]) + v[:, 2] * m[2, c]) + v[:, 3] * m[3, c]
-    return out
+    return ((v[:, 0:1] * m[0] + v[:, 1:2] * m[1]) + v[:, 2:3] * m[2]) + v[:, 3:4] * m[3]
 
 
 def saturate(x: np.ndarray) -> np.ndarray:
