@@ -131,8 +131,9 @@ def triangle_depth_bias(xf, yf, zs, depth_bias: float, slope_bias: float) -> np.
 class DepthStage:
     """The depth values of a pipeline's fragments, built once from the key's depth fields:
     ``depth`` ("z", "w" or None), ``depth_bias``, ``zfunc`` and ``stencil`` (for the early
-    cull), with the cull thresholds of `HalOptions`.  Methods return None for what the key
-    switches off, so a pipeline without depth does no depth work at all."""
+    cull), with the cull thresholds of `HalOptions`.  The methods for the key's depth mode
+    are bound here, once: a pipeline without depth does no depth work and tests nothing per
+    draw (its methods return None)."""
 
     def __init__(self, key, options):
         self.mode = key.depth
@@ -143,6 +144,15 @@ class DepthStage:
         self.cull_min_area = options.early_cull_min_area
         self.coarse = options.coarse_depth_cull
         self.run_min = options.run_shading_min
+        mode = {"z": "_z", "w": "_w"}.get(self.mode, "_none")
+        #: (z after bias, w) of triangle fragments (contract §5), each None when unused.
+        self.triangle_fragments = getattr(self, "_triangles" + mode)
+        #: (z, w) of line fragments: ``l0·z0 + l1·z1`` and ``1 / (l0·rhw0 + l1·rhw1)`` (§6).
+        self.line_fragments = getattr(self, "_lines" + mode)
+        #: (z, w) of point fragments: the vertex's zs and ``1 / rhw`` (§6).
+        self.point_fragments = getattr(self, "_points" + mode)
+        #: Stored codes of the fragments' depths (`sat`-ed by `quantize`), or None.
+        self.quantize = getattr(self, "_quantize" + mode)
 
     def bias_values(self, st):
         """(DEPTHBIAS, SLOPESCALEDEPTHBIAS) of the draw when bias applies, else None."""
@@ -164,49 +174,61 @@ class DepthStage:
             if self.coarse else None
         return early_depth_cull(zs, bias, self.zfunc, ds.quantize, ds.depth, coarse)
 
-    def triangle_fragments(self, bary, zs, rhw, owner, bias):
-        """(z after bias, w) of triangle fragments (contract §5), each None when unused."""
-        if self.mode == "z":
-            z = interpolate_depth(bary, [np.ascontiguousarray(zs[:, i]) for i in range(3)],
-                                  owner, self.run_min)
-            if bias is not None:
-                with np.errstate(all="ignore"):
-                    z = z + bias[owner]
-            return z, None
-        if self.mode == "w":
-            r0, r1, r2 = (rhw[owner, i] for i in range(3))
-            with np.errstate(all="ignore"):
-                return None, _F32(1.0) / ((bary[0] * r0 + bary[1] * r1) + bary[2] * r2)
-        return None, None
-
-    def line_fragments(self, bary, zs, rhw, owner):
-        """(z, w) of line fragments: ``l0·z0 + l1·z1`` and ``1 / (l0·rhw0 + l1·rhw1)`` (§6)."""
-        with np.errstate(all="ignore"):
-            if self.mode == "z":
-                return bary[0] * zs[owner, 0] + bary[1] * zs[owner, 1], None
-            if self.mode == "w":
-                return None, _F32(1.0) / (bary[0] * rhw[owner, 0] + bary[1] * rhw[owner, 1])
-        return None, None
-
-    def point_fragments(self, zs, rhw, owner):
-        """(z, w) of point fragments: the vertex's zs and 1 / rhw (§6)."""
-        if self.mode == "z":
-            return zs[owner, 0], None
-        if self.mode == "w":
-            with np.errstate(all="ignore"):
-                return None, _F32(1.0) / rhw[owner, 0]
-        return None, None
-
     def far(self, st):
         """The w-buffer's zfar for the draw (None without USEW)."""
         return w_buffer_far(st.projection) if self.mode == "w" else None
 
-    def quantize(self, ds, z, w, zfar):
-        """Stored codes of the fragments' depths (`sat`-ed by `quantize`), or None."""
-        if self.mode is None:
-            return None
+    # -- the bound variants ------------------------------------------------------------
+    def _triangles_z(self, bary, zs, rhw, owner, bias):
+        z = interpolate_depth(bary, [np.ascontiguousarray(zs[:, i]) for i in range(3)],
+                              owner, self.run_min)
+        if bias is not None:
+            with np.errstate(all="ignore"):
+                z = z + bias[owner]
+        return z, None
+
+    def _triangles_w(self, bary, zs, rhw, owner, bias):
+        r0, r1, r2 = (rhw[owner, i] for i in range(3))
         with np.errstate(all="ignore"):
-            return ds.quantize(z if self.mode == "z" else w / zfar)
+            return None, _F32(1.0) / ((bary[0] * r0 + bary[1] * r1) + bary[2] * r2)
+
+    def _triangles_none(self, bary, zs, rhw, owner, bias):
+        return None, None
+
+    def _lines_z(self, bary, zs, rhw, owner):
+        with np.errstate(all="ignore"):
+            return bary[0] * zs[owner, 0] + bary[1] * zs[owner, 1], None
+
+    def _lines_w(self, bary, zs, rhw, owner):
+        with np.errstate(all="ignore"):
+            return None, _F32(1.0) / (bary[0] * rhw[owner, 0] + bary[1] * rhw[owner, 1])
+
+    def _lines_none(self, bary, zs, rhw, owner):
+        return None, None
+
+    def _points_z(self, zs, rhw, owner):
+        return zs[owner, 0], None
+
+    def _points_w(self, zs, rhw, owner):
+        with np.errstate(all="ignore"):
+            return None, _F32(1.0) / rhw[owner, 0]
+
+    def _points_none(self, zs, rhw, owner):
+        return None, None
+
+    @staticmethod
+    def _quantize_z(ds, z, w, zfar):
+        with np.errstate(all="ignore"):
+            return ds.quantize(z)
+
+    @staticmethod
+    def _quantize_w(ds, z, w, zfar):
+        with np.errstate(all="ignore"):
+            return ds.quantize(w / zfar)
+
+    @staticmethod
+    def _quantize_none(ds, z, w, zfar):
+        return None
 
 
 def w_buffer_far(projection: np.ndarray) -> np.float32:

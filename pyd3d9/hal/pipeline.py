@@ -57,6 +57,15 @@ class FragmentArrays:
 
 
 @dataclass
+class DrawValues:
+    """Per-draw numbers the stages read: the covered-pixel rect of contract §5 (`allowed`)
+    and the depth-bias states when bias applies (`bias`, else None)."""
+
+    allowed: tuple
+    bias: tuple | None
+
+
+@dataclass
 class Batch:
     """One batch's fragments before depth quantization: pixels, owners (primitive numbers
     within the batch), depth z (after bias, before `sat`) or None, w or None, facing, and
@@ -238,18 +247,18 @@ class Pipeline:
         return lambda sel: stage(src, sel, position)
 
     # -- rasterization per primitive class ---------------------------------------------
-    def _setup(self, res, scr, rect):
+    def _setup(self, res, scr, rect, dv):
         rows = res.prims
         ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], self.key.cull,
                                    rect, solid=self.key.fill == D3DFILL_SOLID)
         rows = rows[ts.keep]
         ccw_tri = np.asarray(ts.area < 0, dtype=bool) if self.two_sided else None
         zs = scr.zs[rows]
-        bias = self.depth.triangle_bias(scr.xf[rows], scr.yf[rows], zs, self.bias_values)
+        bias = self.depth.triangle_bias(scr.xf[rows], scr.yf[rows], zs, dv.bias)
         return ts, huge, rows, ccw_tri, zs, bias
 
-    def _solid(self, packet, res, scr, flat, rect, ds):
-        ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect)
+    def _solid(self, dv, res, scr, flat, rect, ds):
+        ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect, dv)
         flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
         cull = self.depth.early_cull(zs, bias, ts.bbox, ds)
         fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect, cull)
@@ -260,22 +269,22 @@ class Pipeline:
         return Batch(fr.pix, owner, z, w, ccw_tri[owner] if ccw_tri is not None else None,
                      self._shader(src, _positions(fr.pix, rect, owner, l, zs, rhw)))
 
-    def _quads(self, res, scr, rect, allowed, flat):
+    def _quads(self, res, scr, rect, dv, flat):
         """Set-up triangles and their 2×2 quads (contract §10), with the shading source of
         every quad pixel (helpers included)."""
-        ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect)
+        ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect, dv)
         flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
         fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect, None)
         xs, ys = scr.xf[res.prims][ts.keep], scr.yf[res.prims][ts.keep]
-        q = triangle_quads(xs, ys, ts.area, fr.owner, fr.pix, rect, allowed)
+        q = triangle_quads(xs, ys, ts.area, fr.owner, fr.pix, rect, dv.allowed)
         rhw = scr.rhw[rows]
         src = self._source(q.pixel_owner, q.bary, res.table, rows, rhw, flat_tri)
         return ts, rows, ccw_tri, zs, bias, q, rhw, src
 
-    def _solid_quads(self, packet, res, scr, flat, rect, ds):
+    def _solid_quads(self, dv, res, scr, flat, rect, ds):
         """Solid triangles through the quad path: every quad pixel is shaded (so derivatives
         exist for the whole quad), only covered pixels reach the output merger."""
-        ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, self.allowed, flat)
+        ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, dv, flat)
         all_owner = q.pixel_owner
         every = np.arange(all_owner.shape[0])
         qpix = _pixel_index(q.px, q.py, rect)
@@ -287,14 +296,14 @@ class Pipeline:
         return Batch(qpix[cov], owner, z, w, ccw_tri[owner] if ccw_tri is not None else None,
                      lambda sel: [None if c is None else c[sel] for c in colours])
 
-    def _edges(self, res, scr, rect):
-        ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect)
+    def _edges(self, res, scr, rect, dv):
+        ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect, dv)
         edges = np.stack([rows[:, [0, 1]], rows[:, [1, 2]], rows[:, [2, 0]]], axis=1).reshape(-1, 2)
         tri_of = np.repeat(np.arange(rows.shape[0], dtype=np.int64), 3)
         return ts, rows, ccw_tri, bias, edges, tri_of
 
-    def _wireframe(self, packet, res, scr, flat, rect, ds):
-        ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect)
+    def _wireframe(self, dv, res, scr, flat, rect, ds):
+        ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect, dv)
         flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
         b = self._lines(edges, scr, res.table, flat_e, rect)
         if b.z is not None and bias is not None:
@@ -304,19 +313,19 @@ class Pipeline:
             b.ccw = ccw_tri[tri_of[b.owner]]
         return b
 
-    def _point_fill(self, packet, res, scr, flat, rect, ds):
-        ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect)
+    def _point_fill(self, dv, res, scr, flat, rect, ds):
+        ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect, dv)
         flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
         b = self._points(rows.reshape(-1, 1), scr, res.table, flat_e, rect)
         if ccw_tri is not None:
             b.ccw = ccw_tri[tri_of[b.owner]]
         return b
 
-    def _line_list(self, packet, res, scr, flat, rect, ds):
+    def _line_list(self, dv, res, scr, flat, rect, ds):
         return self._lines(res.prims, scr, res.table, flat[res.prim_id] if flat is not None else None,
                            rect)
 
-    def _point_list(self, packet, res, scr, flat, rect, ds):
+    def _point_list(self, dv, res, scr, flat, rect, ds):
         return self._points(res.prims, scr, res.table, None, rect)
 
     def _lines(self, rows, scr, table, flat, rect):
@@ -389,10 +398,9 @@ class Pipeline:
     def draw(self, packet: DrawPacket) -> int:
         """Draw the packet into its targets; return the occlusion count."""
         key = self.key
-        rect = allowed_rect(packet, key)
+        allowed = rect = allowed_rect(packet, key)
         if rect is None or packet.primitive_count <= 0:
             return 0
-        self.allowed = rect
         st = packet.state
         res, flat, scr = self._geometry(packet)
         rect = touched_rect(res, scr, rect, self.psize_column
@@ -403,7 +411,7 @@ class Pipeline:
         colour = [(slot, ColourTarget(packet.render_targets[slot], rect), mask)
                   for slot, _fmt, mask in key.colour_slots]
         values = merge_values(st.rs)
-        self.bias_values = self.depth.bias_values(st)
+        dv = DrawValues(allowed, self.depth.bias_values(st))
         if self.cull_first and res.prims.shape[0] > self.options.small_draw_triangles:
             rows = res.prims
             ts, _ = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect,
@@ -413,7 +421,7 @@ class Pipeline:
         zfar = self.depth.far(st)
         count = 0
         for batch in self._batches(res, scr, rect):
-            b = self.fragments(packet, batch, scr, flat, rect, ds)
+            b = self.fragments(dv, batch, scr, flat, rect, ds)
             frags = FragmentArrays(b.pix, b.owner, self.depth.quantize(ds, b.z, b.w, zfar), b.ccw)
             count += self.merger.run(frags, b.shade, colour, ds, values)
         for _slot, target, _mask in colour:
@@ -434,9 +442,9 @@ class Pipeline:
         res, flat, scr = self._geometry(packet)
         if res.prims.shape[0] == 0:
             return []
-        self.bias_values = self.depth.bias_values(packet.state)
         piece = res.pieces()
-        ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, rect, flat)
+        dv = DrawValues(rect, self.depth.bias_values(packet.state))
+        ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, dv, flat)
         n = q.px.shape[0]
         layout = key.layout
         values = np.empty((n, layout.width), dtype=_F32)

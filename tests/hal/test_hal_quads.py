@@ -146,3 +146,18 @@ def test_quad_path_draws_what_the_span_path_draws(rs):
                             verts=verts, layout="ffffcff", elements=TL_UV))
         out.append((n, rt.bits.tobytes(), ds.bits.tobytes()))
     assert out[0][0] > 0 and out[0] == out[1]
+
+
+def test_flat_shading_replaces_colours_only():
+    """D3DSHADE_FLAT takes COLOR from the provoking vertex (v0 of a list) and keeps the
+    texture coordinates interpolated (contract §5: SHADEMODE applies to colours)."""
+    verts = _tri()
+    verts[1] = verts[1][:4] + (argb(255, 255, 0, 0),) + verts[1][5:]
+    flat, layout = _quads(verts, rs={9: 1})
+    smooth, _ = _quads(verts)
+    diffuse, uv = layout.slice("COLOR", 0), layout.slice("TEXCOORD", 0)
+    first = np.array([51, 102, 153, 255], F) / F(255)
+    for f, s in zip(flat, smooth):
+        assert (f.values[:, diffuse] == first).all()
+        assert np.array_equal(f.values[:, uv], s.values[:, uv])
+    assert not all(np.array_equal(s.values[:, diffuse], np.tile(first, (4, 1))) for s in smooth)
