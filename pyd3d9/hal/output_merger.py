@@ -21,14 +21,13 @@ The work is split in phases that do not feed each other:
    against the *stored* value (packed words unpacked), then is packed and stored — the same
    bits as a per-fragment pack/unpack.
 
-Decisions (reported to the lead):
-  - Stencil: REPLACE writes ``ref & (2^bits − 1)``; INCRSAT/DECRSAT saturate and INCR/DECR
-    wrap within the format's stencil bits; INVERT flips those bits.  The comparison uses
-    ``ref & mask`` and ``s & mask`` with 8-bit ref and mask, as the contract writes.
-  - BOTHSRCALPHA / BOTHINVSRCALPHA as a *source* factor override the destination factor;
-    given as a destination factor (not documented) they mean (1 − As) and As respectively.
-  - SRGBWRITEENABLE uses `pyd3d9.formats.linear_to_srgb` (float64 formula, rounded once).
-  - MIN/MAX use numpy's NaN-propagating minimum/maximum (the packer then writes NaN as 0).
+Per contract §8: stencil REPLACE writes ``ref & (2^bits − 1)``; INCRSAT/DECRSAT saturate
+and INCR/DECR wrap within the format's stencil bits; INVERT flips them; BOTHSRCALPHA /
+BOTHINVSRCALPHA as a source factor override the destination factor and keep their
+destination meaning as DESTBLEND (§9); SRGBWRITEENABLE uses `formats.linear_to_srgb`;
+MIN/MAX let NaN through (the packer writes it as 0).  Every bound render target that the
+pixel stage gives a colour is written through the same path (§8.6): blend against its own
+stored pixels, its own COLORWRITEENABLEn mask, packed to its own format.
 """
 
 from __future__ import annotations
@@ -37,8 +36,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import (D3DBLENDOP_MAX, D3DBLENDOP_MIN, D3DBLENDOP_REVSUBTRACT,
+                         D3DBLENDOP_SUBTRACT, D3DBLEND_BLENDFACTOR, D3DBLEND_BOTHINVSRCALPHA,
+                         D3DBLEND_BOTHSRCALPHA, D3DBLEND_DESTALPHA, D3DBLEND_DESTCOLOR,
+                         D3DBLEND_INVBLENDFACTOR, D3DBLEND_INVDESTALPHA, D3DBLEND_INVDESTCOLOR,
+                         D3DBLEND_INVSRCALPHA, D3DBLEND_INVSRCCOLOR, D3DBLEND_ONE,
+                         D3DBLEND_SRCALPHA, D3DBLEND_SRCALPHASAT, D3DBLEND_SRCCOLOR,
+                         D3DBLEND_ZERO, D3DCMP_ALWAYS, D3DCMP_EQUAL, D3DCMP_GREATER,
+                         D3DCMP_GREATEREQUAL, D3DCMP_LESS, D3DCMP_LESSEQUAL, D3DCMP_NEVER,
+                         D3DCMP_NOTEQUAL, D3DSTENCILOP_DECR, D3DSTENCILOP_DECRSAT,
+                         D3DSTENCILOP_INCR, D3DSTENCILOP_INCRSAT, D3DSTENCILOP_INVERT,
+                         D3DSTENCILOP_REPLACE, D3DSTENCILOP_ZERO, D3DRS_ALPHAREF,
+                         D3DRS_BLENDFACTOR, D3DRS_STENCILMASK, D3DRS_STENCILREF,
+                         D3DRS_STENCILWRITEMASK)
 from ..formats import d3dcolor_to_rgba, linear_to_srgb
-from .keys import ALPHAREF, BLENDFACTOR, STENCILMASK, STENCILREF, STENCILWRITEMASK
 
 _F32 = np.float32
 _F0, _F1 = _F32(0.0), _F32(1.0)
@@ -48,19 +59,19 @@ _SENTINEL = np.int64(1 << 33)
 def compare(func: int, a, b) -> np.ndarray:
     """D3DCMPFUNC: "incoming a op reference b"."""
     shape = np.broadcast_shapes(np.shape(a), np.shape(b))
-    if func == 1:
+    if func == D3DCMP_NEVER:
         return np.zeros(shape, dtype=bool)
-    if func == 2:
+    if func == D3DCMP_LESS:
         return a < b
-    if func == 3:
+    if func == D3DCMP_EQUAL:
         return a == b
-    if func == 4:
+    if func == D3DCMP_LESSEQUAL:
         return a <= b
-    if func == 5:
+    if func == D3DCMP_GREATER:
         return a > b
-    if func == 6:
+    if func == D3DCMP_NOTEQUAL:
         return a != b
-    if func == 7:
+    if func == D3DCMP_GREATEREQUAL:
         return a >= b
     return np.ones(shape, dtype=bool)
 
@@ -75,19 +86,19 @@ def stencil_op(op: int, s: np.ndarray, ref: int, bits: int) -> np.ndarray:
     """The new stencil value of D3DSTENCILOP `op` (before the write mask)."""
     top = (1 << bits) - 1
     s = s.astype(np.int64)
-    if op == 2:
+    if op == D3DSTENCILOP_ZERO:
         return np.zeros_like(s)
-    if op == 3:
+    if op == D3DSTENCILOP_REPLACE:
         return np.full_like(s, ref & top)
-    if op == 4:
+    if op == D3DSTENCILOP_INCRSAT:
         return np.minimum(s + 1, top)
-    if op == 5:
+    if op == D3DSTENCILOP_DECRSAT:
         return np.maximum(s - 1, 0)
-    if op == 6:
+    if op == D3DSTENCILOP_INVERT:
         return ~s & top
-    if op == 7:
+    if op == D3DSTENCILOP_INCR:
         return (s + 1) & top
-    if op == 8:
+    if op == D3DSTENCILOP_DECR:
         return (s - 1) & top
     return s
 
@@ -105,9 +116,9 @@ class MergeValues:
 
 def merge_values(rs: np.ndarray) -> MergeValues:
     """ALPHAREF, STENCILREF and the masks cut to 8 bits (spec §12.10), BLENDFACTOR / 255."""
-    return MergeValues(int(rs[ALPHAREF]) & 0xFF, int(rs[STENCILREF]) & 0xFF,
-                       int(rs[STENCILMASK]) & 0xFF, int(rs[STENCILWRITEMASK]) & 0xFF,
-                       d3dcolor_to_rgba(int(rs[BLENDFACTOR])).astype(_F32))
+    return MergeValues(int(rs[D3DRS_ALPHAREF]) & 0xFF, int(rs[D3DRS_STENCILREF]) & 0xFF,
+                       int(rs[D3DRS_STENCILMASK]) & 0xFF, int(rs[D3DRS_STENCILWRITEMASK]) & 0xFF,
+                       d3dcolor_to_rgba(int(rs[D3DRS_BLENDFACTOR])).astype(_F32))
 
 
 # ----------------------------------------------------------------------------- blending
@@ -117,71 +128,71 @@ def _factor(kind: int, src: np.ndarray, dst: np.ndarray, bf: np.ndarray, dest_si
     n = src.shape[0]
     As = src[:, 3:4]
     Ad = dst[:, 3:4]
-    if kind == 1:
+    if kind == D3DBLEND_ZERO:
         return np.zeros((n, 4), _F32)
-    if kind == 3:
+    if kind == D3DBLEND_SRCCOLOR:
         return src
-    if kind == 4:
+    if kind == D3DBLEND_INVSRCCOLOR:
         return _F1 - src
-    if kind == 5:
+    if kind == D3DBLEND_SRCALPHA:
         return np.broadcast_to(As, (n, 4))
-    if kind == 6 or (kind == 12 and dest_side):
+    if kind == D3DBLEND_INVSRCALPHA or (kind == D3DBLEND_BOTHSRCALPHA and dest_side):
         return np.broadcast_to(_F1 - As, (n, 4))
-    if kind == 7:
+    if kind == D3DBLEND_DESTALPHA:
         return np.broadcast_to(Ad, (n, 4))
-    if kind == 8:
+    if kind == D3DBLEND_INVDESTALPHA:
         return np.broadcast_to(_F1 - Ad, (n, 4))
-    if kind == 9:
+    if kind == D3DBLEND_DESTCOLOR:
         return dst
-    if kind == 10:
+    if kind == D3DBLEND_INVDESTCOLOR:
         return _F1 - dst
-    if kind == 11:
+    if kind == D3DBLEND_SRCALPHASAT:
         f = np.minimum(As, _F1 - Ad)
         out = np.broadcast_to(f, (n, 4)).copy()
         out[:, 3] = _F1
         return out
-    if kind == 12:
+    if kind == D3DBLEND_BOTHSRCALPHA:
         return np.broadcast_to(As, (n, 4))
-    if kind == 13:
+    if kind == D3DBLEND_BOTHINVSRCALPHA:
         return np.broadcast_to(As if dest_side else _F1 - As, (n, 4))
-    if kind == 14:
+    if kind == D3DBLEND_BLENDFACTOR:
         return np.broadcast_to(bf, (n, 4))
-    if kind == 15:
+    if kind == D3DBLEND_INVBLENDFACTOR:
         return np.broadcast_to(_F1 - bf, (n, 4))
     return np.ones((n, 4), _F32)
 
 
 def _apply_op(op: int, src, fs, dst, fd):
-    if op == 2:
+    if op == D3DBLENDOP_SUBTRACT:
         return src * fs - dst * fd
-    if op == 3:
+    if op == D3DBLENDOP_REVSUBTRACT:
         return dst * fd - src * fs
-    if op == 4:
+    if op == D3DBLENDOP_MIN:
         return np.minimum(src, dst)
-    if op == 5:
+    if op == D3DBLENDOP_MAX:
         return np.maximum(src, dst)
     return src * fs + dst * fd
 
 
 def _pair(src_kind: int, dst_kind: int) -> tuple[int, int]:
     """BOTHSRCALPHA / BOTHINVSRCALPHA as the source factor override the destination."""
-    if src_kind == 12:
-        return 5, 6
-    if src_kind == 13:
-        return 6, 5
+    if src_kind == D3DBLEND_BOTHSRCALPHA:
+        return D3DBLEND_SRCALPHA, D3DBLEND_INVSRCALPHA
+    if src_kind == D3DBLEND_BOTHINVSRCALPHA:
+        return D3DBLEND_INVSRCALPHA, D3DBLEND_SRCALPHA
     return src_kind, dst_kind
 
 
 def _known(kind: int, default: int) -> int:
     """D3DBLEND `kind`, or its state's default (ONE as a source, ZERO as a destination
     factor) when it is no D3DBLEND value (contract: unknown enum values)."""
-    return kind if 1 <= kind <= 15 else default
+    return kind if D3DBLEND_ZERO <= kind <= D3DBLEND_INVBLENDFACTOR else default
 
 
 def make_blender(blend: tuple):
     """A function ``(src, dst, blend_factor) -> result`` (n, 4) specialised for the key."""
-    s_rgb, d_rgb = _pair(_known(blend[0], 2), _known(blend[1], 1))
-    s_a, d_a = _pair(_known(blend[3], 2), _known(blend[4], 1))
+    s_rgb, d_rgb = _pair(_known(blend[0], D3DBLEND_ONE), _known(blend[1], D3DBLEND_ZERO))
+    s_a, d_a = _pair(_known(blend[3], D3DBLEND_ONE), _known(blend[4], D3DBLEND_ZERO))
     op_rgb, op_a = blend[2], blend[5]
     same = (s_rgb, d_rgb, op_rgb) == (s_a, d_a, op_a)
 
@@ -233,10 +244,6 @@ def _last_of_runs(start: np.ndarray) -> np.ndarray:
     return last
 
 
-#: Mean fragments per primitive from which a batch is merged primitive by primitive (a
-#: Python step per primitive costs about as much as sorting a few thousand fragments).
-PRIMITIVE_LAYER_MIN = 4096
-
 UNIQUE, BY_PIXEL, BY_PRIMITIVE = "unique", "pixel", "primitive"
 
 
@@ -254,10 +261,11 @@ def _stable_argsort(keys: np.ndarray) -> np.ndarray:
     return order[np.argsort(high, kind="stable")]
 
 
-def fragment_order(pix: np.ndarray, seq: np.ndarray):
+def fragment_order(pix: np.ndarray, seq: np.ndarray, primitive_layer_min: int = 4096):
     """How a batch is merged: ``(order, mode)`` with `order` an index array (or
     ``slice(None)``) giving the working order of the fragments.  `seq` must be
     non-decreasing: the rasterizers emit fragments in primitive order.
+    `primitive_layer_min` is `HalOptions.primitive_layer_min`.
 
     - BY_PRIMITIVE: few big primitives (full-screen layers, depth-complex quads): fragments
       as they come, and each primitive is one layer — a primitive covers a pixel at most
@@ -267,7 +275,7 @@ def fragment_order(pix: np.ndarray, seq: np.ndarray):
     - BY_PIXEL: many small overlapping primitives: stable radix sort by pixel, i.e. order
       by (pixel, sequence); layer k is every pixel's k-th fragment.
     """
-    if pix.shape[0] >= PRIMITIVE_LAYER_MIN * (int(seq[-1]) - int(seq[0]) + 1):
+    if pix.shape[0] >= primitive_layer_min * (int(seq[-1]) - int(seq[0]) + 1):
         return slice(None), BY_PRIMITIVE
     if np.bincount(pix).max() <= 1:
         return slice(None), UNIQUE
@@ -316,15 +324,20 @@ def _select(order, mask: np.ndarray):
 # ----------------------------------------------------------------------------- the merger
 
 class OutputMerger:
-    """The merger specialised for one `PipelineKey` (built once per key by the cache)."""
+    """The merger specialised for one `PipelineKey` (built once per key by the cache).
 
-    def __init__(self, key):
+    Only the key's merger fields are read (`PipelineKey.merger_key`)."""
+
+    def __init__(self, key, primitive_layer_min: int = 4096):
         self.key = key
+        self.primitive_layer_min = primitive_layer_min
         self.depth = key.depth is not None
         self.stencil = key.stencil
         zf = key.zfunc
         self.prefix = (self.depth and self.stencil is None
-                       and (not key.zwrite or zf in (1, 2, 3, 4, 5, 7, 8)))
+                       and (not key.zwrite or zf in (D3DCMP_NEVER, D3DCMP_LESS, D3DCMP_EQUAL,
+                                                     D3DCMP_LESSEQUAL, D3DCMP_GREATER,
+                                                     D3DCMP_GREATEREQUAL, D3DCMP_ALWAYS)))
         self.blender = make_blender(key.blend) if key.blend is not None else None
 
     # -- depth / stencil -------------------------------------------------------------
@@ -334,14 +347,14 @@ class OutputMerger:
         key = self.key
         func = key.zfunc
         init = initial[pix]
-        if unique or not key.zwrite or func in (1, 3, 8):
+        if unique or not key.zwrite or func in (D3DCMP_NEVER, D3DCMP_EQUAL, D3DCMP_ALWAYS):
             return compare(func, zq, init)         # both uint32 codes: no widening needed
         z = zq.astype(np.int64)                    # room for the sentinel and mirroring
         init = init.astype(np.int64)
-        if func in (5, 7):                      # running maximum: mirror the codes
+        if func in (D3DCMP_GREATER, D3DCMP_GREATEREQUAL):   # running maximum: mirror the codes
             z = 0xFFFFFFFF - z
             init = 0xFFFFFFFF - init
-            func = 2 if func == 5 else 4
+            func = D3DCMP_LESS if func == D3DCMP_GREATER else D3DCMP_LESSEQUAL
         rank, start, group = _ranks(pix)
         offset = (group[-1] - group) * _SENTINEL if group.size else group
         incl = np.minimum.accumulate(z + offset) - offset
@@ -396,11 +409,11 @@ class OutputMerger:
         return spass, np.where(spass & dpass, stencil_op(zpass, s, ref, bits), out)
 
     # -- colour ------------------------------------------------------------------------
-    def _write_colour(self, pix, rgba, target, values, layers):
+    def _write_colour(self, pix, rgba, target, colour_write, values, layers):
         """Write colours of passing fragments in working order; without blending `pix` holds
         only the last fragment of each pixel, with blending `layers()` gives the layers."""
         key = self.key
-        mask = target.write_mask_words(key.colour_write)
+        mask = target.write_mask_words(colour_write)
         if key.srgb:
             rgba = rgba.copy()
             rgba[:, 0:3] = linear_to_srgb(rgba[:, 0:3])
@@ -414,8 +427,10 @@ class OutputMerger:
             target.store(p, target.pack(out), mask)
 
     # -- everything --------------------------------------------------------------------
-    def run(self, frags, shade, colour_target, ds, values) -> int:
-        """Merge fragments (`frags`: pix, seq, z, ccw; `shade(sel)` gives colours).
+    def run(self, frags, shade, colour_targets, ds, values) -> int:
+        """Merge fragments (`frags`: pix, seq, z, ccw; `shade(sel)` gives one colour per
+        render-target slot, or None).  `colour_targets` lists (slot, `ColourTarget`,
+        COLORWRITEENABLEn) of the targets written.
 
         Returns the occlusion count (fragments passing alpha, depth and stencil tests).
         """
@@ -423,13 +438,15 @@ class OutputMerger:
         n = frags.pix.shape[0]
         if n == 0:
             return 0
-        order, mode = fragment_order(frags.pix, frags.seq)
+        order, mode = fragment_order(frags.pix, frags.seq, self.primitive_layer_min)
         rgba = None
         if key.alpha_func is not None:
             rgba = shade(order)
-            a8 = alpha_byte(rgba[:, 3])
-            keep = compare(key.alpha_func, a8, values.alpha_ref)
-            order, rgba = _select(order, keep), rgba[keep]
+            if rgba[0] is not None:                # the alpha test reads colour 0 (§8.1)
+                a8 = alpha_byte(rgba[0][:, 3])
+                keep = compare(key.alpha_func, a8, values.alpha_ref)
+                order = _select(order, keep)
+                rgba = [None if c is None else c[keep] for c in rgba]
         pix = frags.pix[order]
         seq = frags.seq[order] if mode == BY_PRIMITIVE else None
         if self.depth or self.stencil is not None:
@@ -449,19 +466,19 @@ class OutputMerger:
         else:
             passed = np.ones(pix.shape[0], dtype=bool)
         count = int(passed.sum())
-        if colour_target is None or key.colour_write == 0 or count == 0:
+        if not colour_targets or count == 0:
             return count
         every = passed.all()
         sel = _select(order, passed)
         ppix = pix if every else pix[passed]
         pseq = seq if seq is None or every else seq[passed]
-        colours = rgba if rgba is None or every else rgba[passed]
+        colours = rgba if rgba is None or every else [None if c is None else c[passed] for c in rgba]
         if self.blender is None:               # only the last passing fragment can show
             last = last_writers(mode, ppix, pseq)
             if last is not None:
                 sel = _select(sel, last)
                 ppix = ppix[last]
-                colours = colours[last] if colours is not None else None
+                colours = [None if c is None else c[last] for c in colours] if colours is not None else None
             if colours is None and mode == BY_PIXEL:
                 # the survivors hit distinct pixels, so any order will do: primitive order
                 # makes shading's gathers sequential instead of scattered by pixel
@@ -471,6 +488,8 @@ class OutputMerger:
                 ppix = frags.pix[sel]
         if colours is None:
             colours = shade(sel)
-        self._write_colour(ppix, colours, colour_target, values,
-                           lambda: merge_layers(mode, ppix, pseq))
+        for slot, target, colour_write in colour_targets:
+            if slot < len(colours) and colours[slot] is not None:
+                self._write_colour(ppix, colours[slot], target, colour_write, values,
+                                   lambda: merge_layers(mode, ppix, pseq))
         return count

@@ -28,7 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..backend import SUBPIXEL_SCALE
-from .target import COARSE_CHUNK
+from ..constants import D3DCULL_CCW, D3DCULL_CW
+from .depth import COARSE_CHUNK
+from .runs import REPEAT_RUN_MIN
 
 _F32 = np.float32
 _HUGE = 1 << 29           # snapped |coordinate| from which int64 edge products could overflow
@@ -108,11 +110,14 @@ def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int
     xmin, xmax = min_columns(xf), max_columns(xf)
     ymin, ymax = min_columns(yf), max_columns(yf)
     big = (np.maximum(-xmin, xmax) >= _HUGE) | (np.maximum(-ymin, ymax) >= _HUGE)
-    area = np.zeros(xf.shape[0], dtype=np.int64)
     small = ok & ~big
     x0, x1, x2 = xf[:, 0], xf[:, 1], xf[:, 2]
     y0, y1, y2 = yf[:, 0], yf[:, 1], yf[:, 2]
-    area[small] = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))[small]
+    if small.all():                          # the usual draw: one pass, no masked copy
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+    else:
+        area = np.zeros(xf.shape[0], dtype=np.int64)
+        area[small] = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))[small]
     huge_rows = np.flatnonzero(ok & big)
     if huge_rows.size:                       # exact areas in Python integers, signs in `area`
         hx, hy = xf[huge_rows].astype(object), yf[huge_rows].astype(object)
@@ -120,9 +125,9 @@ def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int
             - (hx[:, 2] - hx[:, 0]) * (hy[:, 1] - hy[:, 0])
         area[huge_rows] = (huge_area > 0).astype(np.int64) - (huge_area < 0).astype(np.int64)
     keep = ok & (area != 0)
-    if cull == 3:
+    if cull == D3DCULL_CCW:
         keep &= area > 0
-    elif cull == 2:
+    elif cull == D3DCULL_CW:
         keep &= area < 0
     rx0, ry0, rx1, ry1 = rect
     bbox = np.stack([np.maximum(_ceil256(xmin), rx0), np.maximum(_ceil256(ymin), ry0),
@@ -161,11 +166,6 @@ _SIGN, _LAST, _PX0, _PY0, _ROWS = 21, 22, 23, 24, 25
 #: and sample passes are memory-bound, and half-width integers halve their traffic.
 _INT32_EXTENT = 1 << 13
 
-#: Average run length from which ``np.repeat`` of per-run values beats a gather per element:
-#: about 2.5× faster at 16 per run and more beyond, but slower below ~10 (per-run overhead).
-REPEAT_RUN_MIN = 12
-
-
 def _triangle_parameters(sx, sy, area, bbox):
     """Per triangle, the integers the row pass needs, as rows of one ``(26, T)`` array.
 
@@ -192,20 +192,20 @@ def _triangle_parameters(sx, sy, area, bbox):
     X0 = (bbox[:, 0] * SUBPIXEL_SCALE).astype(dt)
     Y0 = (bbox[:, 1] * SUBPIXEL_SCALE).astype(dt)
     params = np.empty((26, n), dtype=dt)
-    for k in range(3):
-        a, b = (k + 1) % 3, (k + 2) % 3
-        ax, ay = sx[a], sy[a]
-        ex, ey = sx[b] - ax, sy[b] - ay
-        sex, sey = s * ex, s * ey
-        nb = ~(((sey == 0) & (sex > 0)) | (sey < 0))
-        d = -sey * SUBPIXEL_SCALE
-        params[_CORNER + k] = sex * (Y0 - ay) - sey * (X0 - ax) - nb
-        params[_RSTEP + k] = sex * SUBPIXEL_SCALE
-        params[_DABS + k] = np.where(d == 0, zero_div, np.abs(d))
-        params[_MLO + k] = np.where(d > 0, -1, 0) - np.where(d == 0, big, 0)
-        params[_HOFF + k] = np.where(d < 0, 0, big)
-        params[_NB + k] = nb
-        params[_DE + k] = -ey * SUBPIXEL_SCALE
+    # all three edges at once, row k of each (3, T) array being edge k: from vertex
+    # (k + 1) % 3 to vertex (k + 2) % 3
+    ax, ay = sx[[1, 2, 0]], sy[[1, 2, 0]]
+    ex, ey = sx[[2, 0, 1]] - ax, sy[[2, 0, 1]] - ay
+    sex, sey = s * ex, s * ey
+    nb = ~(((sey == 0) & (sex > 0)) | (sey < 0))
+    d = -sey * SUBPIXEL_SCALE
+    params[_CORNER:_CORNER + 3] = sex * (Y0 - ay) - sey * (X0 - ax) - nb
+    params[_RSTEP:_RSTEP + 3] = sex * SUBPIXEL_SCALE
+    params[_DABS:_DABS + 3] = np.where(d == 0, zero_div, np.abs(d))
+    params[_MLO:_MLO + 3] = np.where(d > 0, -1, 0) - np.where(d == 0, big, 0)
+    params[_HOFF:_HOFF + 3] = np.where(d < 0, 0, big)
+    params[_NB:_NB + 3] = nb
+    params[_DE:_DE + 3] = -ey * SUBPIXEL_SCALE
     params[_SIGN] = s
     params[_LAST] = bbox[:, 2] - bbox[:, 0]
     params[_PX0], params[_PY0] = bbox[:, 0], bbox[:, 1]
@@ -349,130 +349,6 @@ def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
     order = np.argsort(owner, kind="stable")
     return TriangleFragments(owner[order], np.concatenate([p[1] for p in parts])[order],
                              np.concatenate([p[2] for p in parts], axis=1)[:, order])
-
-
-def owner_runs(owner: np.ndarray, minimum: int):
-    """How per-primitive values are best spread over fragments in primitive order, from
-    one scan for the runs of equal `owner`: ``("long", [0, …, n])`` (run boundaries) when
-    the runs average at least `minimum` fragments — then values are cheaper broadcast run
-    by run than gathered fragment by fragment; ``("repeat", first, length)`` (each run's
-    owner and length, so ``v[owner]`` equals ``np.repeat(v[first], length)``) when they
-    average at least `REPEAT_RUN_MIN`; else None (gather)."""
-    n = owner.shape[0]
-    if n < REPEAT_RUN_MIN:
-        return None
-    cuts = np.flatnonzero(owner[1:] != owner[:-1]) + 1
-    runs = cuts.size + 1
-    if n >= minimum * runs:
-        return "long", [0, *cuts.tolist(), n]
-    if n >= REPEAT_RUN_MIN * runs:
-        bounds = np.concatenate(([0], cuts, [n]))
-        return "repeat", owner[bounds[:-1]], np.diff(bounds)
-    return None
-
-
-def interpolate_depth(bary: np.ndarray, z_k: list, owner: np.ndarray, minimum: int) -> np.ndarray:
-    """Contract §5 depth ``(l0·z0 + l1·z1) + l2·z2`` of every fragment (float32), with the
-    vertex depths `z_k` per triangle broadcast run by run when runs are long, repeated
-    when they are medium (`owner_runs`)."""
-    plan = owner_runs(owner, minimum)
-    with np.errstate(all="ignore"):
-        if plan is None or plan[0] == "repeat":
-            if plan is None:
-                z0, z1, z2 = (z[owner] for z in z_k)
-            else:
-                z0, z1, z2 = (np.repeat(z[plan[1]], plan[2]) for z in z_k)
-            return (bary[0] * z0 + bary[1] * z1) + bary[2] * z2
-        runs = plan[1]
-        out = np.empty(owner.shape[0], dtype=_F32)
-        for a, b in zip(runs[:-1], runs[1:]):
-            p = int(owner[a])
-            z0, z1, z2 = (z[p:p + 1] for z in z_k)
-            np.add(bary[0, a:b] * z0 + bary[1, a:b] * z1, bary[2, a:b] * z2, out=out[a:b])
-        return out
-
-
-class DepthCull:
-    """Which samples of which triangles can still pass a monotone depth test (see
-    `early_depth_cull`): `code` per triangle is the best code any of its samples can have,
-    and `test` (np.less, np.less_equal, np.greater or np.greater_equal) the ZFUNC.  It is
-    compared with the stored codes (`samples`), and first with their `CoarseDepth` bounds
-    per piece of row (`pieces`), so that whole pieces are dropped before their samples are
-    even enumerated."""
-
-    def __init__(self, code: np.ndarray, test, stored: np.ndarray, coarse=None):
-        self.code, self.test, self.stored, self.coarse = code, test, stored, coarse
-
-    def subset(self, sel: np.ndarray) -> DepthCull:
-        """The same cull for triangles renumbered as ``sel[t]``."""
-        return DepthCull(self.code[sel], self.test, self.stored, self.coarse)
-
-    def samples(self, pix: np.ndarray, tri: np.ndarray) -> np.ndarray:
-        """Mask of samples (pixel in the rect, triangle) that can still pass."""
-        return self.test(self.code[tri], self.stored[pix])
-
-    def pieces(self, row: np.ndarray, piece: np.ndarray, tri: np.ndarray) -> np.ndarray:
-        """Mask of row pieces (row and `COARSE_CHUNK` piece in the rect, triangle) holding
-        a sample that can still pass: the piece's bound is the stored code most in favour."""
-        return self.test(self.code[tri], self.coarse.current()[row, piece])
-
-
-def early_depth_cull(zs: np.ndarray, bias: np.ndarray | None, zfunc: int, quantize,
-                     stored: np.ndarray, coarse=None) -> DepthCull | None:
-    """A `rasterize_triangles` cull for a monotone depth test without stencil, or None.
-
-    With ZFUNC LESS/LESSEQUAL (GREATER/GREATEREQUAL) the stored depth can only fall (rise)
-    while a draw runs, and a fragment failing the test without stencil changes nothing — no
-    write, no count.  A sample whose *lowest possible* code already fails against the depth
-    stored now therefore fails when its turn comes, and need not be interpolated at all.
-    The bound per triangle: the interpolated ``(l0·z0 + l1·z1) + l2·z2`` uses weights in
-    [0, 1] summing to 1 within 3 float32 ulps, so it lies within ``[min zi, max zi]``
-    widened by a few ulps of ``max |zi|`` (2⁻²⁰ relative, 2⁻¹²⁶ absolute here, far more
-    than needed); the bias addition likewise; `quantize` (which saturates) is monotone.
-    Non-finite vertex depths give no bound (nothing is culled for that triangle).
-    `coarse` (a `target.CoarseDepth` of `stored`, its bound the largest code per piece for
-    LESS/LESSEQUAL, the smallest for the others) adds the rejection of whole row pieces.
-    """
-    if zfunc not in (2, 4, 5, 7):
-        return None
-    z = zs.astype(np.float64)
-    lo, hi = z.min(axis=1), z.max(axis=1)
-    slack = np.abs(z).max(axis=1) * 2.0 ** -20 + 2.0 ** -126
-    lo, hi = lo - slack, hi + slack
-    if bias is not None:
-        b = bias.astype(np.float64)
-        lo = lo + b - (np.abs(lo) + np.abs(b)) * 2.0 ** -20 - 2.0 ** -126
-        hi = hi + b + (np.abs(hi) + np.abs(b)) * 2.0 ** -20 + 2.0 ** -126
-    with np.errstate(invalid="ignore"):
-        ok = np.isfinite(lo) & np.isfinite(hi)
-    falling = zfunc in (2, 4)
-    if falling:
-        bound = np.where(ok, lo, -1.0).astype(_F32)
-        bound = np.where(bound > np.where(ok, lo, -1.0), np.nextafter(bound, _F32(-np.inf)), bound)
-    else:
-        bound = np.where(ok, hi, 2.0).astype(_F32)
-        bound = np.where(bound < np.where(ok, hi, 2.0), np.nextafter(bound, _F32(np.inf)), bound)
-    test = {2: np.less, 4: np.less_equal, 5: np.greater, 7: np.greater_equal}[zfunc]
-    return DepthCull(quantize(bound), test, stored, coarse)
-
-
-def triangle_depth_bias(xf, yf, zs, depth_bias: float, slope_bias: float) -> np.ndarray:
-    """Per-triangle bias term ``DEPTHBIAS + SLOPESCALEDEPTHBIAS·max(|dz/dx|, |dz/dy|)``.
-
-    Pixel coordinates ``Xi = float32(xf/256)``; the slope term is left out when
-    SLOPESCALEDEPTHBIAS is 0 (so a degenerate float area cannot turn 0·inf into NaN).
-    """
-    db = _F32(depth_bias)
-    if slope_bias == 0.0:
-        return np.full(xf.shape[0], db, dtype=_F32)
-    X = (xf / 256.0).astype(_F32)
-    Y = (yf / 256.0).astype(_F32)
-    z0, z1, z2 = zs[:, 0], zs[:, 1], zs[:, 2]
-    with np.errstate(all="ignore"):
-        a = (X[:, 1] - X[:, 0]) * (Y[:, 2] - Y[:, 0]) - (X[:, 2] - X[:, 0]) * (Y[:, 1] - Y[:, 0])
-        dzdx = ((z1 - z0) * (Y[:, 2] - Y[:, 0]) - (z2 - z0) * (Y[:, 1] - Y[:, 0])) / a
-        dzdy = ((z2 - z0) * (X[:, 1] - X[:, 0]) - (z1 - z0) * (X[:, 2] - X[:, 0])) / a
-        return db + _F32(slope_bias) * np.maximum(np.abs(dzdx), np.abs(dzdy))
 
 
 # ----------------------------------------------------------------------------- lines

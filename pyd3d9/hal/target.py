@@ -1,4 +1,4 @@
-"""The render target and depth-stencil region a draw works on, held as working arrays.
+"""The render-target region a draw works on, held as working words (depth: `depth.py`).
 
 A draw touches only pixels inside its allowed rect (viewport ∩ targets ∩ scissor).  That
 rect is copied out once into flat per-pixel arrays, the output merger reads and writes those
@@ -9,10 +9,8 @@ format up to A32B32G32R32F is a handful of integer fields; unpacking and packing
 :mod:`pyd3d9.formats`' number conversions (UNORM rule, float16, float32), channel by channel,
 following the format descriptor — the same conversions `pack_rgba` / `unpack_rgba` use, so a
 pixel written here reads back exactly as the formats package would write it.  As in
-`pack_rgba`, X bits are written as ones with every colour write.
-
-Depth is held as the format's stored codes (uint32, compared as integers, see
-:mod:`pyd3d9.formats.depth`) and stencil as uint8.
+`pack_rgba`, X bits are written as ones with every colour write.  `pixel_words` and
+`merge_field` give depth-stencil words the same treatment (used by `depth.py` and clears).
 """
 
 from __future__ import annotations
@@ -21,9 +19,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..formats import (depth_to_uint, float_to_half_bits, float_to_unorm, format_info,
-                       half_bits_to_float, read_depth_stencil, unorm_to_float,
-                       write_depth_stencil)
+from ..formats import (float_to_half_bits, float_to_unorm, format_info, half_bits_to_float,
+                       unorm_to_float)
 from ..memory import SurfaceMemory
 
 _CHANNEL_BIT = {"r": 1, "g": 2, "b": 4, "a": 8}
@@ -157,134 +154,3 @@ def merge_field(words: np.ndarray, shift: int, bits: int, values) -> np.ndarray:
     return (words & keep) | ((np.asarray(values).astype(np.uint32) & np.uint32(mask)) << np.uint32(shift))
 
 
-class DepthStencilTarget:
-    """Pixels `rect` of a depth-stencil surface: codes (uint32) and stencil (uint8), flat."""
-
-    def __init__(self, mem: SurfaceMemory, rect: tuple):
-        self.mem = mem
-        self.rect = rect
-        info = format_info(mem.format)
-        self.format = mem.format
-        self.bpp = info.bytes_per_pixel
-        self.stencil_bits = info.stencil_bits
-        self.has_depth = info.depth_bits > 0
-        ch = info.channel("d")
-        self._unorm_bits = ch.bits if ch is not None and ch.encoding == "raw" else 0
-        self._d = (ch.shift, ch.bits) if ch is not None else None
-        sc = info.channel("s")
-        self._s = (sc.shift, sc.bits) if sc is not None else None
-        x0, y0, x1, y1 = rect
-        self.w, self.h = x1 - x0, y1 - y0
-        words = pixel_words(self._region(), self.bpp)
-        if words is None:
-            depth, stencil = read_depth_stencil(mem.format, self._region(), self.w, self.h)
-            self.depth = depth.reshape(-1).copy()
-            self.stencil = stencil.reshape(-1).copy()
-        else:
-            words = words.reshape(-1).astype(np.uint32)
-            self.depth = self._field(words, self._d, np.uint32)
-            self.stencil = self._field(words, self._s, np.uint8)
-        self.depth_dirty = False
-        self.stencil_dirty = False
-        self._coarse: CoarseDepth | None = None
-
-    def write_depth(self, pix: np.ndarray, codes: np.ndarray) -> None:
-        """Store depth codes at pixels `pix` (unique), keeping the coarse bounds told."""
-        if pix.shape[0] == 0:
-            return
-        self.depth[pix] = codes
-        self.depth_dirty = True
-        if self._coarse is not None:
-            self._coarse.stale(int(pix.min()) // self.w, int(pix.max()) // self.w + 1)
-
-    def coarse_depth(self, largest: bool) -> CoarseDepth:
-        """The draw's `CoarseDepth` of the stored codes (made on first use, then kept and
-        refreshed where `write_depth` wrote, for as long as the draw runs; `largest` is
-        fixed by the draw's ZFUNC, so it is the same at every call)."""
-        if self._coarse is None:
-            self._coarse = CoarseDepth(self.depth, self.w, self.h, largest)
-        return self._coarse
-
-    @staticmethod
-    def _field(words: np.ndarray, field, dtype) -> np.ndarray:
-        if field is None:
-            return np.zeros(words.shape[0], dtype=dtype)
-        shift, bits = field
-        return ((words >> np.uint32(shift)) & np.uint32((1 << bits) - 1)).astype(dtype)
-
-    def _region(self) -> np.ndarray:
-        x0, y0, x1, y1 = self.rect
-        return self.mem.bits[y0:y1, x0 * self.bpp:x1 * self.bpp]
-
-    def quantize(self, z: np.ndarray) -> np.ndarray:
-        """Stored codes of float32 depths, `sat`-ed first (contract §8.2), exact for every
-        format: the float64 shortcut up to 24 bits, the formats package's rule for D32."""
-        if 0 < self._unorm_bits <= 24:
-            return float_to_unorm_fast(z, self._unorm_bits)
-        return depth_to_uint(self.format, z).astype(np.uint32)
-
-    def write_back(self) -> None:
-        depth = self.depth_dirty and self.has_depth
-        stencil = self.stencil_dirty and self.stencil_bits
-        if not (depth or stencil):
-            return
-        words = pixel_words(self._region(), self.bpp)
-        if words is None:
-            write_depth_stencil(
-                self.format, self._region(), self.w, self.h,
-                depth_stored=self.depth.reshape(self.h, self.w) if depth else None,
-                stencil=self.stencil.reshape(self.h, self.w) if stencil else None,
-                stencil_write_mask=0xFF)
-            return
-        new = words.astype(np.uint32)
-        if depth:
-            new = merge_field(new, *self._d, self.depth.reshape(self.h, self.w))
-        if stencil:
-            new = merge_field(new, *self._s, self.stencil.reshape(self.h, self.w))
-        words[...] = new
-
-
-#: Pixels per row piece of `CoarseDepth`: a full 640-pixel row is 20 pieces, so a culled
-#: piece saves 32 samples' worth of passes for one comparison.
-COARSE_CHUNK = 32
-
-
-class CoarseDepth:
-    """The largest (or smallest) stored depth code of each `COARSE_CHUNK`-pixel piece of
-    each row of a depth working array: ``bound[row, piece]``.
-
-    The early depth cull compares a triangle's best possible code against it to drop whole
-    pieces of a row before any of their samples exists.  Under the monotone tests it serves
-    (LESS/LESSEQUAL: stored codes only fall; GREATER/GREATEREQUAL: only rise) a bound that
-    lags behind the writes is still a bound, so it is exact to refresh it lazily: rows
-    written since the last look are marked stale and recomputed when next read.
-    """
-
-    def __init__(self, depth: np.ndarray, width: int, height: int, largest: bool):
-        self.depth = depth
-        self.w, self.h = width, height
-        self.largest = largest
-        self.bound = np.empty((height, -(-width // COARSE_CHUNK)), dtype=np.uint32)
-        self._stale = (0, height)
-
-    def stale(self, y0: int, y1: int) -> None:
-        """Rows [y0, y1) may have changed."""
-        if self._stale is None:
-            self._stale = (y0, y1)
-        else:
-            self._stale = (min(self._stale[0], y0), max(self._stale[1], y1))
-
-    def current(self) -> np.ndarray:
-        """`bound`, with stale rows recomputed first."""
-        if self._stale is not None:
-            y0, y1 = self._stale
-            self._stale = None
-            rows = self.depth.reshape(self.h, self.w)[y0:y1]
-            full = self.w // COARSE_CHUNK
-            reduce = np.maximum if self.largest else np.minimum
-            if full:
-                pieces = rows[:, :full * COARSE_CHUNK].reshape(y1 - y0, full, COARSE_CHUNK)
-                reduce.reduce(pieces, axis=2, out=self.bound[y0:y1, :full])
-            if full * COARSE_CHUNK < self.w:
-                reduce.reduce(rows[:, full * COARSE_CHUNK:], axis=1, out=self.bound[y0:y1, full])
-        return self.bound

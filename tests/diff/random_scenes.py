@@ -214,6 +214,7 @@ def _fill_vertices(params, rng, n, dtype, to_object):
     else:
         centre = np.array([w, h]) / 2
         verts["position"][:, :2] = centre + rng.uniform(-1, 1, (n, 2)) * centre * spread
+        # depths beyond [0, 1]: z-clipped with CLIPPING TRUE, saturated with FALSE (contract §3)
         verts["position"][:, 2] = rng.uniform(-0.2, 1.2, n)
         verts["position"][:, 3] = rng.uniform(0.125, 4.0, n)
         if params["grid"] is not None:
@@ -250,9 +251,6 @@ def _clip_planes(params, rng, view):
         normal = rng.normal(size=3)
         planes.append(np.array([*normal, -float(normal @ point[:3])], np.float32))
     return planes
-
-
-TL_Z_CLIPPING = False
 
 
 def _set_states(dev, params):
@@ -309,10 +307,7 @@ def _set_states(dev, params):
     for state, value in zip((D3DRS_POINTSCALE_A, D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C), ra["point_abc"]):
         rs(state, value)
     t = params["transform"]
-    # Pretransformed scenes draw with CLIPPING FALSE unless TL_Z_CLIPPING: REF z-clips
-    # pretransformed vertices (contract §3) before HAL does (test_diff_random_states'
-    # test_random_states_pretransformed_z_clipping holds the two against each other).
-    rs(D3DRS_CLIPPING, int(t["clipping"] and (params["transformed"] or TL_Z_CLIPPING)))
+    rs(D3DRS_CLIPPING, int(t["clipping"]))
     if t["viewport"] is not None:
         x, y, w, h, min_z, max_z = t["viewport"]
         dev.SetViewport(D3DVIEWPORT9(x, y, w, h, min_z, max_z))

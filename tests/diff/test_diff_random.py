@@ -8,7 +8,7 @@ shrink towards empty pictures).
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pyd3d9.constants import *
@@ -102,9 +102,7 @@ def test_random_pretransformed_soup(soup, tmp_path):
                          clear_z=soup["clear_z"], count_samples=True)
 
 
-@pytest.mark.xfail(reason="HAL z-clipping of pretransformed vertices lands with the HAL branch",
-                   strict=True)
-@settings(SETTINGS, phases=[Phase.generate])        # no shrinking of the expected failure
+@SETTINGS
 @given(soup=soups)
 def test_random_pretransformed_soup_z_clipped(soup, tmp_path):
     """Pretransformed soups with z in [-1, 2] and CLIPPING TRUE: z-clipped on both devices

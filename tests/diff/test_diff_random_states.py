@@ -13,7 +13,7 @@ import os
 import sys
 
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 sys.path.insert(0, os.path.dirname(__file__))
@@ -48,23 +48,21 @@ def test_random_states_screen_grid(params, tmp_path):
     _check(params, tmp_path, "screen-grid")
 
 
-@pytest.mark.xfail(reason="HAL z-clipping of pretransformed vertices lands with the HAL branch",
-                   strict=True)
-@settings(EXAMPLES, derandomize=True, database=None, phases=[Phase.generate])   # no shrinking
-@given(params=rs.scene_params(transformed=st.just(False)))
-def test_random_states_pretransformed_z_clipping(params, tmp_path, monkeypatch):
-    """Pretransformed scenes with CLIPPING as drawn (mostly TRUE): z in [-0.2, 1.2] and the
-    extreme values are z-clipped (contract §3, "Pretransformed vertices")."""
-    monkeypatch.setattr(rs, "TL_Z_CLIPPING", True)
-    _check(params, tmp_path, "pretransformed-z-clipping")
-
-
 @EXAMPLES
 @given(params=rs.scene_params(transformed=st.just(True)))
 def test_random_states_transformed(params, tmp_path):
     """Random world/view/projection (near down to 1e-3, far/near up to 1e6), clip planes,
     CLIPPING on and off, viewports with offsets and MinZ/MaxZ, USEW."""
     _check(params, tmp_path, "transformed")
+
+
+@EXAMPLES
+@given(params=rs.scene_params(transformed=st.just(False)).map(
+    lambda p: {**p, "transform": {**p["transform"], "clipping": True}}))
+def test_random_states_pretransformed_z_clipped(params, tmp_path):
+    """Pretransformed depths beyond [0, 1] with CLIPPING TRUE: z-clipped (contract §3,
+    "Pretransformed vertices")."""
+    _check(params, tmp_path, "tl-z-clipped")
 
 
 @EXAMPLES
