@@ -52,6 +52,15 @@ class SceneReport:
         return self.ref.ms_per_frame / self.hal.ms_per_frame
 
     @property
+    def hal_us_per_draw(self) -> float:
+        """HAL's time per Draw* call: the frame time over the scene's `draws`."""
+        return 1000.0 * self.hal.ms_per_frame / self.scene.draws
+
+    @property
+    def ref_us_per_draw(self) -> float | None:
+        return 1000.0 * self.ref.ms_per_frame / self.scene.draws if self.ref is not None else None
+
+    @property
     def hal_pixels_per_s(self) -> float | None:
         if not self.hal.samples or self.hal.ms_per_frame == 0:
             return None
@@ -112,15 +121,18 @@ def _fmt(value: float | None, spec: str) -> str:
     return format(value, spec)
 
 
-COLUMNS = ("scene", "REF ms/frame", "HAL ms/frame", "HAL/REF speed", "max diff", "differing",
-           "PSNR dB", "HAL Mpix/s", "HAL Mtri/s")
+COLUMNS = ("scene", "draws", "REF ms/frame", "HAL ms/frame", "REF µs/draw", "HAL µs/draw",
+           "HAL/REF speed", "max diff", "differing", "PSNR dB", "HAL Mpix/s", "HAL Mtri/s")
 
 
 def table_row(report: SceneReport) -> tuple[str, ...]:
     cmp = report.comparison
     return (report.scene.name,
+            str(report.scene.draws),
             _fmt(report.ref.ms_per_frame if report.ref else None, ".1f"),
             _fmt(report.hal.ms_per_frame, ".2f"),
+            _fmt(report.ref_us_per_draw, ".0f"),
+            _fmt(report.hal_us_per_draw, ".0f"),
             _fmt(report.ratio, ".0f") + ("x" if report.ratio is not None else ""),
             _fmt(cmp.max_diff if cmp else None, "d"),
             (_fmt(100.0 * cmp.share, ".3f") + "%") if cmp else "-",

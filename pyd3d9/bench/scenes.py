@@ -14,6 +14,12 @@ BeginScene, the state and draw calls, and EndScene.
   last, with per-corner colours and alphas: 8 shaded layers per pixel.
 - `depth50`: 50 opaque quads covering 60–100 % of each side, at random depths, drawn in
   random order with ZFUNC LESS: a depth-complex scene where most fragments are hidden.
+- `draws2k`: 2000 `DrawIndexedPrimitive` calls of one 12-triangle cube (vertex + index
+  buffer, XYZ|DIFFUSE, LIGHTING FALSE), each after its own `SetTransform(D3DTS_WORLD, …)`:
+  the cost of a draw call itself (validation, state snapshot, stage setup), which is what
+  tutorials and meshes made of many small draws pay.
+
+`draws` is how many Draw* calls a frame makes, so that the table can give the time per draw.
 """
 
 from __future__ import annotations
@@ -89,6 +95,7 @@ class BenchScene(ABC):
     name = ""
     description = ""
     triangles = 0
+    draws = 1
 
     def __init__(self, width: int, height: int):
         self.width, self.height = width, height
@@ -267,4 +274,71 @@ class Depth50(_ScreenScene):
         dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_LESS)
 
 
-SCENES = {cls.name: cls for cls in (Sphere, Soup100k, Blend8, Depth50)}
+class Draws2k(BenchScene):
+    name = "draws2k"
+    description = "2000 DrawIndexedPrimitive calls of a 12-triangle cube, one world matrix each"
+    draws = 2000
+    triangles = 12 * draws
+    columns, rows = 50, 40
+    seed = 2000
+
+    #: The cube's corners (x, y, z in {-1, 1}) and its faces as clockwise (front) triangles
+    #: seen from outside, two per face.
+    corners = np.array([[x, y, z] for z in (-1.0, 1.0) for y in (-1.0, 1.0) for x in (-1.0, 1.0)])
+    faces = ((0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5))
+
+    def __init__(self, width: int, height: int):
+        super().__init__(width, height)
+        tris = []
+        for a, b, c, d in self.faces:
+            for tri in ((a, b, c), (a, c, d)):
+                p, q, r = (self.corners[i] for i in tri)
+                # orient each triangle clockwise from outside (a front face under CULL_CCW)
+                if np.dot(np.cross(q - p, r - p), p + q + r) < 0:
+                    tri = (tri[0], tri[2], tri[1])
+                tris.append(tri)
+        self.indices = np.array(tris, dtype=np.int64).reshape(-1)
+        rgba = np.concatenate([0.25 + 0.375 * (self.corners + 1.0), np.ones((8, 1))], axis=1)
+        self.vertices = np.zeros(8, dtype=fvf_dtype(XYZ_DIFFUSE))
+        self.vertices["position"] = self.corners
+        self.vertices["diffuse"] = _d3dcolor(rgba)
+        # A 50 × 40 grid of small cubes filling the view, each turned its own way.
+        rng = np.random.default_rng(self.seed)
+        aspect = width / height
+        self.worlds = []
+        for n in range(self.draws):
+            col, row = n % self.columns, n // self.columns
+            x = (2.0 * (col + 0.5) / self.columns - 1.0) * aspect * 0.82
+            y = (1.0 - 2.0 * (row + 0.5) / self.rows) * 0.82
+            a, b = rng.uniform(0.0, 2.0 * math.pi, 2)
+            ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+            rot_y = np.array([[ca, 0, -sa], [0, 1, 0], [sa, 0, ca]])
+            rot_x = np.array([[1, 0, 0], [0, cb, sb], [0, -sb, cb]])
+            m = np.eye(4)
+            m[:3, :3] = 0.012 * (rot_y @ rot_x)
+            m[3, :3] = (x, y, 1.0)
+            self.worlds.append(m.astype(np.float32))
+        self.view = identity()
+        self.projection = perspective_fov_lh(math.pi / 2, aspect, 0.5, 2.0)
+
+    def prepare(self, device) -> Prepared:
+        vb = _vertex_buffer(device, self.vertices, XYZ_DIFFUSE)
+        ib = _index_buffer(device, self.indices)
+        stride, worlds = self.vertices.dtype.itemsize, self.worlds
+
+        def draw(dev):
+            dev.SetRenderState(D3DRS_LIGHTING, 0)
+            dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_CCW)
+            dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
+            dev.SetTransform(D3DTS_VIEW, self.view)
+            dev.SetTransform(D3DTS_PROJECTION, self.projection)
+            dev.SetFVF(XYZ_DIFFUSE)
+            dev.SetStreamSource(0, vb, 0, stride)
+            dev.SetIndices(ib)
+            for world in worlds:
+                dev.SetTransform(D3DTS_WORLD, world)
+                dev.DrawIndexedPrimitive(D3DPT_TRIANGLELIST, 0, 0, 8, 0, 12)
+        return Prepared(draw, [vb, ib])
+
+
+SCENES = {cls.name: cls for cls in (Sphere, Soup100k, Blend8, Depth50, Draws2k)}

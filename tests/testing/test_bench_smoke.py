@@ -6,17 +6,28 @@ import re
 import pytest
 from PIL import Image
 
+import numpy as np
+
 from pyd3d9.bench.scenes import SCENES
+from pyd3d9.constants import (D3DDEVTYPE_HAL, D3DFMT_A8R8G8B8, D3DFMT_D24S8, D3DFVF_DIFFUSE,
+                              D3DFVF_XYZ, D3DPT_TRIANGLELIST, D3DRS_LIGHTING)
+from pyd3d9.testing.harness import HeadlessDevice
 from pyd3d9.cli import main
 
 
+#: draws2k's 2000 draws take about a minute on REF + HAL even at 32×24 (their per-draw cost
+#: is what it measures); `test_draws2k_issues_its_draws` checks what it submits instead.
+QUICK_SCENES = [name for name in SCENES if name != "draws2k"]
+
+
 def test_bench_prints_the_table_and_writes_images(tmp_path, capsys):
-    assert main(["bench", "--size", "32x24", "--frames", "1", "--out", str(tmp_path)]) == 0
+    assert main(["bench", "--size", "32x24", "--frames", "1", "--out", str(tmp_path),
+                 "--scenes", *QUICK_SCENES]) == 0
     out = capsys.readouterr().out
-    assert re.search(r"scene +REF ms/frame +HAL ms/frame +HAL/REF speed +max diff +differing +PSNR dB "
+    assert re.search(r"scene +draws +REF ms/frame +HAL ms/frame +REF µs/draw +HAL µs/draw +HAL/REF speed +max diff +differing +PSNR dB "
                      r"+HAL Mpix/s +HAL Mtri/s", out)
-    for name in SCENES:
-        row = re.search(rf"^{name} +([\d.]+) +([\d.]+) +(\d+)x +(\d+) +([\d.]+)% +(\S+) +(\S+) +(\S+)$", out, re.M)
+    for name in QUICK_SCENES:
+        row = re.search(rf"^{name} +{SCENES[name].draws} +([\d.]+) +([\d.]+) +(\d+) +(\d+) +(\d+)x +(\d+) +([\d.]+)% +(\S+) +(\S+) +(\S+)$", out, re.M)
         assert row, f"no table row for {name} in:\n{out}"
         for suffix in ("ref", "hal", "diff"):
             assert Image.open(tmp_path / f"{name}-{suffix}.png").size == (32, 24)
@@ -26,7 +37,7 @@ def test_bench_hal_only_and_scene_selection(tmp_path, capsys):
     assert main(["bench", "--hal-only", "--scenes", "blend8,depth50", "--size", "16x16", "--frames", "2",
                  "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert re.search(r"^blend8 +- +[\d.]+ +- +- +- +- +[\d.]+ +\S+$", out, re.M)
+    assert re.search(r"^blend8 +1 +- +[\d.]+ +- +\d+ +- +- +- +- +[\d.]+ +\S+$", out, re.M)
     assert "depth50" in out and "sphere" not in out
     assert sorted(p.name for p in tmp_path.iterdir()) == ["blend8-hal.png", "depth50-hal.png"]
 
@@ -39,3 +50,23 @@ def test_bench_rejects_unknown_scene(capsys):
 def test_bench_rejects_bad_size():
     with pytest.raises(SystemExit):
         main(["bench", "--size", "640by480"])
+
+
+def test_draws2k_issues_its_draws():
+    """2000 DrawIndexedPrimitive calls of the 12-triangle cube, each packet carrying its own
+    world matrix (captured at the backend; the backend draws nothing here)."""
+    scene = SCENES["draws2k"](640, 480)
+    assert scene.draws == 2000 and scene.triangles == 24000
+    packets = []
+    with HeadlessDevice(D3DDEVTYPE_HAL, 640, 480, D3DFMT_A8R8G8B8, D3DFMT_D24S8) as target:
+        prepared = scene.prepare(target.device)
+        target.device._backend.draw = lambda packet: packets.append(packet) or 0
+        target.draw(prepared.draw)
+        prepared.release()
+    assert len(packets) == 2000
+    for packet, world in zip(packets, scene.worlds):
+        assert packet.primitive_type == D3DPT_TRIANGLELIST and packet.primitive_count == 12
+        assert packet.fvf == D3DFVF_XYZ | D3DFVF_DIFFUSE and packet.state.rs[D3DRS_LIGHTING] == 0
+        assert np.array_equal(packet.state.world[0], world)
+        assert sorted(packet.indices.tolist()) == sorted(scene.indices.tolist())
+    assert len({packet.state.world[0].tobytes() for packet in packets}) == 2000
