@@ -6,7 +6,26 @@ change a reference count or a lock by accident; it sees only memory, format and 
 
 `SurfaceMemory.bits` is a numpy ``uint8`` array of shape ``(rows, pitch)``: for ordinary
 formats one row per scanline, for DXT formats one row per 4-pixel block row. This is the
-same array `LockRect` hands to the user, so what a device writes is what the user reads.
+same memory `LockRect` hands to the user, so what a device writes is what the user reads.
+
+User memory and numpy arrays
+----------------------------
+D3D9 reads raw memory; a Python caller hands it bytes or numpy arrays. Raw bytes are always
+accepted (`bytes`, `bytearray`, `memoryview`, `uint8` arrays). A numpy array whose element
+type says something else must say what the call reads, else the call is INVALIDCALL naming
+the mismatch, so that a mistake gives an error instead of a wrong picture:
+
+- vertex data for a stream of stride S (`vertex_data_bytes`): a structured array must have
+  `itemsize == S`; an array of 2- or 4-byte numbers (float32, float16, int32, uint32, int16,
+  uint16) must have rows of S bytes (last axis `shape[-1] * itemsize == S`), or be 1-D with a
+  size in bytes that is a multiple of S; float64, int64, bool, complex and object arrays are
+  refused (numpy's defaults are 8-byte types, which no D3DDECLTYPE is);
+- index data (`index_data_bytes`): uint16 or int16 for D3DFMT_INDEX16, uint32 or int32 for
+  D3DFMT_INDEX32 (numpy's default int64 would be read as garbage indices);
+- a `Lock` view (`LockedBytes`) copies like `memcpy`: `view[...] = value` with bytes, a
+  bytearray, a memoryview or any numpy array of the same size in bytes (structured arrays
+  included) copies the value's bytes; a different size is INVALIDCALL naming both sizes.
+  An integer (0-255) or a list of byte values still fills or sets bytes as numpy does.
 """
 
 from __future__ import annotations
@@ -14,6 +33,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from .errors import InvalidCallError
 
 
 @dataclass(eq=False)
@@ -66,3 +87,122 @@ class BufferMemory:
 
     size: int
     bits: np.ndarray
+
+
+# -- user memory --------------------------------------------------------------------------
+
+_BUFFER_TYPES = (bytes, bytearray, memoryview)
+#: Element types a vertex stream may be given as numbers (the D3DDECLTYPE component sizes).
+_VERTEX_NUMBER_TYPES = frozenset(np.dtype(t) for t in ("<f4", "<f2", "<i4", "<u4", "<i2", "<u2"))
+_INDEX_TYPES = {101: (frozenset((np.dtype("<u2"), np.dtype("<i2"))), "uint16 or int16"),
+                102: (frozenset((np.dtype("<u4"), np.dtype("<i4"))), "uint32 or int32")}
+
+
+def _array_bytes(a: np.ndarray) -> np.ndarray:
+    """The bytes of array `a` in C order, as a 1-D uint8 array (a view when `a` is contiguous)."""
+    return np.ascontiguousarray(a).reshape(-1).view(np.uint8)
+
+
+def user_bytes(where: str, name: str, data) -> np.ndarray:
+    """`data` (bytes, bytearray, memoryview or a numpy array without Python objects) as a 1-D
+    uint8 array of its bytes, without checking what the bytes stand for."""
+    if data is None:
+        raise InvalidCallError(f"{where}: {name} is NULL")
+    if isinstance(data, np.ndarray):
+        if data.dtype.hasobject:
+            raise InvalidCallError(f"{where}: {name} is a numpy array of Python objects "
+                                   f"({data.dtype}); it has no bytes to copy")
+        return _array_bytes(data)
+    try:
+        return np.frombuffer(memoryview(data).cast("B"), dtype=np.uint8)
+    except (TypeError, ValueError):
+        raise InvalidCallError(f"{where}: {name} must be a buffer (bytes, bytearray, memoryview, "
+                               f"numpy array), got {type(data).__name__}") from None
+
+
+def vertex_data_bytes(where: str, name: str, data, stride: int) -> np.ndarray:
+    """Vertex data for a stream of `stride` bytes as a 1-D uint8 array (module docstring:
+    the element type of a numpy array must fit the stride)."""
+    if isinstance(data, np.ndarray) and data.dtype != np.uint8:
+        dt = data.dtype
+        if dt.names is not None:
+            if dt.itemsize != stride:
+                raise InvalidCallError(f"{where}: {name} is a structured array of {dt.itemsize}-byte "
+                                       f"vertices, but the stride is {stride} bytes")
+        elif dt in _VERTEX_NUMBER_TYPES:
+            if data.ndim >= 2:
+                row = data.shape[-1] * dt.itemsize
+                if row != stride:
+                    raise InvalidCallError(f"{where}: {name} is a {dt} array with rows of {row} bytes "
+                                           f"({data.shape[-1]} × {dt.itemsize}), but the stride is "
+                                           f"{stride} bytes")
+            elif stride and data.nbytes % stride:
+                raise InvalidCallError(f"{where}: {name} is a 1-D {dt} array of {data.nbytes} bytes, "
+                                       f"not a whole number of {stride}-byte vertices")
+        else:
+            raise InvalidCallError(f"{where}: {name} is a {dt} array; vertex data must be raw bytes "
+                                   f"(uint8), a structured array of the vertex layout, or 2- or "
+                                   f"4-byte numbers such as float32 (float64 and int64 are not "
+                                   f"vertex types: convert with .astype(np.float32))")
+    return user_bytes(where, name, data)
+
+
+def index_data_bytes(where: str, name: str, data, fmt: int) -> np.ndarray:
+    """Index data in D3DFMT_INDEX16 (101) or INDEX32 (102) as a 1-D uint8 array: a numpy
+    array other than uint8 must have the index format's element type."""
+    if isinstance(data, np.ndarray) and data.dtype != np.uint8:
+        allowed, names = _INDEX_TYPES[fmt]
+        if data.dtype not in allowed:
+            label = "D3DFMT_INDEX16" if fmt == 101 else "D3DFMT_INDEX32"
+            raise InvalidCallError(f"{where}: {name} is a {data.dtype} array, but {label} indices are "
+                                   f"{names} (convert with .astype(np.{names.split()[0]}))")
+    return user_bytes(where, name, data)
+
+
+class LockedBytes(np.ndarray):
+    """The uint8 view a `Lock` / `LockRect` / `LockBox` hands out: ordinary numpy for reading,
+    `memcpy` for writing.
+
+    ``view[key] = value`` copies the *bytes* of `value` when it is bytes, a bytearray, a
+    memoryview or a numpy array (any element type, structured arrays included) whose size
+    in bytes equals the selected region's; the bytes fill the region in C order (row by row
+    for a 2-D rect). A uint8 array that numpy can broadcast to the region is assigned as
+    numpy would; an integer or a list of byte values too. A size mismatch is INVALIDCALL.
+    Views of other element types made from it (``view.view(np.float32)``) behave as plain
+    numpy arrays.
+    """
+
+    def __setitem__(self, key, value):
+        if self.dtype != np.uint8 or not isinstance(value, (np.ndarray, np.generic) + _BUFFER_TYPES):
+            return np.ndarray.__setitem__(self, key, value)
+        if isinstance(value, np.ndarray) and value.dtype == np.uint8:
+            target = np.ndarray.__getitem__(self, key)
+            try:
+                np.broadcast_shapes(value.shape, np.shape(target))
+                return np.ndarray.__setitem__(self, key, value)
+            except ValueError:
+                pass
+        raw = user_bytes("LockedBytes", "the value", value) if not isinstance(value, np.generic) \
+            else _array_bytes(np.asarray(value))
+        target = np.ndarray.__getitem__(self, key)
+        size = int(np.size(target))
+        if raw.size != size:
+            raise InvalidCallError(f"memcpy into locked memory: the value holds {raw.size} bytes, "
+                                   f"the locked region {size} (shape {np.shape(target)})")
+        np.ndarray.__setitem__(self, key, raw.reshape(np.shape(target)))
+
+    def __array_wrap__(self, obj, context=None, return_scalar=False):
+        # Results of numpy operations are plain arrays, not locked memory.
+        result = np.asarray(obj)
+        if return_scalar and result.ndim == 0:
+            return result[()]
+        return result
+
+
+def locked_bytes(bits: np.ndarray, readonly: bool) -> LockedBytes:
+    """`bits` (a uint8 view of resource memory) as the view a lock returns; with `readonly`
+    it cannot be written (D3DLOCK_READONLY)."""
+    view = bits.view(LockedBytes)
+    if readonly:
+        view.flags.writeable = False
+    return view

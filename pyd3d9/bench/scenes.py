@@ -38,7 +38,7 @@ from ..constants import (D3DBLEND_INVSRCALPHA, D3DBLEND_SRCALPHA, D3DCMP_LESS, D
                          D3DRS_ZENABLE, D3DRS_ZFUNC, D3DTS_PROJECTION, D3DTS_VIEW, D3DTS_WORLD,
                          D3DUSAGE_WRITEONLY, D3DZB_FALSE, D3DZB_TRUE)
 from ..testing.matrices import identity, look_at_lh, perspective_fov_lh
-from ..testing.vertices import fvf_dtype
+from ..testing.vertices import fvf_dtype, write_indices, write_vertices
 
 XYZRHW_DIFFUSE = D3DFVF_XYZRHW | D3DFVF_DIFFUSE
 XYZ_DIFFUSE = D3DFVF_XYZ | D3DFVF_DIFFUSE
@@ -65,18 +65,14 @@ def _d3dcolor(rgba: np.ndarray) -> np.ndarray:
 
 def _vertex_buffer(device, verts: np.ndarray, fvf: int):
     vb = device.CreateVertexBuffer(verts.nbytes, D3DUSAGE_WRITEONLY, fvf, D3DPOOL_MANAGED, None)
-    view = vb.Lock(0, 0, 0)
-    view[:] = verts.view(np.uint8).reshape(-1)
-    vb.Unlock()
+    write_vertices(vb, verts)
     return vb
 
 
 def _index_buffer(device, indices: np.ndarray):
     data = np.ascontiguousarray(indices, dtype=np.uint16)
     ib = device.CreateIndexBuffer(data.nbytes, D3DUSAGE_WRITEONLY, D3DFMT_INDEX16, D3DPOOL_MANAGED, None)
-    view = ib.Lock(0, 0, 0)
-    view[:] = data.view(np.uint8)
-    ib.Unlock()
+    write_indices(ib, data)
     return ib
 
 

@@ -1,8 +1,8 @@
 """IDirect3DVertexBuffer9 and IDirect3DIndexBuffer9: byte arrays with D3D9's lock rules.
 
-``Lock(OffsetToLock, SizeToLock, Flags)`` returns a numpy ``uint8`` view aliasing the buffer
-bytes ``[OffsetToLock, OffsetToLock + SizeToLock)`` (SizeToLock 0 = to the end); with
-D3DLOCK_READONLY the view is read-only. A range past the end of the buffer is INVALIDCALL.
+``Lock(OffsetToLock, SizeToLock, Flags)`` returns a numpy ``uint8`` view (`LockedBytes`, which
+copies assigned values like memcpy) aliasing the buffer bytes ``[OffsetToLock, OffsetToLock +
+SizeToLock)`` (SizeToLock 0 = to the end); with D3DLOCK_READONLY the view is read-only. A range past the end of the buffer is INVALIDCALL.
 
 Flags: DISCARD is meant for DYNAMIC buffers; the memory is kept as it is (D3D9 allows either
 fresh or old contents, and keeping them needs no copy and cannot surprise the device). On a
@@ -36,7 +36,7 @@ from ..constants import (D3DFMT_INDEX16, D3DFMT_INDEX32, D3DFMT_VERTEXDATA, D3DL
                          D3DUSAGE_SOFTWAREPROCESSING, D3DUSAGE_WRITEONLY)
 from ..errors import InvalidCallError
 from ..fvf import fvf_vertex_size, validate_fvf
-from ..memory import BufferMemory
+from ..memory import BufferMemory, locked_bytes
 from ..structs import D3DINDEXBUFFER_DESC, D3DVERTEXBUFFER_DESC, as_index
 from .resource9 import IDirect3DResource9, check_extent, check_lock_flags, check_pool, check_uint, check_usage
 
@@ -54,6 +54,13 @@ class _Buffer(IDirect3DResource9):
         self.memory = BufferMemory(length, np.zeros(length, dtype=np.uint8))
 
     def Lock(self, OffsetToLock, SizeToLock, Flags):
+        """HRESULT Lock(UINT OffsetToLock, UINT SizeToLock, void **ppbData, DWORD Flags).
+
+        Returns what C receives through ppbData: a `pyd3d9.memory.LockedBytes` (a 1-D numpy
+        uint8 array) aliasing bytes [OffsetToLock, OffsetToLock + SizeToLock) of the buffer
+        (SizeToLock 0: to the end). Writing to it is `memcpy`: ``data[:] = verts`` copies the
+        bytes of bytes, a bytearray, a memoryview or any numpy array of the same size in
+        bytes; a different size is INVALIDCALL. With D3DLOCK_READONLY it is read-only."""
         where = f"{self._iface}.Lock"
         if self._locked:
             raise InvalidCallError(f"{where}: the buffer is already locked (Unlock it first)")
@@ -66,10 +73,7 @@ class _Buffer(IDirect3DResource9):
         if offset + size > total or offset > total:
             raise InvalidCallError(f"{where}: OffsetToLock {offset} + SizeToLock {size} runs past "
                                    f"the end of the {total}-byte buffer")
-        view = self.memory.bits[offset:offset + size]
-        if flags & D3DLOCK_READONLY:
-            view = view.view()
-            view.flags.writeable = False
+        view = locked_bytes(self.memory.bits[offset:offset + size], bool(flags & D3DLOCK_READONLY))
         self._locked = True
         return view
 

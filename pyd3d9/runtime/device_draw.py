@@ -9,6 +9,9 @@ hand it to the backend, and count the samples into active occlusion queries.
   goes to the device directly and is not recorded into a state block being recorded.
 - pIndexData of DrawIndexedPrimitiveUP may also be a list of ints (DESIGN §3: arrays accept
   sequences); the vertex data must be a buffer (bytes, numpy array …) in the declared layout.
+  A numpy array must say what the call reads (`pyd3d9.memory`: index arrays uint16/int16 for
+  INDEX16, 32-bit for INDEX32; vertex arrays structured with itemsize = stride, or 2-/4-byte
+  numbers in rows of stride bytes; float64/int64 are INVALIDCALL).
 - Instancing applies to indexed draws only: stream 0 with D3DSTREAMSOURCE_INDEXEDDATA | n
   draws n instances (spec §4).
 """
@@ -23,8 +26,8 @@ from ..com import ComMeta
 from ..backend import vertex_count
 from ..errors import D3D_OK, InvalidCallError
 from ..structs import as_index
-from .draw import (Nothing, as_vertex_bytes, check_features, check_primitive, make_packet,
-                   make_stream_bindings, read_indices, vertex_input)
+from .draw import (Nothing, check_features, check_primitive, make_packet, make_stream_bindings,
+                   read_indices, up_index_copy, up_vertex_copy, vertex_input)
 from .device_states import dword_arg
 
 __all__ = ["DeviceDrawMixin"]
@@ -129,7 +132,7 @@ class DeviceDrawMixin(metaclass=ComMeta):
             return D3D_OK
         if stride == 0:
             raise InvalidCallError(f"{where}: VertexStreamZeroStride is 0")
-        data = as_vertex_bytes(where, "pVertexStreamZeroData", pVertexStreamZeroData)
+        data = up_vertex_copy(where, "pVertexStreamZeroData", pVertexStreamZeroData, stride)
         state = self._state
         elements, pretransformed, fvf = vertex_input(where, state)
         check_features(where, state, pretransformed)
@@ -161,8 +164,8 @@ class DeviceDrawMixin(metaclass=ComMeta):
                                    f"D3DFMT_INDEX16 or D3DFMT_INDEX32")
         if isinstance(pIndexData, (list, tuple)):
             pIndexData = _index_list(where, pIndexData, IndexDataFormat)
-        index_bytes = as_vertex_bytes(where, "pIndexData", pIndexData)
-        data = as_vertex_bytes(where, "pVertexStreamZeroData", pVertexStreamZeroData)
+        index_bytes = up_index_copy(where, "pIndexData", pIndexData, int(IndexDataFormat))
+        data = up_vertex_copy(where, "pVertexStreamZeroData", pVertexStreamZeroData, stride)
         state = self._state
         elements, pretransformed, fvf = vertex_input(where, state)
         check_features(where, state, pretransformed)

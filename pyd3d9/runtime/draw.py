@@ -21,12 +21,13 @@ import numpy as np
 
 from ..backend import DECLTYPE_SIZE, DrawPacket, StreamBinding
 from ..errors import InvalidCallError, NotImplementedD3DError
+from ..memory import index_data_bytes, vertex_data_bytes
 from ..state import MAX_STREAMS
 from ..structs import as_index
 from ..varyings import ffp_layout
 from .snapshot import build_snapshot
 
-__all__ = ["check_primitive", "vertex_input", "check_features", "as_vertex_bytes",
+__all__ = ["check_primitive", "vertex_input", "check_features", "up_vertex_copy", "up_index_copy",
            "make_stream_bindings", "read_indices", "make_packet", "Nothing"]
 
 _PRIMITIVE_NAMES = {1: "POINTLIST", 2: "LINELIST", 3: "LINESTRIP", 4: "TRIANGLELIST",
@@ -95,24 +96,22 @@ def check_features(where: str, state, pretransformed: bool) -> None:
                    f"stage {stage} reads)")
 
 
-def as_vertex_bytes(where: str, name: str, data) -> np.ndarray:
-    """User memory for an UP call as a private read-only uint8 copy (the call copies it)."""
-    if data is None:
-        raise InvalidCallError(f"{where}: {name} is NULL")
-    if isinstance(data, np.ndarray):
-        if data.dtype.hasobject:
-            raise InvalidCallError(f"{where}: {name} is a numpy array of Python objects "
-                                   f"({data.dtype}); it has no vertex bytes")
-        raw = np.ascontiguousarray(data).view(np.uint8).reshape(-1)
-    else:
-        try:
-            raw = np.frombuffer(memoryview(data).cast("B"), dtype=np.uint8)
-        except TypeError:
-            raise InvalidCallError(f"{where}: {name} must be a buffer (bytes, bytearray, numpy "
-                                   f"array …), got {type(data).__name__}") from None
+def _private_copy(raw: np.ndarray) -> np.ndarray:
     out = raw.copy()
     out.flags.writeable = False
     return out
+
+
+def up_vertex_copy(where: str, name: str, data, stride: int) -> np.ndarray:
+    """Vertex memory of an UP call as a private read-only uint8 copy (the call copies it);
+    a numpy array's element type must fit `stride` (`pyd3d9.memory.vertex_data_bytes`)."""
+    return _private_copy(vertex_data_bytes(where, name, data, stride))
+
+
+def up_index_copy(where: str, name: str, data, fmt: int) -> np.ndarray:
+    """Index memory of DrawIndexedPrimitiveUP as a private read-only uint8 copy; a numpy
+    array must be of the index format's type (`pyd3d9.memory.index_data_bytes`)."""
+    return _private_copy(index_data_bytes(where, name, data, fmt))
 
 
 def _stream_extent(elements, stream: int) -> int:

@@ -11,7 +11,8 @@ Three kinds of surface share this class (spec §1, §12.16):
   container's refcount (``com.SubObjectMixin``); made by the texture modules.
 
 ``LockRect`` hands out a ``D3DLOCKED_RECT`` whose ``pBits`` is a numpy ``uint8`` view of the
-surface memory, shape ``(rows, n)``, row stride ``Pitch``: for a whole-surface lock it is the
+surface memory (a `pyd3d9.memory.LockedBytes`: assigning bytes or any numpy array of the
+region's byte size copies its bytes, like memcpy), shape ``(rows, n)``, row stride ``Pitch``: for a whole-surface lock it is the
 full ``(rows, Pitch)`` array; for a sub-rect it is ``bits[top:bottom, left*bpp:]``, so that
 ``pBits[y, x*bpp]`` is pixel (left+x, top+y) and its rows are ``Pitch - left*bpp`` bytes long
 (shorter than Pitch; in C the row would run on into the next one). DXT surfaces lock in block
@@ -47,7 +48,7 @@ from ..errors import InvalidCallError
 from ..formats.descriptors import format_info, surface_shape
 from ..formats.image import image_to_rgba, save_png, surface_to_image
 from ..formats.pack import pack_rgba, unpack_rgba
-from ..memory import SurfaceMemory
+from ..memory import SurfaceMemory, locked_bytes
 from ..structs import D3DLOCKED_RECT, D3DSURFACE_DESC, as_index
 from .device_states import bool_arg
 from .resource9 import (IDirect3DResource9, check_extent, check_format_supported, check_lock_flags,
@@ -158,11 +159,9 @@ class IDirect3DSurface9(IDirect3DResource9):
         info = format_info(self._format)
         left, top, right, bottom = rect_arg(where, "pRect", pRect, m.width, m.height,
                                             (info.block_width, info.block_height))
-        bits = m.bits[top // info.block_height:-(-bottom // info.block_height),
-                      (left // info.block_width) * info.block_bytes:]
-        if flags & D3DLOCK_READONLY:
-            bits = bits.view()
-            bits.flags.writeable = False
+        bits = locked_bytes(m.bits[top // info.block_height:-(-bottom // info.block_height),
+                                   (left // info.block_width) * info.block_bytes:],
+                            bool(flags & D3DLOCK_READONLY))
         self._locked = True
         self._on_lock()
         return D3DLOCKED_RECT(Pitch=m.pitch, pBits=bits)

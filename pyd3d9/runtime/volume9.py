@@ -20,7 +20,7 @@ from ..com import IUnknown, SubObjectMixin
 from ..constants import D3DLOCK_READONLY, D3DRTYPE_VOLUME
 from ..errors import InvalidCallError
 from ..formats.descriptors import format_info, surface_shape
-from ..memory import VolumeMemory
+from ..memory import VolumeMemory, locked_bytes
 from ..structs import D3DLOCKED_BOX, D3DVOLUME_DESC, as_index
 from .resource9 import IDirect3DResource9, check_lock_flags
 from .surface9 import rect_arg
@@ -95,10 +95,8 @@ class IDirect3DVolume9(SubObjectMixin, IDirect3DResource9):
         bw, bh = info.block_width, info.block_height
         left, top, right, bottom, front, back = box_arg(where, "pBox", pBox, m.width, m.height,
                                                         m.depth, (bw, bh))
-        bits = m.bits[front:back, top // bh:-(-bottom // bh), (left // bw) * info.block_bytes:]
-        if flags & D3DLOCK_READONLY:
-            bits = bits.view()
-            bits.flags.writeable = False
+        bits = locked_bytes(m.bits[front:back, top // bh:-(-bottom // bh),
+                                   (left // bw) * info.block_bytes:], bool(flags & D3DLOCK_READONLY))
         self._locked = True
         self._container._level_locked(self, True)
         return D3DLOCKED_BOX(RowPitch=m.row_pitch, SlicePitch=m.slice_pitch, pBits=bits)

@@ -6,11 +6,17 @@ normal, point size, diffuse, specular, texture-coordinate sets), ready for `Lock
 or for `DrawPrimitiveUP`. Field names: `position` (3 or 4 floats), `beta` (blend weights),
 `indices` (the last beta as a DWORD with LASTBETA_UBYTE4/D3DCOLOR), `normal`, `psize`,
 `diffuse`, `specular`, `tex0` … `tex7`.
+
+`write_vertices` and `write_indices` fill a buffer through Lock/Unlock; they apply the
+runtime's rules for numpy element types (`pyd3d9.memory`): a float64 or int64 array is an
+error there, not a buffer of garbage.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from ..memory import index_data_bytes, vertex_data_bytes
 
 from ..constants import (D3DFVF_DIFFUSE, D3DFVF_LASTBETA_D3DCOLOR, D3DFVF_LASTBETA_UBYTE4, D3DFVF_NORMAL,
                          D3DFVF_POSITION_MASK, D3DFVF_PSIZE, D3DFVF_SPECULAR, D3DFVF_TEXCOUNT_MASK,
@@ -95,3 +101,34 @@ def draw_up(device, primitive_type: int, verts: np.ndarray, fvf: int | None = No
     if count is None:
         count = primitive_count(primitive_type, len(verts))
     return device.DrawPrimitiveUP(primitive_type, count, verts, verts.dtype.itemsize)
+
+
+def write_vertices(vb, verts, stride: int | None = None, offset: int = 0) -> int:
+    """Copy the vertices `verts` into vertex buffer `vb` from byte `offset` (Lock, copy,
+    Unlock); returns the number of bytes written. `stride` defaults to a structured array's
+    itemsize; a numpy array must fit it (`pyd3d9.memory.vertex_data_bytes`)."""
+    if stride is None:
+        if not isinstance(verts, np.ndarray) or verts.dtype.names is None:
+            raise ValueError("write_vertices: give the stride unless verts is a structured array")
+        stride = verts.dtype.itemsize
+    data = vertex_data_bytes("write_vertices", "verts", verts, stride)
+    if data.size == 0:
+        return 0
+    with vb.locked(offset, data.size, 0) as view:
+        view[:] = data
+    return int(data.size)
+
+
+def write_indices(ib, indices, offset: int = 0) -> int:
+    """Copy `indices` into index buffer `ib` from byte `offset`; returns the bytes written.
+    A list of ints is converted to the buffer's format; a numpy array must already be of it
+    (uint16/int16 for D3DFMT_INDEX16, 32-bit for INDEX32: `pyd3d9.memory.index_data_bytes`)."""
+    fmt = ib.GetDesc().Format
+    if isinstance(indices, (list, tuple)):
+        indices = np.array(indices, "<u2" if fmt == 101 else "<u4")
+    data = index_data_bytes("write_indices", "indices", indices, fmt)
+    if data.size == 0:
+        return 0
+    with ib.locked(offset, data.size, 0) as view:
+        view[:] = data
+    return int(data.size)

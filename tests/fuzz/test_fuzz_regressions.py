@@ -89,7 +89,7 @@ def test_array_as_bool_argument(device):
 
 
 def test_object_array_as_vertex_data(device):
-    """as_vertex_bytes viewed an object array as uint8: TypeError from numpy."""
+    """The UP calls viewed an object array as uint8: TypeError from numpy."""
     device.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
     _invalid(device.DrawPrimitiveUP, D3DPT_TRIANGLELIST, 1, np.array([object()] * 15), 20,
              words=("pVertexStreamZeroData", "object"))
