@@ -14,7 +14,7 @@ Choices where the spec's table left room, and why:
 - REF's MaxTextureWidth/Height is 8192 (§11.7 overrides the table's 4096).
 - Shader versions are 3.0: shader *objects* and their constants are implemented and
   validated by the runtime; a draw that would execute a shader raises "not implemented
-  yet" until the shader issue lands (see `runtime/draw.py`), so nothing renders wrongly.
+  yet" until the shader issue lands (see `runtime/draw_validation.py`), so nothing renders wrongly.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The Draw* calls of IDirect3DDevice9: validate (runtime/draw.py), build the DrawPacket,
+"""The Draw* calls of IDirect3DDevice9: validate (runtime/draw_validation.py), build the DrawPacket,
 hand it to the backend, and count the samples into active occlusion queries.
 
 - Drawing outside BeginScene/EndScene is accepted and warns once per device (spec §11.5).
@@ -26,7 +26,7 @@ from ..com import ComMeta
 from ..backend import vertex_count
 from ..errors import D3D_OK, InvalidCallError
 from ..structs import as_index
-from .draw import (Nothing, check_features, check_primitive, make_packet, make_stream_bindings,
+from .draw_validation import (Nothing, check_features, check_primitive, make_packet, make_stream_bindings,
                    read_indices, up_index_copy, up_vertex_copy, vertex_input)
 from .device_states import dword_arg
 

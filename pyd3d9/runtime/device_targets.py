@@ -25,7 +25,7 @@ from ..formats import format_info
 from ..state import MAX_RENDER_TARGETS, DeviceState, default_render_states
 from ..structs import as_index, as_long
 from .device_bindings import has_interface
-from .device_present import adapter_format_for, resolve_present_parameters, write_back
+from .present_parameters import adapter_format_for, resolve_present_parameters, write_back
 from .device_states import dword_arg
 from .surface9 import create_implicit_surface
 from .swapchain9 import IDirect3DSwapChain9, ImplicitSwapChain

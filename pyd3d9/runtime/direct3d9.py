@@ -20,7 +20,7 @@ from ..constants import (D3D_SDK_VERSION, D3D9b_SDK_VERSION, D3DDEVTYPE_HAL, D3D
 from ..errors import (D3D_OK, D3DERR_NOTAVAILABLE, InvalidCallError, NotAvailableError,
                       NotImplementedD3DError)
 from ..structs import D3DADAPTER_IDENTIFIER9, D3DDISPLAYMODE
-from .device_present import (ADAPTER_FORMATS, DESKTOP_MODE, FULLSCREEN_ONLY_FORMATS,
+from .present_parameters import (ADAPTER_FORMATS, DESKTOP_MODE, FULLSCREEN_ONLY_FORMATS,
                              adapter_modes)
 
 __all__ = ["Direct3DCreate9", "IDirect3D9"]
@@ -214,11 +214,11 @@ class IDirect3D9(IUnknown):
 
         Validation as D3D9 (spec §1): one adapter; HAL or REF; exactly one of the
         *_VERTEXPROCESSING flags; PUREDEVICE only with HARDWARE_VERTEXPROCESSING and the
-        PUREDEVICE cap; present parameters per `device_present`. The values used are written
+        PUREDEVICE cap; present parameters per `present_parameters`. The values used are written
         back into `pPresentationParameters`. Windows may be None (headless).
         """
         from .device9 import IDirect3DDevice9
-        from .device_present import resolve_present_parameters, write_back
+        from .present_parameters import resolve_present_parameters, write_back
 
         where = "CreateDevice"
         _check_adapter(where, Adapter)

@@ -4,7 +4,7 @@ The snapshot holds no COM object (DESIGN §1: a backend knows nothing of COM): t
 become their TextureMemory, lights and the material become plain numbers. Arrays are
 read-only copies, so later Set* calls cannot change a packet already handed over.
 
-Shaders: drawing with a shader is refused until the shader issue lands (`draw.py`), so the
+Shaders: drawing with a shader is refused until the shader issue lands (`draw_validation.py`), so the
 snapshot's `vertex_shader` / `pixel_shader` are always None for now; they will hold the
 decoded programs.
 """

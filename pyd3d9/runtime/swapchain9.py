@@ -24,7 +24,7 @@ from ..constants import D3DSWAPEFFECT_COPY, D3DUSAGE_RENDERTARGET
 from ..errors import D3D_OK, DeviceLostError, InvalidCallError, NotImplementedD3DError
 from ..structs import D3DDISPLAYMODE, D3DRASTER_STATUS, as_index
 from ..window import present_to_window
-from .device_present import DESKTOP_MODE
+from .present_parameters import DESKTOP_MODE
 from .surface9 import allocate_surface_memory, create_implicit_surface, rect_arg
 
 __all__ = ["IDirect3DSwapChain9", "ImplicitSwapChain", "create_additional_swap_chain"]
