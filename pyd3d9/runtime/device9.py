@@ -5,8 +5,10 @@ The methods live in mixins named after what they cover, so each file stays reada
 `device_bindings` (textures, vertex input, streams, indices, shaders and their constants,
 and the internal references bindings hold), `device_stateblocks` (state blocks),
 `device_targets` (swap chains, render targets, Clear, Present, Reset), `device_create`
-(resource creation, copies, queries) and `device_draw` (the Draw* calls). This module assembles them and owns the COM
-lifetime of the device. The mixins use `com`'s metaclass, so their C-named methods too
+(resource creation, copies, queries), `device_draw` (the Draw* calls) and `state_routing`
+(the table of state readers and writers every Set* goes through). Each mixin's docstring
+names what it uses of the others. This module assembles them and owns the COM lifetime of
+the device. The mixins use `com`'s metaclass, so their C-named methods too
 refuse to run once the device is released.
 
 COM lifetime (spec §1, §12.16):
@@ -36,6 +38,7 @@ from .device_draw import DeviceDrawMixin
 from .device_stateblocks import DeviceStateBlocksMixin
 from .device_states import DeviceStatesMixin, bool_arg
 from .device_targets import DEVICE_LOST, DEVICE_NOTRESET, DEVICE_OK, DeviceTargetsMixin
+from .state_routing import DeviceStateRoutingMixin
 
 __all__ = ["IDirect3DDevice9", "D3DLeakWarning", "DEVICE_OK", "DEVICE_LOST", "DEVICE_NOTRESET",
            "TEXTURE_MEMORY_BUDGET"]
@@ -61,7 +64,8 @@ def _backend_for(devtype: int):
 
 
 class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
-                       DeviceStateBlocksMixin, DeviceBindingsMixin, DeviceStatesMixin, IUnknown):
+                       DeviceStateBlocksMixin, DeviceBindingsMixin, DeviceStatesMixin,
+                       DeviceStateRoutingMixin, IUnknown):
     """A rendering device (created by IDirect3D9.CreateDevice)."""
 
     _interfaces = ("IDirect3DDevice9",)

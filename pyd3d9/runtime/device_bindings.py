@@ -9,6 +9,10 @@ reference no longer counts in the device's public count) and is freed when the l
 goes. The device also keeps `_holds` (id → [object, count]) so that destroying the device
 can drop every internal reference it still holds. Texture levels bind their texture (they
 share its counts); implicit objects (back buffers, auto depth) are never freed by unbinding.
+
+Depends on (other mixins of IDirect3DDevice9): `_set` (state_routing); `_sampler`
+(device_states); `_state` (device_targets); `_caps`, `_holds`, `_fvf_declarations`,
+`_software_vp` (device9).
 """
 
 from __future__ import annotations

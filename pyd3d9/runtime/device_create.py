@@ -8,6 +8,9 @@ back at refcount 1, each adding 1 to the device's count.
 CreateQuery follows C's "NULL ppQuery tests support": `CreateQuery(Type)` returns the new
 query (NOTAVAILABLE raises), while `CreateQuery(Type, None)` creates nothing and *returns*
 D3D_OK or D3DERR_NOTAVAILABLE, like the capability probes (DESIGN §3).
+
+Depends on (other mixins of IDirect3DDevice9): `_in_scene`, `_lost` (device_targets);
+`_caps` (device9).
 """
 
 from __future__ import annotations

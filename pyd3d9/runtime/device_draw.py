@@ -14,6 +14,10 @@ hand it to the backend, and count the samples into active occlusion queries.
   numbers in rows of stride bytes; float64/int64 are INVALIDCALL).
 - Instancing applies to indexed draws only: stream 0 with D3DSTREAMSOURCE_INDEXEDDATA | n
   draws n instances (spec §4).
+
+Depends on (other mixins of IDirect3DDevice9): `_state`, `_render_targets`, `_depth_stencil`,
+`_in_scene`, `_lost` (device_targets); `_write` (state_routing); `_caps`, `_backend`,
+`_active_queries`, `_warned_draw_outside_scene` (device9).
 """
 
 from __future__ import annotations
@@ -120,8 +124,8 @@ class DeviceDrawMixin(metaclass=ComMeta):
         return D3D_OK
 
     def _unbind_after_up(self) -> None:
-        self._w_stream(0, (None, 0, 0))
-        self._w_indices(0, None)
+        self._write("stream", 0, (None, 0, 0))
+        self._write("indices", 0, None)
 
     def DrawPrimitiveUP(self, PrimitiveType, PrimitiveCount, pVertexStreamZeroData,
                         VertexStreamZeroStride):

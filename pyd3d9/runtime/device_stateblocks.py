@@ -4,6 +4,11 @@ While recording, every Set* goes only into the recording (spec §1, Wine); the e
 SetRenderTarget's reset of viewport and scissor, which reaches the device (spec §12.19).
 Nesting BeginStateBlock, or EndStateBlock without Begin, is INVALIDCALL; Reset ends a
 recording (the values recorded so far are dropped).
+
+Depends on (other mixins of IDirect3DDevice9): `_recording` (device_states, which creates
+it); `_read` / `_set` (state_routing, through stateblock9); `_hold`, `_unhold`,
+`_const_limit` (device_bindings, through stateblock9); `_state`, `_caps` (through
+stateblock9's `state_keys`).
 """
 
 from __future__ import annotations

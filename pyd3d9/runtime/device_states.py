@@ -1,11 +1,12 @@
 """Device state calls: render, texture-stage and sampler states, transforms, viewport,
 scissor rect, clip planes, lights, material, clip status and N-patch mode.
 
-Every Set* validates its arguments, then goes through `_set(kind, key, value)`: while a
-state block is being recorded (BeginStateBlock) the value goes only into the block, never
-to the device (spec §1, Wine); otherwise `_write` stores it in `self._state`. Get* always
-reads the device. `_read`/`_write` are also what state blocks use to capture and apply, so
-the (kind, key) pairs here are the vocabulary of `stateblock9`.
+Every Set* validates its arguments, then goes through `_set(kind, key, value)`
+(`state_routing`): while a state block is being recorded (BeginStateBlock) the value goes
+only into the block, never to the device (spec §1, Wine); otherwise the kind's writer here
+(`_w_rs`, `_w_xform`, …) stores it in `self._state`. Get* always reads the device. The
+readers and writers are listed in `state_routing.STATE_KINDS`, the vocabulary of
+`stateblock9`.
 
 DWORD states (DESIGN §3): an int is stored as its 32-bit pattern (negative ints wrap, as a C
 cast to DWORD does); a Python float is accepted for the float states and stored as its
@@ -17,6 +18,9 @@ message names the valid range), as are transform ids that D3DTRANSFORMSTATETYPE 
 A D3DCREATE_PUREDEVICE device refuses GetRenderState, GetTextureStageState, GetSamplerState
 and Set/GetClipStatus (INVALIDCALL), as the D3D9 documentation says; the other Get* calls
 still answer (the documentation is silent on them).
+
+Owns `_recording` and `_clip_status`. Depends on (other mixins of IDirect3DDevice9): `_set`
+(state_routing); `_state` (device_targets); `_caps`, `_behavior_flags` (device9).
 """
 
 from __future__ import annotations
@@ -138,24 +142,6 @@ class DeviceStatesMixin(metaclass=ComMeta):
         if self._behavior_flags & 0x10:
             raise InvalidCallError(f"{where}: not available on a device created with "
                                    f"D3DCREATE_PUREDEVICE (a pure device returns no state)")
-
-    # -- routing -------------------------------------------------------------------------
-    def _set(self, kind: str, key, value) -> None:
-        if self._recording is not None:
-            self._recording.record(kind, key, value)
-        else:
-            self._write(kind, key, value)
-
-    def _write(self, kind: str, key, value) -> None:
-        if kind in CONST_KINDS:
-            self._w_const(kind, key, value)
-        else:
-            getattr(self, "_w_" + kind)(key, value)
-
-    def _read(self, kind: str, key):
-        if kind in CONST_KINDS:
-            return self._r_const(kind, key)
-        return getattr(self, "_r_" + kind)(key)
 
     # -- render states ---------------------------------------------------------------------
     def SetRenderState(self, State, Value):

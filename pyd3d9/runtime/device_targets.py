@@ -9,6 +9,12 @@ targets being cleared; malformed rects are skipped; COLORWRITEENABLE does not ma
 Reset (spec §1, §12.16) refuses while any D3DPOOL_DEFAULT resource, extra swap chain, or a
 reference to a back buffer / the auto depth-stencil surface is alive; the device is then
 NOTRESET until a Reset succeeds.
+
+Owns `_state` (the DeviceState), `_pp`, `_swapchains`, `_render_targets`, `_depth_stencil`,
+`_auto_depth`, `_in_scene`. Depends on (other mixins of IDirect3DDevice9): `_write`
+(state_routing); `_hold`, `_unhold`, `_rebind` (device_bindings); `_end_recording`
+(device_stateblocks); `_caps`, `_behavior_flags`, `_devtype`, `_focus_window`, `_d3d9`,
+`_children`, `_lost`, `_backend` (device9).
 """
 
 from __future__ import annotations
@@ -112,14 +118,14 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         """Release the bindings of the current state and of the targets (Reset)."""
         s = self._state
         for sampler in list(s.textures):
-            self._w_texture(sampler, None)
+            self._write("texture", sampler, None)
         for n in range(len(s.streams)):
             if s.streams[n] is not None:
-                self._w_stream(n, (None, 0, 0))
-        self._w_indices(0, None)
-        self._w_vdecl(0, (None, 0))
-        self._w_vs(0, None)
-        self._w_ps(0, None)
+                self._write("stream", n, (None, 0, 0))
+        self._write("indices", 0, None)
+        self._write("vdecl", 0, (None, 0))
+        self._write("vs", 0, None)
+        self._write("ps", 0, None)
         for i, rt in enumerate(self._render_targets):
             self._render_targets[i] = None
             self._unhold(rt)

@@ -1,7 +1,7 @@
 """IDirect3DStateBlock9, and which states each D3DSTATEBLOCKTYPE captures.
 
-A state block is a dict of (kind, key) → value in the vocabulary of `device_states` /
-`device_bindings` ("rs", "tss", "ss", "xform", "viewport", "scissor", "clip", "material",
+A state block is a dict of (kind, key) → value in the vocabulary of
+`state_routing.STATE_KINDS` ("rs", "tss", "ss", "xform", "viewport", "scissor", "clip", "material",
 "light", "light_enable", "texture", "vdecl", "stream", "freq", "indices", "vs", "ps", the
 constant kinds, "npatch"). Capture re-reads exactly those keys from the device; Apply sets
 them through the device's normal path (so an Apply during recording is recorded). Objects

@@ -1,0 +1,78 @@
+"""The device-state vocabulary as one table, and the routing every Set* goes through.
+
+`STATE_KINDS` maps each state kind ("rs", "xform", "texture", …: the names state blocks
+store, see `stateblock9`) to its reader and its writer. The readers and writers are the `_r_*` / `_w_*` methods of
+`device_states` and `device_bindings`; keys are the kind's index (a render-state id, a
+(stage, type) pair, a register number, 0 for single states).
+
+Routing: while a state block is being recorded (BeginStateBlock) `_set` puts the value only
+into the recording (spec §1, Wine); otherwise `_write` stores it on the device. `_read` is
+what state blocks capture with; `_write` is also what Apply, Reset's unbinding and
+SetRenderTarget's viewport reset use, so every change of device state passes through it.
+
+Depends on (other mixins of IDirect3DDevice9): `_recording` (device_states), the `_r_*` /
+`_w_*` methods named in the table (device_states, device_bindings).
+"""
+
+from __future__ import annotations
+
+from typing import Callable, NamedTuple
+
+from ..com import ComMeta
+from .device_bindings import DeviceBindingsMixin as B
+from .device_states import DeviceStatesMixin as S
+
+__all__ = ["StateKind", "STATE_KINDS", "DeviceStateRoutingMixin"]
+
+
+class StateKind(NamedTuple):
+    """How one kind of state is read and written."""
+
+    read: Callable                    # (device, key) -> value
+    write: Callable                   # (device, key, value) -> None
+
+
+def _const(kind: str) -> StateKind:
+    return StateKind(lambda dev, reg: dev._r_const(kind, reg),
+                     lambda dev, reg, value: dev._w_const(kind, reg, value))
+
+
+STATE_KINDS: dict[str, StateKind] = {
+    "rs": StateKind(S._r_rs, S._w_rs),
+    "tss": StateKind(S._r_tss, S._w_tss),
+    "ss": StateKind(S._r_ss, S._w_ss),
+    "xform": StateKind(S._r_xform, S._w_xform),
+    "viewport": StateKind(S._r_viewport, S._w_viewport),
+    "scissor": StateKind(S._r_scissor, S._w_scissor),
+    "clip": StateKind(S._r_clip, S._w_clip),
+    "material": StateKind(S._r_material, S._w_material),
+    "light": StateKind(S._r_light, S._w_light),
+    "light_enable": StateKind(S._r_light_enable, S._w_light_enable),
+    "npatch": StateKind(S._r_npatch, S._w_npatch),
+    "texture": StateKind(B._r_texture, B._w_texture),
+    "vdecl": StateKind(B._r_vdecl, B._w_vdecl),
+    "stream": StateKind(B._r_stream, B._w_stream),
+    "freq": StateKind(B._r_freq, B._w_freq),
+    "indices": StateKind(B._r_indices, B._w_indices),
+    "vs": StateKind(B._r_vs, B._w_vs),
+    "ps": StateKind(B._r_ps, B._w_ps),
+    "vsf": _const("vsf"), "vsi": _const("vsi"),
+    "vsb": _const("vsb"), "psf": _const("psf"),
+    "psi": _const("psi"), "psb": _const("psb"),
+}
+
+
+class DeviceStateRoutingMixin(metaclass=ComMeta):
+    """`_set` / `_write` / `_read` of IDirect3DDevice9 (see the module docstring)."""
+
+    def _set(self, kind: str, key, value) -> None:
+        if self._recording is not None:
+            self._recording.record(kind, key, value)
+        else:
+            self._write(kind, key, value)
+
+    def _write(self, kind: str, key, value) -> None:
+        STATE_KINDS[kind].write(self, key, value)
+
+    def _read(self, kind: str, key):
+        return STATE_KINDS[kind].read(self, key)
