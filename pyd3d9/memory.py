@@ -87,6 +87,15 @@ class BufferMemory:
 
     size: int
     bits: np.ndarray
+    _read_only: np.ndarray | None = field(default=None, repr=False)
+
+    def read_only(self) -> np.ndarray:
+        """A read-only view of `bits` (made once: what a draw hands to a backend)."""
+        view = self._read_only
+        if view is None:
+            view = self._read_only = self.bits.view()
+            view.flags.writeable = False
+        return view
 
 
 # -- user memory --------------------------------------------------------------------------

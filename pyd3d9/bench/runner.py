@@ -6,7 +6,9 @@ Clear + BeginScene + the scene's state and draw calls + EndScene, timed with
 frame (its pipelines are built from state keys and cached, and that one-time cost is not
 a frame's cost); the warm-up frame also carries an occlusion query, whose count is the
 "pixels" of HAL's pixel throughput (every fragment that passed depth and stencil). REF has
-no cache and is slow, so it draws only its timed frames (default 1).
+no cache and is slow, so it draws only its timed frames (default 1). The µs/draw columns
+divide a frame by the scene's `draws` (Draw* calls per frame): for `draws2k` that is the
+fixed cost of one small draw call, validation and state snapshot included.
 """
 
 from __future__ import annotations

@@ -78,15 +78,14 @@ class DeviceDrawMixin(metaclass=ComMeta):
         if count == 0 or self._lost:
             return D3D_OK
         state = self._state
-        elements, pretransformed, fvf = vertex_input(where, state)
-        check_features(where, state, pretransformed)
+        vin = vertex_input(where, state, self._draw_cache)
+        check_features(where, state, vin.pretransformed, self._draw_cache)
         n = vertex_count(ptype, count)
         try:
-            streams = make_stream_bindings(where, state, elements, start, start + n - 1, 1)
+            streams = make_stream_bindings(where, state, vin, start, start + n - 1, 1)
         except Nothing:
             return D3D_OK
-        self._submit(make_packet(self, ptype, count, elements, streams, start, None, 0, 1,
-                                 pretransformed, fvf))
+        self._submit(make_packet(self, ptype, count, vin, streams, start, None, 0, 1))
         return D3D_OK
 
     def DrawIndexedPrimitive(self, PrimitiveType, BaseVertexIndex, MinVertexIndex, NumVertices,
@@ -102,25 +101,26 @@ class DeviceDrawMixin(metaclass=ComMeta):
         if count == 0 or self._lost:
             return D3D_OK
         state = self._state
-        elements, pretransformed, fvf = vertex_input(where, state)
-        check_features(where, state, pretransformed)
+        vin = vertex_input(where, state, self._draw_cache)
+        check_features(where, state, vin.pretransformed, self._draw_cache)
         ib = state.indices
         if ib is None:
             return D3D_OK
         if ib._locked:
             raise InvalidCallError(f"{where}: the index buffer is locked")
-        indices = read_indices(where, ib.memory.bits, ib._format, start_index,
-                               vertex_count(ptype, count), min_index, num_vertices)
+        indices, lo, hi = read_indices(where, ib.memory.bits, ib._format, start_index,
+                                       vertex_count(ptype, count), min_index, num_vertices,
+                                       self._draw_cache, ib.memory)
         freq0 = state.stream_freq[0]
         instances = freq0 & 0x3FFFFFFF if freq0 & _INDEXEDDATA else 1
-        first = BaseVertexIndex + int(indices.min())
-        last = BaseVertexIndex + int(indices.max())
+        first = BaseVertexIndex + lo
+        last = BaseVertexIndex + hi
         try:
-            streams = make_stream_bindings(where, state, elements, first, last, instances)
+            streams = make_stream_bindings(where, state, vin, first, last, instances)
         except Nothing:
             return D3D_OK
-        self._submit(make_packet(self, ptype, count, elements, streams, 0, indices,
-                                 BaseVertexIndex, instances, pretransformed, fvf))
+        self._submit(make_packet(self, ptype, count, vin, streams, 0, indices,
+                                 BaseVertexIndex, instances))
         return D3D_OK
 
     def _unbind_after_up(self) -> None:
@@ -138,14 +138,13 @@ class DeviceDrawMixin(metaclass=ComMeta):
             raise InvalidCallError(f"{where}: VertexStreamZeroStride is 0")
         data = up_vertex_copy(where, "pVertexStreamZeroData", pVertexStreamZeroData, stride)
         state = self._state
-        elements, pretransformed, fvf = vertex_input(where, state)
-        check_features(where, state, pretransformed)
+        vin = vertex_input(where, state, self._draw_cache)
+        check_features(where, state, vin.pretransformed, self._draw_cache)
         n = vertex_count(ptype, count)
         try:
             if not self._lost:
-                streams = make_stream_bindings(where, state, elements, 0, n - 1, 1, (data, stride))
-                self._submit(make_packet(self, ptype, count, elements, streams, 0, None, 0, 1,
-                                         pretransformed, fvf))
+                streams = make_stream_bindings(where, state, vin, 0, n - 1, 1, (data, stride))
+                self._submit(make_packet(self, ptype, count, vin, streams, 0, None, 0, 1))
         except Nothing:
             pass
         self._unbind_after_up()
@@ -171,16 +170,14 @@ class DeviceDrawMixin(metaclass=ComMeta):
         index_bytes = up_index_copy(where, "pIndexData", pIndexData, int(IndexDataFormat))
         data = up_vertex_copy(where, "pVertexStreamZeroData", pVertexStreamZeroData, stride)
         state = self._state
-        elements, pretransformed, fvf = vertex_input(where, state)
-        check_features(where, state, pretransformed)
+        vin = vertex_input(where, state, self._draw_cache)
+        check_features(where, state, vin.pretransformed, self._draw_cache)
         try:
-            indices = read_indices(where, index_bytes, IndexDataFormat, 0,
-                                   vertex_count(ptype, count), min_index, num_vertices)
+            indices, lo, hi = read_indices(where, index_bytes, int(IndexDataFormat), 0,
+                                           vertex_count(ptype, count), min_index, num_vertices)
             if not self._lost:
-                streams = make_stream_bindings(where, state, elements, int(indices.min()),
-                                               int(indices.max()), 1, (data, stride))
-                self._submit(make_packet(self, ptype, count, elements, streams, 0, indices, 0, 1,
-                                         pretransformed, fvf))
+                streams = make_stream_bindings(where, state, vin, lo, hi, 1, (data, stride))
+                self._submit(make_packet(self, ptype, count, vin, streams, 0, indices, 0, 1))
         except Nothing:
             pass
         self._unbind_after_up()

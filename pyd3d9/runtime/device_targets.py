@@ -10,7 +10,7 @@ Reset (spec §1, §12.16) refuses while any D3DPOOL_DEFAULT resource, extra swap
 reference to a back buffer / the auto depth-stencil surface is alive; the device is then
 NOTRESET until a Reset succeeds.
 
-Owns `_state` (the DeviceState), `_pp`, `_swapchains`, `_render_targets`, `_depth_stencil`,
+Owns `_state` (the DeviceState) and its `_draw_cache`, `_pp`, `_swapchains`, `_render_targets`, `_depth_stencil`,
 `_auto_depth`, `_in_scene`. Depends on (other mixins of IDirect3DDevice9): `_write`
 (state_routing); `_hold`, `_unhold`, `_rebind` (device_bindings); `_end_recording`
 (device_stateblocks); `_caps`, `_behavior_flags`, `_devtype`, `_focus_window`, `_d3d9`,
@@ -33,6 +33,7 @@ from ..structs import as_index, as_long
 from .device_bindings import has_interface
 from .present_parameters import adapter_format_for, resolve_present_parameters, write_back
 from .device_states import dword_arg
+from .draw_cache import DrawCache
 from .surface9 import create_implicit_surface
 from .swapchain9 import IDirect3DSwapChain9, ImplicitSwapChain
 
@@ -89,6 +90,7 @@ class DeviceTargetsMixin(metaclass=ComMeta):
                                                        pp.AutoDepthStencilFormat,
                                                        D3DUSAGE_DEPTHSTENCIL)
         self._state = self._new_state()
+        self._draw_cache = DrawCache()
         self._render_targets = [self._swapchains[0]._back_buffers[0]] + [None] * (MAX_RENDER_TARGETS - 1)
         self._depth_stencil = self._auto_depth
         self._hold(self._render_targets[0])

@@ -13,9 +13,17 @@ D3D_OK; other unbound streams read as zeros (spec §12.5).
 Features whose pipeline stages have not landed yet are refused with a NotImplementedD3DError
 ("not implemented yet: …", naming the feature) instead of drawing something wrong:
 fixed-function lighting, texturing, fog, vertex blending, vertex and pixel shaders.
+
+Cost: a small draw is cheap only if nothing is rebuilt that did not change. The vertex input
+(elements, per-stream extents), the passed feature check, the varying layouts and the state
+snapshot live in the device's `draw_cache.DrawCache`, made stale by the Set* calls that
+change them; index ranges are re-read only when their bytes changed. Every check above
+still runs on every draw against the cached values.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 
@@ -25,10 +33,10 @@ from ..memory import index_data_bytes, vertex_data_bytes
 from ..state import MAX_STREAMS
 from ..structs import as_index
 from ..varyings import ffp_layout
-from .snapshot import build_snapshot
+from .snapshot import frozen_record
 
 __all__ = ["check_primitive", "vertex_input", "check_features", "up_vertex_copy", "up_index_copy",
-           "make_stream_bindings", "read_indices", "make_packet", "Nothing"]
+           "make_stream_bindings", "read_indices", "make_packet", "Nothing", "VertexInput"]
 
 _PRIMITIVE_NAMES = {1: "POINTLIST", 2: "LINELIST", 3: "LINESTRIP", 4: "TRIANGLELIST",
                     5: "TRIANGLESTRIP", 6: "TRIANGLEFAN"}
@@ -60,20 +68,49 @@ def check_primitive(where: str, caps, PrimitiveType, PrimitiveCount,
     return PrimitiveType, PrimitiveCount
 
 
-def vertex_input(where: str, state) -> tuple[tuple, bool, int]:
-    """(elements, pretransformed, fvf) of the current declaration or FVF."""
+class VertexInput(NamedTuple):
+    """The current declaration or FVF as a draw reads it. `plan` lists, per stream the
+    declaration reads (in stream order), (stream, bytes read per vertex, holds the position)."""
+
+    elements: tuple
+    pretransformed: bool
+    fvf: int
+    plan: tuple
+
+
+def vertex_input(where: str, state, cache) -> VertexInput:
+    """The VertexInput of the current declaration or FVF (cached until SetFVF /
+    SetVertexDeclaration: `draw_cache` part "vertex_input")."""
+    vin = cache.parts.get("vertex_input")
+    if vin is not None:
+        return vin
     decl = state.vertex_declaration
     if decl is not None:
-        return tuple(decl.elements), bool(decl.has_positiont), 0
-    if state.fvf:
+        elements, pretransformed, fvf = tuple(decl.elements), bool(decl.has_positiont), 0
+    elif state.fvf:
         from ..fvf import declaration_from_fvf
-        return declaration_from_fvf(state.fvf), (state.fvf & 0x400E) == 0x4, state.fvf
-    raise InvalidCallError(f"{where}: no vertex declaration and no FVF is set (SetFVF or "
-                           f"SetVertexDeclaration first)")
+        elements, pretransformed, fvf = (declaration_from_fvf(state.fvf),
+                                         (state.fvf & 0x400E) == 0x4, state.fvf)
+    else:
+        raise InvalidCallError(f"{where}: no vertex declaration and no FVF is set (SetFVF or "
+                               f"SetVertexDeclaration first)")
+    position_streams = {e.Stream for e in elements if e.Usage in _POSITION_USAGES and e.UsageIndex == 0}
+    plan = tuple((n, _stream_extent(elements, n), n in position_streams)
+                 for n in sorted({e.Stream for e in elements}))
+    vin = cache.parts["vertex_input"] = VertexInput(elements, pretransformed, fvf, plan)
+    return vin
 
 
-def check_features(where: str, state, pretransformed: bool) -> None:
-    """Refuse the pipeline features that are not implemented yet, naming the one in use."""
+def check_features(where: str, state, pretransformed: bool, cache) -> None:
+    """Refuse the pipeline features that are not implemented yet, naming the one in use
+    (a passed check is cached until a state it reads changes: part "features")."""
+    if cache.parts.get("features"):
+        return
+    _check_features(where, state, pretransformed)
+    cache.parts["features"] = True
+
+
+def _check_features(where: str, state, pretransformed: bool) -> None:
     def refuse(feature: str):
         raise NotImplementedD3DError(f"{where}: not implemented yet: {feature}")
     if state.vertex_shader is not None:
@@ -118,31 +155,27 @@ def _stream_extent(elements, stream: int) -> int:
     return max((e.Offset + DECLTYPE_SIZE[e.Type] for e in elements if e.Stream == stream), default=0)
 
 
-def make_stream_bindings(where: str, state, elements, first: int, last: int,
+def make_stream_bindings(where: str, state, vin: VertexInput, first: int, last: int,
                          instances: int, stream0=None) -> tuple:
     """The 16 StreamBindings of a draw touching vertices `first`..`last` (inclusive) in
     `instances` instances. `stream0` = (data, stride) replaces stream 0 for UP calls. Raises
     Nothing when the position stream is unbound."""
-    used = sorted({e.Stream for e in elements})
-    position_streams = {e.Stream for e in elements if e.Usage in _POSITION_USAGES and e.UsageIndex == 0}
     bindings = [None] * MAX_STREAMS
-    for n in used:
+    for n, extent, holds_position in vin.plan:
         if n == 0 and stream0 is not None:
             data, offset, stride, freq = stream0[0], 0, stream0[1], 1
             size = data.size
         else:
             binding = state.streams[n]
             if binding is None:
-                if n in position_streams:
+                if holds_position:
                     raise Nothing()
                 continue
             vb, offset, stride = binding
             if vb._locked:
                 raise InvalidCallError(f"{where}: the vertex buffer on stream {n} is locked")
-            data = vb.memory.bits.view()
-            data.flags.writeable = False
+            data = vb.memory.read_only()
             size, freq = vb.memory.size, state.stream_freq[n]
-        extent = _stream_extent(elements, n)
         if stride and stride < extent:
             raise InvalidCallError(f"{where}: stream {n} has stride {stride}, smaller than the "
                                    f"{extent} bytes the declaration reads from it")
@@ -158,14 +191,26 @@ def make_stream_bindings(where: str, state, elements, first: int, last: int,
             raise InvalidCallError(f"{where}: the draw reads {need} bytes of stream {n}, whose "
                                    f"buffer holds {size} (vertex {top}, offset {offset}, stride "
                                    f"{stride})")
-        bindings[n] = StreamBinding(data=data, offset=offset, stride=stride, frequency=freq)
+        bindings[n] = frozen_record(StreamBinding, {"data": data, "offset": offset,
+                                                    "stride": stride, "frequency": freq})
     return tuple(bindings)
 
 
+def _index_values(raw: np.ndarray, width: int) -> tuple:
+    """(read-only int64 indices, lowest, highest) of the index bytes `raw`."""
+    idx = raw.view("<u2" if width == 2 else "<u4").astype(np.int64)
+    idx.flags.writeable = False
+    if not idx.size:
+        return idx, 0, -1
+    return idx, int(idx.min()), int(idx.max())
+
+
 def read_indices(where: str, data: np.ndarray, fmt: int, start: int, count: int,
-                 min_index: int, num_vertices: int) -> np.ndarray:
-    """`count` indices from `data` (uint8 bytes, INDEX16 101 or INDEX32 102) from element
-    `start`, as int64, each checked to lie in [min_index, min_index + num_vertices)."""
+                 min_index: int, num_vertices: int, cache=None, memory=None) -> tuple:
+    """(indices, lowest, highest): `count` indices from `data` (uint8 bytes, INDEX16 101 or
+    INDEX32 102) from element `start`, as read-only int64, each checked to lie in
+    [min_index, min_index + num_vertices). With `cache` and the index buffer's `memory`
+    (`data` is its bits), an unchanged range is not read again (`DrawCache.indices`)."""
     if fmt not in (101, 102):
         raise InvalidCallError(f"{where}: the index format {fmt} is not D3DFMT_INDEX16 or INDEX32")
     width = 2 if fmt == 101 else 4
@@ -173,27 +218,35 @@ def read_indices(where: str, data: np.ndarray, fmt: int, start: int, count: int,
     if start + count > available:
         raise InvalidCallError(f"{where}: the draw reads indices {start}..{start + count - 1}, but "
                                f"the index data holds {available}")
-    idx = data[start * width:(start + count) * width].view("<u2" if width == 2 else "<u4")
-    idx = idx.astype(np.int64)
-    if count:
-        lo, hi = int(idx.min()), int(idx.max())
-        if lo < min_index or hi >= min_index + num_vertices:
-            raise InvalidCallError(f"{where}: indices span [{lo}, {hi}], outside the declared range "
-                                   f"[MinVertexIndex {min_index}, MinVertexIndex + NumVertices "
-                                   f"{min_index + num_vertices})")
-    idx.flags.writeable = False
-    return idx
+    if cache is not None:
+        idx, lo, hi = cache.indices(memory, fmt, start, count, lambda raw: _index_values(raw, width))
+    else:
+        idx, lo, hi = _index_values(data[start * width:(start + count) * width], width)
+    if count and (lo < min_index or hi >= min_index + num_vertices):
+        raise InvalidCallError(f"{where}: indices span [{lo}, {hi}], outside the declared range "
+                               f"[MinVertexIndex {min_index}, MinVertexIndex + NumVertices "
+                               f"{min_index + num_vertices})")
+    return idx, lo, hi
 
 
-def make_packet(device, ptype: int, count: int, elements, streams, start_vertex: int,
-                indices, base_vertex_index: int, instances: int, pretransformed: bool,
-                fvf: int) -> DrawPacket:
+def make_packet(device, ptype: int, count: int, vin: VertexInput, streams, start_vertex: int,
+                indices, base_vertex_index: int, instances: int) -> DrawPacket:
+    """The DrawPacket of a validated draw: the snapshot and the varying layout come from the
+    device's draw cache (rebuilt only after a Set* call changed what they hold)."""
     rts = tuple(rt.memory if rt is not None else None for rt in device._render_targets)
     ds = device._depth_stencil
-    state = build_snapshot(device._state)
-    return DrawPacket(primitive_type=ptype, primitive_count=count, elements=tuple(elements),
-                      streams=streams, start_vertex=start_vertex, indices=indices,
-                      base_vertex_index=base_vertex_index, instance_count=instances,
-                      pretransformed=pretransformed, fvf=fvf, state=state,
-                      render_targets=rts, depth_stencil=ds.memory if ds is not None else None,
-                      varyings=ffp_layout(elements, ptype, state.rs))
+    cache = device._draw_cache
+    state = cache.snapshot(device._state)
+    layouts = cache.parts.get("layout")
+    if layouts is None:
+        layouts = cache.parts["layout"] = {}
+    layout = layouts.get(ptype)
+    if layout is None:
+        layout = layouts[ptype] = ffp_layout(vin.elements, ptype, state.rs)
+    return frozen_record(DrawPacket, {
+        "primitive_type": ptype, "primitive_count": count, "elements": vin.elements,
+        "streams": streams, "start_vertex": start_vertex, "indices": indices,
+        "base_vertex_index": base_vertex_index, "instance_count": instances,
+        "pretransformed": vin.pretransformed, "fvf": vin.fvf, "state": state,
+        "render_targets": rts, "depth_stencil": ds.memory if ds is not None else None,
+        "varyings": layout})

@@ -2,7 +2,9 @@
 
 The snapshot holds no COM object (DESIGN §1: a backend knows nothing of COM): textures
 become their TextureMemory, lights and the material become plain numbers. Arrays are
-read-only copies, so later Set* calls cannot change a packet already handed over.
+read-only copies, so later Set* calls cannot change a packet already handed over. The
+fields come in parts (`SNAPSHOT_BUILDERS`) so that `draw_cache` can rebuild only the parts a
+Set* call changed and reuse the others, frozen copies being immutable.
 
 Shaders: drawing with a shader is refused until the shader issue lands (`draw_validation.py`), so the
 snapshot's `vertex_shader` / `pixel_shader` are always None for now; they will hold the
@@ -11,15 +13,37 @@ decoded programs.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..state import DeviceState, LightSnapshot, StateSnapshot
 
-__all__ = ["build_snapshot"]
+__all__ = ["build_snapshot", "SNAPSHOT_BUILDERS", "frozen_record"]
+
+
+def frozen_record(cls, values: dict):
+    """An instance of the frozen dataclass `cls` holding `values` (every one of its fields),
+    made without the generated ``__init__``: that one sets each field through
+    ``object.__setattr__`` and costs more than the rest of a small draw's bookkeeping. The
+    values are already validated, frozen copies; `cls` must have no ``__post_init__`` and no
+    ``__slots__`` (checked once per class)."""
+    if cls not in _RECORD_CLASSES:
+        if hasattr(cls, "__post_init__") or "__slots__" in cls.__dict__:
+            raise TypeError(f"frozen_record: {cls.__name__} needs its __init__")
+        _RECORD_CLASSES[cls] = frozenset(f.name for f in dataclasses.fields(cls))
+    if values.keys() != _RECORD_CLASSES[cls]:
+        raise TypeError(f"frozen_record: {cls.__name__} fields are {sorted(_RECORD_CLASSES[cls])}")
+    obj = object.__new__(cls)
+    obj.__dict__.update(values)
+    return obj
+
+
+_RECORD_CLASSES: dict = {}
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
-    c = np.array(a, copy=True)
+    c = a.copy()
     c.flags.writeable = False
     return c
 
@@ -54,17 +78,38 @@ def _lights(state: DeviceState) -> tuple:
     return tuple(out)
 
 
+def _consts(prefix: str):
+    def build(state: DeviceState) -> dict:
+        return {f"{prefix}_const_{t}": _frozen(getattr(state, f"{prefix}_const_{t}")) for t in "fib"}
+    return build
+
+
+#: Snapshot part -> builder of its StateSnapshot fields; `draw_cache` rebuilds a part only
+#: after a Set* call touched it.
+SNAPSHOT_BUILDERS = {
+    "rs": lambda s: {"rs": _frozen(s.rs)},
+    "tss": lambda s: {"tss": _frozen(s.tss)},
+    "ss": lambda s: {"ss": _frozen(s.ss)},
+    "world": lambda s: {"world": _frozen(s.world)},
+    "view": lambda s: {"view": _frozen(s.view)},
+    "projection": lambda s: {"projection": _frozen(s.projection)},
+    "texture_transforms": lambda s: {"texture_transforms": _frozen(s.texture_transforms)},
+    "viewport": lambda s: {"viewport": tuple(s.viewport)},
+    "scissor": lambda s: {"scissor": tuple(s.scissor)},
+    "clip_planes": lambda s: {"clip_planes": _frozen(s.clip_planes)},
+    "material": lambda s: {"material": _material(s.material)},
+    "lights": lambda s: {"lights": _lights(s)},
+    "textures": lambda s: {"textures": {sampler: tex.memory for sampler, tex in s.textures.items()},
+                           "vertex_shader": None, "pixel_shader": None},
+    "vs_consts": _consts("vs"),
+    "ps_consts": _consts("ps"),
+}
+
+
 def build_snapshot(state: DeviceState) -> StateSnapshot:
-    """The frozen state of one draw (see the module docstring)."""
-    return StateSnapshot(
-        rs=_frozen(state.rs), tss=_frozen(state.tss), ss=_frozen(state.ss),
-        world=_frozen(state.world), view=_frozen(state.view), projection=_frozen(state.projection),
-        texture_transforms=_frozen(state.texture_transforms),
-        viewport=tuple(state.viewport), scissor=tuple(state.scissor),
-        clip_planes=_frozen(state.clip_planes), material=_material(state.material),
-        lights=_lights(state),
-        textures={sampler: tex.memory for sampler, tex in state.textures.items()},
-        vertex_shader=None, pixel_shader=None,
-        vs_const_f=_frozen(state.vs_const_f), vs_const_i=_frozen(state.vs_const_i),
-        vs_const_b=_frozen(state.vs_const_b), ps_const_f=_frozen(state.ps_const_f),
-        ps_const_i=_frozen(state.ps_const_i), ps_const_b=_frozen(state.ps_const_b))
+    """The frozen state of one draw, built whole (see the module docstring; draws use
+    `draw_cache.DrawCache.snapshot`, which rebuilds only what changed)."""
+    fields: dict = {}
+    for build in SNAPSHOT_BUILDERS.values():
+        fields.update(build(state))
+    return StateSnapshot(**fields)

@@ -1,17 +1,20 @@
 """The device-state vocabulary as one table, and the routing every Set* goes through.
 
 `STATE_KINDS` maps each state kind ("rs", "xform", "texture", …: the names state blocks
-store, see `stateblock9`) to its reader and its writer. The readers and writers are the `_r_*` / `_w_*` methods of
+store, see `stateblock9`) to its reader, its writer and the parts of the draw cache a
+write makes stale (`draw_cache`). The readers and writers are the `_r_*` / `_w_*` methods of
 `device_states` and `device_bindings`; keys are the kind's index (a render-state id, a
 (stage, type) pair, a register number, 0 for single states).
 
 Routing: while a state block is being recorded (BeginStateBlock) `_set` puts the value only
 into the recording (spec §1, Wine); otherwise `_write` stores it on the device. `_read` is
 what state blocks capture with; `_write` is also what Apply, Reset's unbinding and
-SetRenderTarget's viewport reset use, so every change of device state passes through it.
+SetRenderTarget's viewport reset use, so every change of device state passes through it and
+marks the draw cache stale.
 
-Depends on (other mixins of IDirect3DDevice9): `_recording` (device_states), the `_r_*` /
-`_w_*` methods named in the table (device_states, device_bindings).
+Depends on (other mixins of IDirect3DDevice9): `_recording` (device_states), `_draw_cache`
+(device_targets makes it with the state), the `_r_*` / `_w_*` methods named in the table
+(device_states, device_bindings).
 """
 
 from __future__ import annotations
@@ -21,44 +24,50 @@ from typing import Callable, NamedTuple
 from ..com import ComMeta
 from .device_bindings import DeviceBindingsMixin as B
 from .device_states import DeviceStatesMixin as S
+from .draw_cache import transform_parts
 
 __all__ = ["StateKind", "STATE_KINDS", "DeviceStateRoutingMixin"]
 
 
 class StateKind(NamedTuple):
-    """How one kind of state is read and written."""
+    """How one kind of state is read and written, and what a write makes stale."""
 
     read: Callable                    # (device, key) -> value
     write: Callable                   # (device, key, value) -> None
+    stale: Callable                   # key -> the draw-cache parts a write changes
 
 
-def _const(kind: str) -> StateKind:
+def _parts(*names: str) -> Callable:
+    return lambda _key: names
+
+
+def _const(kind: str, part: str) -> StateKind:
     return StateKind(lambda dev, reg: dev._r_const(kind, reg),
-                     lambda dev, reg, value: dev._w_const(kind, reg, value))
+                     lambda dev, reg, value: dev._w_const(kind, reg, value), _parts(part))
 
 
 STATE_KINDS: dict[str, StateKind] = {
-    "rs": StateKind(S._r_rs, S._w_rs),
-    "tss": StateKind(S._r_tss, S._w_tss),
-    "ss": StateKind(S._r_ss, S._w_ss),
-    "xform": StateKind(S._r_xform, S._w_xform),
-    "viewport": StateKind(S._r_viewport, S._w_viewport),
-    "scissor": StateKind(S._r_scissor, S._w_scissor),
-    "clip": StateKind(S._r_clip, S._w_clip),
-    "material": StateKind(S._r_material, S._w_material),
-    "light": StateKind(S._r_light, S._w_light),
-    "light_enable": StateKind(S._r_light_enable, S._w_light_enable),
-    "npatch": StateKind(S._r_npatch, S._w_npatch),
-    "texture": StateKind(B._r_texture, B._w_texture),
-    "vdecl": StateKind(B._r_vdecl, B._w_vdecl),
-    "stream": StateKind(B._r_stream, B._w_stream),
-    "freq": StateKind(B._r_freq, B._w_freq),
-    "indices": StateKind(B._r_indices, B._w_indices),
-    "vs": StateKind(B._r_vs, B._w_vs),
-    "ps": StateKind(B._r_ps, B._w_ps),
-    "vsf": _const("vsf"), "vsi": _const("vsi"),
-    "vsb": _const("vsb"), "psf": _const("psf"),
-    "psi": _const("psi"), "psb": _const("psb"),
+    "rs": StateKind(S._r_rs, S._w_rs, _parts("rs", "features", "layout")),
+    "tss": StateKind(S._r_tss, S._w_tss, _parts("tss", "features")),
+    "ss": StateKind(S._r_ss, S._w_ss, _parts("ss")),
+    "xform": StateKind(S._r_xform, S._w_xform, transform_parts),
+    "viewport": StateKind(S._r_viewport, S._w_viewport, _parts("viewport")),
+    "scissor": StateKind(S._r_scissor, S._w_scissor, _parts("scissor")),
+    "clip": StateKind(S._r_clip, S._w_clip, _parts("clip_planes")),
+    "material": StateKind(S._r_material, S._w_material, _parts("material")),
+    "light": StateKind(S._r_light, S._w_light, _parts("lights")),
+    "light_enable": StateKind(S._r_light_enable, S._w_light_enable, _parts("lights")),
+    "npatch": StateKind(S._r_npatch, S._w_npatch, _parts()),
+    "texture": StateKind(B._r_texture, B._w_texture, _parts("textures", "features")),
+    "vdecl": StateKind(B._r_vdecl, B._w_vdecl, _parts("vertex_input", "features", "layout")),
+    "stream": StateKind(B._r_stream, B._w_stream, _parts()),
+    "freq": StateKind(B._r_freq, B._w_freq, _parts()),
+    "indices": StateKind(B._r_indices, B._w_indices, _parts()),
+    "vs": StateKind(B._r_vs, B._w_vs, _parts("features")),
+    "ps": StateKind(B._r_ps, B._w_ps, _parts("features")),
+    "vsf": _const("vsf", "vs_consts"), "vsi": _const("vsi", "vs_consts"),
+    "vsb": _const("vsb", "vs_consts"), "psf": _const("psf", "ps_consts"),
+    "psi": _const("psi", "ps_consts"), "psb": _const("psb", "ps_consts"),
 }
 
 
@@ -72,7 +81,9 @@ class DeviceStateRoutingMixin(metaclass=ComMeta):
             self._write(kind, key, value)
 
     def _write(self, kind: str, key, value) -> None:
-        STATE_KINDS[kind].write(self, key, value)
+        entry = STATE_KINDS[kind]
+        entry.write(self, key, value)
+        self._draw_cache.stale(entry.stale(key))
 
     def _read(self, kind: str, key):
         return STATE_KINDS[kind].read(self, key)
