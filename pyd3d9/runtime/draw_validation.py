@@ -86,19 +86,31 @@ def vertex_input(where: str, state, cache) -> VertexInput:
         return vin
     decl = state.vertex_declaration
     if decl is not None:
-        elements, pretransformed, fvf = tuple(decl.elements), bool(decl.has_positiont), 0
+        vin = _vertex_input(tuple(decl.elements), bool(decl.has_positiont), 0)
     elif state.fvf:
-        from ..fvf import declaration_from_fvf
-        elements, pretransformed, fvf = (declaration_from_fvf(state.fvf),
-                                         (state.fvf & 0x400E) == 0x4, state.fvf)
+        vin = _FVF_INPUTS.get(state.fvf)
+        if vin is None:
+            from ..fvf import declaration_from_fvf
+            fvf = state.fvf
+            vin = _FVF_INPUTS[fvf] = _vertex_input(declaration_from_fvf(fvf),
+                                                   (fvf & 0x400E) == 0x4, fvf)
     else:
         raise InvalidCallError(f"{where}: no vertex declaration and no FVF is set (SetFVF or "
                                f"SetVertexDeclaration first)")
+    cache.parts["vertex_input"] = vin
+    return vin
+
+
+#: FVF code -> its VertexInput (immutable, so shared by every device; an FVF set again and
+#: again, as programs do before each draw, is converted once).
+_FVF_INPUTS: dict = {}
+
+
+def _vertex_input(elements: tuple, pretransformed: bool, fvf: int) -> VertexInput:
     position_streams = {e.Stream for e in elements if e.Usage in _POSITION_USAGES and e.UsageIndex == 0}
     plan = tuple((n, _stream_extent(elements, n), n in position_streams)
                  for n in sorted({e.Stream for e in elements}))
-    vin = cache.parts["vertex_input"] = VertexInput(elements, pretransformed, fvf, plan)
-    return vin
+    return VertexInput(elements, pretransformed, fvf, plan)
 
 
 def check_features(where: str, state, pretransformed: bool, cache) -> None:
