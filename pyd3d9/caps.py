@@ -18,7 +18,7 @@ Choices where the table left room, and why:
 - MaxUserClipPlanes is 6 on both (the table's HAL range is 6-8).
 - Shader versions are 3.0: shader *objects* and their constants are implemented and
   validated by the runtime; a draw that would execute a shader raises NotImplementedD3DError
-  (see `runtime/draw.py`), so nothing renders wrongly.
+  (see `runtime/draw_validation.py`), so nothing renders wrongly.
 - Vertex shader float constants: 256 with hardware vertex processing, 8192 with software
   vertex processing. A device created with D3DCREATE_SOFTWARE_VERTEXPROCESSING reports
   8192 in its own GetDeviceCaps; IDirect3D9.GetDeviceCaps and a MIXED device report 256,

@@ -6,7 +6,9 @@ Clear + BeginScene + the scene's state and draw calls + EndScene, timed with
 frame (its pipelines are built from state keys and cached, and that one-time cost is not
 a frame's cost); the warm-up frame also carries an occlusion query, whose count is the
 "pixels" of HAL's pixel throughput (every fragment that passed depth and stencil). REF has
-no cache and is slow, so it draws only its timed frames (default 1).
+no cache and is slow, so it draws only its timed frames (default 1). The µs/draw columns
+divide a frame by the scene's `draws` (Draw* calls per frame): for `draws2k` that is the
+fixed cost of one small draw call, validation and state snapshot included.
 """
 
 from __future__ import annotations
@@ -50,6 +52,15 @@ class SceneReport:
         if self.ref is None or self.hal.ms_per_frame == 0:
             return None
         return self.ref.ms_per_frame / self.hal.ms_per_frame
+
+    @property
+    def hal_us_per_draw(self) -> float:
+        """HAL's time per Draw* call: the frame time over the scene's `draws`."""
+        return 1000.0 * self.hal.ms_per_frame / self.scene.draws
+
+    @property
+    def ref_us_per_draw(self) -> float | None:
+        return 1000.0 * self.ref.ms_per_frame / self.scene.draws if self.ref is not None else None
 
     @property
     def hal_pixels_per_s(self) -> float | None:
@@ -112,15 +123,18 @@ def _fmt(value: float | None, spec: str) -> str:
     return format(value, spec)
 
 
-COLUMNS = ("scene", "REF ms/frame", "HAL ms/frame", "HAL/REF speed", "max diff", "differing",
-           "PSNR dB", "HAL Mpix/s", "HAL Mtri/s")
+COLUMNS = ("scene", "draws", "REF ms/frame", "HAL ms/frame", "REF µs/draw", "HAL µs/draw",
+           "HAL/REF speed", "max diff", "differing", "PSNR dB", "HAL Mpix/s", "HAL Mtri/s")
 
 
 def table_row(report: SceneReport) -> tuple[str, ...]:
     cmp = report.comparison
     return (report.scene.name,
+            str(report.scene.draws),
             _fmt(report.ref.ms_per_frame if report.ref else None, ".1f"),
             _fmt(report.hal.ms_per_frame, ".2f"),
+            _fmt(report.ref_us_per_draw, ".0f"),
+            _fmt(report.hal_us_per_draw, ".0f"),
             _fmt(report.ratio, ".0f") + ("x" if report.ratio is not None else ""),
             _fmt(cmp.max_diff if cmp else None, "d"),
             (_fmt(100.0 * cmp.share, ".3f") + "%") if cmp else "-",

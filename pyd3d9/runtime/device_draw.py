@@ -1,4 +1,4 @@
-"""The Draw* calls of IDirect3DDevice9: validate (runtime/draw.py), build the DrawPacket,
+"""The Draw* calls of IDirect3DDevice9: validate (runtime/draw_validation.py), build the DrawPacket,
 hand it to the backend, and count the samples into active occlusion queries.
 
 - Drawing outside BeginScene/EndScene is accepted and warns once per device (spec §11.5).
@@ -9,8 +9,15 @@ hand it to the backend, and count the samples into active occlusion queries.
   goes to the device directly and is not recorded into a state block being recorded.
 - pIndexData of DrawIndexedPrimitiveUP may also be a list of ints (DESIGN §3: arrays accept
   sequences); the vertex data must be a buffer (bytes, numpy array …) in the declared layout.
+  A numpy array must say what the call reads (`pyd3d9.memory`: index arrays uint16/int16 for
+  INDEX16, 32-bit for INDEX32; vertex arrays structured with itemsize = stride, or 2-/4-byte
+  numbers in rows of stride bytes; float64/int64 are INVALIDCALL).
 - Instancing applies to indexed draws only: stream 0 with D3DSTREAMSOURCE_INDEXEDDATA | n
   draws n instances (spec §4).
+
+Depends on (other mixins of IDirect3DDevice9): `_state`, `_render_targets`, `_depth_stencil`,
+`_in_scene`, `_lost` (device_targets); `_write` (state_routing); `_caps`, `_backend`,
+`_active_queries`, `_warned_draw_outside_scene` (device9).
 """
 
 from __future__ import annotations
@@ -23,8 +30,8 @@ from ..com import ComMeta
 from ..backend import vertex_count
 from ..errors import D3D_OK, InvalidCallError
 from ..structs import as_index
-from .draw import (Nothing, as_vertex_bytes, check_features, check_primitive, make_packet,
-                   make_stream_bindings, read_indices, vertex_input)
+from .draw_validation import (Nothing, check_features, check_primitive, make_packet, make_stream_bindings,
+                   read_indices, up_index_copy, up_vertex_copy, vertex_input)
 from .device_states import dword_arg
 
 __all__ = ["DeviceDrawMixin"]
@@ -78,15 +85,14 @@ class DeviceDrawMixin(metaclass=ComMeta):
         if count == 0 or self._lost:
             return D3D_OK
         state = self._state
-        elements, pretransformed, fvf = vertex_input(where, state)
-        check_features(where, state, pretransformed)
+        vin = vertex_input(where, state, self._draw_cache)
+        check_features(where, state, vin.pretransformed, self._draw_cache)
         n = vertex_count(ptype, count)
         try:
-            streams = make_stream_bindings(where, state, elements, start, start + n - 1, 1)
+            streams = make_stream_bindings(where, state, vin, start, start + n - 1, 1)
         except Nothing:
             return D3D_OK
-        self._submit(make_packet(self, ptype, count, elements, streams, start, None, 0, 1,
-                                 pretransformed, fvf))
+        self._submit(make_packet(self, ptype, count, vin, streams, start, None, 0, 1))
         return D3D_OK
 
     def DrawIndexedPrimitive(self, PrimitiveType, BaseVertexIndex, MinVertexIndex, NumVertices,
@@ -110,30 +116,31 @@ class DeviceDrawMixin(metaclass=ComMeta):
         if count == 0 or self._lost:
             return D3D_OK
         state = self._state
-        elements, pretransformed, fvf = vertex_input(where, state)
-        check_features(where, state, pretransformed)
+        vin = vertex_input(where, state, self._draw_cache)
+        check_features(where, state, vin.pretransformed, self._draw_cache)
         ib = state.indices
         if ib is None:
             return D3D_OK
         if ib._locked:
             raise InvalidCallError(f"{where}: the index buffer is locked")
-        indices = read_indices(where, ib.memory.bits, ib._format, start_index,
-                               vertex_count(ptype, count), min_index, num_vertices)
+        indices, lo, hi = read_indices(where, ib.memory.bits, ib._format, start_index,
+                                       vertex_count(ptype, count), min_index, num_vertices,
+                                       self._draw_cache, ib.memory)
         freq0 = state.stream_freq[0]
         instances = freq0 & 0x3FFFFFFF if freq0 & _INDEXEDDATA else 1
-        first = BaseVertexIndex + int(indices.min())
-        last = BaseVertexIndex + int(indices.max())
+        first = BaseVertexIndex + lo
+        last = BaseVertexIndex + hi
         try:
-            streams = make_stream_bindings(where, state, elements, first, last, instances)
+            streams = make_stream_bindings(where, state, vin, first, last, instances)
         except Nothing:
             return D3D_OK
-        self._submit(make_packet(self, ptype, count, elements, streams, 0, indices,
-                                 BaseVertexIndex, instances, pretransformed, fvf))
+        self._submit(make_packet(self, ptype, count, vin, streams, 0, indices,
+                                 BaseVertexIndex, instances))
         return D3D_OK
 
     def _unbind_after_up(self) -> None:
-        self._w_stream(0, (None, 0, 0))
-        self._w_indices(0, None)
+        self._write("stream", 0, (None, 0, 0))
+        self._write("indices", 0, None)
 
     def DrawPrimitiveUP(self, PrimitiveType, PrimitiveCount, pVertexStreamZeroData,
                         VertexStreamZeroStride):
@@ -154,16 +161,15 @@ class DeviceDrawMixin(metaclass=ComMeta):
             return D3D_OK
         if stride == 0:
             raise InvalidCallError(f"{where}: VertexStreamZeroStride is 0")
-        data = as_vertex_bytes(where, "pVertexStreamZeroData", pVertexStreamZeroData)
+        data = up_vertex_copy(where, "pVertexStreamZeroData", pVertexStreamZeroData, stride)
         state = self._state
-        elements, pretransformed, fvf = vertex_input(where, state)
-        check_features(where, state, pretransformed)
+        vin = vertex_input(where, state, self._draw_cache)
+        check_features(where, state, vin.pretransformed, self._draw_cache)
         n = vertex_count(ptype, count)
         try:
             if not self._lost:
-                streams = make_stream_bindings(where, state, elements, 0, n - 1, 1, (data, stride))
-                self._submit(make_packet(self, ptype, count, elements, streams, 0, None, 0, 1,
-                                         pretransformed, fvf))
+                streams = make_stream_bindings(where, state, vin, 0, n - 1, 1, (data, stride))
+                self._submit(make_packet(self, ptype, count, vin, streams, 0, None, 0, 1))
         except Nothing:
             pass
         self._unbind_after_up()
@@ -197,19 +203,17 @@ class DeviceDrawMixin(metaclass=ComMeta):
                                    f"D3DFMT_INDEX16 or D3DFMT_INDEX32")
         if isinstance(pIndexData, (list, tuple)):
             pIndexData = _index_list(where, pIndexData, IndexDataFormat)
-        index_bytes = as_vertex_bytes(where, "pIndexData", pIndexData)
-        data = as_vertex_bytes(where, "pVertexStreamZeroData", pVertexStreamZeroData)
+        index_bytes = up_index_copy(where, "pIndexData", pIndexData, int(IndexDataFormat))
+        data = up_vertex_copy(where, "pVertexStreamZeroData", pVertexStreamZeroData, stride)
         state = self._state
-        elements, pretransformed, fvf = vertex_input(where, state)
-        check_features(where, state, pretransformed)
+        vin = vertex_input(where, state, self._draw_cache)
+        check_features(where, state, vin.pretransformed, self._draw_cache)
         try:
-            indices = read_indices(where, index_bytes, IndexDataFormat, 0,
-                                   vertex_count(ptype, count), min_index, num_vertices)
+            indices, lo, hi = read_indices(where, index_bytes, int(IndexDataFormat), 0,
+                                           vertex_count(ptype, count), min_index, num_vertices)
             if not self._lost:
-                streams = make_stream_bindings(where, state, elements, int(indices.min()),
-                                               int(indices.max()), 1, (data, stride))
-                self._submit(make_packet(self, ptype, count, elements, streams, 0, indices, 0, 1,
-                                         pretransformed, fvf))
+                streams = make_stream_bindings(where, state, vin, lo, hi, 1, (data, stride))
+                self._submit(make_packet(self, ptype, count, vin, streams, 0, indices, 0, 1))
         except Nothing:
             pass
         self._unbind_after_up()

@@ -9,6 +9,12 @@ targets being cleared; malformed rects are skipped; COLORWRITEENABLE does not ma
 Reset (spec §1, §12.16) refuses while any D3DPOOL_DEFAULT resource, extra swap chain, or a
 reference to a back buffer / the auto depth-stencil surface is alive; the device is then
 NOTRESET until a Reset succeeds.
+
+Owns `_state` (the DeviceState) and its `_draw_cache`, `_pp`, `_swapchains`, `_render_targets`, `_depth_stencil`,
+`_auto_depth`, `_in_scene`. Depends on (other mixins of IDirect3DDevice9): `_write`
+(state_routing); `_hold`, `_unhold`, `_rebind` (device_bindings); `_end_recording`
+(device_stateblocks); `_caps`, `_behavior_flags`, `_devtype`, `_focus_window`, `_d3d9`,
+`_children`, `_lost`, `_backend` (device9).
 """
 
 from __future__ import annotations
@@ -26,8 +32,9 @@ from ..formats import float_to_unorm, format_info, linear_to_srgb, unorm_to_floa
 from ..state import MAX_RENDER_TARGETS, DeviceState, default_render_states
 from ..structs import as_index, as_long
 from .device_bindings import has_interface
-from .device_present import adapter_format_for, resolve_present_parameters, write_back
+from .present_parameters import adapter_format_for, resolve_present_parameters, write_back
 from .device_states import dword_arg
+from .draw_cache import DrawCache
 from .surface9 import create_implicit_surface
 from .swapchain9 import IDirect3DSwapChain9, ImplicitSwapChain
 
@@ -94,6 +101,7 @@ class DeviceTargetsMixin(metaclass=ComMeta):
                                                        pp.AutoDepthStencilFormat,
                                                        D3DUSAGE_DEPTHSTENCIL)
         self._state = self._new_state()
+        self._draw_cache = DrawCache()
         self._render_targets = [self._swapchains[0]._back_buffers[0]] + [None] * (MAX_RENDER_TARGETS - 1)
         self._depth_stencil = self._auto_depth
         self._hold(self._render_targets[0])
@@ -123,14 +131,14 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         """Release the bindings of the current state and of the targets (Reset)."""
         s = self._state
         for sampler in list(s.textures):
-            self._w_texture(sampler, None)
+            self._write("texture", sampler, None)
         for n in range(len(s.streams)):
             if s.streams[n] is not None:
-                self._w_stream(n, (None, 0, 0))
-        self._w_indices(0, None)
-        self._w_vdecl(0, (None, 0))
-        self._w_vs(0, None)
-        self._w_ps(0, None)
+                self._write("stream", n, (None, 0, 0))
+        self._write("indices", 0, None)
+        self._write("vdecl", 0, (None, 0))
+        self._write("vs", 0, None)
+        self._write("ps", 0, None)
         for i, rt in enumerate(self._render_targets):
             self._render_targets[i] = None
             self._unhold(rt)
