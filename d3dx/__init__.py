@@ -6,6 +6,8 @@ submodule named `math` would otherwise shadow the standard library's `math`).
 """
 
 from .math import *  # noqa: F401,F403
-from . import math as _math
+from .buffer import *  # noqa: F401,F403
+from .texture import *  # noqa: F401,F403
+from . import buffer as _buffer, math as _math, texture as _texture
 
-__all__ = list(_math.__all__)
+__all__ = list(_math.__all__) + list(_buffer.__all__) + list(_texture.__all__)

@@ -1,0 +1,104 @@
+"""The d3dx9tex.h constants and D3DXIMAGE_INFO.
+
+Values are those of the header: D3DX_DEFAULT ((UINT) -1), D3DX_DEFAULT_NONPOW2 ((UINT) -2),
+D3DX_FROM_FILE ((UINT) -3), D3DFMT_FROM_FILE ((D3DFORMAT) -3), the D3DX_FILTER_* bits and the
+D3DXIMAGE_FILEFORMAT enum.  ``D3DXERR_INVALIDDATA`` lives in :mod:`pyd3d9.errors` with the
+other HRESULTs and is re-exported here because the texture functions raise it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import IntEnum
+
+from pyd3d9.errors import D3DXERR_INVALIDDATA, InvalidDataError
+
+__all__ = [
+    "D3DX_DEFAULT", "D3DX_DEFAULT_NONPOW2", "D3DX_DEFAULT_FLOAT", "D3DX_FROM_FILE",
+    "D3DFMT_FROM_FILE",
+    "D3DX_FILTER_NONE", "D3DX_FILTER_POINT", "D3DX_FILTER_LINEAR", "D3DX_FILTER_TRIANGLE",
+    "D3DX_FILTER_BOX", "D3DX_FILTER_MIRROR_U", "D3DX_FILTER_MIRROR_V", "D3DX_FILTER_MIRROR_W",
+    "D3DX_FILTER_MIRROR", "D3DX_FILTER_DITHER", "D3DX_FILTER_DITHER_DIFFUSION",
+    "D3DX_FILTER_SRGB_IN", "D3DX_FILTER_SRGB_OUT", "D3DX_FILTER_SRGB",
+    "D3DX_SKIP_DDS_MIP_LEVELS_MASK", "D3DX_SKIP_DDS_MIP_LEVELS_SHIFT", "D3DX_SKIP_DDS_MIP_LEVELS",
+    "D3DXIMAGE_FILEFORMAT", "D3DXIFF_BMP", "D3DXIFF_JPG", "D3DXIFF_TGA", "D3DXIFF_PNG",
+    "D3DXIFF_DDS", "D3DXIFF_PPM", "D3DXIFF_DIB", "D3DXIFF_HDR", "D3DXIFF_PFM",
+    "D3DXIMAGE_INFO", "D3DXERR_INVALIDDATA", "InvalidDataError",
+]
+
+D3DX_DEFAULT = 0xFFFFFFFF
+D3DX_DEFAULT_NONPOW2 = 0xFFFFFFFE
+D3DX_DEFAULT_FLOAT = 3.402823466e+38          # FLT_MAX
+D3DX_FROM_FILE = 0xFFFFFFFD
+D3DFMT_FROM_FILE = 0xFFFFFFFD
+
+D3DX_FILTER_NONE = 1 << 0
+D3DX_FILTER_POINT = 2 << 0
+D3DX_FILTER_LINEAR = 3 << 0
+D3DX_FILTER_TRIANGLE = 4 << 0
+D3DX_FILTER_BOX = 5 << 0
+D3DX_FILTER_MIRROR_U = 1 << 16
+D3DX_FILTER_MIRROR_V = 2 << 16
+D3DX_FILTER_MIRROR_W = 4 << 16
+D3DX_FILTER_MIRROR = 7 << 16
+D3DX_FILTER_DITHER = 1 << 19
+D3DX_FILTER_DITHER_DIFFUSION = 2 << 19
+D3DX_FILTER_SRGB_IN = 1 << 21
+D3DX_FILTER_SRGB_OUT = 2 << 21
+D3DX_FILTER_SRGB = 3 << 21
+
+D3DX_SKIP_DDS_MIP_LEVELS_MASK = 0x1F
+D3DX_SKIP_DDS_MIP_LEVELS_SHIFT = 26
+
+
+def D3DX_SKIP_DDS_MIP_LEVELS(levels: int, filter: int) -> int:
+    """The header macro: `filter` with the number of top DDS mip levels to skip in bits 26-30.
+
+    #define D3DX_SKIP_DDS_MIP_LEVELS(levels, filter) ((((levels) & D3DX_SKIP_DDS_MIP_LEVELS_MASK)
+        << D3DX_SKIP_DDS_MIP_LEVELS_SHIFT) | ((filter) == D3DX_DEFAULT ? D3DX_FILTER_BOX : (filter)))
+    """
+    base = D3DX_FILTER_BOX if filter == D3DX_DEFAULT else filter
+    return ((levels & D3DX_SKIP_DDS_MIP_LEVELS_MASK) << D3DX_SKIP_DDS_MIP_LEVELS_SHIFT) | base
+
+
+class D3DXIMAGE_FILEFORMAT(IntEnum):
+    """The image file formats D3DX reads and writes (d3dx9tex.h)."""
+
+    BMP = 0
+    JPG = 1
+    TGA = 2
+    PNG = 3
+    DDS = 4
+    PPM = 5
+    DIB = 6
+    HDR = 7
+    PFM = 8
+
+
+D3DXIFF_BMP = D3DXIMAGE_FILEFORMAT.BMP
+D3DXIFF_JPG = D3DXIMAGE_FILEFORMAT.JPG
+D3DXIFF_TGA = D3DXIMAGE_FILEFORMAT.TGA
+D3DXIFF_PNG = D3DXIMAGE_FILEFORMAT.PNG
+D3DXIFF_DDS = D3DXIMAGE_FILEFORMAT.DDS
+D3DXIFF_PPM = D3DXIMAGE_FILEFORMAT.PPM
+D3DXIFF_DIB = D3DXIMAGE_FILEFORMAT.DIB
+D3DXIFF_HDR = D3DXIMAGE_FILEFORMAT.HDR
+D3DXIFF_PFM = D3DXIMAGE_FILEFORMAT.PFM
+
+
+@dataclass(slots=True)
+class D3DXIMAGE_INFO:
+    """What a file holds: the C struct's fields in C order.
+
+    typedef struct _D3DXIMAGE_INFO { UINT Width; UINT Height; UINT Depth; UINT MipLevels;
+        D3DFORMAT Format; D3DRESOURCETYPE ResourceType; D3DXIMAGE_FILEFORMAT ImageFileFormat;
+    } D3DXIMAGE_INFO;
+    """
+
+    Width: int = 0
+    Height: int = 0
+    Depth: int = 0
+    MipLevels: int = 0
+    Format: int = 0
+    ResourceType: int = 0
+    ImageFileFormat: int = 0
