@@ -49,7 +49,7 @@ _SAVE_NAMES = {D3DXIFF_BMP: "BMP", D3DXIFF_JPG: "JPEG", D3DXIFF_TGA: "TGA", D3DX
 _RESOURCE_TYPES = {KIND_2D: D3DRTYPE_TEXTURE, KIND_CUBE: D3DRTYPE_CUBETEXTURE,
                    KIND_VOLUME: D3DRTYPE_VOLUMETEXTURE}
 
-#: JPEG quality used when saving (Pillow's scale, 1-95).
+#: JPEG quality used when saving (Pillow's scale, 1-95), with full-resolution chroma (4:4:4).
 JPEG_QUALITY = 95
 
 
@@ -171,7 +171,8 @@ def encode_image(where: str, file_format, fmt: int, rgba: np.ndarray) -> bytes:
     else:
         image = Image.fromarray(np.ascontiguousarray(px[..., :3]), "RGB")
     out = io.BytesIO()
-    options = {"quality": JPEG_QUALITY} if file_format == D3DXIFF_JPG else {}
+    options = ({"quality": JPEG_QUALITY, "subsampling": 0} if file_format == D3DXIFF_JPG
+               else {})
     image.save(out, _SAVE_NAMES[file_format], **options)
     return out.getvalue()
 
