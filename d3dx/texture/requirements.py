@@ -11,7 +11,8 @@ What D3DX does with the sizes, level count and format before it calls CreateText
   D3DPTEXTURECAPS_MIPMAP (MIPCUBEMAP, MIPVOLUMEMAP).
 * Format D3DFMT_UNKNOWN or D3DX_DEFAULT is D3DFMT_A8R8G8B8.  A format the device does not
   support (CheckDeviceFormat) is replaced by the supported format that keeps every channel
-  with at least as many bits, with the fewest bits per pixel; failing that A8R8G8B8 (with
+  with at least as many bits, with the fewest bits per pixel (DXT counts as R5G6B5 with its
+  alpha, palettized formats as 8-bit RGBA palette entries, YUV as 8-bit RGB); failing that A8R8G8B8 (with
   alpha) or X8R8G8B8.
 """
 
@@ -72,6 +73,10 @@ def _closest_format(device, usage: int, rtype: int, fmt: int) -> int:
     wanted = {n: _bits(info, n) for n in ("r", "g", "b", "a", "l", "u", "v", "w", "q")}
     if info.is_compressed:
         wanted = {"r": 5, "g": 6, "b": 5, "a": 8 if fmt != 0x31545844 else 1}
+    elif info.kind is FormatKind.PALETTIZED:       # PALETTEENTRY: 8-bit red, green, blue, flags
+        wanted = {"r": 8, "g": 8, "b": 8, "a": 8}
+    elif info.kind is FormatKind.VIDEO:            # YUV with 8 bits per sample
+        wanted = {"r": 8, "g": 8, "b": 8}
     best = None
     for cand in known_formats():
         ci = format_info(cand)

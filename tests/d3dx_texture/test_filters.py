@@ -1,0 +1,198 @@
+"""D3DXFilterTexture and D3DXLoadSurface filters on small images, values computed by hand."""
+
+import numpy as np
+import pytest
+
+from pyd3d9 import *
+from d3dx import *
+
+
+def _l8_texture(dev, rows, levels=0):
+    rows = np.array(rows, dtype=np.uint8)
+    h, w = rows.shape
+    tex = dev.CreateTexture(w, h, levels, 0, D3DFMT_L8, D3DPOOL_MANAGED, None)
+    lr = tex.LockRect(0, None, 0)
+    lr.pBits[:h, :w] = rows
+    tex.UnlockRect(0)
+    return tex
+
+
+def _level(tex, level):
+    d = tex.GetLevelDesc(level)
+    lr = tex.LockRect(level, None, D3DLOCK_READONLY)
+    out = np.array(lr.pBits[:d.Height, :d.Width])
+    tex.UnlockRect(level)
+    return out.tolist()
+
+
+IMAGE = [[0, 40, 80, 120],
+         [10, 50, 90, 130],
+         [200, 210, 220, 230],
+         [250, 240, 230, 220]]
+
+
+def test_box_halves_by_2x2_means(dev):
+    tex = _l8_texture(dev, IMAGE)
+    assert D3DXFilterTexture(tex, None, 0, D3DX_FILTER_BOX) == D3D_OK
+    # (0+40+10+50)/4 = 25, (80+120+90+130)/4 = 105, (200+210+250+240)/4 = 225, 225
+    assert _level(tex, 1) == [[25, 105], [225, 225]]
+    # level 2 from stored level 1: (25+105+225+225)/4 = 145
+    assert _level(tex, 2) == [[145]]
+    tex.Release()
+
+
+def test_point_takes_the_texel_at_each_centre(dev):
+    tex = _l8_texture(dev, IMAGE)
+    D3DXFilterTexture(tex, None, 0, D3DX_FILTER_POINT)
+    # centre of destination texel i is source position 2i + 1: texel floor(2i+1) = 1, 3
+    assert _level(tex, 1) == [[50, 130], [240, 220]]
+    assert _level(tex, 2) == [[220]]
+    tex.Release()
+
+
+def test_linear_halving_equals_box(dev):
+    tex = _l8_texture(dev, IMAGE)
+    D3DXFilterTexture(tex, None, 0, D3DX_FILTER_LINEAR)
+    assert _level(tex, 1) == [[25, 105], [225, 225]]
+    tex.Release()
+
+
+def test_triangle_weights_1_3_3_1_with_wrap(dev):
+    tex = _l8_texture(dev, [[0, 80, 160, 240]], levels=2)
+    D3DXFilterTexture(tex, None, 0, D3DX_FILTER_TRIANGLE)
+    # 4 -> 2 texels, tent radius 2 at centres 1 and 3: weights 1/8, 3/8, 3/8, 1/8 over texels
+    # -1..2 and 1..4; -1 wraps to 3 and 4 to 0.
+    # x0 = (240 + 3*0 + 3*80 + 160) / 8 = 80; x1 = (80 + 3*160 + 3*240 + 0) / 8 = 160
+    # the one row is the same row wrapped vertically, so y changes nothing
+    assert _level(tex, 1) == [[80, 160]]
+    tex.Release()
+
+
+def test_triangle_mirror_u(dev):
+    tex = _l8_texture(dev, [[0, 80, 160, 240]], levels=2)
+    D3DXFilterTexture(tex, None, 0, D3DX_FILTER_TRIANGLE | D3DX_FILTER_MIRROR_U)
+    # -1 mirrors to 0 and 4 to 3: (0 + 0 + 240 + 160)/8 = 50; (80 + 480 + 720 + 240)/8 = 190
+    assert _level(tex, 1) == [[50, 190]]
+    tex.Release()
+
+
+def test_dither_flag_is_accepted(dev):
+    tex = _l8_texture(dev, IMAGE)
+    D3DXFilterTexture(tex, None, 0, D3DX_FILTER_BOX | D3DX_FILTER_DITHER)
+    assert _level(tex, 1) == [[25, 105], [225, 225]]
+    tex.Release()
+
+
+def test_box_rounds_half_up(dev):
+    tex = _l8_texture(dev, [[0, 1], [0, 0]])
+    D3DXFilterTexture(tex, None, 0, D3DX_FILTER_BOX)
+    # 1/4 of a step rounds to 0; the UNORM rule rounds (x*255 + 0.5) down
+    assert _level(tex, 1) == [[0]]
+    tex.Release()
+    tex = _l8_texture(dev, [[1, 1], [0, 0]])
+    D3DXFilterTexture(tex, None, 0, D3DX_FILTER_BOX)
+    assert _level(tex, 1) == [[1]]          # exactly 0.5 steps rounds up
+    tex.Release()
+
+
+def test_filter_texture_bad_arguments(dev):
+    tex = _l8_texture(dev, IMAGE)
+    for args in [(tex, None, 3, D3DX_FILTER_BOX), (tex, None, 0, 6), (tex, None, 0, 0),
+                 (None, None, 0, D3DX_FILTER_BOX)]:
+        with pytest.raises(InvalidCallError):
+            D3DXFilterTexture(*args)
+    tex.Release()
+
+
+def test_filter_cube_and_volume(dev):
+    cube = dev.CreateCubeTexture(2, 2, 0, D3DFMT_L8, D3DPOOL_MANAGED, None)
+    for face in range(6):
+        lr = cube.LockRect(face, 0, None, 0)
+        lr.pBits[:2, :2] = [[face * 10, face * 10 + 4], [face * 10 + 8, face * 10 + 12]]
+        cube.UnlockRect(face, 0)
+    D3DXFilterTexture(cube, None, D3DX_DEFAULT, D3DX_DEFAULT)
+    for face in range(6):
+        lr = cube.LockRect(face, 1, None, D3DLOCK_READONLY)
+        assert lr.pBits[0, 0] == face * 10 + 6
+        cube.UnlockRect(face, 1)
+    cube.Release()
+    vol = dev.CreateVolumeTexture(2, 2, 2, 2, 0, D3DFMT_L8, D3DPOOL_MANAGED, None)
+    box = vol.LockBox(0, None, 0)
+    box.pBits[:2, :2, :2] = np.arange(0, 80, 10, dtype=np.uint8).reshape(2, 2, 2)
+    vol.UnlockBox(0)
+    D3DXFilterTexture(vol, None, 0, D3DX_FILTER_BOX)
+    box = vol.LockBox(1, None, D3DLOCK_READONLY)
+    assert box.pBits[0, 0, 0] == 35          # mean of 0, 10, …, 70
+    vol.UnlockBox(1)
+    vol.Release()
+
+
+def _surface(dev, w, h, fmt=D3DFMT_A8R8G8B8):
+    return dev.CreateOffscreenPlainSurface(w, h, fmt, D3DPOOL_SYSTEMMEM, None)
+
+
+def _bytes(surf, rows, row_bytes):
+    lr = surf.LockRect(None, D3DLOCK_READONLY)
+    out = np.array(lr.pBits[:rows, :row_bytes])
+    surf.UnlockRect()
+    return out
+
+
+def test_load_surface_none_filter_and_rects(dev):
+    dst = _surface(dev, 4, 4)
+    src = np.arange(1, 17, dtype=np.uint32).reshape(4, 4) | 0xFF000000
+    # source rect (1,1)-(3,3) into dest rect (0,0)-(3,3): NONE copies 2x2, the rest black
+    D3DXLoadSurfaceFromMemory(dst, None, RECT(0, 0, 3, 3), src.tobytes(), D3DFMT_A8R8G8B8, 16,
+                              None, RECT(1, 1, 3, 3), D3DX_FILTER_NONE, 0)
+    got = _bytes(dst, 4, 16).view(np.uint32)
+    assert got.tolist() == [[src[1, 1], src[1, 2], 0, 0], [src[2, 1], src[2, 2], 0, 0],
+                            [0, 0, 0, 0], [0, 0, 0, 0]]
+    dst.Release()
+
+
+def test_load_surface_point_upscale_and_format_conversion(dev):
+    dst = _surface(dev, 4, 2, D3DFMT_R5G6B5)
+    src = np.array([0xFFFF0000, 0xFF00FF00], dtype=np.uint32)   # red, green
+    D3DXLoadSurfaceFromMemory(dst, None, None, src.tobytes(), D3DFMT_A8R8G8B8, 8, None,
+                              RECT(0, 0, 2, 1), D3DX_FILTER_POINT, 0)
+    got = _bytes(dst, 2, 8).view(np.uint16)
+    assert got.tolist() == [[0xF800, 0xF800, 0x07E0, 0x07E0]] * 2
+    dst.Release()
+
+
+def test_load_surface_bad_arguments_raise_d3dx_codes(dev):
+    dst = _surface(dev, 2, 2)
+    data = bytes(16)
+    with pytest.raises(InvalidCallError):   # pSrcRect NULL
+        D3DXLoadSurfaceFromMemory(dst, None, None, data, D3DFMT_A8R8G8B8, 8, None, None,
+                                  D3DX_FILTER_NONE, 0)
+    with pytest.raises(InvalidCallError):   # filter 0
+        D3DXLoadSurfaceFromMemory(dst, None, None, data, D3DFMT_A8R8G8B8, 8, None,
+                                  RECT(0, 0, 2, 2), 0, 0)
+    with pytest.raises(FailError):          # a format D3DX cannot read
+        D3DXLoadSurfaceFromMemory(dst, None, None, data, D3DFMT_UNKNOWN, 8, None,
+                                  RECT(0, 0, 2, 2), D3DX_FILTER_NONE, 0)
+    with pytest.raises(InvalidCallError):   # too little memory for the rect
+        D3DXLoadSurfaceFromMemory(dst, None, None, bytes(8), D3DFMT_A8R8G8B8, 8, None,
+                                  RECT(0, 0, 2, 2), D3DX_FILTER_NONE, 0)
+    dst.Release()
+
+
+def test_load_surface_from_surface_into_dxt_rect(dev):
+    src = _surface(dev, 2, 2)
+    lr = src.LockRect(None, 0)
+    lr.pBits[:2, :8] = np.array([[0xFFFFFFFF] * 2] * 2, dtype=np.uint32).view(np.uint8)
+    src.UnlockRect()
+    tex = dev.CreateTexture(4, 4, 1, 0, D3DFMT_DXT1, D3DPOOL_MANAGED, None)
+    level = tex.GetSurfaceLevel(0)
+    D3DXLoadSurfaceFromSurface(level, None, RECT(2, 2, 4, 4), src, None, None,
+                               D3DX_FILTER_NONE, 0)
+    from pyd3d9.formats import decode_dxt
+    lr = tex.LockRect(0, None, D3DLOCK_READONLY)
+    texels = decode_dxt(D3DFMT_DXT1, lr.pBits, 4, 4)
+    tex.UnlockRect(0)
+    # the zeroed block decodes to black; the rect's texels are now white
+    assert (texels[2:, 2:] == 255).all() and (texels[:2, :, :3] == 0).all()
+    level.Release()
+    tex.Release()
+    src.Release()
