@@ -35,12 +35,22 @@ class ID3DXBuffer:
         return len(self._data)
 
     def AddRef(self) -> int:
-        """ULONG AddRef(); returns the new count."""
+        """Add a reference.
+
+        ULONG AddRef();
+
+        Python: returns the new count.
+        """
         self._refs += 1
         return self._refs
 
     def Release(self) -> int:
-        """ULONG Release(); returns the new count."""
+        """Drop a reference.
+
+        ULONG Release();
+
+        Python: returns the new count; releasing past zero is D3DERR_INVALIDCALL.
+        """
         if self._refs == 0:
             raise InvalidCallError("ID3DXBuffer.Release: the buffer is already released")
         self._refs -= 1

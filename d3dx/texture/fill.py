@@ -1,15 +1,20 @@
-"""D3DXFillTexture / D3DXFillVolumeTexture: every texel of every level from a callback.
+"""D3DXFill(Cube|Volume)Texture: every texel of every level from a callback.
 
 D3DX calls the callback once per texel with the texel's centre in texture coordinates,
 ((x + ½) / width, (y + ½) / height), and the size of one texel, (1 / width, 1 / height),
-and stores the returned D3DXVECTOR4 as (r, g, b, a) = (x, y, z, w) in the texture's format.
+and stores the returned D3DXVECTOR4 as (r, g, b, a) = (x, y, z, w) in the texture's format
+(rounded by the UNORM rule).  Cube maps get the direction of the texel centre on the cube
+[-1, 1]³: with u = 2(x + ½)/size − 1 and v = 2(y + ½)/size − 1 the faces +X, −X, +Y, −Y,
++Z, −Z are (1, −v, −u), (−1, −v, u), (u, 1, v), (u, −1, −v), (u, −v, 1), (−u, −v, −1), and
+the texel size is 2/size along the two axes that vary on the face and 0 along the third
+(Wine's D3DXFillCubeTexture test on Windows).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from pyd3d9.constants import D3DRTYPE_TEXTURE, D3DRTYPE_VOLUMETEXTURE
+from pyd3d9.constants import D3DRTYPE_CUBETEXTURE, D3DRTYPE_TEXTURE, D3DRTYPE_VOLUMETEXTURE
 from pyd3d9.errors import InvalidCallError
 
 from d3dx.math import D3DXVECTOR2, D3DXVECTOR3
@@ -17,7 +22,7 @@ from d3dx.math import D3DXVECTOR2, D3DXVECTOR3
 from .access import check_texture
 from .levels import level_desc, write_level
 
-__all__ = ["D3DXFillTexture", "D3DXFillVolumeTexture"]
+__all__ = ["D3DXFillTexture", "D3DXFillCubeTexture", "D3DXFillVolumeTexture"]
 
 
 def _components(where: str, value) -> tuple[float, float, float, float]:
@@ -62,6 +67,45 @@ def D3DXFillTexture(pTexture, pFunction, pData=None):
                 coord = D3DXVECTOR2((x + 0.5) / w, (y + 0.5) / h)
                 out[0, y, x] = _components(where, _call(pFunction, pData, coord, size))
         write_level(where, pTexture, 0, level, out)
+    return 0
+
+
+def _cube_direction(face: int, u: float, v: float) -> tuple[float, float, float]:
+    return ((1.0, -v, -u), (-1.0, -v, u), (u, 1.0, v), (u, -1.0, -v), (u, -v, 1.0),
+            (-u, -v, -1.0))[face]
+
+
+_CUBE_AXIS = (0, 0, 1, 1, 2, 2)      # the axis that is constant on each face
+
+
+def D3DXFillCubeTexture(pCubeTexture, pFunction, pData=None):
+    """Fill every level of every face of a cube texture from a per-texel callback.
+
+    HRESULT D3DXFillCubeTexture(LPDIRECT3DCUBETEXTURE9 pCubeTexture, LPD3DXFILL3D pFunction,
+        LPVOID pData);
+
+    Python: ``pFunction(texcoord, texel_size) -> D3DXVECTOR4`` with D3DXVECTOR3 arguments: the
+    direction of the texel centre and the texel size (module docstring); pData is passed
+    only when not None. Returns D3D_OK.
+    """
+    where = "D3DXFillCubeTexture"
+    if check_texture(where, "pCubeTexture", pCubeTexture) != D3DRTYPE_CUBETEXTURE:
+        raise InvalidCallError(f"{where}: pCubeTexture must be an IDirect3DCubeTexture9")
+    if not callable(pFunction):
+        raise InvalidCallError(f"{where}: pFunction is NULL or not callable")
+    for level in range(pCubeTexture.GetLevelCount()):
+        _fmt, size, _h, _d = level_desc(pCubeTexture, level)
+        for face in range(6):
+            step = [2.0 / size] * 3
+            step[_CUBE_AXIS[face]] = 0.0
+            texel = D3DXVECTOR3(*step)
+            out = np.zeros((1, size, size, 4), dtype=np.float32)
+            for y in range(size):
+                for x in range(size):
+                    u, v = 2.0 * (x + 0.5) / size - 1.0, 2.0 * (y + 0.5) / size - 1.0
+                    coord = D3DXVECTOR3(*_cube_direction(face, u, v))
+                    out[0, y, x] = _components(where, _call(pFunction, pData, coord, texel))
+            write_level(where, pCubeTexture, face, level, out)
     return 0
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pyd3d9.constants import D3DPOOL_DEFAULT, D3DUSAGE_DYNAMIC, D3DUSAGE_RENDERTARGET
 from pyd3d9.errors import InvalidCallError
 
 from .access import check_texture
@@ -35,8 +36,9 @@ def D3DXFilterTexture(pBaseTexture, pPalette, SrcLevel, Filter):
 
     Python: returns D3D_OK; pPalette must be None. SrcLevel D3DX_DEFAULT is 0; Filter
     D3DX_DEFAULT is D3DX_FILTER_BOX. Level i+1 is computed from the stored (rounded) level i,
-    as D3DX does. The texture's levels must be lockable (not DEFAULT pool unless DYNAMIC, or
-    render targets for 2D and cube textures).
+    as D3DX does. A DEFAULT-pool texture that is neither DYNAMIC nor a render target cannot
+    be read through D3D9; D3DX returns D3D_OK for it (Wine's D3DXFilterTexture test on
+    Windows) and its levels stay as they are.
     """
     where = "D3DXFilterTexture"
     check_texture(where, "pBaseTexture", pBaseTexture)
@@ -48,5 +50,9 @@ def D3DXFilterTexture(pBaseTexture, pPalette, SrcLevel, Filter):
         raise InvalidCallError(f"{where}: SrcLevel {SrcLevel!r} is not a level of the "
                                f"{count}-level texture")
     filter = check_filter(where, "Filter", Filter, D3DX_FILTER_BOX)
+    desc = pBaseTexture.GetLevelDesc(0)
+    if (desc.Pool == D3DPOOL_DEFAULT and not desc.Usage & (D3DUSAGE_DYNAMIC
+                                                           | D3DUSAGE_RENDERTARGET)):
+        return 0
     filter_levels(where, pBaseTexture, SrcLevel, filter)
     return 0

@@ -2,18 +2,25 @@
 
 What D3DX does with the sizes, level count and format before it calls CreateTexture:
 
-* D3DX_DEFAULT or 0 for a size: 256 when both are unspecified, else the other size.
+* Sizes (Wine's texture tests, run on Windows): None (C's NULL pointer) is unspecified;
+  D3DX_DEFAULT takes the other size when that one is given, else 256 (a volume's depth 1);
+  0 is 1; any other value, D3DX_DEFAULT_NONPOW2 included, is a size and is clamped.
 * Sizes become powers of two when the caps have D3DPTEXTURECAPS_POW2 (CUBEMAP_POW2,
   VOLUMEMAP_POW2) — except, for 2D textures, when NONPOW2CONDITIONAL is also set and the
   texture has one level; square with SQUAREONLY; at most MaxTextureWidth/Height
   (MaxVolumeExtent); DXT sizes are multiples of the 4×4 block.
 * Levels 0 or D3DX_DEFAULT: the full chain; otherwise at most the full chain; 1 without
-  D3DPTEXTURECAPS_MIPMAP (MIPCUBEMAP, MIPVOLUMEMAP).
+  D3DPTEXTURECAPS_MIPMAP (MIPCUBEMAP, MIPVOLUMEMAP).  With D3DUSAGE_AUTOGENMIPMAP the count
+  is 1 when 1 was asked for and 0 (the runtime's automatic chain) otherwise.
+* Usage with WRITEONLY, DONOTCLIP, POINTS, RTPATCHES or NPATCHES (buffer usages) is
+  D3DERR_INVALIDCALL.
 * Format D3DFMT_UNKNOWN or D3DX_DEFAULT is D3DFMT_A8R8G8B8.  A format the device does not
   support (CheckDeviceFormat) is replaced by the supported format that keeps every channel
-  with at least as many bits, with the fewest bits per pixel (DXT counts as R5G6B5 with its
-  alpha, palettized formats as 8-bit RGBA palette entries, YUV as 8-bit RGB); failing that A8R8G8B8 (with
-  alpha) or X8R8G8B8.
+  with at least as many bits, preferring one that adds no alpha channel, then the fewest
+  bits per pixel, then the fewest added bits (DXT counts as R5G6B5 with its alpha,
+  palettized formats as 8-bit RGBA palette entries, YUV as 8-bit RGB): R8G8B8 becomes
+  X8R8G8B8 and R3G3B2 X4R4G4B4, as on Windows; failing that A8R8G8B8 (with alpha) or
+  X8R8G8B8.
 """
 
 from __future__ import annotations
@@ -23,12 +30,13 @@ from pyd3d9.constants import (D3DFMT_A8R8G8B8, D3DFMT_UNKNOWN, D3DFMT_X8R8G8B8,
                               D3DPTEXTURECAPS_MIPMAP, D3DPTEXTURECAPS_MIPVOLUMEMAP,
                               D3DPTEXTURECAPS_NONPOW2CONDITIONAL, D3DPTEXTURECAPS_POW2,
                               D3DPTEXTURECAPS_SQUAREONLY, D3DPTEXTURECAPS_VOLUMEMAP_POW2,
-                              D3DRTYPE_CUBETEXTURE, D3DRTYPE_TEXTURE, D3DRTYPE_VOLUMETEXTURE)
+                              D3DRTYPE_CUBETEXTURE, D3DRTYPE_TEXTURE, D3DRTYPE_VOLUMETEXTURE,
+                              D3DUSAGE_AUTOGENMIPMAP)
 from pyd3d9.errors import InvalidCallError
 from pyd3d9.formats import format_info, full_mip_count, is_known_format, known_formats
 from pyd3d9.formats.descriptors import FormatKind
 
-from .constants import D3DX_DEFAULT, D3DX_DEFAULT_NONPOW2
+from .constants import D3DX_DEFAULT
 
 __all__ = ["D3DXCheckTextureRequirements", "D3DXCheckCubeTextureRequirements",
            "D3DXCheckVolumeTextureRequirements", "D3DXCreateTexture", "D3DXCreateCubeTexture",
@@ -89,7 +97,9 @@ def _closest_format(device, usage: int, rtype: int, fmt: int) -> int:
             continue
         if not _format_supported(device, usage, rtype, cand):
             continue
-        key = (ci.bits_per_pixel, cand)
+        adds_alpha = _bits(ci, "a") > 0 and wanted.get("a", 0) == 0
+        extra = sum(have[n] - b for n, b in wanted.items() if b)
+        key = (adds_alpha, ci.bits_per_pixel, extra, cand)
         if best is None or key < best[0]:
             best = (key, cand)
     if best is not None:
@@ -97,26 +107,33 @@ def _closest_format(device, usage: int, rtype: int, fmt: int) -> int:
     return D3DFMT_A8R8G8B8 if info.has_alpha else D3DFMT_X8R8G8B8
 
 
-def _size(value, other, name, where):
-    if value in (None, 0, D3DX_DEFAULT, D3DX_DEFAULT_NONPOW2):
-        return None
-    if not isinstance(value, int) or value < 0:
+def _size(value, name, where):
+    """None stays unspecified, D3DX_DEFAULT is "default", 0 is 1, others are sizes."""
+    if value is None or value == D3DX_DEFAULT:
+        return value
+    if not isinstance(value, int) or isinstance(value, bool) or value < 0:
         raise InvalidCallError(f"{where}: {name} {value!r} is not a UINT")
-    return value
+    return max(value, 1)
+
+
+_BAD_USAGE = 0x8 | 0x20 | 0x40 | 0x80 | 0x100   # WRITEONLY DONOTCLIP POINTS RTPATCHES NPATCHES
 
 
 def texture_requirements(where, device, rtype, width, height, depth, levels, usage, fmt, pool):
     """The (width, height, depth, levels, format) D3DX creates for the request (module doc)."""
     check_device(where, device)
     caps = device.GetDeviceCaps()
-    w = _size(width, height, "Width", where)
-    h = _size(height, width, "Height", where)
-    d = _size(depth, None, "Depth", where)
-    if w is None and h is None:
-        w = h = 256
-    w = h if w is None else w
-    h = w if h is None else h
-    d = 1 if d is None else d
+    w, h = _size(width, "Width", where), _size(height, "Height", where)
+    d = _size(depth, "Depth", where)
+    given = [v for v in (w, h) if v not in (None, D3DX_DEFAULT)]
+    w = w if w not in (None, D3DX_DEFAULT) else (given[0] if given else 256)
+    h = h if h not in (None, D3DX_DEFAULT) else (given[0] if given else 256)
+    d = 1 if d in (None, D3DX_DEFAULT) else d
+    if not isinstance(usage, int) or usage < 0:
+        raise InvalidCallError(f"{where}: Usage {usage!r} is not a DWORD")
+    if usage & _BAD_USAGE:
+        raise InvalidCallError(f"{where}: Usage 0x{usage:X} has buffer-only bits (WRITEONLY, "
+                               f"DONOTCLIP, POINTS, RTPATCHES, NPATCHES)")
     if fmt in (None, D3DFMT_UNKNOWN, D3DX_DEFAULT):
         fmt = D3DFMT_A8R8G8B8
     if not isinstance(fmt, int) or not is_known_format(fmt):
@@ -158,6 +175,8 @@ def texture_requirements(where, device, rtype, width, height, depth, levels, usa
     levels = full if levels == 0 else min(levels, full)
     if not tcaps & mip_cap:
         levels = 1
+    if usage & D3DUSAGE_AUTOGENMIPMAP:
+        levels = 1 if levels == 1 else 0
     return w, h, d, levels, fmt
 
 

@@ -100,9 +100,94 @@ def test_check_requirements_defaults(dev):
     assert [next_pow2(n) for n in (1, 2, 3, 5, 8, 9)] == [1, 2, 4, 8, 8, 16]
 
 
+# Sizes, levels and formats as Wine's texture tests find them on Windows
+@pytest.mark.parametrize("width,height,expected", [
+    (None, None, (256, 256)), (D3DX_DEFAULT, None, (256, 256)), (62, None, (62, 62)),
+    (D3DX_DEFAULT, 63, (63, 63)), (D3DX_DEFAULT, 0, (1, 1)), (0, 0, (1, 1)), (0, None, (1, 1)),
+    (D3DX_DEFAULT_NONPOW2, None, (8192, 8192)), (8191, None, (8191, 8191))])
+def test_requirement_sizes(dev, width, height, expected):
+    assert dev.GetDeviceCaps().MaxTextureWidth == 8192
+    w, h, _n, _f = D3DXCheckTextureRequirements(dev, width, height, None, 0, None,
+                                                D3DPOOL_DEFAULT)
+    assert (w, h) == expected
+
+
+@pytest.mark.parametrize("w,h,levels,expected", [(64, 63, 9, 7), (284, 137, 20, 9),
+                                                 (63, 63, 9, 6), (None, None, 20, 9),
+                                                 (None, None, 0, 9)])
+def test_requirement_levels(dev, w, h, levels, expected):
+    assert D3DXCheckTextureRequirements(dev, w, h, levels, 0, None, D3DPOOL_DEFAULT)[2] == expected
+
+
+@pytest.mark.parametrize("levels,expected", [(0, 0), (1, 1), (2, 0), (6, 0)])
+def test_requirement_levels_with_autogenmipmap(dev, levels, expected):
+    assert D3DXCheckTextureRequirements(dev, None, None, levels, D3DUSAGE_AUTOGENMIPMAP, None,
+                                        D3DPOOL_DEFAULT)[2] == expected
+
+
+@pytest.mark.parametrize("usage", [D3DUSAGE_WRITEONLY, D3DUSAGE_DONOTCLIP, D3DUSAGE_POINTS,
+                                   D3DUSAGE_RTPATCHES, D3DUSAGE_NPATCHES])
+def test_requirement_buffer_usages_are_invalid(dev, usage):
+    for call in (lambda: D3DXCheckTextureRequirements(dev, None, None, None, usage, None,
+                                                      D3DPOOL_DEFAULT),
+                 lambda: D3DXCheckCubeTextureRequirements(dev, None, None, usage, None,
+                                                          D3DPOOL_DEFAULT),
+                 lambda: D3DXCheckVolumeTextureRequirements(dev, None, None, None, None, usage,
+                                                            None, D3DPOOL_DEFAULT)):
+        with pytest.raises(InvalidCallError):
+            call()
+
+
+def test_requirements_need_a_device():
+    with pytest.raises(InvalidCallError):
+        D3DXCheckTextureRequirements(None, None, None, None, D3DX_DEFAULT, None, D3DPOOL_DEFAULT)
+
+
+class _NoFormatDevice(_Pow2Device):
+    """A device on which CheckDeviceFormat refuses the listed formats (as Windows drivers do)."""
+
+    def __init__(self, dev, refused):
+        super().__init__(dev, dev.GetDeviceCaps())
+        self._refused = refused
+
+    def GetDirect3D(self):
+        real, refused = self._dev.GetDirect3D(), self._refused
+
+        class D3D:
+            def CheckDeviceFormat(self, a, t, af, usage, rtype, fmt):
+                return D3DERR_NOTAVAILABLE if fmt in refused else real.CheckDeviceFormat(
+                    a, t, af, usage, rtype, fmt)
+
+            def Release(self):
+                return real.Release()
+        return D3D()
+
+
+@pytest.mark.parametrize("fmt,refused,expected", [
+    (D3DFMT_R8G8B8, {D3DFMT_R8G8B8}, D3DFMT_X8R8G8B8),
+    (D3DFMT_R3G3B2, {D3DFMT_R3G3B2}, D3DFMT_X4R4G4B4),
+    (D3DFMT_R3G3B2, {D3DFMT_R3G3B2, D3DFMT_X4R4G4B4}, D3DFMT_X1R5G5B5),
+    (D3DFMT_A8R3G3B2, {D3DFMT_A8R3G3B2}, D3DFMT_A8R8G8B8)])
+def test_unsupported_format_becomes_the_windows_choice(dev, fmt, refused, expected):
+    for call in (lambda d: D3DXCheckTextureRequirements(d, None, None, None, 0, fmt,
+                                                        D3DPOOL_DEFAULT)[3],
+                 lambda d: D3DXCheckCubeTextureRequirements(d, None, None, 0, fmt,
+                                                            D3DPOOL_DEFAULT)[2]):
+        assert call(_NoFormatDevice(dev, refused)) == expected
+
+
 def test_create_texture_family(dev):
-    tex = D3DXCreateTexture(dev, 0, 0, 0, 0, D3DFMT_UNKNOWN, D3DPOOL_MANAGED)
-    assert (tex.GetLevelDesc(0).Width, tex.GetLevelCount()) == (256, 9)
+    tex = D3DXCreateTexture(dev, D3DX_DEFAULT, D3DX_DEFAULT, D3DX_DEFAULT, 0, 0, D3DPOOL_MANAGED)
+    d = tex.GetLevelDesc(0)
+    assert (d.Width, d.Height, d.Format, tex.GetLevelCount()) == (256, 256, D3DFMT_A8R8G8B8, 9)
+    tex.Release()
+    tex = D3DXCreateTexture(dev, 0, 0, 20, 0, D3DFMT_UNKNOWN, D3DPOOL_MANAGED)
+    assert (tex.GetLevelDesc(0).Width, tex.GetLevelCount()) == (1, 1)
+    tex.Release()
+    tex = D3DXCreateTexture(dev, 64, 63, 9, 0, 0, D3DPOOL_DEFAULT)
+    assert tex.GetLevelCount() == 7
+    with pytest.raises(InvalidCallError):
+        D3DXCreateTexture(None, 0, 0, 0, 0, D3DX_DEFAULT, D3DPOOL_DEFAULT)
     cube = D3DXCreateCubeTexture(dev, 8, 1, 0, D3DFMT_X8R8G8B8, D3DPOOL_MANAGED)
     vol = D3DXCreateVolumeTexture(dev, 4, 4, 4, 0, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED)
     assert cube.GetLevelDesc(0).Width == 8 and vol.GetLevelCount() == 3
@@ -153,6 +238,38 @@ def test_fill_texture_texel_centres(dev):
     assert lr.pBits[1, 4:8].tolist() == [0, 191, 96, 255]
     tex.UnlockRect(0)
     tex.Release()
+
+
+def test_fill_cube_texture_directions(dev):
+    cube = dev.CreateCubeTexture(2, 1, 0, D3DFMT_A32B32G32R32F, D3DPOOL_MANAGED, None)
+    seen = {}
+
+    def fill(coord, size):
+        seen.setdefault("sizes", []).append((size.x, size.y, size.z))
+        return D3DXVECTOR4(coord.x, coord.y, coord.z, 1.0)
+    D3DXFillCubeTexture(cube, fill)
+    # texel (0, 1) of a 2x2 face: u = -0.5, v = +0.5
+    expected = {D3DCUBEMAP_FACE_POSITIVE_X: (1, -0.5, 0.5), D3DCUBEMAP_FACE_NEGATIVE_X: (-1, -0.5, -0.5),
+                D3DCUBEMAP_FACE_POSITIVE_Y: (-0.5, 1, 0.5), D3DCUBEMAP_FACE_NEGATIVE_Y: (-0.5, -1, -0.5),
+                D3DCUBEMAP_FACE_POSITIVE_Z: (-0.5, -0.5, 1), D3DCUBEMAP_FACE_NEGATIVE_Z: (0.5, -0.5, -1)}
+    for face, xyz in expected.items():
+        lr = cube.LockRect(face, 0, None, D3DLOCK_READONLY)
+        assert lr.pBits[1, :16].view(np.float32).tolist() == [*xyz, 1.0]
+        cube.UnlockRect(face, 0)
+    # texel size: 2/size on the face's two varying axes, 0 on the constant one
+    assert seen["sizes"][0] == (0.0, 1.0, 1.0) and seen["sizes"][8] == (1.0, 0.0, 1.0)
+    assert seen["sizes"][16] == (1.0, 1.0, 0.0)
+    cube.Release()
+
+
+def test_fill_volume_texture(dev):
+    vol = dev.CreateVolumeTexture(2, 2, 2, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, None)
+    D3DXFillVolumeTexture(vol, lambda c, s: (c.x, c.y, c.z, s.x))
+    box = vol.LockBox(0, None, D3DLOCK_READONLY)
+    # texel (1, 0, 1): (0.75, 0.25, 0.75, 0.5) -> 191, 64, 191, 128 as bytes B, G, R, A
+    assert box.pBits[1, 0, 4:8].tolist() == [191, 64, 191, 128]
+    vol.UnlockBox(0)
+    vol.Release()
 
 
 def test_fill_texture_passes_pdata_and_rejects_bad_results(dev):

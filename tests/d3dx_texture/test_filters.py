@@ -196,3 +196,20 @@ def test_load_surface_from_surface_into_dxt_rect(dev):
     level.Release()
     tex.Release()
     src.Release()
+
+
+def test_filter_texture_on_an_unreadable_default_texture_is_ok(dev):
+    # Windows returns D3D_OK (Wine's D3DXFilterTexture test); D3D9 gives no way to read it
+    tex = dev.CreateTexture(4, 4, 0, 0, D3DFMT_A8R8G8B8, D3DPOOL_DEFAULT, None)
+    assert D3DXFilterTexture(tex, None, 0, D3DX_FILTER_POINT) == D3D_OK
+    tex.Release()
+
+
+def test_filter_texture_on_a_dynamic_default_texture(dev):
+    tex = dev.CreateTexture(2, 2, 2, D3DUSAGE_DYNAMIC, D3DFMT_L8, D3DPOOL_DEFAULT, None)
+    lr = tex.LockRect(0, None, 0)
+    lr.pBits[:2, :2] = [[10, 20], [30, 40]]
+    tex.UnlockRect(0)
+    D3DXFilterTexture(tex, None, 0, D3DX_FILTER_BOX)
+    assert _level(tex, 1) == [[25]]
+    tex.Release()
