@@ -37,8 +37,13 @@ __all__ = ["D3DXLoadSurfaceFromFile", "D3DXLoadSurfaceFromFileInMemory",
 DEFAULT_IMAGE_FILTER = D3DX_FILTER_TRIANGLE | D3DX_FILTER_DITHER
 
 
-def rect_tuple(where: str, name: str, rect, width: int, height: int):
-    """`rect` (RECT or 4-sequence; None = whole) as (l, t, r, b) inside width × height."""
+def rect_tuple(where: str, name: str, rect, width: int, height: int, allow_empty: bool = False):
+    """`rect` (RECT or 4-sequence; None = whole) as (l, t, r, b) inside width × height.
+
+    Left > right, top > bottom or a rect reaching outside is D3DERR_INVALIDCALL; an empty
+    rect (left == right or top == bottom) inside the image is allowed where `allow_empty`
+    (D3DXLoadSurface*, as on Windows per Wine's surface tests).
+    """
     if rect is None:
         return 0, 0, width, height
     try:
@@ -49,9 +54,12 @@ def rect_tuple(where: str, name: str, rect, width: int, height: int):
         l, t, r, b = (int(v) for v in (l, t, r, b))
     except (TypeError, ValueError):
         raise InvalidCallError(f"{where}: {name} must be a RECT, got {rect!r}") from None
-    if not (0 <= l < r <= width and 0 <= t < b <= height):
-        raise InvalidCallError(f"{where}: {name} ({l}, {t}, {r}, {b}) is empty or outside the "
-                               f"{width}x{height} image")
+    ok = (0 <= l <= r <= width and 0 <= t <= b <= height) if allow_empty else (
+        0 <= l < r <= width and 0 <= t < b <= height)
+    if not ok:
+        raise InvalidCallError(f"{where}: {name} ({l}, {t}, {r}, {b}) is "
+                               f"{'inverted' if allow_empty else 'empty, inverted'} or outside "
+                               f"the {width}x{height} image")
     return l, t, r, b
 
 
@@ -95,14 +103,23 @@ def apply_color_key(rgba: np.ndarray, color_key: int) -> np.ndarray:
 
 
 def load_pixels(where: str, surface, dest_rect, src_fmt: int, src_bits: np.ndarray,
-                src_size: tuple[int, int], src_rect, filter: int, color_key: int) -> None:
-    """Load the `src_rect` pixels of the source memory into `dest_rect` of `surface`."""
+                src_size: tuple[int, int], src_rect, filter: int, color_key: int,
+                default_filter: bool = False) -> None:
+    """Load the `src_rect` pixels of the source memory into `dest_rect` of `surface`.
+
+    An empty rect loads nothing; with the filter given as D3DX_DEFAULT (`default_filter`)
+    it is E_FAIL, as on Windows (Wine's D3DXLoadSurfaceFromSurface test).
+    """
     desc = surface.GetDesc()
     dst_fmt = _colour_format(where, "the destination format", desc.Format)
     src_fmt = _colour_format(where, "SrcFormat", src_fmt)
-    dl, dt, dr, db = rect_tuple(where, "pDestRect", dest_rect, desc.Width, desc.Height)
-    sl, st, sr, sb = rect_tuple(where, "pSrcRect", src_rect, *src_size)
+    dl, dt, dr, db = rect_tuple(where, "pDestRect", dest_rect, desc.Width, desc.Height, True)
+    sl, st, sr, sb = rect_tuple(where, "pSrcRect", src_rect, *src_size, True)
     dw, dh, sw, sh = dr - dl, db - dt, sr - sl, sb - st
+    if 0 in (dw, dh, sw, sh):
+        if default_filter:
+            raise FailError(f"{where}: an empty rect cannot be filtered with D3DX_DEFAULT")
+        return
     whole = (sl, st, sr, sb) == (0, 0) + tuple(src_size) and (dl, dt, dr, db) == (
         0, 0, desc.Width, desc.Height)
     if whole and src_fmt == dst_fmt and (dw, dh) == (sw, sh) and not color_key:
@@ -205,9 +222,10 @@ def D3DXLoadSurfaceFromMemory(pDestSurface, pDestPalette, pDestRect, pSrcMemory,
         CONST RECT* pSrcRect, DWORD Filter, D3DCOLOR ColorKey);
 
     Python: pSrcMemory is bytes-like or a numpy array; row y of the image starts at byte
-    y · SrcPitch (block rows for DXT) and pSrcRect (required, as in D3DX) selects the pixels,
-    counted from the start of the memory. Returns D3D_OK. A SrcFormat D3DX cannot convert
-    (D3DFMT_UNKNOWN, depth formats) is E_FAIL.
+    y · SrcPitch (block rows for DXT; 0 repeats the first row, as Windows accepts) and
+    pSrcRect (required, as in D3DX) selects the pixels, counted from the start of the
+    memory. Returns D3D_OK. A SrcFormat D3DX cannot convert (D3DFMT_UNKNOWN, depth formats)
+    is E_FAIL; empty rects load nothing (E_FAIL with Filter D3DX_DEFAULT).
     """
     where = "D3DXLoadSurfaceFromMemory"
     check_palette(where, "pDestPalette", pDestPalette)
@@ -223,18 +241,21 @@ def D3DXLoadSurfaceFromMemory(pDestSurface, pDestPalette, pDestRect, pSrcMemory,
         raw = np.frombuffer(memoryview(pSrcMemory).cast("B"), dtype=np.uint8)
     except TypeError:
         raise InvalidCallError(f"{where}: pSrcMemory must be bytes-like") from None
-    l, t, r, b = rect_tuple(where, "pSrcRect", pSrcRect, 1 << 30, 1 << 30)
+    l, t, r, b = rect_tuple(where, "pSrcRect", pSrcRect, 1 << 30, 1 << 30, True)
+    if not isinstance(SrcPitch, int) or isinstance(SrcPitch, bool) or SrcPitch < 0:
+        raise InvalidCallError(f"{where}: SrcPitch {SrcPitch!r} is not a UINT")
+    if r == l or b == t:
+        load_pixels(where, pDestSurface, pDestRect, fmt, raw[None, :0], (r, b), (l, t, r, b),
+                    filter, ColorKey, Filter == D3DX_DEFAULT)
+        return 0
     rows, row_bytes = surface_shape(fmt, r, b)
-    if not isinstance(SrcPitch, int) or SrcPitch < row_bytes:
-        raise InvalidCallError(f"{where}: SrcPitch {SrcPitch!r} is less than the {row_bytes} "
-                               f"bytes of a row of {r} pixels")
     need = (rows - 1) * SrcPitch + row_bytes
     if raw.size < need:
         raise InvalidCallError(f"{where}: pSrcMemory holds {raw.size} bytes; pSrcRect needs "
                                f"{need}")
     bits = np.lib.stride_tricks.as_strided(raw, (rows, row_bytes), (SrcPitch, 1)).copy()
     load_pixels(where, pDestSurface, pDestRect, fmt, bits, (r, b), (l, t, r, b), filter,
-                ColorKey)
+                ColorKey, Filter == D3DX_DEFAULT)
     return 0
 
 
@@ -247,7 +268,8 @@ def D3DXLoadSurfaceFromSurface(pDestSurface, pDestPalette, pDestRect, pSrcSurfac
         LPDIRECT3DSURFACE9 pSrcSurface, CONST PALETTEENTRY* pSrcPalette, CONST RECT* pSrcRect,
         DWORD Filter, D3DCOLOR ColorKey);
 
-    Python: returns D3D_OK. The source must be lockable or a render target.
+    Python: returns D3D_OK. The source must be lockable or a render target. Empty rects
+    load nothing (E_FAIL with Filter D3DX_DEFAULT).
     """
     where = "D3DXLoadSurfaceFromSurface"
     check_palette(where, "pDestPalette", pDestPalette)
@@ -257,5 +279,6 @@ def D3DXLoadSurfaceFromSurface(pDestSurface, pDestPalette, pDestRect, pSrcSurfac
     filter = check_filter(where, "Filter", Filter, DEFAULT_IMAGE_FILTER)
     bits = read_surface(where, pSrcSurface)
     load_pixels(where, pDestSurface, pDestRect, src_desc.Format, bits,
-                (src_desc.Width, src_desc.Height), pSrcRect, filter, ColorKey)
+                (src_desc.Width, src_desc.Height), pSrcRect, filter, ColorKey,
+                Filter == D3DX_DEFAULT)
     return 0

@@ -213,3 +213,41 @@ def test_filter_texture_on_a_dynamic_default_texture(dev):
     D3DXFilterTexture(tex, None, 0, D3DX_FILTER_BOX)
     assert _level(tex, 1) == [[25]]
     tex.Release()
+
+
+def test_load_surface_rects_as_on_windows(dev):
+    # Wine's surface tests on Windows: pitch 0 is accepted, empty rects load nothing (E_FAIL
+    # with D3DX_DEFAULT), rects reaching outside or inverted are D3DERR_INVALIDCALL
+    dst = _surface(dev, 4, 4)
+    px = np.array([0xFF0000FF, 0xFF00FF00], dtype=np.uint32).tobytes()
+    D3DXLoadSurfaceFromMemory(dst, None, None, px, D3DFMT_A8R8G8B8, 0, None, RECT(0, 0, 2, 2),
+                              D3DX_FILTER_NONE, 0)
+    got = _bytes(dst, 4, 16).view(np.uint32)
+    assert got[:2, :2].tolist() == [[0xFF0000FF, 0xFF00FF00]] * 2   # row 0 read twice
+    assert D3DXLoadSurfaceFromMemory(dst, None, RECT(1, 2, 1, 2), px, D3DFMT_A8R8G8B8, 8, None,
+                                     RECT(0, 0, 1, 1), D3DX_FILTER_NONE, 0) == D3D_OK
+    with pytest.raises(FailError):
+        D3DXLoadSurfaceFromMemory(dst, None, None, px, D3DFMT_A8R8G8B8, 8, None,
+                                  RECT(1, 1, 1, 1), D3DX_DEFAULT, 0)
+    for dest in (RECT(-1, -1, 1, 1), RECT(3, 3, 5, 5), RECT(1, 1, 0, 0), RECT(5, 5, 5, 5)):
+        with pytest.raises(InvalidCallError):
+            D3DXLoadSurfaceFromMemory(dst, None, dest, px, D3DFMT_A8R8G8B8, 8, None,
+                                      RECT(0, 0, 1, 1), D3DX_FILTER_NONE, 0)
+    src = _surface(dev, 2, 2)
+    with pytest.raises(InvalidCallError):
+        D3DXLoadSurfaceFromSurface(dst, None, None, src, None, RECT(2, 2, 1, 1),
+                                   D3DX_FILTER_NONE, 0)
+    after = _bytes(dst, 4, 16).view(np.uint32)
+    np.testing.assert_array_equal(after, got)          # the failed and empty loads wrote nothing
+    src.Release()
+    dst.Release()
+
+
+def test_r5g6b5_to_a8r8g8b8_matches_windows(dev):
+    # r 19, g 55, b 22 -> 19/31, 55/63, 22/31 of 255 rounded: 0x9C, 0xDF, 0xB5 (the value
+    # Wine's surface test reads on Windows)
+    dst = _surface(dev, 1, 1)
+    D3DXLoadSurfaceFromMemory(dst, None, None, np.uint16((19 << 11) | (55 << 5) | 22).tobytes(),
+                              D3DFMT_R5G6B5, 2, None, RECT(0, 0, 1, 1), D3DX_FILTER_NONE, 0)
+    assert _bytes(dst, 1, 4).view(np.uint32)[0, 0] == 0xFF9CDFB5
+    dst.Release()
