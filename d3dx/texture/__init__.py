@@ -1,5 +1,8 @@
 """d3dx.texture: the texture half of d3dx9tex.h, built on the public pyd3d9 API.
 
+The decisions D3DX leaves open (filters, dithering, file details) are in
+docs/d3dx-texture.md.
+
 Files (BMP, JPG, TGA, PNG, PPM through Pillow; DDS with DXT1–5, cube maps, volumes and mip
 chains through :mod:`.dds`), D3DXGetImageInfoFromFile*, D3DXLoadSurfaceFrom*,
 D3DXCreate(Cube|Volume)Texture[FromFile*], D3DXCheck*TextureRequirements, D3DXFillTexture,

@@ -15,8 +15,8 @@ import numpy as np
 
 from pyd3d9.constants import (D3DLOCK_READONLY, D3DPOOL_DEFAULT, D3DPOOL_SYSTEMMEM,
                               D3DUSAGE_RENDERTARGET)
-from pyd3d9.errors import D3DError, InvalidCallError
-from pyd3d9.formats import format_info, surface_shape
+from pyd3d9.errors import InvalidCallError
+from pyd3d9.formats import surface_shape
 from pyd3d9.structs import POINT, RECT
 
 __all__ = ["check_surface", "check_texture", "surface_bits", "read_surface", "write_surface"]

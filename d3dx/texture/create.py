@@ -19,10 +19,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from pyd3d9.constants import (D3DFMT_UNKNOWN, D3DPOOL_DEFAULT, D3DPOOL_SYSTEMMEM,
+from pyd3d9.constants import (D3DFMT_UNKNOWN, D3DPOOL_DEFAULT, D3DPOOL_MANAGED, D3DPOOL_SYSTEMMEM,
                               D3DRTYPE_CUBETEXTURE, D3DRTYPE_TEXTURE, D3DRTYPE_VOLUMETEXTURE,
                               D3DUSAGE_DYNAMIC)
-from pyd3d9.errors import InvalidCallError, InvalidDataError
+from pyd3d9.errors import InvalidDataError
 from pyd3d9.formats import unpack_rgba
 
 from .constants import (D3DFMT_FROM_FILE, D3DX_DEFAULT, D3DX_DEFAULT_NONPOW2, D3DX_FILTER_BOX,
@@ -233,7 +233,6 @@ def D3DXCreateTextureFromFileInMemory(pDevice, pSrcData):
     with D3DX_DEFAULT sizes, levels and filters, usage 0, D3DFMT_UNKNOWN, D3DPOOL_MANAGED and
     no colour key.
     """
-    from pyd3d9.constants import D3DPOOL_MANAGED
     where = "D3DXCreateTextureFromFileInMemory"
     return _create_from_data(where, D3DRTYPE_TEXTURE, pDevice, memory_bytes(where, pSrcData),
                              D3DX_DEFAULT, D3DX_DEFAULT, 1, D3DX_DEFAULT, 0, D3DFMT_UNKNOWN,
@@ -249,7 +248,6 @@ def D3DXCreateTextureFromFile(pDevice, pSrcFile):
     Python: the texture is the return value (see D3DXCreateTextureFromFileInMemory for the
     defaults). A missing file is D3DXERR_INVALIDDATA.
     """
-    from pyd3d9.constants import D3DPOOL_MANAGED
     where = "D3DXCreateTextureFromFile"
     check_device(where, pDevice)
     return _create_from_data(where, D3DRTYPE_TEXTURE, pDevice, read_file_bytes(where, pSrcFile),
@@ -303,7 +301,6 @@ def D3DXCreateCubeTextureFromFileInMemory(pDevice, pSrcData):
 
     Python: SrcDataSize is dropped; the cube texture is the return value.
     """
-    from pyd3d9.constants import D3DPOOL_MANAGED
     return D3DXCreateCubeTextureFromFileInMemoryEx(pDevice, pSrcData, D3DX_DEFAULT, D3DX_DEFAULT,
                                                    0, D3DFMT_UNKNOWN, D3DPOOL_MANAGED,
                                                    D3DX_DEFAULT, D3DX_DEFAULT, 0)
@@ -317,7 +314,6 @@ def D3DXCreateCubeTextureFromFile(pDevice, pSrcFile):
 
     Python: the cube texture is the return value.
     """
-    from pyd3d9.constants import D3DPOOL_MANAGED
     return D3DXCreateCubeTextureFromFileEx(pDevice, pSrcFile, D3DX_DEFAULT, D3DX_DEFAULT, 0,
                                            D3DFMT_UNKNOWN, D3DPOOL_MANAGED, D3DX_DEFAULT,
                                            D3DX_DEFAULT, 0)
@@ -372,7 +368,6 @@ def D3DXCreateVolumeTextureFromFileInMemory(pDevice, pSrcData):
 
     Python: SrcDataSize is dropped; the volume texture is the return value.
     """
-    from pyd3d9.constants import D3DPOOL_MANAGED
     return D3DXCreateVolumeTextureFromFileInMemoryEx(
         pDevice, pSrcData, D3DX_DEFAULT, D3DX_DEFAULT, D3DX_DEFAULT, D3DX_DEFAULT, 0,
         D3DFMT_UNKNOWN, D3DPOOL_MANAGED, D3DX_DEFAULT, D3DX_DEFAULT, 0)
@@ -386,7 +381,6 @@ def D3DXCreateVolumeTextureFromFile(pDevice, pSrcFile):
 
     Python: the volume texture is the return value.
     """
-    from pyd3d9.constants import D3DPOOL_MANAGED
     return D3DXCreateVolumeTextureFromFileEx(
         pDevice, pSrcFile, D3DX_DEFAULT, D3DX_DEFAULT, D3DX_DEFAULT, D3DX_DEFAULT, 0,
         D3DFMT_UNKNOWN, D3DPOOL_MANAGED, D3DX_DEFAULT, D3DX_DEFAULT, 0)

@@ -19,8 +19,8 @@ Taps that fall outside the image wrap around, as D3DX's filters do unless
 D3DX_FILTER_MIRROR_U/V/W asks for mirroring on that axis (texel −1 is texel 0, n is n − 1).
 D3DX_FILTER_DITHER and DITHER_DIFFUSION are accepted and do not change the result: the
 filtered value is rounded to the nearest representable value, which is what dithering
-averages to (a documented choice, so results are reproducible).  SRGB_IN decodes the source
-from sRGB before filtering and SRGB_OUT encodes the result.
+averages to (a documented choice, so results are reproducible; docs/d3dx-texture.md).
+SRGB_IN decodes the source from sRGB before filtering and SRGB_OUT encodes the result.
 """
 
 from __future__ import annotations

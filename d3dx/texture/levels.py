@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pyd3d9.constants import (D3DLOCK_READONLY, D3DRTYPE_CUBETEXTURE, D3DRTYPE_TEXTURE,
-                              D3DRTYPE_VOLUMETEXTURE)
+from pyd3d9.constants import D3DLOCK_READONLY, D3DRTYPE_CUBETEXTURE, D3DRTYPE_VOLUMETEXTURE
 from pyd3d9.errors import InvalidCallError
 from pyd3d9.formats import pack_rgba, surface_shape, unpack_rgba
 

@@ -17,15 +17,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from pyd3d9.errors import D3DError, FailError, InvalidCallError, InvalidDataError
+from pyd3d9.errors import FailError, InvalidCallError
 from pyd3d9.formats import (float_to_unorm, format_info, is_known_format, pack_rect,
-                            surface_shape, unpack_rgba)
+                            surface_shape, unpack_rect, unpack_rgba)
 from pyd3d9.formats.descriptors import FormatKind
-from pyd3d9.structs import RECT
 
 from .access import check_surface, read_surface, write_surface
-from .constants import (D3DX_DEFAULT, D3DX_FILTER_DITHER, D3DX_FILTER_NONE,
-                        D3DX_FILTER_TRIANGLE, D3DXIMAGE_INFO)
+from .constants import D3DX_DEFAULT, D3DX_FILTER_DITHER, D3DX_FILTER_TRIANGLE, D3DXIMAGE_INFO
 from .files import decode_file, image_info, memory_bytes, read_file_bytes
 from .filters import check_filter, resample
 
@@ -145,7 +143,6 @@ def load_pixels(where: str, surface, dest_rect, src_fmt: int, src_bits: np.ndarr
             x0, y0 = dl // bw * bw, dt // bh * bh
             x1 = min(-(-dr // bw) * bw, desc.Width)
             y1 = min(-(-db // bh) * bh, desc.Height)
-            from pyd3d9.formats import unpack_rect
             region = unpack_rect(dst_fmt, bits, x0, y0, x1, y1)
             region[dt - y0:db - y0, dl - x0:dr - x0] = out
             pack_rect(dst_fmt, bits, x0, y0, region)

@@ -12,7 +12,7 @@ import numpy as np
 
 from pyd3d9.constants import D3DRTYPE_CUBETEXTURE, D3DRTYPE_VOLUMETEXTURE
 from pyd3d9.errors import InvalidCallError
-from pyd3d9.formats import format_info, unpack_rgba
+from pyd3d9.formats import format_info, pack_rgba, unpack_rgba
 
 from d3dx.buffer import ID3DXBuffer
 
@@ -43,7 +43,6 @@ def _surface_file(where, file_format, surface, palette, rect) -> bytes:
         return write_dds(DdsImage(fmt, r - l, b - t, 1, 1, KIND_2D, [[bits]]))
     rgba = unpack_rgba(fmt, bits, desc.Width, desc.Height)[t:b, l:r]
     if file_format == D3DXIFF_DDS:
-        from pyd3d9.formats import pack_rgba
         return write_dds(DdsImage(fmt, r - l, b - t, 1, 1, KIND_2D, [[pack_rgba(fmt, rgba)]]))
     return encode_image(where, file_format, fmt, rgba)
 
