@@ -5,9 +5,9 @@ The path for every source: crop the source rect, decode it to float RGBA
 (:func:`pyd3d9.formats.unpack_rgba`), replace colour-keyed texels by transparent black,
 resample to the destination rect (:mod:`.filters`), and encode into the destination format
 (:func:`pyd3d9.formats.pack_rect`, which rounds once by the UNORM rule).  When source and
-destination have the same format and size, the rects are whole and there is no colour key,
-the bytes are copied unchanged, so that DXT data and formats without an exact float round
-trip survive a load untouched.
+destination have the same format and size, the rects are whole and there is neither a colour
+key nor an sRGB conversion, the bytes are copied unchanged, so that DXT data and formats
+without an exact float round trip survive a load untouched.
 
 A destination rect of a DXT surface that does not cover whole blocks is written by decoding
 the blocks it touches, replacing the rect's texels and encoding them again.
@@ -23,7 +23,8 @@ from pyd3d9.formats import (float_to_unorm, format_info, is_known_format, pack_r
 from pyd3d9.formats.descriptors import FormatKind
 
 from .access import check_surface, read_surface, write_surface
-from .constants import D3DX_DEFAULT, D3DX_FILTER_DITHER, D3DX_FILTER_TRIANGLE, D3DXIMAGE_INFO
+from .constants import (D3DX_DEFAULT, D3DX_FILTER_DITHER, D3DX_FILTER_SRGB, D3DX_FILTER_TRIANGLE,
+                        D3DXIMAGE_INFO)
 from .files import decode_file, image_info, memory_bytes, read_file_bytes
 from .filters import check_filter, resample
 
@@ -120,7 +121,8 @@ def load_pixels(where: str, surface, dest_rect, src_fmt: int, src_bits: np.ndarr
         return
     whole = (sl, st, sr, sb) == (0, 0) + tuple(src_size) and (dl, dt, dr, db) == (
         0, 0, desc.Width, desc.Height)
-    if whole and src_fmt == dst_fmt and (dw, dh) == (sw, sh) and not color_key:
+    if (whole and src_fmt == dst_fmt and (dw, dh) == (sw, sh) and not color_key
+            and not filter & D3DX_FILTER_SRGB):
         rows, row_bytes = surface_shape(dst_fmt, dw, dh)
 
         def copy(bits):

@@ -251,3 +251,23 @@ def test_r5g6b5_to_a8r8g8b8_matches_windows(dev):
                               D3DFMT_R5G6B5, 2, None, RECT(0, 0, 1, 1), D3DX_FILTER_NONE, 0)
     assert _bytes(dst, 1, 4).view(np.uint32)[0, 0] == 0xFF9CDFB5
     dst.Release()
+
+
+def _srgb_to_linear(c):
+    return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+
+def _linear_to_srgb(c):
+    return c * 12.92 if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055
+
+
+@pytest.mark.parametrize("flag,convert", [(D3DX_FILTER_SRGB_IN, _srgb_to_linear),
+                                          (D3DX_FILTER_SRGB_OUT, _linear_to_srgb)])
+def test_srgb_flags_convert_colour_not_alpha(dev, flag, convert):
+    dst = _surface(dev, 1, 1)
+    src = np.array([[188, 100, 20, 188]], dtype=np.uint8)        # B, G, R, A
+    D3DXLoadSurfaceFromMemory(dst, None, None, src.tobytes(), D3DFMT_A8R8G8B8, 4, None,
+                              RECT(0, 0, 1, 1), D3DX_FILTER_NONE | flag, 0)
+    expected = [int(convert(v / 255) * 255 + 0.5) for v in (188, 100, 20)] + [188]
+    assert _bytes(dst, 1, 4)[0].tolist() == expected
+    dst.Release()
