@@ -71,3 +71,31 @@ def test_r5g6b5_and_float_pixel_formats(dev):
     data = D3DXSaveTextureToFileInMemory(D3DXIFF_DDS, tex, None).GetBufferPointer()
     assert data[76:108] == struct.pack("<8I", 32, 0x4, 113, 0, 0, 0, 0, 0)
     tex.Release()
+
+
+def test_image_info_of_cube_and_volume_dds(dev):
+    cube = dev.CreateCubeTexture(4, 0, 0, D3DFMT_DXT5, D3DPOOL_MANAGED, None)
+    info = D3DXGetImageInfoFromFileInMemory(
+        D3DXSaveTextureToFileInMemory(D3DXIFF_DDS, cube, None))
+    assert info == D3DXIMAGE_INFO(4, 4, 1, 3, D3DFMT_DXT5, D3DRTYPE_CUBETEXTURE, D3DXIFF_DDS)
+    vol = dev.CreateVolumeTexture(8, 4, 2, 2, 0, D3DFMT_X8R8G8B8, D3DPOOL_MANAGED, None)
+    info = D3DXGetImageInfoFromFileInMemory(D3DXSaveTextureToFileInMemory(D3DXIFF_DDS, vol, None))
+    assert info == D3DXIMAGE_INFO(8, 4, 2, 2, D3DFMT_X8R8G8B8, D3DRTYPE_VOLUMETEXTURE, D3DXIFF_DDS)
+    cube.Release()
+    vol.Release()
+
+
+def test_cube_dds_into_a_2d_texture_loads_the_first_face(dev):
+    cube = dev.CreateCubeTexture(4, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, None)
+    for face in range(6):
+        lr = cube.LockRect(face, 0, None, 0)
+        lr.pBits[:4, :16] = face + 1
+        cube.UnlockRect(face, 0)
+    data = D3DXSaveTextureToFileInMemory(D3DXIFF_DDS, cube, None).GetBufferPointer()
+    tex = D3DXCreateTextureFromFileInMemory(dev, data)
+    assert tex.GetType() == D3DRTYPE_TEXTURE and tex.GetLevelDesc(0).Width == 4
+    lr = tex.LockRect(0, None, D3DLOCK_READONLY)
+    assert lr.pBits[:4, :16].tobytes() == data[128:128 + 64] == bytes([1]) * 64
+    tex.UnlockRect(0)
+    tex.Release()
+    cube.Release()

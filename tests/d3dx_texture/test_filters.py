@@ -271,3 +271,23 @@ def test_srgb_flags_convert_colour_not_alpha(dev, flag, convert):
     expected = [int(convert(v / 255) * 255 + 0.5) for v in (188, 100, 20)] + [188]
     assert _bytes(dst, 1, 4)[0].tolist() == expected
     dst.Release()
+
+
+@pytest.mark.parametrize("filter,expected", [
+    # 3 -> 2 texels, s = 1.5: BOX covers [0, 1.5) and [1.5, 3): (0 + 50)/1.5, (50 + 200)/1.5
+    (D3DX_FILTER_BOX, [33, 167]),
+    # LINEAR samples at 0.25 and 1.75 (texel-centre coordinates): 25, 175
+    (D3DX_FILTER_LINEAR, [25, 175]),
+    # POINT takes texels floor(0.75) = 0 and floor(2.25) = 2
+    (D3DX_FILTER_POINT, [0, 200]),
+    # TRIANGLE: tent of radius 1.5 at 0.75 and 2.25; texel centres -0.5, 0.5, 1.5 weigh
+    # 1/6, 5/6, 1/2 (texel -1 wraps to 2), centres 1.5, 2.5, 3.5 weigh 1/2, 5/6, 1/6 (3 wraps
+    # to 0): (200/6 + 0 + 100/2) / 1.5 = 55.6; (100/2 + 200*5/6 + 0/6) / 1.5 = 144.4
+    (D3DX_FILTER_TRIANGLE, [56, 144]),
+])
+def test_three_to_two_texels(dev, filter, expected):
+    dst = _surface(dev, 2, 1, D3DFMT_L8)
+    D3DXLoadSurfaceFromMemory(dst, None, None, bytes([0, 100, 200]), D3DFMT_L8, 3, None,
+                              RECT(0, 0, 3, 1), filter, 0)
+    assert _bytes(dst, 1, 2)[0].tolist() == expected
+    dst.Release()
