@@ -7,12 +7,16 @@ PNG and PPM by Pillow, whose pixels become the D3DFORMAT D3DX reports for such f
 =================  ====================  ========================================
 Pillow mode        D3DFORMAT             memory
 =================  ====================  ========================================
-RGB (and others)   D3DFMT_R8G8B8         bytes B, G, R
+RGB in PNG, JPG    D3DFMT_X8R8G8B8       bytes B, G, R, 0xFF
+RGB (BMP, TGA…)    D3DFMT_R8G8B8         bytes B, G, R
 RGBA, P with alpha D3DFMT_A8R8G8B8       bytes B, G, R, A
 L, 1               D3DFMT_L8             one byte
 LA                 D3DFMT_A8L8           bytes L, A
 I;16               D3DFMT_L16            little-endian 16 bits
 =================  ====================  ========================================
+
+(D3DX reports 24-bit PNG and JPG images as X8R8G8B8 and 24-bit BMP and TGA images as
+R8G8B8, as Wine's d3dx9 does after the Windows behaviour.)
 
 Writing goes the other way: a surface's texels (float RGBA, :func:`encode_image`) become a
 Pillow image in mode L for luminance formats without alpha, RGBA for formats with alpha
@@ -28,7 +32,7 @@ import numpy as np
 from PIL import Image, UnidentifiedImageError
 
 from pyd3d9.constants import (D3DFMT_A8L8, D3DFMT_A8R8G8B8, D3DFMT_L16, D3DFMT_L8,
-                              D3DFMT_R8G8B8, D3DRTYPE_CUBETEXTURE, D3DRTYPE_TEXTURE,
+                              D3DFMT_R8G8B8, D3DFMT_X8R8G8B8, D3DRTYPE_CUBETEXTURE, D3DRTYPE_TEXTURE,
                               D3DRTYPE_VOLUMETEXTURE)
 from pyd3d9.errors import InvalidCallError, InvalidDataError
 from pyd3d9.formats import float_to_unorm, format_info
@@ -126,6 +130,11 @@ def decode_file(where: str, data: bytes) -> tuple[DdsImage, int]:
             im.load()
             fmt, bits = _pillow_pixels(im)
             w, h = im.size
+            if fmt == D3DFMT_R8G8B8 and file_format in (D3DXIFF_PNG, D3DXIFF_JPG):
+                bgr = bits.reshape(h, w, 3)
+                bits = np.concatenate([bgr, np.full((h, w, 1), 0xFF, np.uint8)],
+                                      axis=2).reshape(h, w * 4)
+                fmt = D3DFMT_X8R8G8B8
     except InvalidDataError:
         raise
     except (UnidentifiedImageError, OSError, ValueError, SyntaxError, EOFError) as exc:

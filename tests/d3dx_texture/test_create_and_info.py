@@ -25,9 +25,10 @@ def _file(fmt_name, mode="RGB", size=(5, 3)):
 
 
 @pytest.mark.parametrize("name,mode,iff,fmt", [
-    ("PNG", "RGBA", D3DXIFF_PNG, D3DFMT_A8R8G8B8), ("PNG", "RGB", D3DXIFF_PNG, D3DFMT_R8G8B8),
+    ("PNG", "RGBA", D3DXIFF_PNG, D3DFMT_A8R8G8B8), ("PNG", "RGB", D3DXIFF_PNG, D3DFMT_X8R8G8B8),
     ("PNG", "L", D3DXIFF_PNG, D3DFMT_L8), ("BMP", "RGB", D3DXIFF_BMP, D3DFMT_R8G8B8),
-    ("JPEG", "RGB", D3DXIFF_JPG, D3DFMT_R8G8B8), ("TGA", "RGBA", D3DXIFF_TGA, D3DFMT_A8R8G8B8),
+    ("JPEG", "RGB", D3DXIFF_JPG, D3DFMT_X8R8G8B8), ("TGA", "RGBA", D3DXIFF_TGA, D3DFMT_A8R8G8B8),
+    ("TGA", "RGB", D3DXIFF_TGA, D3DFMT_R8G8B8),
     ("PPM", "RGB", D3DXIFF_PPM, D3DFMT_R8G8B8)])
 def test_image_info_of_each_format(name, mode, iff, fmt):
     info = D3DXGetImageInfoFromFileInMemory(_file(name, mode))

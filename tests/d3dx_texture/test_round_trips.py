@@ -34,11 +34,14 @@ def _load(dev, data):
 
 @pytest.mark.parametrize("file_format,fmt", [
     (D3DXIFF_PNG, D3DFMT_A8R8G8B8), (D3DXIFF_TGA, D3DFMT_A8R8G8B8),
-    (D3DXIFF_BMP, D3DFMT_R8G8B8), (D3DXIFF_PNG, D3DFMT_R8G8B8), (D3DXIFF_PNG, D3DFMT_L8),
+    (D3DXIFF_BMP, D3DFMT_R8G8B8), (D3DXIFF_PNG, D3DFMT_X8R8G8B8), (D3DXIFF_TGA, D3DFMT_R8G8B8),
+    (D3DXIFF_PNG, D3DFMT_L8),
     (D3DXIFF_BMP, D3DFMT_L8), (D3DXIFF_PPM, D3DFMT_R8G8B8)])
 def test_lossless_round_trip(dev, file_format, fmt):
-    bpp = {D3DFMT_A8R8G8B8: 4, D3DFMT_R8G8B8: 3, D3DFMT_L8: 1}[fmt]
+    bpp = {D3DFMT_A8R8G8B8: 4, D3DFMT_X8R8G8B8: 4, D3DFMT_R8G8B8: 3, D3DFMT_L8: 1}[fmt]
     raw = RNG.integers(0, 256, (5, 7 * bpp), dtype=np.uint8)
+    if fmt == D3DFMT_X8R8G8B8:
+        raw[:, 3::4] = 0xFF            # the unused byte D3D9 writes as 0xFF
     tex = _texture(dev, fmt, 7, 5, 1, [raw])
     data = D3DXSaveTextureToFileInMemory(file_format, tex, None)
     back = _load(dev, data)
@@ -56,8 +59,10 @@ def test_jpg_round_trip_within_tolerance(dev):
     raw = rgb[..., ::-1].reshape(16, 48).copy()
     tex = _texture(dev, D3DFMT_R8G8B8, 16, 16, 1, [raw])
     back = _load(dev, D3DXSaveTextureToFileInMemory(D3DXIFF_JPG, tex, None))
-    got = _level_bytes(back, 0, 16, 48).astype(int)
-    assert np.abs(got - raw.astype(int)).max() <= 8
+    assert back.GetLevelDesc(0).Format == D3DFMT_X8R8G8B8     # how D3DX reports JPG images
+    got = _level_bytes(back, 0, 16, 64).reshape(16, 16, 4).astype(int)
+    assert np.abs(got[..., :3] - raw.reshape(16, 16, 3).astype(int)).max() <= 8
+    assert (got[..., 3] == 0xFF).all()
     tex.Release()
     back.Release()
 
