@@ -4,8 +4,8 @@ D3DX calls the callback once per texel with the texel's centre in texture coordi
 ((x + ½) / width, (y + ½) / height), and the size of one texel, (1 / width, 1 / height),
 and stores the returned D3DXVECTOR4 as (r, g, b, a) = (x, y, z, w) in the texture's format
 (rounded by the UNORM rule).  Cube maps get the direction of the texel centre on the cube
-[-1, 1]³: with u = 2(x + ½)/size − 1 and v = 2(y + ½)/size − 1 the faces +X, −X, +Y, −Y,
-+Z, −Z are (1, −v, −u), (−1, −v, u), (u, 1, v), (u, −1, −v), (u, −v, 1), (−u, −v, −1), and
+[-1, 1]³: with u = 2(x + ½)/size − 1 and v = 2(y + ½)/size − 1 the faces +X, −X, +Y,
+−Y, +Z, −Z are (1, −v, −u), (−1, −v, u), (u, 1, v), (u, −1, −v), (u, −v, 1), (−u, −v, −1), and
 the texel size is 2/size along the two axes that vary on the face and 0 along the third
 (Wine's D3DXFillCubeTexture test on Windows).
 """

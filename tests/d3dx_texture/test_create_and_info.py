@@ -250,9 +250,12 @@ def test_fill_cube_texture_directions(dev):
         return D3DXVECTOR4(coord.x, coord.y, coord.z, 1.0)
     D3DXFillCubeTexture(cube, fill)
     # texel (0, 1) of a 2x2 face: u = -0.5, v = +0.5
-    expected = {D3DCUBEMAP_FACE_POSITIVE_X: (1, -0.5, 0.5), D3DCUBEMAP_FACE_NEGATIVE_X: (-1, -0.5, -0.5),
-                D3DCUBEMAP_FACE_POSITIVE_Y: (-0.5, 1, 0.5), D3DCUBEMAP_FACE_NEGATIVE_Y: (-0.5, -1, -0.5),
-                D3DCUBEMAP_FACE_POSITIVE_Z: (-0.5, -0.5, 1), D3DCUBEMAP_FACE_NEGATIVE_Z: (0.5, -0.5, -1)}
+    expected = {D3DCUBEMAP_FACE_POSITIVE_X: (1, -0.5, 0.5),
+                D3DCUBEMAP_FACE_NEGATIVE_X: (-1, -0.5, -0.5),
+                D3DCUBEMAP_FACE_POSITIVE_Y: (-0.5, 1, 0.5),
+                D3DCUBEMAP_FACE_NEGATIVE_Y: (-0.5, -1, -0.5),
+                D3DCUBEMAP_FACE_POSITIVE_Z: (-0.5, -0.5, 1),
+                D3DCUBEMAP_FACE_NEGATIVE_Z: (0.5, -0.5, -1)}
     for face, xyz in expected.items():
         lr = cube.LockRect(face, 0, None, D3DLOCK_READONLY)
         assert lr.pBits[1, :16].view(np.float32).tolist() == [*xyz, 1.0]
