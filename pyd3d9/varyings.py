@@ -22,7 +22,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from .constants import (D3DDECLTYPE_FLOAT1, D3DDECLTYPE_FLOAT2, D3DDECLTYPE_FLOAT3,
-                        D3DDECLUSAGE_TEXCOORD, D3DPT_POINTLIST, D3DFILL_POINT, D3DRS_FILLMODE)
+                        D3DDECLUSAGE_TEXCOORD, D3DFOG_NONE, D3DPT_POINTLIST, D3DFILL_POINT,
+                        D3DRS_FILLMODE, D3DRS_FOGENABLE, D3DRS_FOGTABLEMODE)
 
 __all__ = ["POSITION", "COLOR", "TEXCOORD", "FOG", "PSIZE", "Varying", "VaryingLayout",
            "ffp_layout"]
@@ -117,7 +118,9 @@ def ffp_layout(elements, primitive_type: int, rs) -> VaryingLayout:
 
     Position, diffuse (`COLOR` 0) and specular (`COLOR` 1, both 4 floats, present whether or
     not the declaration has them: missing colours take contract §1's defaults), then the
-    point size (`PSIZE`, 1 float) when the draw rasterizes points (a point list, or
+    per-vertex fog factor (`FOG`, 1 float) when the draw fogs per vertex (FOGENABLE with
+    FOGTABLEMODE NONE: vertex fog, or specular-alpha fog, contract §11.4; table fog is
+    computed per pixel and needs no varying), then the point size (`PSIZE`, 1 float) when the draw rasterizes points (a point list, or
     `D3DFILL_POINT`), then each declared `TEXCOORD` set in index order with the float count
     its declaration type yields. `elements` are the declaration's `VertexElement`s, `rs` the
     render-state table. Layouts are interned: equal inputs give the same object.
@@ -128,10 +131,13 @@ def ffp_layout(elements, primitive_type: int, rs) -> VaryingLayout:
         if e.Usage == D3DDECLUSAGE_TEXCOORD:
             sets[e.UsageIndex] = max(sets.get(e.UsageIndex, 0), _DECL_COMPONENTS.get(e.Type, 4))
     texcoords = tuple(sorted(sets.items()))
-    key = (points, texcoords)
+    fog = bool(rs[D3DRS_FOGENABLE]) and int(rs[D3DRS_FOGTABLEMODE]) == D3DFOG_NONE
+    key = (points, fog, texcoords)
     layout = _layout_cache.get(key)
     if layout is None:
         varyings = [(POSITION, 0, 4), (COLOR, 0, 4), (COLOR, 1, 4)]
+        if fog:
+            varyings.append((FOG, 0, 1))
         if points:
             varyings.append((PSIZE, 0, 1))
         varyings += [(TEXCOORD, index, components) for index, components in texcoords]

@@ -68,7 +68,7 @@ class _Draw:
         layout = packet.varyings
         self.pretransformed = packet.pretransformed
         self.fetcher = VertexFetcher(packet)
-        self.vertex_stage = VertexStage(state, packet.pretransformed, layout)
+        self.vertex_stage = VertexStage(state, packet.pretransformed, layout, packet.elements)
         self.flat = int(rs[D3DRS_SHADEMODE]) == D3DSHADE_FLAT
         fill_mode = int(rs[D3DRS_FILLMODE])
         if (packet.primitive_type == D3DPT_POINTLIST or fill_mode == D3DFILL_POINT) and not layout.has(PSIZE):
@@ -88,7 +88,7 @@ class _Draw:
         if pixel_stage_override is not None:
             self.pixel = OverrideStage(layout, pixel_stage_override, NUM_RENDER_TARGETS)
         else:
-            self.pixel = PixelStage(layout, bool(rs[D3DRS_SPECULARENABLE]))
+            self.pixel = PixelStage(layout, bool(rs[D3DRS_SPECULARENABLE]), self.vertex_stage.fog)
         rt0 = targets[0] if targets else None
         rect = self._rect(state, rt0, packet.depth_stencil, self.om.uses_depth_surface)
         self.records = records
@@ -120,7 +120,7 @@ class _Draw:
     def _shade(self, qx, qy, mask, values, depths, ccw):
         """Pixel stage on the quad, then the output merger for its covered pixels only
         (helper pixels are never written, contract §10)."""
-        outputs = self.pixel.shade(values, mask)
+        outputs = self.pixel.shade(values, mask, depths)
         fragment = self.om.fragment
         for i in range(4):
             if mask[i]:

@@ -1,14 +1,19 @@
 """The pixel stage, one 2×2 quad at a time (spec §7 steps 2–3; pipeline contract §7, §10).
 
-`shade(values, mask)` takes a quad from the rasterizer (four value lists in the draw's
-varying layout, in QuadRecord order, and which pixels are fragments) and returns, for
+`shade(values, mask, depths)` takes a quad from the rasterizer (four value lists in the
+draw's varying layout, in QuadRecord order, which pixels are fragments, and their depths as
+the output merger tests them) and returns, for
 each of the four pixels, a tuple of colours by render-target slot (colour 0 for RT0, …; a
 slot the stage gives no colour to is None or absent), or None for a pixel it does not
 shade. The output merger writes each colour to its own target (contract §8).
 
 The fixed-function stage reads its varyings by (semantic, index) from the layout: the
 colour is the interpolated diffuse (`COLOR` 0), and SPECULARENABLE adds the interpolated
-specular (`COLOR` 1), `rgb = sat(rgb + specular.rgb)` with alpha from the diffuse. It
+specular (`COLOR` 1), `rgb = sat(rgb + specular.rgb)` with alpha from the diffuse, then
+fogs (contract §11.4): the factor is `sat` of the interpolated `FOG` varying (vertex or
+specular-alpha fog), or for table fog `table_factor` of the pixel's eye w (the position's
+4th float, `table_uses_w`) or of its depth after depth bias and `sat` (the depth the output
+merger tests); `rgb = sat(f·rgb + (1 − f)·FOGCOLOR)`, alpha unchanged. It
 produces colour 0 only (contract §8: the FFP writes render target 0 only). A fixed-function
 colour depends on its own pixel's values alone and reads no derivative, so helper pixels,
 which only supply derivatives (§10), are not shaded by it.
@@ -20,7 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..varyings import COLOR, VaryingLayout
+from ..varyings import COLOR, FOG, VaryingLayout
+from .fog import FOG_NONE, FOG_TABLE, FogSetup
 from .vertex import sat
 
 F32 = np.float32
@@ -36,14 +42,28 @@ def derivatives(values: list) -> tuple:
 class PixelStage:
     """The fixed-function pixel stage of contract §7 for one draw."""
 
-    def __init__(self, layout: VaryingLayout, specular_enable: bool):
+    def __init__(self, layout: VaryingLayout, specular_enable: bool, fog: FogSetup | None = None):
+        """`fog` is the draw's `fog.fog_setup(snapshot, pretransformed)` (None: no fog)."""
         self.diffuse = layout.offset(COLOR, 0)
         self.specular = layout.offset(COLOR, 1) if specular_enable else None
+        self.fog = fog if fog is not None and fog.kind != FOG_NONE else None
+        self.table = self.fog is not None and fog.kind == FOG_TABLE
+        self.table_w = self.table and fog.table_uses_w
+        self.fog_offset = None
+        if self.fog is not None and not self.table:
+            if not layout.has(FOG):
+                raise ValueError(f"{fog.kind} fog needs FOG in the varying layout "
+                                 f"(pyd3d9.varyings.ffp_layout)")
+            self.fog_offset = layout.offset(FOG)
 
-    def shade(self, values, mask) -> list:
-        return [self._colour(v) if m else None for v, m in zip(values, mask)]
+    def shade(self, values, mask, depths=None) -> list:
+        """One colour tuple per fragment of the quad, None for a helper pixel; `depths`
+        (the output merger's depths, None for helpers) is read by z-based table fog."""
+        if depths is None:
+            depths = (None,) * len(values)
+        return [self._colour(v, z) if m else None for v, m, z in zip(values, mask, depths)]
 
-    def _colour(self, v) -> tuple:
+    def _colour(self, v, depth) -> tuple:
         d = self.diffuse
         r, g, b, a = v[d], v[d + 1], v[d + 2], v[d + 3]
         s = self.specular
@@ -51,6 +71,18 @@ class PixelStage:
             r = sat(r + v[s])
             g = sat(g + v[s + 1])
             b = sat(b + v[s + 2])
+        fog = self.fog
+        if fog is not None:
+            if self.table:
+                if self.table_w:
+                    f = fog.table_factor(v[3])
+                else:
+                    if depth is None:
+                        raise ValueError("z-based table fog needs the pixel's depth")
+                    f = fog.table_factor(depth)
+            else:
+                f = sat(v[self.fog_offset])
+            return (fog.apply((r, g, b, a), f),)
         return ((r, g, b, a),)
 
 
@@ -70,7 +102,7 @@ class OverrideStage:
         self.stage = stage
         self.max_targets = max_targets
 
-    def shade(self, values, mask) -> list:
+    def shade(self, values, mask, depths=None) -> list:
         n = len(values)
         ddx, ddy = derivatives(values)
         out = self.stage(self.layout, np.array(values, dtype=F32),

@@ -1,4 +1,4 @@
-"""The fixed-function vertex stage, one vertex at a time (spec §5; pipeline contract §2).
+"""The fixed-function vertex stage, one vertex at a time (spec §5; pipeline contract §2, §11).
 
 A processed vertex is one flat list of float32 values laid out by the draw's
 `VaryingLayout` (`pyd3d9.varyings`, contract §2.1): the position first (clip space, or
@@ -6,8 +6,20 @@ screen space for pretransformed vertices), then every other varying at its offse
 stage is where the layout is filled; clipping and interpolation carry every column alike,
 and the pixel stage reads what it needs by (semantic, index).
 
-The stage implements contract §2 as it stands: lighting is not read (colours are the vertex
-colours, as with LIGHTING FALSE), World matrix 0 only, texture coordinates pass through.
+A transformed vertex goes, in this order (contract §11; HAL follows the same sequence):
+
+1. `vertex_blend` (tweening, blending, indexed matrices; WORLDMATRIX(0) alone when
+   blending is off, which is exactly §2's `(p·World)·View`): the eye 4-vector `e` and,
+   when lighting, the camera-space normal;
+2. `clip = e·Projection`;
+3. lighting (LIGHTING TRUE) at `V = camera_position(e)`: the saturated diffuse and
+   specular; with LIGHTING FALSE the vertex colours, saturated;
+4. the fog factor when the layout carries `FOG`: vertex fog `vertex_factor(V, clip.z)`,
+   or the saturated specular alpha of step 3 (specular-alpha fog);
+5. point size, texture coordinates.
+
+A pretransformed vertex keeps its screen position, its saturated colours, and (with `FOG`)
+the saturated specular alpha as its fog factor (spec §12.6).
 """
 
 from __future__ import annotations
@@ -15,13 +27,18 @@ from __future__ import annotations
 import numpy as np
 
 from ..caps import device_caps
-from ..constants import (D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT,
-                         D3DDECLUSAGE_PSIZE, D3DDECLUSAGE_TEXCOORD, D3DDEVTYPE_REF,
+from ..constants import (D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_UNUSED, D3DDECLUSAGE_BLENDINDICES,
+                         D3DDECLUSAGE_BLENDWEIGHT, D3DDECLUSAGE_COLOR, D3DDECLUSAGE_NORMAL,
+                         D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT, D3DDECLUSAGE_PSIZE,
+                         D3DDECLUSAGE_TEXCOORD, D3DDEVTYPE_REF, D3DRS_LIGHTING,
                          D3DRS_POINTSCALE_A, D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C,
                          D3DRS_POINTSCALEENABLE, D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX,
                          D3DRS_POINTSIZE_MIN)
 from ..state import StateSnapshot
-from ..varyings import COLOR, POSITION, PSIZE, TEXCOORD, VaryingLayout
+from ..varyings import COLOR, FOG, POSITION, PSIZE, TEXCOORD, VaryingLayout
+from .fog import FOG_SPECULAR_ALPHA, FOG_VERTEX, fog_setup
+from .lighting import lighting_setup
+from .vertex_blend import blend_indices, camera_position, vertex_blend_setup
 
 F32 = np.float32
 _ZERO = F32(0.0)
@@ -61,19 +78,36 @@ def row_times_matrix(p, m) -> tuple:
 
 
 class VertexStage:
-    """Per-draw constants of the vertex stage, and `process(elements) -> list`."""
+    """Per-draw constants of the vertex stage, and `process(elements) -> list`.
 
-    def __init__(self, state: StateSnapshot, pretransformed: bool, layout: VaryingLayout):
+    `elements` are the draw's `VertexElement`s: they say whether the format declares a
+    normal, colours and blend indices (and their type), which lighting and blending need.
+    """
+
+    def __init__(self, state: StateSnapshot, pretransformed: bool, layout: VaryingLayout,
+                 elements=()):
         self.pretransformed = pretransformed
         self.layout = layout
         for v in layout:
-            if v.semantic not in (POSITION, COLOR, PSIZE, TEXCOORD) or (
+            if v.semantic not in (POSITION, COLOR, FOG, PSIZE, TEXCOORD) or (
                     v.semantic == COLOR and v.index > 1):
                 raise ValueError(f"the fixed-function vertex stage produces no {v.semantic}{v.index}")
-        self.world = _as_rows(state.world[0])
-        self.view = _as_rows(state.view)
-        self.proj = _as_rows(state.projection)
+        declared = {(e.Usage, e.UsageIndex): e.Type for e in elements if e.Type != D3DDECLTYPE_UNUSED}
         rs = state.rs
+        self.fog = fog_setup(state, pretransformed)
+        self.fog_kind = self.fog.kind if layout.has(FOG) else None
+        if layout.has(FOG) != (self.fog.kind in (FOG_VERTEX, FOG_SPECULAR_ALPHA)):
+            raise ValueError(f"the varying layout {'has' if layout.has(FOG) else 'lacks'} FOG but "
+                             f"the draw's fog is {self.fog.kind!r} (pyd3d9.varyings.ffp_layout)")
+        self.lighting = bool(rs[D3DRS_LIGHTING]) and not pretransformed
+        self.has_normal = (D3DDECLUSAGE_NORMAL, 0) in declared
+        self.indices_d3dcolor = declared.get((D3DDECLUSAGE_BLENDINDICES, 0)) == D3DDECLTYPE_D3DCOLOR
+        self.blend = None if pretransformed else vertex_blend_setup(state)
+        self.light = None
+        if self.lighting:
+            self.light = lighting_setup(state, self.has_normal, (D3DDECLUSAGE_COLOR, 0) in declared,
+                                        (D3DDECLUSAGE_COLOR, 1) in declared)
+        self.proj = _as_rows(state.projection)
         self.point_size = F32(state.rsf(D3DRS_POINTSIZE))
         self.point_min = F32(state.rsf(D3DRS_POINTSIZE_MIN))
         self.point_max = min(F32(state.rsf(D3DRS_POINTSIZE_MAX)), MAX_POINT_SIZE)
@@ -86,26 +120,48 @@ class VertexStage:
         self.viewport_height = F32(state.viewport[3])
 
     def process(self, el: dict) -> list:
-        """Spec §5 / contract §2 for one decoded vertex (`el` from the input assembler):
-        the vertex's values in layout order."""
+        """Spec §5 / contract §2, §11 for one decoded vertex (`el` from the input
+        assembler): the vertex's values in layout order (the sequence of the module doc)."""
+        diffuse = el.get((D3DDECLUSAGE_COLOR, 0))
+        specular = el.get((D3DDECLUSAGE_COLOR, 1))
+        fog = None
         if self.pretransformed:
             pos = el.get((D3DDECLUSAGE_POSITIONT, 0), DEFAULT_POSITION)
             eye = None
         else:
             x, y, z, _w = el.get((D3DDECLUSAGE_POSITION, 0), DEFAULT_POSITION)
-            p = (x, y, z, _ONE)          # the position's w is ignored (spec §12.7)
-            world = row_times_matrix(p, self.world)
-            eye = row_times_matrix(world, self.view)
+            # The position's w is ignored (spec §12.7): blending uses (x, y, z, 1).
+            normal = normal1 = None
+            if self.lighting and self.has_normal:
+                normal = el[(D3DDECLUSAGE_NORMAL, 0)]
+                normal1 = el.get((D3DDECLUSAGE_NORMAL, 1))
+            raw_indices = el.get((D3DDECLUSAGE_BLENDINDICES, 0))
+            indices = (None if raw_indices is None
+                       else blend_indices(raw_indices, self.indices_d3dcolor))
+            eye, n_cam = self.blend((x, y, z), normal, el.get((D3DDECLUSAGE_BLENDWEIGHT, 0)),
+                                    indices, el.get((D3DDECLUSAGE_POSITION, 1)), normal1)
             pos = row_times_matrix(eye, self.proj)
+            if self.lighting or self.fog_kind == FOG_VERTEX:
+                cam = camera_position(eye)
+            if self.lighting:
+                diffuse, specular = self.light(cam, n_cam, diffuse, specular)
+            if self.fog_kind == FOG_VERTEX:
+                fog = self.fog.vertex_factor(cam, pos[2])
+        if not self.lighting:
+            # Colour outputs are saturated (spec §12.13), pretransformed ones too
+            # (contract §9: the FFP colour interpolators carry [0, 1] values).
+            diffuse = tuple(sat(c) for c in (DEFAULT_DIFFUSE if diffuse is None else diffuse))
+            specular = tuple(sat(c) for c in (DEFAULT_SPECULAR if specular is None else specular))
+        if self.fog_kind == FOG_SPECULAR_ALPHA:
+            fog = specular[3]
         out = []
         for v in self.layout:
             if v.semantic == POSITION:
                 out.extend(pos)
             elif v.semantic == COLOR:
-                # Colour outputs are saturated (spec §12.13), pretransformed ones too
-                # (contract §9: the FFP colour interpolators carry [0, 1] values).
-                default = DEFAULT_DIFFUSE if v.index == 0 else DEFAULT_SPECULAR
-                out.extend(sat(c) for c in el.get((D3DDECLUSAGE_COLOR, v.index), default))
+                out.extend(diffuse if v.index == 0 else specular)
+            elif v.semantic == FOG:
+                out.append(fog)
             elif v.semantic == PSIZE:
                 out.append(self._point_size(el.get((D3DDECLUSAGE_PSIZE, 0)), eye))
             else:                                            # TEXCOORD: passes through

@@ -1,7 +1,8 @@
 """Build DrawPackets and surfaces directly, without the runtime, for REF's tests.
 
 `packet(...)` takes vertex bytes (or a numpy structured array) plus the declaration, and a
-render-state override dict on top of `default_render_states(64.0, True)`.
+render-state override dict on top of `default_render_states(64.0, True)` with D3DRS_LIGHTING
+FALSE (the state every unlit test means; lit tests pass `{D3DRS_LIGHTING: 1}`).
 """
 
 from __future__ import annotations
@@ -49,13 +50,20 @@ def xyz_vertices(verts) -> bytes:
 
 
 def snapshot(width: int, height: int, rs: dict | None = None, *, world=None, view=None,
-             projection=None, viewport=None, scissor=(0, 0, 0, 0), clip_planes=None) -> StateSnapshot:
+             projection=None, viewport=None, scissor=(0, 0, 0, 0), clip_planes=None,
+             lights=(), material=None) -> StateSnapshot:
+    """`world` is WORLDMATRIX(0) or a dict index -> matrix; `lights` the enabled
+    LightSnapshots in index order; `material` ((D, A, S, E), Power) as D3DMATERIAL9."""
     table = default_render_states(64.0, True)
+    table[137] = 0                                   # D3DRS_LIGHTING FALSE unless rs says
     for k, v in (rs or {}).items():
-        table[k] = f2dw(v) if isinstance(v, float) else v
+        table[k] = f2dw(v) if isinstance(v, float) else int(v) & 0xFFFFFFFF
     eye = np.eye(4, dtype=np.float32)
     worlds = np.tile(eye, (256, 1, 1))
-    if world is not None:
+    if isinstance(world, dict):
+        for i, m in world.items():
+            worlds[i] = m
+    elif world is not None:
         worlds[0] = world
     planes = np.zeros((MAX_CLIP_PLANES, 4), np.float32)
     if clip_planes is not None:
@@ -67,7 +75,8 @@ def snapshot(width: int, height: int, rs: dict | None = None, *, world=None, vie
         projection=eye if projection is None else np.asarray(projection, np.float32),
         texture_transforms=np.tile(eye, (8, 1, 1)),
         viewport=viewport or (0, 0, width, height, 0.0, 1.0), scissor=scissor,
-        clip_planes=planes, material=((0,) * 4, (0,) * 4, (0,) * 4, (0,) * 4, 0.0), lights=(),
+        clip_planes=planes, lights=tuple(lights),
+        material=material if material is not None else ((0,) * 4, (0,) * 4, (0,) * 4, (0,) * 4, 0.0),
         textures={}, vertex_shader=None, pixel_shader=None,
         vs_const_f=np.zeros((256, 4), np.float32), vs_const_i=np.zeros((16, 4), np.int32),
         vs_const_b=np.zeros(16, np.int32), ps_const_f=np.zeros((224, 4), np.float32),
