@@ -180,3 +180,27 @@ def test_specular_alpha_fog(case):
     assert out[py, px] == fogged(GREY, f)
     if case == "no_specular":
         assert out[py, px] == GREY
+
+
+def test_ffp_layout_carries_fog_when_fogging_per_vertex():
+    """`FOG` (1 float, after the colours, not flat-shaded) is in the layout exactly when
+    FOGENABLE is TRUE and FOGTABLEMODE is NONE; layouts stay interned (contract §2.1)."""
+    from pyd3d9.state import default_render_states
+    from pyd3d9.varyings import COLOR, FOG, POSITION, ffp_layout
+    from packets_ref import XYZ_DECL
+
+    def layout(**states):
+        rs = default_render_states(64.0, True)
+        for k, v in states.items():
+            rs[{"enable": D3DRS_FOGENABLE, "table": D3DRS_FOGTABLEMODE,
+                "vertex": D3DRS_FOGVERTEXMODE}[k]] = v
+        return ffp_layout(XYZ_DECL, TRIANGLELIST, rs)
+
+    plain = layout()
+    vertex = layout(enable=1, vertex=D3DFOG_LINEAR)
+    assert not plain.has(FOG) and not layout(vertex=D3DFOG_LINEAR).has(FOG)
+    assert list(vertex) == [(POSITION, 0, 4), (COLOR, 0, 4), (COLOR, 1, 4), (FOG, 0, 1)]
+    assert vertex.offset(FOG) == 12 and 12 not in vertex.flat_columns()
+    assert layout(enable=1).has(FOG)                                    # specular-alpha fog
+    assert not layout(enable=1, table=D3DFOG_EXP, vertex=D3DFOG_LINEAR).has(FOG)
+    assert layout(enable=1, vertex=D3DFOG_LINEAR) is vertex
