@@ -10,7 +10,7 @@ import pytest
 from ffp_ref import DIRECTIONAL, argb, centre, draw, light, material, pixels32
 
 from pyd3d9.constants import (D3DFVF_LASTBETA_D3DCOLOR, D3DFVF_LASTBETA_UBYTE4, D3DFVF_NORMAL,
-                              D3DFVF_XYZB1, D3DFVF_XYZB2, D3DFVF_XYZB3, D3DRS_INDEXEDVERTEXBLENDENABLE,
+                              D3DFVF_XYZB1, D3DFVF_XYZB2, D3DRS_INDEXEDVERTEXBLENDENABLE,
                               D3DRS_LIGHTING, D3DRS_VERTEXBLEND, D3DVBF_1WEIGHTS, D3DVBF_2WEIGHTS,
                               D3DVBF_DISABLE)
 

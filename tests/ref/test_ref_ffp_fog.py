@@ -204,3 +204,38 @@ def test_ffp_layout_carries_fog_when_fogging_per_vertex():
     assert layout(enable=1).has(FOG)                                    # specular-alpha fog
     assert not layout(enable=1, table=D3DFOG_EXP, vertex=D3DFOG_LINEAR).has(FOG)
     assert layout(enable=1, vertex=D3DFOG_LINEAR) is vertex
+
+
+def test_fog_varying_is_clipped():
+    """The near plane cuts a triangle whose vertex 0 lies behind it: the new vertices carry
+    `in + t·(out − in)` of the FOG factor like every varying (contract §3), so with w = 1
+    the visible part shows the same linear fog as the whole triangle would."""
+    zs = (-0.5, 0.5, 0.5)                     # vertex fog factors 1 (saturated), 0.5, 0.5
+    rows = [(x, y, z, 0xFFFFFFFF) for (x, y), z in zip(TRIANGLE, zs)]
+    out = pixels32(draw(XYZ_C, rows, TRIANGLELIST, rs={
+        D3DRS_FOGENABLE: 1, D3DRS_FOGCOLOR: FOG_COLOUR, D3DRS_FOGVERTEXMODE: D3DFOG_LINEAR,
+        D3DRS_FOGSTART: 0.0, D3DRS_FOGEND: 1.0}))
+    for py in range(SIZE):
+        for px in range(SIZE):
+            l0 = 1 - px / 16 - py / 16        # z = 0.5 − l0 ≥ 0 where visible
+            if px + py >= 9:
+                assert out[py, px] == fogged(0xFFFFFFFF, l0 * 1.0 + (1 - l0) * 0.5), (px, py)
+            elif px + py <= 7:
+                assert out[py, px] == 0, (px, py)
+
+
+def test_lit_specular_alpha_fogs():
+    """Both fog modes NONE on a lit vertex: f is the lit specular alpha `sat(Cs.a·S.a)`
+    (here 0.5·0.5; Power 0 gives pow = 1), applied after the specular add."""
+    from ffp_ref import DIRECTIONAL, light, material
+    from pyd3d9.constants import (D3DFVF_NORMAL, D3DRS_LIGHTING, D3DRS_LOCALVIEWER,
+                                  D3DRS_SPECULARENABLE)
+    px, py = 4, 1
+    lights = [light(DIRECTIONAL, Diffuse=(0.7, 0.7, 0.7, 1), Specular=(0, 0, 0, 0.5))]
+    mat = material(diffuse=(1, 1, 1, 1), specular=(1, 1, 1, 0.5), power=0)
+    out = pixels32(draw(D3DFVF_XYZ | D3DFVF_NORMAL, [(*centre(px, py), 0.5, 0, 0, -1)],
+                        lights=lights, material=mat,
+                        rs={D3DRS_LIGHTING: 1, D3DRS_SPECULARENABLE: 1, D3DRS_LOCALVIEWER: 0,
+                            D3DRS_FOGENABLE: 1, D3DRS_FOGCOLOR: FOG_COLOUR}))
+    f = 0.25
+    assert out[py, px] == argb(*(f * 0.7 + (1 - f) * c / 255 for c in FOG_RGB), 1)
