@@ -37,7 +37,7 @@ from ..constants import (D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_UNUSED, D3DDECLUSAGE_
 from ..state import StateSnapshot
 from ..varyings import COLOR, FOG, POSITION, PSIZE, TEXCOORD, VaryingLayout
 from .fog import FOG_SPECULAR_ALPHA, FOG_VERTEX, fog_setup
-from .lighting import lighting_setup
+from .lighting import lighting_setup, transform_normal
 from .vertex_blend import blend_indices, camera_position, vertex_blend_setup
 
 F32 = np.float32
@@ -103,6 +103,14 @@ class VertexStage:
         self.has_normal = (D3DDECLUSAGE_NORMAL, 0) in declared
         self.indices_d3dcolor = declared.get((D3DDECLUSAGE_BLENDINDICES, 0)) == D3DDECLTYPE_D3DCOLOR
         self.blend = None if pretransformed else vertex_blend_setup(state)
+        # One matrix of weight 1 (blending off, no tweening): `blend` computes exactly
+        # `(p·World0)·View` and `n·NM0` (contract §11.5); the stage does it inline, without
+        # the per-vertex bookkeeping of the general blend.
+        self.world0 = None
+        if self.blend is not None and self.blend.weights == 0 and not self.blend.tween \
+                and not self.blend.index_single:
+            self.world0 = _as_rows(state.world[0])
+            self.view = _as_rows(state.view)
         self.light = None
         if self.lighting:
             self.light = lighting_setup(state, self.has_normal, (D3DDECLUSAGE_COLOR, 0) in declared,
@@ -135,11 +143,16 @@ class VertexStage:
             if self.lighting and self.has_normal:
                 normal = el[(D3DDECLUSAGE_NORMAL, 0)]
                 normal1 = el.get((D3DDECLUSAGE_NORMAL, 1))
-            raw_indices = el.get((D3DDECLUSAGE_BLENDINDICES, 0))
-            indices = (None if raw_indices is None
-                       else blend_indices(raw_indices, self.indices_d3dcolor))
-            eye, n_cam = self.blend((x, y, z), normal, el.get((D3DDECLUSAGE_BLENDWEIGHT, 0)),
-                                    indices, el.get((D3DDECLUSAGE_POSITION, 1)), normal1)
+            if self.world0 is not None:
+                eye = row_times_matrix(row_times_matrix((x, y, z, _ONE), self.world0), self.view)
+                n_cam = (None if normal is None
+                         else transform_normal(normal, self.blend.normal_matrix(0)))
+            else:
+                raw_indices = el.get((D3DDECLUSAGE_BLENDINDICES, 0))
+                indices = (None if raw_indices is None
+                           else blend_indices(raw_indices, self.indices_d3dcolor))
+                eye, n_cam = self.blend((x, y, z), normal, el.get((D3DDECLUSAGE_BLENDWEIGHT, 0)),
+                                        indices, el.get((D3DDECLUSAGE_POSITION, 1)), normal1)
             pos = row_times_matrix(eye, self.proj)
             if self.lighting or self.fog_kind == FOG_VERTEX:
                 cam = camera_position(eye)

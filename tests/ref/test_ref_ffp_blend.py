@@ -103,3 +103,25 @@ def test_blended_normals_light_the_vertex():
                         rs={D3DRS_VERTEXBLEND: D3DVBF_1WEIGHTS, D3DRS_LIGHTING: 1}))
     assert hit(out) == {(1, 6)}
     assert out[6, 1] == argb(0.45, 0.45, 0.45, 1)
+
+
+def test_tweening_position1():
+    """VERTEXBLEND TWEENING: `p·(1 − t) + p1·t` before the world transform (contract §11.5);
+    the declaration carries POSITION0 and POSITION1."""
+    import struct
+
+    from packets_ref import POINTLIST, packet, snapshot, surface
+
+    from pyd3d9.backend import VertexElement
+    from pyd3d9.constants import D3DRS_POINTSIZE, D3DRS_TWEENFACTOR, D3DVBF_TWEENING
+    from pyd3d9.ref.device import RefDevice
+
+    decl = (VertexElement(0, 0, 2, 0, 0, 0), VertexElement(0, 12, 2, 0, 0, 1))  # FLOAT3 POSITION0/1
+    p0, p1 = centre(1, 1), centre(5, 5)         # t = 0.75: (0.25·p0 + 0.75·p1) = centre(4, 4)
+    data = struct.pack("<6f", *p0, 0.5, *p1, 0.5)
+    for mode, target in ((D3DVBF_TWEENING, (4, 4)), (D3DVBF_DISABLE, (1, 1))):
+        rt = surface(21, 8, 8)
+        st = snapshot(8, 8, {D3DRS_VERTEXBLEND: mode, D3DRS_TWEENFACTOR: 0.75,
+                             D3DRS_POINTSIZE: 1.0})
+        RefDevice().draw(packet(data, decl, 24, POINTLIST, 1, rt, st))
+        assert hit(pixels32(rt)) == {target}, mode
