@@ -40,6 +40,7 @@ VERTEX_RENDER_STATES = frozenset(
      154, 155, 156, 157, 158, 159, 160, 161, 162, 163, 166, 167, 170, 172, 173, 178, 179, 180,
      181, 182, 183, 184])
 _SAMPLERS = list(range(16)) + list(range(256, 261))
+_LIGHT_KINDS = ("light", "light_enable")   # None there: the light did not exist
 _OBJECT_KINDS = {"texture": lambda v: (v,), "indices": lambda v: (v,), "vs": lambda v: (v,),
                  "ps": lambda v: (v,), "vdecl": lambda v: (v[0],), "stream": lambda v: (v[0],)}
 
@@ -145,9 +146,10 @@ class IDirect3DStateBlock9(DeviceChild):
 
     def Apply(self):
         """Set every state of the block on the device (recorded if a recording is active).
-        Lights that did not exist when the block was captured are skipped."""
+        Lights that did not exist when the block was captured are skipped; every other None
+        (no texture, index buffer or shader) is applied, unbinding what is bound now."""
         for (kind, key), value in list(self._recording.values.items()):
-            if value is not None:
+            if value is not None or kind not in _LIGHT_KINDS:
                 self._device._set(kind, key, value)
         return D3D_OK
 
