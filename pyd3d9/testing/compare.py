@@ -5,6 +5,11 @@ so the normal verdict is *identical*: equal bytes in the render target, and equa
 returned by the scene (occlusion counts, say). Differences are measured in units that mean
 something: channel steps of 1/255 for `max_diff`, the share of pixels whose stored bytes
 differ, and PSNR over the 8-bit RGBA channels.
+
+Agreement on a picture in which nothing was drawn proves nothing (both devices skipping a
+draw agree perfectly), so the checks here also fail when REF's target is byte for byte what
+it was before the scene — with the harness's Clear, every pixel still the clear colour —
+unless the caller passes ``allow_blank=True`` for a scene meant to draw nothing.
 """
 
 from __future__ import annotations
@@ -50,6 +55,11 @@ class Comparison:
     def values_equal(self) -> bool:
         """Whether the scene returned equal values and counted equal samples on both devices."""
         return _equal(self.ref.value, self.hal.value) and self.ref.samples == self.hal.samples
+
+    @property
+    def blank(self) -> bool:
+        """True when the scene drew nothing on REF (its target unchanged by the scene)."""
+        return self.ref.drew_nothing
 
     @property
     def identical(self) -> bool:
@@ -112,22 +122,43 @@ def compare_results(ref: RenderResult, hal: RenderResult) -> Comparison:
                       ref.width * ref.height, psnr, first)
 
 
-def compare_devices(scene: Scene, **render_kwargs) -> Comparison:
-    """Render `scene` on REF, then on HAL (same `render_on` arguments), and compare."""
+def _blank_message(cmp: Comparison) -> str:
+    before = cmp.ref.before
+    bpp = before.shape[1] // cmp.ref.width
+    first = before[0, :bpp].tobytes().hex(" ")
+    uniform = np.array_equal(before.reshape(cmp.ref.height, cmp.ref.width, bpp),
+                             np.broadcast_to(before[0, :bpp], (cmp.ref.height, cmp.ref.width, bpp)))
+    what = f"every pixel is still [{first}]" if uniform else "the target is unchanged"
+    return (f"the scene drew nothing: REF's picture is identical to the picture before the "
+            f"scene ({what}); pass allow_blank=True if the scene is meant to draw nothing")
+
+
+def compare_devices(scene: Scene, allow_blank: bool = False, **render_kwargs) -> Comparison:
+    """Render `scene` on REF, then on HAL (same `render_on` arguments), and compare.
+
+    Raises AssertionError when the scene drew nothing on REF, unless `allow_blank`.
+    """
     ref = render_on(D3DDEVTYPE_REF, scene, **render_kwargs)
     hal = render_on(D3DDEVTYPE_HAL, scene, **render_kwargs)
-    return compare_results(ref, hal)
+    cmp = compare_results(ref, hal)
+    if cmp.blank and not allow_blank:
+        raise AssertionError(f"{getattr(scene, '__name__', 'scene')!r}: " + _blank_message(cmp))
+    return cmp
 
 
 def check_comparison(cmp: Comparison, max_diff: int = 0, max_share: float = 0.0,
-                     out_dir: str | os.PathLike | None = None, name: str = "scene") -> Comparison:
+                     out_dir: str | os.PathLike | None = None, name: str = "scene",
+                     allow_blank: bool = False) -> Comparison:
     """Raise AssertionError (after writing the images) unless `cmp` is within the limits.
 
     The limits are inclusive: `max_diff` channel steps, `max_share` of differing pixels;
-    the scene values must always be equal. Images go to `out_dir` (a new temporary
-    directory when None) as `<name>-ref.png`, `-hal.png` and `-diff.png`.
+    the scene values must always be equal, and the scene must have drawn something on REF
+    unless `allow_blank` (see the module docstring). Images go to `out_dir` (a new
+    temporary directory when None) as `<name>-ref.png`, `-hal.png` and `-diff.png`.
     """
     problems = []
+    if cmp.blank and not allow_blank:
+        problems.append(_blank_message(cmp))
     if cmp.max_diff > max_diff or cmp.share > max_share:
         problems.append(
             f"max channel difference {cmp.max_diff} (allowed {max_diff}), {cmp.differing} of "
@@ -150,13 +181,14 @@ def check_comparison(cmp: Comparison, max_diff: int = 0, max_share: float = 0.0,
 
 def assert_devices_match(scene: Scene, max_diff: int = 0, max_share: float = 0.0,
                          out_dir: str | os.PathLike | None = None, name: str | None = None,
-                         **render_kwargs) -> Comparison:
+                         allow_blank: bool = False, **render_kwargs) -> Comparison:
     """Render `scene` on REF and HAL and assert they agree within the limits (exactly, by
-    default); return the Comparison so a test can check expected pixels too.
+    default) and that the scene drew something (unless `allow_blank`); return the
+    Comparison so a test can check expected pixels too.
 
     On failure the REF, HAL and heat-map PNGs are written (see `check_comparison`) and the
     AssertionError names the first differing pixel and the files.
     """
-    cmp = compare_devices(scene, **render_kwargs)
+    cmp = compare_devices(scene, allow_blank=True, **render_kwargs)
     return check_comparison(cmp, max_diff, max_share, out_dir,
-                            name or getattr(scene, "__name__", "scene"))
+                            name or getattr(scene, "__name__", "scene"), allow_blank)

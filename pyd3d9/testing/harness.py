@@ -54,7 +54,9 @@ class RenderResult:
     without pitch padding: the ground truth two devices must agree on. `rgba` is the same
     picture as 8-bit RGBA (h, w, 4) uint8, by the UNORM rule from what a sampler would read,
     for looking at and for differences in 1/255 steps. `value` is what the scene returned;
-    `samples` the occlusion count of the whole scene when asked for (else None).
+    `samples` the occlusion count of the whole scene when asked for (else None). `before` is
+    the raw picture just before the scene ran (after the harness's Clear), or None when it
+    was not read; `drew_nothing` compares the two.
     """
 
     devtype: int
@@ -65,6 +67,13 @@ class RenderResult:
     rgba: np.ndarray
     value: Any = None
     samples: int | None = None
+    before: np.ndarray | None = None
+
+    @property
+    def drew_nothing(self) -> bool:
+        """True when the scene left every byte of the target as it was before the scene
+        (with a harness Clear: every pixel is still the clear colour). False when unknown."""
+        return self.before is not None and np.array_equal(self.raw, self.before)
 
     def pixel(self, x: int, y: int) -> int:
         """The pixel at (x, y) as a D3DCOLOR 0xAARRGGBB of its 8-bit RGBA value."""
@@ -170,9 +179,13 @@ class HeadlessDevice:
                 query.Release()
         return value, samples
 
+    def read_raw(self) -> np.ndarray:
+        """The raw bytes (height, width·bpp) of the render target as it is now."""
+        return read_surface(self.device, self.render_target, self.width, self.height, self.format)
+
     def read(self) -> tuple[np.ndarray, np.ndarray]:
         """(raw bytes, 8-bit RGBA) of the render target as it is now."""
-        raw = read_surface(self.device, self.render_target, self.width, self.height, self.format)
+        raw = self.read_raw()
         return raw, raw_to_rgba8(self.format, raw, self.width, self.height)
 
     def release(self) -> None:
@@ -199,14 +212,16 @@ def render_on(devtype: int, scene: Scene, width: int = 64, height: int = 64, fmt
     """Render `scene` once on a fresh `devtype` device and return what it drew.
 
     `clear` is the D3DCOLOR the target (and depth to `clear_z`, stencil to `clear_stencil`)
-    is cleared to before the scene, or None to leave the new target as created.
+    is cleared to before the scene, or None to leave the new target as created. The picture
+    just before the scene is kept as the result's `before` (see `RenderResult.drew_nothing`).
     """
     with HeadlessDevice(devtype, width, height, fmt, depth) as target:
         if clear is not None:
             target.clear(clear, clear_z, clear_stencil)
+        before = target.read_raw()
         value, samples = target.draw(scene, count_samples)
         raw, rgba = target.read()
-    return RenderResult(devtype, fmt, width, height, raw, rgba, value, samples)
+    return RenderResult(devtype, fmt, width, height, raw, rgba, value, samples, before)
 
 
 def read_render_target(device, index: int = 0) -> RenderResult:

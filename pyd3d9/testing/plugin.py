@@ -4,8 +4,9 @@
 - `d3d9_device`: a fresh headless device of that type (64×64 A8R8G8B8 with D24S8 unless the
   test says otherwise with ``@pytest.mark.d3d9_device(width=…, height=…, fmt=…, depth=…)``),
   released after the test; read what it drew with `pyd3d9.testing.read_render_target`.
-- `d3d9_compare`: ``d3d9_compare(scene, max_diff=0, max_share=0.0, **render_kwargs)`` asserts
-  REF and HAL agree (see `assert_devices_match`), writing failure images under `tmp_path`.
+- `d3d9_compare`: ``d3d9_compare(scene, max_diff=0, max_share=0.0, allow_blank=False,
+  **render_kwargs)`` asserts REF and HAL agree and that the scene drew something (see
+  `assert_devices_match`), writing failure images under `tmp_path`.
 """
 
 from __future__ import annotations
@@ -43,6 +44,8 @@ def d3d9_device(request, devtype):
 @pytest.fixture
 def d3d9_compare(tmp_path):
     """A callable asserting that a scene renders the same on REF and HAL."""
-    def compare(scene, max_diff: int = 0, max_share: float = 0.0, name: str | None = None, **render_kwargs):
-        return assert_devices_match(scene, max_diff, max_share, out_dir=tmp_path, name=name, **render_kwargs)
+    def compare(scene, max_diff: int = 0, max_share: float = 0.0, name: str | None = None,
+                allow_blank: bool = False, **render_kwargs):
+        return assert_devices_match(scene, max_diff, max_share, out_dir=tmp_path, name=name,
+                                    allow_blank=allow_blank, **render_kwargs)
     return compare

@@ -31,7 +31,9 @@ def test_zfunc(d3d9_compare, zfunc):
     def scene(dev):
         dev.SetRenderState(D3DRS_ZFUNC, zfunc)
         _layers(dev)
-    d3d9_compare(scene, clear_z=0.5, count_samples=True, **SIZE)
+    # NEVER passes no fragment: the blank picture (and 0 samples) is what it must give.
+    cmp = d3d9_compare(scene, clear_z=0.5, count_samples=True, allow_blank=zfunc == D3DCMP_NEVER, **SIZE)
+    assert (cmp.ref.samples == 0) == (zfunc == D3DCMP_NEVER)
 
 
 def test_zwrite_off(d3d9_compare):

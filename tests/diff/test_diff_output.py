@@ -2,6 +2,7 @@
 BLENDFACTOR), colour write masks, scissor, sRGB write, every render-target format
 (issue 4, item 6)."""
 
+import numpy as np
 import pytest
 
 import pyd3d9.constants
@@ -48,7 +49,9 @@ def test_alpha_test(d3d9_compare, func):
         dev.SetRenderState(D3DRS_ALPHAFUNC, func)
         dev.SetRenderState(D3DRS_ALPHAREF, 0x180)        # used as 0x80 (spec §12.10)
         _shapes(dev)
-    d3d9_compare(scene, clear=CLEAR, count_samples=True, **SIZE)
+    # NEVER discards every fragment: the blank picture (and 0 samples) is what it must give.
+    cmp = d3d9_compare(scene, clear=CLEAR, count_samples=True, allow_blank=func == D3DCMP_NEVER, **SIZE)
+    assert (cmp.ref.samples == 0) == (func == D3DCMP_NEVER)
 
 
 @pytest.mark.parametrize("src", BLENDS)
@@ -93,12 +96,26 @@ def test_separate_alpha_blend(d3d9_compare):
 
 
 def test_destalpha_without_alpha_channel(d3d9_compare):
-    """X8R8G8B8 has no alpha: DESTALPHA reads 1, INVDESTALPHA 0 (spec §12.11)."""
+    """X8R8G8B8 has no alpha: DESTALPHA reads 1, INVDESTALPHA 0 (spec §12.11). With
+    src = DESTALPHA and dest = INVDESTALPHA the blend gives the source colour exactly, so the
+    picture is the one drawn without blending; the reverse pair keeps the target unchanged
+    (the scene still passes its fragments: the samples are counted)."""
     def scene(dev):
+        _blend(dev, D3DBLEND_DESTALPHA, D3DBLEND_INVDESTALPHA)
+        _shapes(dev)
+
+    def unblended(dev):
+        _shapes(dev)
+
+    def reverse(dev):
         _blend(dev, D3DBLEND_INVDESTALPHA, D3DBLEND_DESTALPHA)
         _shapes(dev)
     cmp = d3d9_compare(scene, clear=CLEAR, fmt=D3DFMT_X8R8G8B8, **SIZE)
-    assert cmp.ref.pixel(20, 20) == 0xFF406080       # the clear colour, unchanged
+    plain = d3d9_compare(unblended, clear=CLEAR, fmt=D3DFMT_X8R8G8B8, **SIZE)
+    assert np.array_equal(cmp.ref.raw, plain.ref.raw)
+    # Blending the destination onto itself leaves every pixel as cleared: blank is the point.
+    kept = d3d9_compare(reverse, clear=CLEAR, fmt=D3DFMT_X8R8G8B8, count_samples=True, allow_blank=True, **SIZE)
+    assert kept.ref.pixel(20, 20) == 0xFF406080 and kept.ref.samples > 0
 
 
 @pytest.mark.parametrize("mask", [0, 0x1, 0x6, 0x8, 0xF], ids=["none", "r", "gb", "a", "all"])
@@ -107,7 +124,9 @@ def test_color_write_enable(d3d9_compare, mask):
         dev.SetRenderState(D3DRS_COLORWRITEENABLE, mask)
         _blend(dev, D3DBLEND_SRCALPHA, D3DBLEND_INVSRCALPHA)
         _shapes(dev)
-    d3d9_compare(scene, clear=CLEAR, **SIZE)
+    # An empty mask writes no channel, so the picture stays blank; the fragments still pass.
+    cmp = d3d9_compare(scene, clear=CLEAR, count_samples=True, allow_blank=mask == 0, **SIZE)
+    assert cmp.ref.samples > 0
 
 
 def test_scissor(d3d9_compare):

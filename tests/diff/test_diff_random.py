@@ -7,6 +7,7 @@ shrink towards empty pictures).
 """
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -45,6 +46,12 @@ def _states(dev, soup):
     dev.SetRenderState(D3DRS_DESTBLEND, D3DBLEND_INVSRCALPHA)
 
 
+# Whether each soup drew anything. A soup may rightly draw nothing (ZFUNC NEVER, or LESS
+# against a depth buffer cleared to 0, every triangle culled), so one example may be blank;
+# `test_soups_mostly_draw_something` (last in this file) checks the generator as a whole.
+DREW = []
+
+
 def _colours(rng, n):
     return rng.integers(0, 2 ** 32, n, dtype=np.uint64).astype(np.uint32)
 
@@ -69,8 +76,9 @@ def test_random_transformed_soup(soup, tmp_path):
         dev.SetTransform(D3DTS_PROJECTION, proj)
         _states(dev, soup)
         draw_up(dev, D3DPT_TRIANGLELIST, verts, XYZ_DIFFUSE)
-    assert_devices_match(scene, out_dir=tmp_path, name="soup", width=soup["size"], height=soup["size"],
-                         clear_z=soup["clear_z"], count_samples=True)
+    cmp = assert_devices_match(scene, out_dir=tmp_path, name="soup", width=soup["size"], height=soup["size"],
+                               clear_z=soup["clear_z"], count_samples=True, allow_blank=True)
+    DREW.append(not cmp.blank)
 
 
 @SETTINGS
@@ -88,5 +96,14 @@ def test_random_pretransformed_soup(soup, tmp_path):
     def scene(dev):
         _states(dev, soup)
         draw_up(dev, D3DPT_TRIANGLELIST, verts, RHW_DIFFUSE)
-    assert_devices_match(scene, out_dir=tmp_path, name="screen-soup", width=size, height=size,
-                         clear_z=soup["clear_z"], count_samples=True)
+    cmp = assert_devices_match(scene, out_dir=tmp_path, name="screen-soup", width=size, height=size,
+                               clear_z=soup["clear_z"], count_samples=True, allow_blank=True)
+    DREW.append(not cmp.blank)
+
+
+def test_soups_mostly_draw_something():
+    """Of the soups drawn above (when both soup tests ran in this session), at least half drew
+    something: a generator drifting towards empty pictures would make them prove nothing."""
+    if len(DREW) < 20:
+        pytest.skip(f"only {len(DREW)} soups ran in this session")
+    assert sum(DREW) >= len(DREW) / 2, f"{sum(DREW)} of {len(DREW)} soups drew something"

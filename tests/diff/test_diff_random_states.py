@@ -28,9 +28,17 @@ EXAMPLES = settings(max_examples=25, deadline=None,
                                            HealthCheck.data_too_large])
 
 
+# Whether each random example drew anything. A random scene may rightly draw nothing (a NEVER
+# depth, stencil or alpha function, an empty write mask, POINTSIZE 0, everything culled or
+# clipped), so single examples may be blank; the generator as a whole must not be, which
+# `test_random_scenes_mostly_draw_something` (last in this file) checks.
+DREW = []
+
+
 def _check(params, tmp_path, name):
     scene, kwargs = rs.build(params)
-    assert_devices_match(scene, out_dir=tmp_path, name=name, **kwargs)
+    cmp = assert_devices_match(scene, out_dir=tmp_path, name=name, allow_blank=True, **kwargs)
+    DREW.append(not cmp.blank)
 
 
 @EXAMPLES
@@ -101,7 +109,8 @@ def test_found_line_clipped_away_by_two_planes(d3d9_compare):
         dev.SetClipPlane(1, [0.0, 1.0, 0.0, 0.0])
         dev.SetRenderState(D3DRS_CLIPPLANEENABLE, 0b11)
         draw_up(dev, D3DPT_LINELIST, line, XYZ_DIFFUSE)
-    cmp = d3d9_compare(scene, width=16, height=16, clear=0xFF000000, count_samples=True)
+    # Nothing survives the clipping: the blank picture is the expected one.
+    cmp = d3d9_compare(scene, width=16, height=16, clear=0xFF000000, count_samples=True, allow_blank=True)
     assert cmp.ref.samples == 0 and (cmp.ref.rgba == [0, 0, 0, 255]).all()
 
 
@@ -144,7 +153,8 @@ def test_found_clipped_polygon_with_zero_w_vertex(d3d9_compare, fill):
         dev.SetRenderState(D3DRS_FILLMODE, fill)
         dev.SetTransform(D3DTS_PROJECTION, perspective_fov_lh(1.0, 1.0, 0.01, 0.1))
         draw_up(dev, D3DPT_TRIANGLELIST, tri, XYZ_DIFFUSE)
-    cmp = d3d9_compare(scene, width=16, height=16, clear=0xFF000000, count_samples=True)
+    # The whole triangle is dropped: the blank picture is the expected one.
+    cmp = d3d9_compare(scene, width=16, height=16, clear=0xFF000000, count_samples=True, allow_blank=True)
     assert cmp.ref.samples == 0
 
 
@@ -159,5 +169,15 @@ def test_found_huge_point_size(d3d9_compare, size, centre, samples):
     def scene(dev):
         dev.SetRenderState(D3DRS_POINTSIZE_MIN, size)
         draw_up(dev, D3DPT_POINTLIST, point, RHW_DIFFUSE)
-    cmp = d3d9_compare(scene, width=16, height=16, count_samples=True)
+    # An infinite size draws nothing (samples 0): blank is the expected picture there.
+    cmp = d3d9_compare(scene, width=16, height=16, count_samples=True, allow_blank=samples == 0)
     assert cmp.ref.samples == samples
+
+
+def test_random_scenes_mostly_draw_something():
+    """Of the random examples run above (when enough of them ran in this session), at least
+    a third drew something: a generator drifting towards empty pictures would make the
+    comparisons above prove nothing."""
+    if len(DREW) < 20:
+        pytest.skip(f"only {len(DREW)} random examples ran in this session")
+    assert sum(DREW) >= len(DREW) / 3, f"{sum(DREW)} of {len(DREW)} random scenes drew something"

@@ -21,15 +21,17 @@ CLEAR = 0xFF102030
 NAN, INF = float("nan"), float("inf")
 
 
-def both(scene, tmp_path, **render_kwargs):
-    """REF == HAL exactly, with every warning turned into an error while rendering."""
+def both(scene, tmp_path, allow_blank=False, **render_kwargs):
+    """REF == HAL exactly, with every warning turned into an error while rendering; the scene
+    must draw something unless `allow_blank` (a scene whose point is that nothing is drawn)."""
     render_kwargs.setdefault("width", 16)
     render_kwargs.setdefault("height", 16)
     render_kwargs.setdefault("clear", CLEAR)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        cmp = compare_devices(scene, **render_kwargs)
-    return check_comparison(cmp, out_dir=tmp_path, name=getattr(scene, "__name__", "scene"))
+        cmp = compare_devices(scene, allow_blank=True, **render_kwargs)
+    return check_comparison(cmp, out_dir=tmp_path, name=getattr(scene, "__name__", "scene"),
+                            allow_blank=allow_blank)
 
 
 def all_clear(result, colour=CLEAR):
@@ -69,7 +71,7 @@ def test_triangle_behind_the_camera_is_clipped_away(tmp_path):
         _identity_camera(dev, PERSPECTIVE)
         draw_up(dev, D3DPT_TRIANGLELIST, _xyz([(-1, -1, -2, 0xFFFFFFFF), (1, -1, -0.001, 0xFFFFFFFF),
                                                 (0, 1, -1e-7, 0xFFFFFFFF)]), XYZ_DIFFUSE)
-    cmp = both(scene, tmp_path, count_samples=True)
+    cmp = both(scene, tmp_path, count_samples=True, allow_blank=True)    # clipped away entirely
     assert all_clear(cmp.ref) and cmp.ref.samples == 0
 
 
@@ -151,7 +153,7 @@ def test_coordinates_1e30_pretransformed_dropped(tmp_path):
     def scene(dev):
         draw_up(dev, D3DPT_TRIANGLELIST, _rhw([(1, 1, 0.5, 1, 0xFFFFFFFF), (1e30, 2, 0.5, 1, 0xFFFFFFFF),
                                                 (3, 1e30, 0.5, 1, 0xFFFFFFFF)]), RHW_DIFFUSE)
-    assert all_clear(both(scene, tmp_path).ref)
+    assert all_clear(both(scene, tmp_path, allow_blank=True).ref)      # the triangle is dropped
 
 
 def test_coordinates_1e_minus_30_zero_area(tmp_path):
@@ -160,7 +162,7 @@ def test_coordinates_1e_minus_30_zero_area(tmp_path):
         _identity_camera(dev)
         draw_up(dev, D3DPT_TRIANGLELIST, _xyz([(0, 0, 0.5, 0xFFFFFFFF), (1e-30, 0, 0.5, 0xFFFFFFFF),
                                                 (0, 1e-30, 0.5, 0xFFFFFFFF)]), XYZ_DIFFUSE)
-    assert all_clear(both(scene, tmp_path).ref)
+    assert all_clear(both(scene, tmp_path, allow_blank=True).ref)      # zero area: nothing drawn
 
 
 def test_far_outside_guard_band_rejected(tmp_path):
@@ -168,7 +170,8 @@ def test_far_outside_guard_band_rejected(tmp_path):
         _identity_camera(dev)
         draw_up(dev, D3DPT_TRIANGLELIST, _xyz([(5e4, 0, 0.5, 0xFFFFFFFF), (6e4, 1, 0.5, 0xFFFFFFFF),
                                                 (5e4, 3e6, 0.5, 0xFFFFFFFF)]), XYZ_DIFFUSE)
-    assert all_clear(both(scene, tmp_path, count_samples=True).ref)
+    cmp = both(scene, tmp_path, count_samples=True, allow_blank=True)  # wholly off-screen
+    assert all_clear(cmp.ref) and cmp.ref.samples == 0
 
 
 def test_huge_triangle_covering_viewport(tmp_path):
@@ -184,6 +187,12 @@ def test_huge_triangle_covering_viewport(tmp_path):
 # --- slivers, zero area, sub-pixel triangles ------------------------------------------------
 
 def test_slivers(tmp_path):
+    """Slivers between pixel centres (nothing to cover), one whose long edge runs through the
+    centre (8, 8), and a magenta one a single row of centres thick: at x its edges lie at
+    y = 11.9 + 0.01·(x − 0.5) and 12.1 − 0.05·(x − 0.5)/15, so it covers (x, 12) exactly for
+    x = 1 … 10."""
+    magenta = 0xFFFF00FF
+
     def scene(dev):
         dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
         draw_up(dev, D3DPT_TRIANGLELIST, _rhw([(0, 0.5, 0.5, 1, 0xFFFF0000), (16, 0.51, 0.5, 1, 0xFF00FF00),
@@ -191,8 +200,12 @@ def test_slivers(tmp_path):
                                                 (0.1, 0, 0.5, 1, 0xFFFFFFFF), (0.2, 16, 0.5, 1, 0xFFFFFFFF),
                                                 (0.102, 15.99, 0.5, 1, 0xFFFFFFFF),
                                                 (2, 7.5, 0.5, 1, 0xFFFFFF00), (14, 8.5, 0.5, 1, 0xFFFFFF00),
-                                                (2, 7.504, 0.5, 1, 0xFFFFFF00)]), RHW_DIFFUSE)
-    both(scene, tmp_path, count_samples=True)
+                                                (2, 7.504, 0.5, 1, 0xFFFFFF00),
+                                                (0.5, 11.9, 0.5, 1, magenta), (15.5, 12.05, 0.5, 1, magenta),
+                                                (0.5, 12.1, 0.5, 1, magenta)]), RHW_DIFFUSE)
+    ref = both(scene, tmp_path, count_samples=True).ref
+    assert [x for x in range(16) if ref.pixel(x, 12) == magenta] == list(range(1, 11))
+    assert all(ref.pixel(x, y) != magenta for y in (11, 13) for x in range(16))
 
 
 def test_zero_area_triangles_drop(tmp_path):
@@ -202,7 +215,7 @@ def test_zero_area_triangles_drop(tmp_path):
                                                 (15, 15, 0.5, 1, 0xFFFFFFFF),
                                                 (3, 3, 0.5, 1, 0xFFFFFFFF), (3, 3, 0.5, 1, 0xFFFFFFFF),
                                                 (3, 3, 0.5, 1, 0xFFFFFFFF)]), RHW_DIFFUSE)
-    cmp = both(scene, tmp_path, count_samples=True)
+    cmp = both(scene, tmp_path, count_samples=True, allow_blank=True)  # zero area: nothing drawn
     assert all_clear(cmp.ref) and cmp.ref.samples == 0
 
 
@@ -334,8 +347,10 @@ def test_depth_exactly_0_and_1(tmp_path, z, clear_z, zfunc, drawn, depth):
     def scene(dev):
         dev.SetRenderState(D3DRS_ZFUNC, zfunc)
         draw_up(dev, D3DPT_TRIANGLELIST, _depth_tri(z), RHW_DIFFUSE)
-    cmp = both(scene, tmp_path, clear_z=clear_z, depth=depth)
+    # Where the depth test fails everywhere the blank picture is the expected one.
+    cmp = both(scene, tmp_path, clear_z=clear_z, depth=depth, allow_blank=not drawn, count_samples=True)
     assert cmp.ref.pixel(2, 2) == (0xFFFFFFFF if drawn else CLEAR)
+    assert (cmp.ref.samples > 0) == drawn
 
 
 @pytest.mark.parametrize("z", [0.0, 1.0], ids=["near", "far"])

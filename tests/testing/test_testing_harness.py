@@ -9,7 +9,7 @@ from PIL import Image
 
 from pyd3d9.constants import *
 from pyd3d9.fvf import fvf_vertex_size
-from pyd3d9.testing import (RenderResult, check_comparison, compare_devices, compare_results, draw_up,
+from pyd3d9.testing import (RenderResult, assert_devices_match, check_comparison, compare_devices, compare_results, draw_up,
                             fvf_dtype, primitive_count, read_render_target, render_on, vertices)
 
 
@@ -43,10 +43,62 @@ def test_render_on_returns_scene_value_and_samples(devtype):
 
 
 def test_identical_comparison():
-    cmp = compare_devices(lambda dev: None, width=4, height=4, clear=0xFF336699)
+    # A scene that draws nothing, allowed here: only the measurements are under test.
+    cmp = compare_devices(lambda dev: None, width=4, height=4, clear=0xFF336699, allow_blank=True)
     assert cmp.identical and cmp.max_diff == 0 and cmp.differing == 0 and cmp.psnr == math.inf
     assert cmp.first_diff is None and cmp.describe_first_diff() == ""
-    assert check_comparison(cmp) is cmp
+    assert cmp.blank
+    assert check_comparison(cmp, allow_blank=True) is cmp
+
+
+def _nothing(dev):
+    pass
+
+
+def _one_point(dev):
+    draw_up(dev, D3DPT_POINTLIST, vertices(D3DFVF_XYZRHW | D3DFVF_DIFFUSE,
+                                           [(1.0, 1.0, 0.5, 1.0, 0xFFFFFFFF)]),
+            D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
+
+
+def _clear_only(dev):
+    dev.Clear(0, None, D3DCLEAR_TARGET, 0xFF102030, 1.0, 0)
+
+
+def test_blank_pictures_fail_unless_allowed(tmp_path):
+    """Nothing drawn — every pixel still the clear colour, or with clear=None the target as
+    created — fails compare_devices, check_comparison and assert_devices_match, naming the
+    reason; allow_blank=True accepts it. One drawn pixel, or a Clear of another colour, is
+    not blank."""
+    for kwargs in ({"clear": 0xFF336699}, {"clear": None}):
+        with pytest.raises(AssertionError, match="drew nothing.*allow_blank=True"):
+            compare_devices(_nothing, width=4, height=4, **kwargs)
+        with pytest.raises(AssertionError, match="drew nothing.*allow_blank=True"):
+            assert_devices_match(_nothing, out_dir=tmp_path, width=4, height=4, **kwargs)
+        cmp = compare_devices(_nothing, width=4, height=4, allow_blank=True, **kwargs)
+        with pytest.raises(AssertionError, match="drew nothing"):
+            check_comparison(cmp, out_dir=tmp_path)
+        assert assert_devices_match(_nothing, out_dir=tmp_path, width=4, height=4, allow_blank=True,
+                                    **kwargs).blank
+    with pytest.raises(AssertionError, match=r"every pixel is still \[99 66 33 ff\]"):
+        compare_devices(_nothing, width=4, height=4, clear=0xFF336699)
+    for scene in (_one_point, _clear_only):
+        cmp = assert_devices_match(scene, out_dir=tmp_path, width=4, height=4, clear=0xFF336699)
+        assert not cmp.blank
+
+
+def test_blank_pictures_fail_in_the_fixture(pytester):
+    pytester.makeconftest('pytest_plugins = ["pyd3d9.testing"]')
+    pytester.makepyfile("""
+        def test_blank(d3d9_compare):
+            d3d9_compare(lambda dev: None, width=4, height=4)
+
+        def test_blank_allowed(d3d9_compare):
+            assert d3d9_compare(lambda dev: None, width=4, height=4, allow_blank=True).blank
+    """)
+    result = pytester.runpytest("-p", "no:cacheprovider")
+    result.assert_outcomes(passed=1, failed=1)
+    result.stdout.fnmatch_lines(["*the scene drew nothing*allow_blank=True*"])
 
 
 def test_measured_differences():
