@@ -146,10 +146,9 @@ class IDirect3DStateBlock9(DeviceChild):
 
     def Apply(self):
         """Set every state of the block on the device (recorded if a recording is active).
-        Lights that did not exist when the block was captured are skipped; every other None
-        (no texture, index buffer or shader) is applied, unbinding what is bound now."""
+        Lights that did not exist when the block was captured are skipped."""
         for (kind, key), value in list(self._recording.values.items()):
-            if value is not None or kind not in _LIGHT_KINDS:
+            if value is not None or kind not in _LIGHT_KINDS:   # a None binding unbinds
                 self._device._set(kind, key, value)
         return D3D_OK
 

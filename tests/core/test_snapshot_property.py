@@ -23,9 +23,9 @@ would be sampled), then
    streams: its packet shows every stream binding (buffer, offset, stride, frequency), the
    index buffer's indices and the instance count (or, with stream 0 or the index buffer
    unbound, no packet at all);
-2. the model's own FVF or declaration is set again and DrawPrimitiveUP draws one triangle:
-   its packet shows the declared elements, the FVF and whether the vertices are
-   pre-transformed.
+2. the model's own FVF or declaration is set again and DrawPrimitiveUP draws one triangle
+   (with neither it must be INVALIDCALL, and XYZRHW|DIFFUSE is set first): its packet shows
+   the declared elements, the FVF and whether the vertices are pre-transformed.
 Both packets' snapshots must equal the model field for field.
 
 MultiplyTransform is only issued outside a recording: inside one, what it multiplies is
@@ -616,8 +616,10 @@ def check_up_draw(dev, model: Model, objs: Objects, recorder: Recorder, mps: flo
         dev.SetVertexDeclaration(_pick(objs.decls, decl))
     vertices = np.zeros(3 * UP_STRIDE, np.uint8)
     if decl is None and not fvf:
+        # No declaration and no FVF: INVALIDCALL; then draw with an FVF to see the state.
         _expect_invalid(lambda: dev.DrawPrimitiveUP(4, 1, vertices, UP_STRIDE))
-        return
+        fvf = 0x044
+        run_op(("fvf", fvf), dev, model, objs, [])
     before = len(recorder.packets)
     dev.DrawPrimitiveUP(4, 1, vertices, UP_STRIDE)
     (packet,) = recorder.packets[before:]
