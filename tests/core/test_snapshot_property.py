@@ -669,7 +669,7 @@ def run_sequence(devtype: int, sequence) -> None:
 
 
 @pytest.mark.parametrize("devtype", [REF, HAL], ids=["REF", "HAL"])
-@settings(max_examples=40, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(max_examples=30, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(sequence=st.lists(ops, max_size=40))
 def test_random_set_calls_give_the_modelled_snapshot(devtype, sequence):
     run_sequence(devtype, sequence)

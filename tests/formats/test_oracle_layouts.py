@@ -191,16 +191,18 @@ def _depth_codes_to_test(fmt: int, bits: int) -> np.ndarray:
 @pytest.mark.parametrize("fmt", UNORM_DEPTHS, ids=lambda f: DEPTH_LAYOUTS[f][0])
 def test_unorm_depth_codes_read_and_write_back(fmt):
     bits = DEPTH_LAYOUTS[fmt][2][1]
-    codes = _depth_codes_to_test(fmt, bits)
     m = (1 << bits) - 1
-    z = uint_to_depth(fmt, codes)
-    if bits <= 24:
-        want = (codes.astype(np.float64) / m).astype(np.float32)
-    else:   # float64 of c / (2^32 − 1) is correctly rounded; its float32 rounding may double-round
-        want = np.float32([float(Fraction(int(c), m)) for c in codes])
-    np.testing.assert_array_equal(z, want)
-    if bits <= 24:      # 24-bit codes are exactly the float32 values c / M rounded: all come back
-        np.testing.assert_array_equal(depth_to_uint(fmt, z), codes)
+    all_codes = _depth_codes_to_test(fmt, bits)
+    for first in range(0, all_codes.size, 1 << 20):
+        codes = all_codes[first:first + (1 << 20)]
+        z = uint_to_depth(fmt, codes)
+        if bits <= 24:
+            want = (codes.astype(np.float64) / m).astype(np.float32)
+        else:   # float64 of c / (2^32 − 1) is correctly rounded, then rounded to float32
+            want = np.float32([float(Fraction(int(c), m)) for c in codes])
+        np.testing.assert_array_equal(z, want)
+        if bits <= 24:      # 24-bit codes are exactly the float32 values c / M rounded: all come back
+            np.testing.assert_array_equal(depth_to_uint(fmt, z), codes)
 
 
 def _exact_unorm(z32: np.ndarray, bits: int) -> list:
