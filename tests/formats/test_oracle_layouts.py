@@ -242,7 +242,7 @@ def test_d32f_stores_the_clamped_float():
     rng = np.random.default_rng(RNG_SEED)
     z = rng.integers(0, 1 << 32, 1 << 16, dtype=np.uint64).astype(np.uint32).view(np.float32)
     z = np.concatenate([z, np.float32([np.nan, -0.0, 0.0, 1.0, -np.inf, np.inf, 1e-45])])
-    clamped = np.clip(np.where(np.isnan(z), 0.0, z.astype(np.float64)), 0.0, 1.0).astype(np.float32)
+    clamped = np.clip(np.where(np.isnan(z), np.float32(0), z), np.float32(0), np.float32(1))
     want = clamped.view(np.uint32) & np.uint32(0x7FFFFFFF)           # −0 is stored as +0
     np.testing.assert_array_equal(depth_to_uint(82, z), want)
     np.testing.assert_array_equal(uint_to_depth(82, want).view(np.uint32), want)
