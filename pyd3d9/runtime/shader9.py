@@ -16,7 +16,7 @@ sequence of DWORDs. The runtime checks, INVALIDCALL otherwise:
   instruction is the end. Words after the end token are not part of the function.
 
 GetFunction returns the bytes up to and including the end token. The devices do not execute
-shaders (a draw with a shader set is refused, see `draw.check_features`); `tokens` (np.uint32)
+shaders (a draw with a shader set is refused, see `draw_validation.check_features`); `tokens` (np.uint32)
 and `version` ((major, minor)) are the validated program a decoder reads.
 """
 

@@ -40,6 +40,7 @@ VERTEX_RENDER_STATES = frozenset(
      154, 155, 156, 157, 158, 159, 160, 161, 162, 163, 166, 167, 170, 172, 173, 178, 179, 180,
      181, 182, 183, 184])
 _SAMPLERS = list(range(16)) + list(range(256, 261))
+_LIGHT_KINDS = ("light", "light_enable")   # None there: the light did not exist
 _OBJECT_KINDS = {"texture": lambda v: (v,), "indices": lambda v: (v,), "vs": lambda v: (v,),
                  "ps": lambda v: (v,), "vdecl": lambda v: (v[0],), "stream": lambda v: (v[0],)}
 
@@ -167,7 +168,7 @@ class IDirect3DStateBlock9(DeviceChild):
         Lights that did not exist when the block was captured are skipped.
         """
         for (kind, key), value in list(self._recording.values.items()):
-            if value is not None:
+            if value is not None or kind not in _LIGHT_KINDS:   # a None binding unbinds
                 self._device._set(kind, key, value)
         return D3D_OK
 
