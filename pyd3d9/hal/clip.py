@@ -69,13 +69,17 @@ def clip_planes(snapshot, width: int, height: int) -> list:
     if enabled:
         vp = snapshot.view.astype(np.float64) @ snapshot.projection.astype(np.float64)
         try:
-            inv = np.linalg.inv(vp)
+            with np.errstate(all="ignore"):
+                inv = np.linalg.inv(vp)
         except np.linalg.LinAlgError:
+            return planes
+        if not np.all(np.isfinite(inv)):          # contract §3: disables the user planes
             return planes
         for i in range(6):
             if enabled >> i & 1:
                 p = np.asarray(snapshot.clip_planes[i], dtype=np.float64)
-                # plane · inverse(VP)ᵀ: component c = Σ_r p[r]·inv[c][r]
+                # plane · inverse(VP)ᵀ: component c = ((p0·inv[c][0] + p1·inv[c][1]) + …) in
+                # float64, left to right (contract §3)
                 a, b, c, d = (_F32(sum(p[r] * inv[col, r] for r in range(4))) for col in range(4))
                 planes.append(lambda v, a=a, b=b, c=c, d=d:
                               ((a * v[:, X] + b * v[:, Y]) + c * v[:, Z]) + d * v[:, W])

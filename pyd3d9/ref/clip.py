@@ -79,8 +79,10 @@ def user_planes_to_clip(view, projection, planes, enable_mask: int) -> list:
         return []
     out = []
     for i in enabled:
-        p = np.asarray(planes[i], dtype=np.float32).astype(np.float64) @ inv_t
-        out.append(tuple(F32(c) for c in p))
+        p = [float(F32(x)) for x in planes[i]]
+        # component c = ((p0·inv_t[0][c] + p1·inv_t[1][c]) + p2·inv_t[2][c]) + p3·inv_t[3][c]
+        out.append(tuple(F32(((p[0] * inv_t[0, c] + p[1] * inv_t[1, c]) + p[2] * inv_t[2, c])
+                             + p[3] * inv_t[3, c]) for c in range(4)))
     return out
 
 
