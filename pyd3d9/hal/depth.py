@@ -137,7 +137,8 @@ class DepthStage:
 
     def __init__(self, key, options):
         self.mode = key.depth
-        self.biased = key.depth_bias and key.depth == "z"
+        # z-based table fog reads the biased depth even without a depth test (contract §11.4)
+        self.biased = key.depth_bias and (key.depth == "z" or getattr(key, "fog", None) == "table_z")
         self.zfunc = key.zfunc
         self.can_cull = key.depth == "z" and key.stencil is None \
             and key.zfunc in (D3DCMP_LESS, D3DCMP_LESSEQUAL, D3DCMP_GREATER, D3DCMP_GREATEREQUAL)

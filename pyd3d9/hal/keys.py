@@ -33,6 +33,8 @@ from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIR
                          D3DSHADE_FLAT, D3DZB_TRUE, D3DZB_USEW)
 from ..formats import format_info
 from ..varyings import VaryingLayout
+from .fog import fog_setup
+from .vertex import ffp_vertex_key
 
 POINTS, LINES, TRIANGLES = "points", "lines", "triangles"
 #: How positions reach the rasterizer (contract §2–§3, "Pretransformed vertices" for TLCLIP).
@@ -66,17 +68,19 @@ class PipelineKey(NamedTuple):
     layout: VaryingLayout     # the draw's varyings (pyd3d9.varyings)
     derivatives: bool         # rasterize triangles in 2×2 quads with helpers (contract §10)
     pixel_stage: object       # None: the fixed-function pixel stage; else the override
+    ffp_vertex: tuple = (None, None, None)  # (lighting key, vertex fog kind, blend kind)
+    fog: str | None = None    # pixel fog: "varying" (FOG), "table_z", "table_w" or None
 
     # -- sub-keys: what each stage is built from ----------------------------------------
     def vertex_key(self) -> tuple:
-        return (self.transform, self.layout, self.flat)
+        return (self.transform, self.layout, self.flat, self.ffp_vertex)
 
     def raster_key(self) -> tuple:
         return (self.primitive, self.fill, self.cull, self.lastpixel, self.depth,
                 self.depth_bias, self.derivatives)
 
     def pixel_key(self) -> tuple:
-        return (self.specular, self.layout, self.pixel_stage)
+        return (self.specular, self.layout, self.pixel_stage, self.fog)
 
     def merger_key(self) -> tuple:
         return (self.alpha_func, self.depth, self.zfunc, self.zwrite, self.stencil,
@@ -137,6 +141,14 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
                      int(rs[D3DRS_BLENDOPALPHA]))
         else:
             blend = (src, dst, op, src, dst, op)
+    ffp = ffp_vertex_key(packet.state, packet.elements, packet.pretransformed)
+    fog = None
+    if pixel_stage is None:
+        fog_kind = fog_setup(packet.state, packet.pretransformed)
+        if fog_kind.kind == "table":
+            fog = "table_w" if fog_kind.table_uses_w else "table_z"
+        elif fog_kind.kind != "none":
+            fog = "varying"
     bias = tri and fill != D3DFILL_POINT and (_float_nonzero(rs, D3DRS_DEPTHBIAS)
                                               or _float_nonzero(rs, D3DRS_SLOPESCALEDEPTHBIAS))
     if packet.pretransformed:
@@ -148,7 +160,7 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         cull=int(rs[D3DRS_CULLMODE]) if tri else D3DCULL_NONE,
         flat=int(rs[D3DRS_SHADEMODE]) == D3DSHADE_FLAT, transform=transform,
         lastpixel=bool(rs[D3DRS_LASTPIXEL]), specular=bool(rs[D3DRS_SPECULARENABLE]),
-        depth_bias=bool(bias and depth is not None),
+        depth_bias=bool(bias and (depth is not None or fog == "table_z")),
         alpha_func=int(rs[D3DRS_ALPHAFUNC]) if rs[D3DRS_ALPHATESTENABLE] else None,
         depth=depth, zfunc=int(rs[D3DRS_ZFUNC]) if depth else D3DCMP_ALWAYS,
         zwrite=bool(rs[D3DRS_ZWRITEENABLE]) and depth is not None,
@@ -156,4 +168,4 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         stencil=stencil, blend=blend, srgb=bool(rs[D3DRS_SRGBWRITEENABLE]) and bool(colour_slots),
         colour_slots=colour_slots, layout=packet.varyings,
         derivatives=bool(derivatives) and tri and fill == D3DFILL_SOLID,
-        pixel_stage=pixel_stage)
+        pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog)

@@ -39,7 +39,7 @@ from .quads import quad_depth_and_w, triangle_quads
 from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points,
                      rasterize_triangles, setup_triangles, to_screen)
 from .target import ColourTarget
-from .vertex import process_vertices
+from .vertex import process_vertices, saturate
 
 _F32 = np.float32
 
@@ -157,12 +157,14 @@ def _pixel_index(x: np.ndarray, y: np.ndarray, rect: tuple) -> np.ndarray:
     return (y - rect[1]) * (rect[2] - rect[0]) + (x - rect[0])
 
 
-def _positions(pix, rect, owner, bary, zs, rhw):
+def _positions(pix, rect, owner, bary, zs, rhw, bias=None):
     """``position(sel)`` of fragments: (pixel x, pixel y, depth before bias, w) rows, as the
-    pixel-stage override sees them (`pixel.build_pixel_stage`)."""
+    pixel-stage override sees them (`pixel.build_pixel_stage`); ``position(sel,
+    biased=True)``: the depth after the per-owner `bias` (None: no bias) and `sat`, the
+    depth the output merger tests (z-based table fog, contract §11.4)."""
     width = rect[2] - rect[0]
 
-    def position(sel):
+    def position(sel, biased: bool = False):
         p, o = pix[sel], owner[sel]
         out = np.empty((p.shape[0], 4), dtype=_F32)
         out[:, 0] = p % width + rect[0]
@@ -179,6 +181,10 @@ def _positions(pix, rect, owner, bary, zs, rhw):
                     z, s = z + b[2] * zs[o, 2], s + b[2] * rhw[o, 2]
                 out[:, 2] = z
                 out[:, 3] = _F32(1.0) / s
+            if biased:
+                if bias is not None:
+                    out[:, 2] = out[:, 2] + bias[o]
+                out[:, 2] = saturate(out[:, 2])
         return out
     return position
 
@@ -207,7 +213,7 @@ class Pipeline:
         self.flat_columns = layout.flat_columns() if key.flat else ()
         self.psize_column = layout.offset(PSIZE) if layout.has(PSIZE) else None
         self.depth = DepthStage(key, options)
-        self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage)
+        self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage, key.fog)
         self.merger = OutputMerger(key, options.primitive_layer_min)
         self.two_sided = key.stencil is not None and key.stencil[4] is not None
         self.cull_first = (options.cull_before_batching and key.primitive == "triangles"
@@ -230,7 +236,8 @@ class Pipeline:
         st = packet.state
         asm = assemble(packet, self.options.deduplicate_indexed)
         table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
-                                 self.max_point_size, self.key.layout, asm.unit_range)
+                                 self.max_point_size, self.key.layout, asm.unit_range,
+                                 self.key.ffp_vertex, packet.elements)
         res = self.clipper(table, asm, st)
         flat = table[asm.provoking][:, list(self.flat_columns)] if self.flat_columns else None
         scr = to_screen(res.table, st.viewport, packet.pretransformed)
@@ -267,7 +274,7 @@ class Pipeline:
         src = self._source(owner, l, res.table, rows, rhw, flat_tri)
         z, w = self.depth.triangle_fragments(l, zs, rhw, owner, bias)
         return Batch(fr.pix, owner, z, w, ccw_tri[owner] if ccw_tri is not None else None,
-                     self._shader(src, _positions(fr.pix, rect, owner, l, zs, rhw)))
+                     self._shader(src, _positions(fr.pix, rect, owner, l, zs, rhw, bias)))
 
     def _quads(self, res, scr, rect, dv, flat):
         """Set-up triangles and their 2×2 quads (contract §10), with the shading source of
@@ -288,7 +295,8 @@ class Pipeline:
         all_owner = q.pixel_owner
         every = np.arange(all_owner.shape[0])
         qpix = _pixel_index(q.px, q.py, rect)
-        colours = self.pixel_stage(src, every, _positions(qpix, rect, all_owner, q.bary, zs, rhw),
+        colours = self.pixel_stage(src, every,
+                                   _positions(qpix, rect, all_owner, q.bary, zs, rhw, bias),
                                    quads=True)
         cov = np.flatnonzero(q.covered)
         colours = [None if c is None else c[cov] for c in colours]
@@ -306,7 +314,8 @@ class Pipeline:
     def _wireframe(self, dv, res, scr, flat, rect, ds):
         ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect, dv)
         flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
-        b = self._lines(edges, scr, res.table, flat_e, rect)
+        b = self._lines(edges, scr, res.table, flat_e, rect,
+                        bias[tri_of] if bias is not None else None)
         if b.z is not None and bias is not None:
             with np.errstate(all="ignore"):
                 b.z = b.z + bias[tri_of[b.owner]]
@@ -329,7 +338,7 @@ class Pipeline:
     def _point_list(self, dv, res, scr, flat, rect, ds):
         return self._points(res.prims, scr, res.table, None, rect)
 
-    def _lines(self, rows, scr, table, flat, rect):
+    def _lines(self, rows, scr, table, flat, rect, bias=None):
         ok = scr.valid[rows].all(axis=1)[:, None]
         xf, yf = np.where(ok, scr.xf[rows], 0), np.where(ok, scr.yf[rows], 0)  # invalid: empty
         fr = rasterize_lines(xf[:, 0], yf[:, 0], xf[:, 1], yf[:, 1], self.key.lastpixel, rect)
@@ -339,7 +348,7 @@ class Pipeline:
         src = self._source(owner, l, table, rows, rhw, flat)
         z, w = self.depth.line_fragments(l, zs, rhw, owner)
         pix = _pixel_index(fr.x, fr.y, rect)
-        return Batch(pix, owner, z, w, None, self._shader(src, _positions(pix, rect, owner, l, zs, rhw)))
+        return Batch(pix, owner, z, w, None, self._shader(src, _positions(pix, rect, owner, l, zs, rhw, bias)))
 
     def _points(self, rows, scr, table, flat, rect):
         v = rows[:, 0]
@@ -412,6 +421,7 @@ class Pipeline:
         colour = [(slot, ColourTarget(packet.render_targets[slot], rect), mask)
                   for slot, _fmt, mask in key.colour_slots]
         values = merge_values(st.rs)
+        self.pixel_stage.begin(st, packet.pretransformed)
         dv = DrawValues(allowed, self.depth.bias_values(st))
         if self.cull_first and res.prims.shape[0] > self.options.small_draw_triangles:
             rows = res.prims

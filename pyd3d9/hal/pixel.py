@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..varyings import COLOR, VaryingLayout
+from ..varyings import COLOR, FOG, VaryingLayout
+from .fog import fog_setup, saturate as fog_saturate
 from .quads import derivatives as quad_derivatives
 from .runs import owner_runs
 from .vertex import saturate
@@ -60,8 +61,11 @@ class ShadingSource:
         got = self._per_vertex.get(columns)
         if got is None:
             cols = slice(columns[0], columns[-1] + 1) if _contiguous(columns) else list(columns)
+            # np.ix_ for a column list: two index arrays side by side would pair up
+            # element by element instead of selecting rows × columns
             got = self._per_vertex[columns] = [
-                np.ascontiguousarray(self.table[self.rows[:, i], cols].T)
+                np.ascontiguousarray((self.table[self.rows[:, i], cols] if isinstance(cols, slice)
+                                      else self.table[np.ix_(self.rows[:, i], cols)]).T)
                 for i in range(self.rows.shape[1])]
         return got
 
@@ -152,12 +156,18 @@ def columns_of(layout: VaryingLayout, semantic: str, index: int) -> tuple:
     return tuple(range(s.start, s.stop))
 
 
-def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None):
+def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog: str | None = None):
     """The pixel stage for a pipeline: ``stage(src, sel, position) -> [colour per slot]``.
 
     Fixed function (contract §7): colour = interpolated diffuse (`COLOR` 0); with
     SPECULARENABLE ``rgb = sat(rgb + specular.rgb)``, alpha from diffuse; slot 0 only.
-    `position(sel)` gives the fragments' (x, y, z, w) rows, needed by an override only.
+    Then fog (contract §11.4), by `fog` (the key's pixel fog): "varying" takes the factor
+    as `sat` of the interpolated `FOG` varying, "table_w" is `table_factors` of the
+    fragments' w, "table_z" of their depth after depth bias and `sat` (the depth the
+    output merger tests); ``rgb = sat(f·rgb + (1 − f)·FOGCOLOR)``, alpha unchanged.  The
+    fog constants come from the draw's state: `stage.begin(snapshot)` once per draw.
+    `position(sel)` gives the fragments' (x, y, z, w) rows (z before bias), and
+    `position(sel, biased=True)` with z after bias and `sat`.
 
     An `override` is called as ``override(layout, values, ddx, ddy)``, the same form as
     REF's: `values` is the float32 ``(n, layout.width)`` varyings of the fragments, the
@@ -186,10 +196,13 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None):
             out = override(layout, values, ddx, ddy)
             return [None if c is None else np.asarray(c, dtype=_F32).reshape(-1, 4)
                     for c in list(out)[:4]]
+        override_stage.begin = lambda snapshot, pretransformed: None
         return override_stage
     diffuse = columns_of(layout, COLOR, 0)
     spec = columns_of(layout, COLOR, 1) if specular else ()
-    cols = diffuse + spec
+    fog_cols = columns_of(layout, FOG, 0) if fog == "varying" else ()
+    cols = diffuse + spec + fog_cols
+    draw = {}
 
     def ffp_stage(src: ShadingSource, sel, position, quads: bool = False):
         c = src.values(cols, sel)
@@ -197,5 +210,21 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None):
         if specular:
             with np.errstate(all="ignore"):
                 rgba[0:3] = saturate(rgba[0:3] + c[4:7])
-        return [rgba.T]
+        if fog is None:
+            return [rgba.T]
+        setup = draw["fog"]
+        with np.errstate(all="ignore"):
+            if fog == "varying":
+                f = fog_saturate(c[len(cols) - 1])
+            elif fog == "table_w":
+                f = setup.table_factors(position(sel)[:, 3])
+            else:
+                f = setup.table_factors(position(sel, biased=True)[:, 2])
+            return [setup.apply(rgba.T, f)]
+
+    def begin(snapshot, pretransformed: bool):
+        """Take the draw's fog constants (FOGCOLOR, start, end, density)."""
+        if fog is not None:
+            draw["fog"] = fog_setup(snapshot, pretransformed)
+    ffp_stage.begin = begin
     return ffp_stage

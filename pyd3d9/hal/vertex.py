@@ -1,4 +1,4 @@
-"""The fixed-function vertex stage without lighting, for all vertices at once (contract §2).
+"""The fixed-function vertex stage for all vertices at once (contract §2, §11).
 
 Output is one float32 table ``(N, layout.width)`` per draw, laid out by the draw's
 `VaryingLayout` (pyd3d9.varyings): position first (clip x, y, z, w, or screen x, y, z, rhw
@@ -21,11 +21,16 @@ from __future__ import annotations
 import numpy as np
 
 from .. import state as st
-from ..constants import (D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT,
+from ..constants import (D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_UNUSED, D3DDECLUSAGE_BLENDINDICES,
+                         D3DDECLUSAGE_BLENDWEIGHT, D3DDECLUSAGE_NORMAL, D3DRS_LIGHTING,
+                         D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT,
                          D3DDECLUSAGE_PSIZE, D3DDECLUSAGE_TEXCOORD, D3DRS_POINTSCALE_A,
                          D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C, D3DRS_POINTSCALEENABLE,
                          D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN)
-from ..varyings import COLOR, PSIZE, TEXCOORD, VaryingLayout
+from ..varyings import COLOR, FOG, PSIZE, TEXCOORD, VaryingLayout
+from .fog import fog_setup
+from .lighting import lighting_key, lighting_setup
+from .vertex_blend import blend_indices, camera_position, vertex_blend_setup
 
 #: The position columns of every vertex table (the layout's first varying).
 X, Y, Z, W = 0, 1, 2, 3
@@ -76,14 +81,45 @@ def _point_size(snapshot: st.StateSnapshot, attrs: dict, eye: np.ndarray | None,
     return np.maximum(np.minimum(size, hi), lo)
 
 
+def ffp_vertex_key(state: st.StateSnapshot, elements, pretransformed: bool) -> tuple:
+    """The structural sub-key of the fixed-function vertex work beyond §2 (contract §11):
+    ``(lighting, fog, blend)`` — `lighting.lighting_key` when LIGHTING is TRUE on
+    untransformed vertices (else None), the fog kind the vertex stage writes into `FOG`
+    ("vertex", "specular_alpha" or None), and the blend kind ``(weights, tween, indexed)``
+    (None for pretransformed vertices, or for the single World 0 matrix)."""
+    if pretransformed:
+        fog = fog_setup(state, True).kind
+        return (None, fog if fog == "specular_alpha" else None, None)
+    declared = {(e.Usage, e.UsageIndex) for e in elements if e.Type != D3DDECLTYPE_UNUSED}
+    rs = state.rs
+    light = None
+    if rs[D3DRS_LIGHTING]:
+        light = lighting_key(state, (D3DDECLUSAGE_NORMAL, 0) in declared,
+                             (D3DDECLUSAGE_COLOR, 0) in declared, (D3DDECLUSAGE_COLOR, 1) in declared)
+    fog = fog_setup(state, False).kind
+    blend = vertex_blend_setup(state)
+    kind = None
+    if blend.count or blend.tween or blend.index_single:
+        kind = (blend.count, blend.tween, blend.indexed)
+    return (light, fog if fog in ("vertex", "specular_alpha") else None, kind)
+
+
 def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransformed: bool,
                      max_point_size: float, layout: VaryingLayout,
-                     unit_range: frozenset = frozenset()) -> np.ndarray:
+                     unit_range: frozenset = frozenset(), ffp: tuple = (None, None, None),
+                     elements=()) -> np.ndarray:
     """The vertex table ``(n, layout.width)``: every varying of `layout` for every vertex.
 
     `attrs` maps (D3DDECLUSAGE, usage index) to the decoded float32 ``(n, 4)`` elements.
+    `ffp` is `ffp_vertex_key` of the draw: what runs of contract §11, in REF's order
+    (`pyd3d9.ref.vertex`): blend to the eye vector (and camera-space normals when lighting),
+    `clip = e·Projection`, lighting at `camera_position(e)`, then the fog factor (vertex
+    fog, or the saturated specular alpha).  `elements` give the declared types (D3DCOLOR
+    blend indices).
     """
+    light_key, fog_kind, blend_kind = ffp
     out = np.empty((n, layout.width), dtype=np.float32)
+    diffuse = specular = fog = None
     with np.errstate(all="ignore"):
         eye = None
         if pretransformed:
@@ -93,13 +129,49 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
             p = attrs.get((D3DDECLUSAGE_POSITION, 0))
             p = np.zeros((n, 4), np.float32) if p is None else p.copy()
             p[:, 3] = _F1                         # the position's w is ignored (spec §12.7)
-            eye = row_times_matrix(row_times_matrix(p, snapshot.world[0]), snapshot.view)
+            normal = attrs.get((D3DDECLUSAGE_NORMAL, 0)) if light_key is not None else None
+            if blend_kind is None and normal is None:
+                eye = row_times_matrix(row_times_matrix(p, snapshot.world[0]), snapshot.view)
+            else:
+                blend = vertex_blend_setup(snapshot)
+                raw = attrs.get((D3DDECLUSAGE_BLENDINDICES, 0))
+                indices = None
+                if raw is not None:
+                    d3dcolor = any(e.Usage == D3DDECLUSAGE_BLENDINDICES and e.UsageIndex == 0
+                                   and e.Type == D3DDECLTYPE_D3DCOLOR for e in elements)
+                    indices = blend_indices(raw, d3dcolor)
+                normal1 = attrs.get((D3DDECLUSAGE_NORMAL, 1)) if normal is not None else None
+                eye, n_cam = blend(p[:, :3], normal, attrs.get((D3DDECLUSAGE_BLENDWEIGHT, 0)),
+                                   indices, attrs.get((D3DDECLUSAGE_POSITION, 1)), normal1)
             out[:, 0:4] = row_times_matrix(eye, snapshot.projection)
+            if light_key is not None or fog_kind == "vertex":
+                cam = camera_position(eye)
+            if light_key is not None:
+                light = lighting_setup(snapshot, light_key[1], (D3DDECLUSAGE_COLOR, 0) in attrs,
+                                       (D3DDECLUSAGE_COLOR, 1) in attrs)
+                diffuse, specular = light(cam, n_cam if normal is not None else None,
+                                          attrs.get((D3DDECLUSAGE_COLOR, 0)),
+                                          attrs.get((D3DDECLUSAGE_COLOR, 1)))
+            if fog_kind == "vertex":
+                fog = fog_setup(snapshot, False).vertex_factors(cam, out[:, Z])
+        if fog_kind == "specular_alpha":
+            if specular is None:
+                specular = _colour(attrs, unit_range, (D3DDECLUSAGE_COLOR, 1), _COLOUR_DEFAULTS[1])
+            fog = np.broadcast_to(specular, (n, 4))[:, 3]
+        lit = {0: diffuse, 1: specular} if diffuse is not None else {}
         for v, at in zip(layout.varyings[1:], layout.offsets[1:]):
             cols = slice(at, at + v.components)
             if v.semantic == COLOR:
-                out[:, cols] = _colour(attrs, unit_range, (D3DDECLUSAGE_COLOR, v.index),
-                                       _COLOUR_DEFAULTS.get(v.index, (0.0, 0.0, 0.0, 1.0)))
+                if v.index in lit:
+                    out[:, cols] = lit[v.index]
+                else:
+                    out[:, cols] = _colour(attrs, unit_range, (D3DDECLUSAGE_COLOR, v.index),
+                                           _COLOUR_DEFAULTS.get(v.index, (0.0, 0.0, 0.0, 1.0)))
+            elif v.semantic == FOG:
+                if fog is None:
+                    raise ValueError("the varying layout has FOG but the draw does not fog per "
+                                     "vertex (pyd3d9.varyings.ffp_layout)")
+                out[:, at] = fog
             elif v.semantic == PSIZE:
                 out[:, at] = _point_size(snapshot, attrs, eye, n, max_point_size)
             elif v.semantic == TEXCOORD:

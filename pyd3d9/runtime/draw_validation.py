@@ -129,14 +129,8 @@ def _check_features(where: str, state, pretransformed: bool) -> None:
         refuse("vertex shaders (a vertex shader is set)")
     if state.pixel_shader is not None:
         refuse("pixel shaders (a pixel shader is set)")
-    rs = state.rs
-    if not pretransformed and rs[137]:
-        refuse("fixed-function lighting (D3DRS_LIGHTING is TRUE and the vertices are not "
-               "pre-transformed; set it to FALSE or use XYZRHW/POSITIONT vertices)")
-    if not pretransformed and (rs[151] or rs[167]):
-        refuse("vertex blending (D3DRS_VERTEXBLEND / D3DRS_INDEXEDVERTEXBLENDENABLE)")
-    if rs[28]:
-        refuse("fog (D3DRS_FOGENABLE is TRUE)")
+    # Fixed-function lighting, vertex blending and fog are drawn by both devices
+    # (pipeline contract §11).
     for stage in range(8):
         if state.tss[stage, 1] == 1:            # D3DTOP_DISABLE ends the cascade
             break

@@ -36,15 +36,22 @@ def surface(fmt: int, w: int, h: int) -> SurfaceMemory:
 
 
 def state(w: int, h: int, rs: dict | None = None, *, world=None, view=None, proj=None,
-          viewport=None, scissor=None, clip_planes=None) -> st.StateSnapshot:
-    """A snapshot with D3D9's defaults (auto depth on), CULLMODE NONE unless `rs` says."""
+          viewport=None, scissor=None, clip_planes=None, lights=(), material=None) -> st.StateSnapshot:
+    """A snapshot with D3D9's defaults (auto depth on), CULLMODE NONE and LIGHTING FALSE
+    unless `rs` says (lit tests pass ``{D3DRS_LIGHTING: 1}``). `world` is WORLDMATRIX(0) or
+    a dict index -> matrix; `lights` the enabled LightSnapshots in index order; `material`
+    ((D, A, S, E), Power) as D3DMATERIAL9."""
     r = st.default_render_states(256.0, True)
     r[22] = 1
+    r[137] = 0                                       # D3DRS_LIGHTING
     for k, v in (rs or {}).items():
-        r[k] = struct.unpack("<I", struct.pack("<f", v))[0] if isinstance(v, float) else v
+        r[k] = struct.unpack("<I", struct.pack("<f", v))[0] if isinstance(v, float) else int(v) & 0xFFFFFFFF
     eye = np.eye(4, dtype=np.float32)
     worlds = np.tile(eye, (st.WORLD_MATRIX_COUNT, 1, 1))
-    if world is not None:
+    if isinstance(world, dict):
+        for i, m in world.items():
+            worlds[i] = m
+    elif world is not None:
         worlds[0] = world
     planes = np.zeros((st.MAX_CLIP_PLANES, 4), np.float32)
     if clip_planes is not None:
@@ -55,7 +62,8 @@ def state(w: int, h: int, rs: dict | None = None, *, world=None, view=None, proj
         projection=eye if proj is None else np.asarray(proj, np.float32),
         texture_transforms=np.tile(eye, (st.STAGE_COUNT, 1, 1)),
         viewport=viewport or (0, 0, w, h, 0.0, 1.0), scissor=scissor or (0, 0, w, h),
-        clip_planes=planes, material=((0,) * 4, (0,) * 4, (0,) * 4, (0,) * 4, 0.0), lights=(),
+        clip_planes=planes, lights=tuple(lights),
+        material=material if material is not None else ((0,) * 4, (0,) * 4, (0,) * 4, (0,) * 4, 0.0),
         textures={}, vertex_shader=None, pixel_shader=None,
         vs_const_f=np.zeros((256, 4), np.float32), vs_const_i=np.zeros((16, 4), np.int32),
         vs_const_b=np.zeros(16, np.int32), ps_const_f=np.zeros((224, 4), np.float32),

@@ -204,7 +204,7 @@ def test_lit_triangle_through_the_public_api(monkeypatch):
     from pyd3d9.testing import draw_up, vertices
     from pyd3d9.testing.harness import render_on
 
-    monkeypatch.setattr(device_draw, "check_features", lambda where, state, pretransformed: None)
+    monkeypatch.setattr(device_draw, "check_features", lambda *args: None)
 
     def scene(dev):
         dev.SetRenderState(D3DRS_LIGHTING, 1)

@@ -184,7 +184,6 @@ def test_up_draws_unbind_stream0_and_indices(dev):
 
 
 @pytest.mark.parametrize("setup,feature", [
-    (lambda d: d.SetRenderState(D3DRS_FOGENABLE, True), "fog"),
     (lambda d: d.SetTexture(0, d.CreateTexture(4, 4, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED)),
      "texturing"),
     (lambda d: d.SetVertexShader(d.CreateVertexShader(np.array([0xFFFE0200, 0xFFFF], np.uint32))),
@@ -200,20 +199,20 @@ def test_unimplemented_features_are_refused(dev, setup, feature):
     assert e.value.hresult == E_NOTIMPL and f"not implemented yet: {feature}" in str(e.value)
 
 
-def test_lighting_and_blending_refused_for_untransformed_vertices(dev):
+def test_lighting_blending_and_fog_reach_the_device(dev):
+    """Lit, blended and fogged draws are accepted (both devices draw them, contract §11)
+    and the packet carries the states the device's vertex and pixel stages read."""
     dev.SetFVF(D3DFVF_XYZ)
     xyz = struct.pack("<3f", 0, 0, 0)
-    with pytest.raises(NotImplementedD3DError, match="fixed-function lighting"):
-        dev.DrawPrimitiveUP(D3DPT_POINTLIST, 1, xyz, 12)
-    dev.SetRenderState(D3DRS_LIGHTING, False)
     assert dev.DrawPrimitiveUP(D3DPT_POINTLIST, 1, xyz, 12) == D3D_OK
-    assert not dev._backend.packets[-1].pretransformed
+    p = dev._backend.packets[-1]
+    assert not p.pretransformed and p.state.rs[D3DRS_LIGHTING] == 1
     dev.SetRenderState(D3DRS_VERTEXBLEND, D3DVBF_1WEIGHTS)
-    with pytest.raises(NotImplementedD3DError, match="vertex blending"):
-        dev.DrawPrimitiveUP(D3DPT_POINTLIST, 1, xyz, 12)
-    dev.SetFVF(FVF_TL)
-    dev.SetRenderState(D3DRS_LIGHTING, True)
-    assert dev.DrawPrimitiveUP(D3DPT_POINTLIST, 1, tl_vertices(1), 20) == D3D_OK
+    dev.SetRenderState(D3DRS_FOGENABLE, True)
+    assert dev.DrawPrimitiveUP(D3DPT_POINTLIST, 1, xyz, 12) == D3D_OK
+    p = dev._backend.packets[-1]
+    assert p.state.rs[D3DRS_VERTEXBLEND] == D3DVBF_1WEIGHTS and p.state.rs[D3DRS_FOGENABLE] == 1
+    assert p.varyings.has("FOG")          # FOGTABLEMODE NONE: the fog factor is a varying
 
 
 def test_draw_outside_scene_warns_once(dev):

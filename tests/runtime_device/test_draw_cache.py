@@ -198,8 +198,8 @@ def test_vertex_input_layout_and_feature_checks_follow_their_states(dev):
     dev.SetTexture(0, None)
     dev.SetFVF(D3DFVF_XYZ | D3DFVF_DIFFUSE)                       # lighting is on by default
     dev.SetStreamSource(0, dev.test_vb, 0, 16)
-    with pytest.raises(NotImplementedD3DError, match="lighting"):
-        dev.DrawPrimitive(D3DPT_POINTLIST, 0, 1)
+    dev.DrawPrimitive(D3DPT_POINTLIST, 0, 1)
+    assert dev._backend.packets[-1].state.rs[D3DRS_LIGHTING] == 1
     dev.SetRenderState(D3DRS_LIGHTING, 0)
     dev.DrawPrimitive(D3DPT_POINTLIST, 0, 1)
     assert dev._backend.packets[-1].state.textures == {} and not dev._backend.packets[-1].pretransformed
