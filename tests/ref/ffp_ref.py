@@ -1,7 +1,7 @@
 """Fixed-function scenes drawn on REF from DrawPackets: lit, fogged and blended vertices.
 
-The runtime still refuses lighting, fog and vertex blending (it waits for HAL), so these
-tests hand REF the packet the runtime would build. Vertices are FVF rows
+These tests hand REF the packet the runtime would build (tests/hal/test_hal_ffp_exact.py
+runs the same tests on HAL). Vertices are FVF rows
 (`pyd3d9.testing.vertices`), their declaration `pyd3d9.fvf.declaration_from_fvf`, so the
 FVF's NORMAL, XYZBn and LASTBETA elements are decoded as the runtime would declare them.
 
