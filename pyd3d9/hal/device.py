@@ -21,7 +21,7 @@ from ..constants import D3DCLEAR_STENCIL, D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3D
 from ..formats import depth_to_uint, format_info, pack_d3dcolor_fill, write_depth_stencil
 from ..memory import SurfaceMemory
 from .cache import PipelineCache
-from .keys import make_key
+from .keys import make_key, structure_inputs
 from .options import HalOptions
 from .target import merge_field, pixel_words
 
@@ -74,7 +74,7 @@ class HalDevice:
         snapshot = packet.state
         if snapshot is self._last_snapshot and inputs == self._last_inputs:
             return self._last_key
-        memo = (snapshot.rs.tobytes(), inputs)
+        memo = (snapshot.rs.tobytes(), inputs, structure_inputs(packet))
         key = self._keys.get(memo)
         if key is None:
             if len(self._keys) >= _KEY_MEMO_LIMIT:

@@ -24,7 +24,8 @@ from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIR
                          D3DRS_CLIPPING, D3DRS_COLORWRITEENABLE, D3DRS_COLORWRITEENABLE1,
                          D3DRS_COLORWRITEENABLE2, D3DRS_COLORWRITEENABLE3, D3DRS_CULLMODE,
                          D3DRS_DEPTHBIAS, D3DRS_DESTBLEND, D3DRS_DESTBLENDALPHA,
-                         D3DRS_FILLMODE, D3DRS_LASTPIXEL, D3DRS_SEPARATEALPHABLENDENABLE,
+                         D3DRS_FILLMODE, D3DRS_FOGENABLE, D3DRS_LASTPIXEL, D3DRS_LIGHTING,
+                         D3DRS_SEPARATEALPHABLENDENABLE,
                          D3DRS_SHADEMODE, D3DRS_SLOPESCALEDEPTHBIAS, D3DRS_SPECULARENABLE,
                          D3DRS_SRCBLEND, D3DRS_SRCBLENDALPHA, D3DRS_SRGBWRITEENABLE,
                          D3DRS_STENCILENABLE, D3DRS_STENCILFAIL, D3DRS_STENCILFUNC,
@@ -33,7 +34,8 @@ from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIR
                          D3DSHADE_FLAT, D3DZB_TRUE, D3DZB_USEW)
 from ..formats import format_info
 from ..varyings import VaryingLayout
-from .fog import fog_setup
+from .fog import fog_setup, uses_w_fog
+from .lighting import MAX_ACTIVE_LIGHTS
 from .vertex import ffp_vertex_key
 
 POINTS, LINES, TRIANGLES = "points", "lines", "triangles"
@@ -100,6 +102,19 @@ def primitive_class(primitive_type: int) -> str:
 def _float_nonzero(rs, state: int) -> bool:
     """Whether the float render state `state` (its DWORD as IEEE float32) is not ±0."""
     return (int(rs[state]) & 0x7FFFFFFF) != 0
+
+
+def structure_inputs(packet: DrawPacket) -> tuple:
+    """What the key reads beyond the render states and the packet's formats: the
+    declaration (NORMAL, COLOR and BLENDINDICES presence and types select lighting and
+    blending code), the active light types when lighting, and whether table fog reads w
+    (the projection's 4th column) when fogging — a memo of keys must include these."""
+    rs = packet.state.rs
+    lights = None
+    if rs[D3DRS_LIGHTING] and not packet.pretransformed:
+        lights = tuple(int(L.Type) for L in packet.state.lights[:MAX_ACTIVE_LIGHTS])
+    w_fog = uses_w_fog(packet.state.projection) if rs[D3DRS_FOGENABLE] else None
+    return (tuple(packet.elements), lights, w_fog)
 
 
 def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
