@@ -10,6 +10,11 @@ Matrix products are written out column by column in the contract's order
 ``((p0·M0c + p1·M1c) + p2·M2c) + p3·M3c`` — never ``@``/``np.dot``, whose BLAS summation
 order differs and would break bit-exact agreement with REF.
 
+Lighting, vertex blending and vertex fog (contract §11) run in REF's per-vertex order on
+whole columns, through `lighting`, `vertex_blend` and `fog`; which of them exist is the
+draw's `ffp_vertex_key`, part of the pipeline's vertex sub-key, so an unlit, unblended,
+unfogged draw runs none of that code (the setups' constants are read per draw).
+
 Colours are saturated for pretransformed vertices too (contract §9).  Point scale (spec §5)
 in float32: ``De = sqrt((ex·ex + ey·ey) + ez·ez)``,
 ``Ss = (Vh·Si)·sqrt(1 / ((A + B·De) + C·(De·De)))``; pretransformed points are never scaled
