@@ -24,7 +24,8 @@ from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIR
                          D3DRS_CLIPPING, D3DRS_COLORWRITEENABLE, D3DRS_COLORWRITEENABLE1,
                          D3DRS_COLORWRITEENABLE2, D3DRS_COLORWRITEENABLE3, D3DRS_CULLMODE,
                          D3DRS_DEPTHBIAS, D3DRS_DESTBLEND, D3DRS_DESTBLENDALPHA,
-                         D3DRS_FILLMODE, D3DRS_LASTPIXEL, D3DRS_SEPARATEALPHABLENDENABLE,
+                         D3DRS_FILLMODE, D3DRS_FOGENABLE, D3DRS_LASTPIXEL, D3DRS_LIGHTING,
+                         D3DRS_SEPARATEALPHABLENDENABLE,
                          D3DRS_SHADEMODE, D3DRS_SLOPESCALEDEPTHBIAS, D3DRS_SPECULARENABLE,
                          D3DRS_SRCBLEND, D3DRS_SRCBLENDALPHA, D3DRS_SRGBWRITEENABLE,
                          D3DRS_STENCILENABLE, D3DRS_STENCILFAIL, D3DRS_STENCILFUNC,
@@ -33,6 +34,9 @@ from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIR
                          D3DSHADE_FLAT, D3DZB_TRUE, D3DZB_USEW)
 from ..formats import format_info
 from ..varyings import VaryingLayout
+from .fog import fog_setup, uses_w_fog
+from .lighting import MAX_ACTIVE_LIGHTS
+from .vertex import ffp_vertex_key
 
 POINTS, LINES, TRIANGLES = "points", "lines", "triangles"
 #: How positions reach the rasterizer (contract §2–§3, "Pretransformed vertices" for TLCLIP).
@@ -66,17 +70,19 @@ class PipelineKey(NamedTuple):
     layout: VaryingLayout     # the draw's varyings (pyd3d9.varyings)
     derivatives: bool         # rasterize triangles in 2×2 quads with helpers (contract §10)
     pixel_stage: object       # None: the fixed-function pixel stage; else the override
+    ffp_vertex: tuple = (None, None, None)  # (lighting key, vertex fog kind, blend kind)
+    fog: str | None = None    # pixel fog: "varying" (FOG), "table_z", "table_w" or None
 
     # -- sub-keys: what each stage is built from ----------------------------------------
     def vertex_key(self) -> tuple:
-        return (self.transform, self.layout, self.flat)
+        return (self.transform, self.layout, self.flat, self.ffp_vertex)
 
     def raster_key(self) -> tuple:
         return (self.primitive, self.fill, self.cull, self.lastpixel, self.depth,
                 self.depth_bias, self.derivatives)
 
     def pixel_key(self) -> tuple:
-        return (self.specular, self.layout, self.pixel_stage)
+        return (self.specular, self.layout, self.pixel_stage, self.fog)
 
     def merger_key(self) -> tuple:
         return (self.alpha_func, self.depth, self.zfunc, self.zwrite, self.stencil,
@@ -96,6 +102,19 @@ def primitive_class(primitive_type: int) -> str:
 def _float_nonzero(rs, state: int) -> bool:
     """Whether the float render state `state` (its DWORD as IEEE float32) is not ±0."""
     return (int(rs[state]) & 0x7FFFFFFF) != 0
+
+
+def structure_inputs(packet: DrawPacket) -> tuple:
+    """What the key reads beyond the render states and the packet's formats: the
+    declaration (NORMAL, COLOR and BLENDINDICES presence and types select lighting and
+    blending code), the active light types when lighting, and whether table fog reads w
+    (the projection's 4th column) when fogging — a memo of keys must include these."""
+    rs = packet.state.rs
+    lights = None
+    if rs[D3DRS_LIGHTING] and not packet.pretransformed:
+        lights = tuple(int(L.Type) for L in packet.state.lights[:MAX_ACTIVE_LIGHTS])
+    w_fog = uses_w_fog(packet.state.projection) if rs[D3DRS_FOGENABLE] else None
+    return (tuple(packet.elements), lights, w_fog)
 
 
 def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
@@ -137,6 +156,14 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
                      int(rs[D3DRS_BLENDOPALPHA]))
         else:
             blend = (src, dst, op, src, dst, op)
+    ffp = ffp_vertex_key(packet.state, packet.elements, packet.pretransformed)
+    fog = None
+    if pixel_stage is None:
+        fog_kind = fog_setup(packet.state, packet.pretransformed)
+        if fog_kind.kind == "table":
+            fog = "table_w" if fog_kind.table_uses_w else "table_z"
+        elif fog_kind.kind != "none":
+            fog = "varying"
     bias = tri and fill != D3DFILL_POINT and (_float_nonzero(rs, D3DRS_DEPTHBIAS)
                                               or _float_nonzero(rs, D3DRS_SLOPESCALEDEPTHBIAS))
     if packet.pretransformed:
@@ -148,7 +175,7 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         cull=int(rs[D3DRS_CULLMODE]) if tri else D3DCULL_NONE,
         flat=int(rs[D3DRS_SHADEMODE]) == D3DSHADE_FLAT, transform=transform,
         lastpixel=bool(rs[D3DRS_LASTPIXEL]), specular=bool(rs[D3DRS_SPECULARENABLE]),
-        depth_bias=bool(bias and depth is not None),
+        depth_bias=bool(bias and (depth is not None or fog == "table_z")),
         alpha_func=int(rs[D3DRS_ALPHAFUNC]) if rs[D3DRS_ALPHATESTENABLE] else None,
         depth=depth, zfunc=int(rs[D3DRS_ZFUNC]) if depth else D3DCMP_ALWAYS,
         zwrite=bool(rs[D3DRS_ZWRITEENABLE]) and depth is not None,
@@ -156,4 +183,4 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         stencil=stencil, blend=blend, srgb=bool(rs[D3DRS_SRGBWRITEENABLE]) and bool(colour_slots),
         colour_slots=colour_slots, layout=packet.varyings,
         derivatives=bool(derivatives) and tri and fill == D3DFILL_SOLID,
-        pixel_stage=pixel_stage)
+        pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog)
