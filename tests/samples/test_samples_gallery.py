@@ -11,15 +11,21 @@ def test_gallery_writes_images_and_index(tmp_path, capsys):
     pngs = sorted(p.name for p in tmp_path.glob("*.png"))
     assert {"tut01_createdevice_hal.png", "tut02_vertices_hal.png"} <= set(pngs)
     assert sum(name.startswith("tut03_matrices_hal_") for name in pngs) == 4
+    assert sum(name.startswith("tut04_lights_hal_") for name in pngs) == 4
+    assert "lights_course_hal.png" in pngs
     index = (tmp_path / "index.html").read_text(encoding="utf-8")
     assert sorted(re.findall(r"<img src='([^']+)'", index)) == pngs
     assert "Tutorial 2: Vertices" in index
+    assert "Tutorial 4: Lights" in index
+    assert "four light types" in index
     assert f"wrote {len(pngs)} image(s)" in capsys.readouterr().out
 
 
 def test_gallery_finds_the_samples_but_not_itself():
     names = [p.stem for p in find_samples(DEFAULT_SAMPLES)]
-    assert names[:3] == ["tut01_createdevice", "tut02_vertices", "tut03_matrices"]
+    assert [n for n in names if n.startswith("tut")] == ["tut01_createdevice", "tut02_vertices",
+                                                         "tut03_matrices", "tut04_lights"]
+    assert "lights_course" in names
     assert "gallery" not in names
 
 
