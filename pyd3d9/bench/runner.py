@@ -8,7 +8,9 @@ a frame's cost); the warm-up frame also carries an occlusion query, whose count 
 "pixels" of HAL's pixel throughput (every fragment that passed depth and stencil). REF has
 no cache and is slow, so it draws only its timed frames (default 1). The µs/draw columns
 divide a frame by the scene's `draws` (Draw* calls per frame): for `draws2k` that is the
-fixed cost of one small draw call, validation and state snapshot included.
+fixed cost of one small draw call, validation and state snapshot included. "HAL Mvtx lit/s"
+is the scene's `lit_vertices` (vertices a frame runs through fixed-function lighting) per
+second of HAL frame time, for the lit scenes only (`lit3`).
 """
 
 from __future__ import annotations
@@ -74,6 +76,13 @@ class SceneReport:
             return None
         return self.scene.triangles / (self.hal.ms_per_frame / 1000.0)
 
+    @property
+    def hal_vertices_lit_per_s(self) -> float | None:
+        """HAL's fixed-function lighting throughput; None for scenes drawn unlit."""
+        if not self.scene.lit_vertices or self.hal.ms_per_frame == 0:
+            return None
+        return self.scene.lit_vertices / (self.hal.ms_per_frame / 1000.0)
+
 
 def run_device(scene: BenchScene, devtype: int, frames: int, warmup: bool) -> DeviceRun:
     """Draw `frames` timed frames of `scene` (after an untimed counted one if `warmup`)."""
@@ -124,7 +133,8 @@ def _fmt(value: float | None, spec: str) -> str:
 
 
 COLUMNS = ("scene", "draws", "REF ms/frame", "HAL ms/frame", "REF µs/draw", "HAL µs/draw",
-           "HAL/REF speed", "max diff", "differing", "PSNR dB", "HAL Mpix/s", "HAL Mtri/s")
+           "HAL/REF speed", "max diff", "differing", "PSNR dB", "HAL Mpix/s", "HAL Mtri/s",
+           "HAL Mvtx lit/s")
 
 
 def table_row(report: SceneReport) -> tuple[str, ...]:
@@ -140,7 +150,8 @@ def table_row(report: SceneReport) -> tuple[str, ...]:
             (_fmt(100.0 * cmp.share, ".3f") + "%") if cmp else "-",
             _fmt(cmp.psnr if cmp else None, ".2f"),
             _fmt(report.hal_pixels_per_s / 1e6 if report.hal_pixels_per_s else None, ".3g"),
-            _fmt(report.hal_triangles_per_s / 1e6 if report.hal_triangles_per_s else None, ".3g"))
+            _fmt(report.hal_triangles_per_s / 1e6 if report.hal_triangles_per_s else None, ".3g"),
+            _fmt(report.hal_vertices_lit_per_s / 1e6 if report.hal_vertices_lit_per_s else None, ".3g"))
 
 
 def format_table(rows: list[tuple[str, ...]]) -> str:

@@ -18,8 +18,13 @@ BeginScene, the state and draw calls, and EndScene.
   buffer, XYZ|DIFFUSE, LIGHTING FALSE), each after its own `SetTransform(D3DTS_WORLD, …)`:
   the cost of a draw call itself (validation, state snapshot, stage setup), which is what
   tutorials and meshes made of many small draws pay.
+- `lit3`: `sphere`'s 20 000 triangles with XYZ|NORMAL vertices lit by the fixed-function
+  pipeline (contract §11): a directional, a point and a spot light, specular on (Power 24),
+  and linear vertex fog: the cost of per-vertex lighting and fog.
 
-`draws` is how many Draw* calls a frame makes, so that the table can give the time per draw.
+`draws` is how many Draw* calls a frame makes, so that the table can give the time per draw;
+`lit_vertices` is how many vertices a frame lights (0 when LIGHTING is off), for the
+vertices-lit-per-second figure.
 """
 
 from __future__ import annotations
@@ -32,16 +37,22 @@ from typing import Callable
 import numpy as np
 
 from ..constants import (D3DBLEND_INVSRCALPHA, D3DBLEND_SRCALPHA, D3DCMP_LESS, D3DCULL_CCW,
-                         D3DCULL_NONE, D3DFMT_INDEX16, D3DFVF_DIFFUSE, D3DFVF_XYZ, D3DFVF_XYZRHW,
-                         D3DPOOL_MANAGED, D3DPT_TRIANGLELIST, D3DRS_ALPHABLENDENABLE,
-                         D3DRS_CULLMODE, D3DRS_DESTBLEND, D3DRS_LIGHTING, D3DRS_SRCBLEND,
-                         D3DRS_ZENABLE, D3DRS_ZFUNC, D3DTS_PROJECTION, D3DTS_VIEW, D3DTS_WORLD,
-                         D3DUSAGE_WRITEONLY, D3DZB_FALSE, D3DZB_TRUE)
+                         D3DCULL_NONE, D3DFMT_INDEX16, D3DFOG_LINEAR, D3DFOG_NONE, D3DFVF_DIFFUSE,
+                         D3DFVF_NORMAL, D3DFVF_XYZ, D3DFVF_XYZRHW, D3DLIGHT_DIRECTIONAL,
+                         D3DLIGHT_POINT, D3DLIGHT_SPOT, D3DPOOL_MANAGED, D3DPT_TRIANGLELIST,
+                         D3DRS_ALPHABLENDENABLE, D3DRS_AMBIENT, D3DRS_CULLMODE, D3DRS_DESTBLEND,
+                         D3DRS_FOGCOLOR, D3DRS_FOGENABLE, D3DRS_FOGEND, D3DRS_FOGSTART,
+                         D3DRS_FOGTABLEMODE, D3DRS_FOGVERTEXMODE, D3DRS_LIGHTING,
+                         D3DRS_SPECULARENABLE, D3DRS_SRCBLEND, D3DRS_ZENABLE, D3DRS_ZFUNC,
+                         D3DTS_PROJECTION, D3DTS_VIEW, D3DTS_WORLD, D3DUSAGE_WRITEONLY,
+                         D3DZB_FALSE, D3DZB_TRUE)
+from ..structs import D3DCOLORVALUE, D3DLIGHT9, D3DMATERIAL9, D3DVECTOR
 from ..testing.matrices import identity, look_at_lh, perspective_fov_lh
 from ..testing.vertices import fvf_dtype, write_indices, write_vertices
 
 XYZRHW_DIFFUSE = D3DFVF_XYZRHW | D3DFVF_DIFFUSE
 XYZ_DIFFUSE = D3DFVF_XYZ | D3DFVF_DIFFUSE
+XYZ_NORMAL = D3DFVF_XYZ | D3DFVF_NORMAL
 
 
 @dataclass
@@ -92,6 +103,7 @@ class BenchScene(ABC):
     description = ""
     triangles = 0
     draws = 1
+    lit_vertices = 0
 
     def __init__(self, width: int, height: int):
         self.width, self.height = width, height
@@ -337,4 +349,64 @@ class Draws2k(BenchScene):
         return Prepared(draw, [vb, ib])
 
 
-SCENES = {cls.name: cls for cls in (Sphere, Soup100k, Blend8, Depth50, Draws2k)}
+def _colour(r: float, g: float, b: float, a: float = 1.0) -> D3DCOLORVALUE:
+    return D3DCOLORVALUE(r, g, b, a)
+
+
+class Lit3(Sphere):
+    name = "lit3"
+    description = "20k-triangle sphere, FFP-lit: directional + point + spot, specular, linear vertex fog"
+
+    def __init__(self, width: int, height: int):
+        super().__init__(width, height)
+        positions = self.vertices["position"]
+        self.vertices = np.zeros(len(positions), dtype=fvf_dtype(XYZ_NORMAL))
+        self.vertices["position"] = positions
+        self.vertices["normal"] = positions                      # a unit sphere's normals
+        self.lit_vertices = len(positions)
+        self.material = D3DMATERIAL9(Diffuse=_colour(0.8, 0.75, 0.7), Ambient=_colour(0.8, 0.75, 0.7),
+                                     Specular=_colour(1.0, 1.0, 1.0), Emissive=_colour(0.02, 0.02, 0.05),
+                                     Power=24.0)
+        self.lights = [
+            D3DLIGHT9(Type=D3DLIGHT_DIRECTIONAL, Diffuse=_colour(0.6, 0.6, 0.55),
+                      Specular=_colour(0.5, 0.5, 0.5), Direction=D3DVECTOR(0.6, -0.5, 1.0)),
+            D3DLIGHT9(Type=D3DLIGHT_POINT, Diffuse=_colour(0.9, 0.4, 0.2), Specular=_colour(0.8, 0.4, 0.2),
+                      Ambient=_colour(0.05, 0.02, 0.0), Position=D3DVECTOR(-1.6, -0.4, -1.4),
+                      Range=5.0, Attenuation0=0.2, Attenuation2=0.4),
+            D3DLIGHT9(Type=D3DLIGHT_SPOT, Diffuse=_colour(0.3, 0.6, 1.0), Specular=_colour(0.3, 0.6, 1.0),
+                      Position=D3DVECTOR(1.0, 2.0, -2.5), Direction=D3DVECTOR(-0.35, -0.75, 1.0),
+                      Range=10.0, Attenuation0=1.0, Theta=0.35, Phi=0.7, Falloff=2.0),
+        ]
+
+    def prepare(self, device) -> Prepared:
+        vb = _vertex_buffer(device, self.vertices, XYZ_NORMAL)
+        ib = _index_buffer(device, self.indices)
+        nverts, ntris = len(self.vertices), self.triangles
+
+        def draw(dev):
+            dev.SetRenderState(D3DRS_LIGHTING, 1)
+            dev.SetRenderState(D3DRS_SPECULARENABLE, 1)
+            dev.SetRenderState(D3DRS_AMBIENT, 0xFF181818)
+            dev.SetRenderState(D3DRS_FOGENABLE, 1)
+            dev.SetRenderState(D3DRS_FOGCOLOR, 0xFF203040)
+            dev.SetRenderState(D3DRS_FOGTABLEMODE, D3DFOG_NONE)
+            dev.SetRenderState(D3DRS_FOGVERTEXMODE, D3DFOG_LINEAR)
+            dev.SetRenderState(D3DRS_FOGSTART, 2.2)          # eye z: the sphere spans 2 to 4
+            dev.SetRenderState(D3DRS_FOGEND, 3.6)
+            dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_CCW)
+            dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
+            dev.SetMaterial(self.material)
+            for index, light in enumerate(self.lights):
+                dev.SetLight(index, light)
+                dev.LightEnable(index, 1)
+            dev.SetTransform(D3DTS_WORLD, identity())
+            dev.SetTransform(D3DTS_VIEW, self.view)
+            dev.SetTransform(D3DTS_PROJECTION, self.projection)
+            dev.SetFVF(XYZ_NORMAL)
+            dev.SetStreamSource(0, vb, 0, self.vertices.dtype.itemsize)
+            dev.SetIndices(ib)
+            dev.DrawIndexedPrimitive(D3DPT_TRIANGLELIST, 0, 0, nverts, 0, ntris)
+        return Prepared(draw, [vb, ib])
+
+
+SCENES = {cls.name: cls for cls in (Sphere, Soup100k, Blend8, Depth50, Draws2k, Lit3)}
