@@ -132,7 +132,7 @@ def Cleanup():
 def SetupMatrices(iTime):
     """Sets up the world, view, and projection transform matrices. `iTime` stands for the
     tutorial's timeGetTime() (milliseconds)."""
-    # For our world matrix, we will just leave it as the identity
+    # For our world matrix, we rotate the cylinder about the x-axis with the time.
     matWorld = D3DXMatrixRotationX(iTime / 500.0)
     g_pd3dDevice.SetTransform(D3DTS_WORLD, matWorld)
 
