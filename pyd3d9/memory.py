@@ -179,11 +179,45 @@ class LockedBytes(np.ndarray):
     numpy would; an integer or a list of byte values too. A size mismatch is INVALIDCALL.
     Views of other element types made from it (``view.view(np.float32)``) behave as plain
     numpy arrays.
+
+    A buffer's lock knows what its bytes hold, so it also refuses a numpy array whose
+    element type says something else, as the Draw*UP calls do (`content`): an index
+    buffer's view takes only its format's index type (uint16/int16 for INDEX16,
+    uint32/int32 for INDEX32), a vertex buffer's view only vertex element types (float32,
+    float16, 2- and 4-byte integers, structured arrays): numpy's default float64 and int64
+    would otherwise be copied as garbage vertices and indices without a word. Raw bytes
+    (uint8, bytes, bytearray, memoryview) are always memcpy'd.
     """
+
+    #: None (any bytes), "vertex" or a D3DFMT_INDEX16/INDEX32 code; kept by slices.
+    content = None
+
+    def __array_finalize__(self, obj):
+        self.content = getattr(obj, "content", None)
 
     def __setitem__(self, key, value):
         if self.dtype != np.uint8 or not isinstance(value, (np.ndarray, np.generic) + _BUFFER_TYPES):
+            if self.dtype == np.uint8 and isinstance(value, (list, tuple)):
+                try:
+                    return np.ndarray.__setitem__(self, key, value)
+                except (ValueError, TypeError) as e:
+                    raise InvalidCallError(f"memcpy into locked memory: a list is written as byte "
+                                           f"values, one per byte of the region ({e}); give a numpy "
+                                           f"array of the element type instead (e.g. "
+                                           f"np.array(values, np.uint16))") from None
             return np.ndarray.__setitem__(self, key, value)
+        if isinstance(value, np.ndarray) and value.dtype != np.uint8 and self.content is not None:
+            where = "memcpy into a locked buffer"
+            if self.content == "vertex":
+                dt = value.dtype
+                if dt.names is None and dt not in _VERTEX_NUMBER_TYPES:
+                    raise InvalidCallError(f"{where}: the value is a {dt} array; vertex data is raw "
+                                           f"bytes (uint8), a structured array of the vertex layout, "
+                                           f"or 2- or 4-byte numbers such as float32 (float64 and "
+                                           f"int64 are not vertex types: convert with "
+                                           f".astype(np.float32))")
+            else:
+                index_data_bytes(where, "the value", value, self.content)
         if isinstance(value, np.ndarray) and value.dtype == np.uint8:
             target = np.ndarray.__getitem__(self, key)
             try:
@@ -208,10 +242,12 @@ class LockedBytes(np.ndarray):
         return result
 
 
-def locked_bytes(bits: np.ndarray, readonly: bool) -> LockedBytes:
+def locked_bytes(bits: np.ndarray, readonly: bool, content=None) -> LockedBytes:
     """`bits` (a uint8 view of resource memory) as the view a lock returns; with `readonly`
-    it cannot be written (D3DLOCK_READONLY)."""
+    it cannot be written (D3DLOCK_READONLY). `content` is what the bytes hold, for the
+    element-type check of `LockedBytes` ("vertex", an index format code, or None)."""
     view = bits.view(LockedBytes)
+    view.content = content
     if readonly:
         view.flags.writeable = False
     return view

@@ -78,7 +78,8 @@ class _Buffer(IDirect3DResource9):
         if offset + size > total or offset > total:
             raise InvalidCallError(f"{where}: OffsetToLock {offset} + SizeToLock {size} runs past "
                                    f"the end of the {total}-byte buffer")
-        view = locked_bytes(self.memory.bits[offset:offset + size], bool(flags & D3DLOCK_READONLY))
+        view = locked_bytes(self.memory.bits[offset:offset + size], bool(flags & D3DLOCK_READONLY),
+                            self._lock_content)
         self._locked = True
         return view
 
@@ -109,6 +110,8 @@ class IDirect3DVertexBuffer9(_Buffer):
     _interfaces = ("IDirect3DVertexBuffer9",)
     _rtype = D3DRTYPE_VERTEXBUFFER
     _iface = "IDirect3DVertexBuffer9"
+    #: What the Lock view checks numpy element types against (`memory.LockedBytes`).
+    _lock_content = "vertex"
 
     def __init__(self, device, length: int, usage: int, fvf: int, pool: int):
         super().__init__(device, length, usage, D3DFMT_VERTEXDATA, pool)
@@ -133,6 +136,11 @@ class IDirect3DIndexBuffer9(_Buffer):
     _interfaces = ("IDirect3DIndexBuffer9",)
     _rtype = D3DRTYPE_INDEXBUFFER
     _iface = "IDirect3DIndexBuffer9"
+
+    @property
+    def _lock_content(self):
+        """The index format, against which the Lock view checks numpy element types."""
+        return self._format
 
     def GetDesc(self):
         """Describe the index buffer: format (INDEX16/INDEX32), type, usage, pool and size.

@@ -8,24 +8,7 @@ on the device module; the `real_device` fixture runs the same calls through
 
 import pytest
 
-from pyd3d9.caps import device_caps
-from pyd3d9.com import IUnknown
-
-
-class FakeDevice(IUnknown):
-    _interfaces = ("IDirect3DDevice9",)
-
-    def __init__(self, devtype=2):
-        super().__init__(1)
-        self._devtype = devtype
-        self._caps = device_caps(devtype)
-        self.children = []
-
-    def _register_child(self, obj):
-        self.children.append(obj)
-
-    def _unregister_child(self, obj):
-        self.children.remove(obj)
+from rr_fake_device import FakeDevice
 
 
 @pytest.fixture(params=[2, 1], ids=["REF", "HAL"])

@@ -54,7 +54,7 @@ def test_buffer_view_slices_copy_too(vb):
 
 
 @pytest.mark.parametrize("value, given", [
-    (bytes(15), 15), (np.zeros(4, np.float64), 32), (np.zeros(3, np.float32), 12),
+    (bytes(15), 15), (np.zeros(8, np.float32), 32), (np.zeros(3, np.float32), 12),
     (np.zeros(17, np.uint8), 17),
 ])
 def test_a_size_mismatch_is_invalidcall_naming_both_sizes(vb, value, given):

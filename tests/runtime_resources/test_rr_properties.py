@@ -10,7 +10,7 @@ from pyd3d9.fvf import declaration_from_fvf, fvf_vertex_size
 from pyd3d9.runtime.blit import resample_linear, resample_point
 from pyd3d9.runtime.surface9 import create_offscreen_plain_surface
 
-from conftest import FakeDevice
+from rr_fake_device import FakeDevice
 
 FORMATS = [D3DFMT_A8R8G8B8, D3DFMT_R8G8B8, D3DFMT_R5G6B5, D3DFMT_L8, D3DFMT_A16B16G16R16F,
            D3DFMT_A32B32G32R32F, D3DFMT_G16R16]
