@@ -15,16 +15,12 @@ from ..constants import (D3DFOG_EXP, D3DFOG_EXP2, D3DFOG_LINEAR, D3DFOG_NONE, D3
                          D3DRS_FOGDENSITY, D3DRS_FOGENABLE, D3DRS_FOGEND, D3DRS_FOGSTART,
                          D3DRS_FOGTABLEMODE, D3DRS_FOGVERTEXMODE, D3DRS_RANGEFOGENABLE)
 from ..state import StateSnapshot
+from .arith import saturate
 
 __all__ = ["fog_factors", "uses_w_fog", "HalFog", "fog_setup", "apply_fog"]
 
 _F0 = np.float32(0.0)
 _F1 = np.float32(1.0)
-
-
-def saturate(x: np.ndarray) -> np.ndarray:
-    """Contract `sat`: NaN → 0, else clamp to [0, 1], −0 → +0 (float32)."""
-    return np.where(np.isnan(x) | (x <= _F0), _F0, np.minimum(x, _F1)).astype(np.float32)
 
 
 def _exp_f32(x: np.ndarray) -> np.ndarray:

@@ -29,6 +29,7 @@ from ..constants import (D3DDEVTYPE_HAL, D3DLIGHT_DIRECTIONAL, D3DLIGHT_POINT, D
                          D3DRS_LOCALVIEWER, D3DRS_NORMALIZENORMALS, D3DRS_SPECULARENABLE,
                          D3DRS_SPECULARMATERIALSOURCE)
 from ..state import StateSnapshot
+from .arith import saturate
 
 __all__ = ["MAX_ACTIVE_LIGHTS", "normalize_rows", "normal_matrix", "transform_normals",
            "lighting_setup", "lighting_key", "pow_f32"]
@@ -36,11 +37,6 @@ __all__ = ["MAX_ACTIVE_LIGHTS", "normalize_rows", "normal_matrix", "transform_no
 _F0 = np.float32(0.0)
 _F1 = np.float32(1.0)
 MAX_ACTIVE_LIGHTS = int(device_caps(D3DDEVTYPE_HAL).MaxActiveLights)
-
-
-def saturate(x: np.ndarray) -> np.ndarray:
-    """Contract `sat`: NaN → 0, else clamp to [0, 1], −0 → +0 (float32)."""
-    return np.where(np.isnan(x) | (x <= _F0), _F0, np.minimum(x, _F1)).astype(np.float32)
 
 
 def pow_f32(x: np.ndarray, p) -> np.ndarray:

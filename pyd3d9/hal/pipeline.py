@@ -28,6 +28,7 @@ from ..backend import DrawPacket, QuadRecord
 from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIREFRAME,
                          D3DRS_SCISSORTESTENABLE)
 from ..varyings import PSIZE
+from .arith import saturate
 from .clip import ClipResult, clip, clip_planes, clip_pretransformed, drop_unclippable
 from .depth import DepthStage, DepthStencilTarget
 from .input_assembler import assemble
@@ -39,7 +40,7 @@ from .quads import quad_depth_and_w, triangle_quads
 from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points,
                      rasterize_triangles, setup_triangles, to_screen)
 from .target import ColourTarget
-from .vertex import process_vertices, saturate
+from .vertex import process_vertices
 
 _F32 = np.float32
 

@@ -23,10 +23,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..varyings import COLOR, FOG, VaryingLayout
-from .fog import fog_setup, saturate as fog_saturate
+from .arith import saturate
+from .fog import fog_setup
 from .quads import derivatives as quad_derivatives
 from .runs import owner_runs
-from .vertex import saturate
 
 _F32 = np.float32
 
@@ -215,7 +215,7 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
         setup = draw["fog"]
         with np.errstate(all="ignore"):
             if fog == "varying":
-                f = fog_saturate(c[len(cols) - 1])
+                f = saturate(c[len(cols) - 1])
             elif fog == "table_w":
                 f = setup.table_factors(position(sel)[:, 3])
             else:

@@ -33,6 +33,7 @@ from ..constants import (D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_UNUSED, D3DDECLUSAGE_
                          D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C, D3DRS_POINTSCALEENABLE,
                          D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN)
 from ..varyings import COLOR, FOG, PSIZE, TEXCOORD, VaryingLayout
+from .arith import saturate
 from .fog import fog_setup
 from .lighting import lighting_key, lighting_setup
 from .vertex_blend import blend_indices, camera_position, vertex_blend_setup
@@ -52,11 +53,6 @@ def row_times_matrix(v: np.ndarray, m: np.ndarray) -> np.ndarray:
     (a column of `v` broadcast against a row of `M`)."""
     m = np.asarray(m, dtype=np.float32)
     return ((v[:, 0:1] * m[0] + v[:, 1:2] * m[1]) + v[:, 2:3] * m[2]) + v[:, 3:4] * m[3]
-
-
-def saturate(x: np.ndarray) -> np.ndarray:
-    """Contract `sat`: NaN → 0, else clamp to [0, 1] (float32); ``maximum(−0, +0)`` is +0."""
-    return np.where(np.isnan(x), _F0, np.minimum(np.maximum(x, _F0), _F1))
 
 
 def _colour(attrs: dict, unit_range: frozenset, key: tuple, default: tuple) -> np.ndarray:

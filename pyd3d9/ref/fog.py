@@ -23,6 +23,7 @@ from ..constants import (D3DFOG_EXP, D3DFOG_EXP2, D3DFOG_LINEAR, D3DFOG_NONE, D3
                          D3DRS_FOGDENSITY, D3DRS_FOGENABLE, D3DRS_FOGEND, D3DRS_FOGSTART,
                          D3DRS_FOGTABLEMODE, D3DRS_FOGVERTEXMODE, D3DRS_RANGEFOGENABLE)
 from ..state import StateSnapshot
+from .arith import sat
 
 __all__ = ["FOG_NONE", "FOG_TABLE", "FOG_VERTEX", "FOG_SPECULAR_ALPHA", "fog_factor", "fog_setup",
            "uses_w_fog", "FogSetup", "apply_fog"]
@@ -35,15 +36,6 @@ FOG_NONE = "none"
 FOG_TABLE = "table"
 FOG_VERTEX = "vertex"
 FOG_SPECULAR_ALPHA = "specular_alpha"
-
-
-def sat(x):
-    """Contract `sat`: 0 for NaN, else clamp to [0, 1]; −0 becomes +0."""
-    if x != x or x <= _ZERO:
-        return _ZERO
-    if x > _ONE:
-        return _ONE
-    return x
 
 
 def _exp_f32(x):

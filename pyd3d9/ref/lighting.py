@@ -30,6 +30,7 @@ from ..constants import (D3DDEVTYPE_REF, D3DLIGHT_DIRECTIONAL, D3DLIGHT_POINT, D
                          D3DRS_LOCALVIEWER, D3DRS_NORMALIZENORMALS, D3DRS_SPECULARENABLE,
                          D3DRS_SPECULARMATERIALSOURCE)
 from ..state import StateSnapshot
+from .arith import sat
 
 __all__ = ["MAX_ACTIVE_LIGHTS", "normalize3", "normal_matrix", "transform_normal",
            "LightingSetup", "lighting_setup", "pow_f32"]
@@ -41,15 +42,6 @@ _ONE = F32(1.0)
 MAX_ACTIVE_LIGHTS = int(device_caps(D3DDEVTYPE_REF).MaxActiveLights)
 # Missing FFP colour inputs (contract §1, spec §11.4).
 DEFAULT_SPECULAR = (_ZERO, _ZERO, _ZERO, _ONE)
-
-
-def sat(x):
-    """Contract `sat`: 0 for NaN, else clamp to [0, 1]; −0 becomes +0."""
-    if x != x or x <= _ZERO:
-        return _ZERO
-    if x > _ONE:
-        return _ONE
-    return x
 
 
 def pow_f32(x, p):

@@ -57,7 +57,7 @@ from ..formats import (depth_to_uint, format_info, linear_to_srgb, pack_d3dcolor
                        pack_rgba, unpack_rgba)
 from ..memory import SurfaceMemory
 from ..state import StateSnapshot
-from .vertex import sat
+from .arith import sat
 
 # The render-target slots a draw writes (D3DCAPS9.NumSimultaneousRTs) and each slot's
 # colour write mask state.

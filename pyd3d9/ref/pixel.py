@@ -26,8 +26,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..varyings import COLOR, FOG, VaryingLayout
+from .arith import sat
 from .fog import FOG_NONE, FOG_TABLE, FogSetup
-from .vertex import sat
 
 F32 = np.float32
 

@@ -33,7 +33,7 @@ import numpy as np
 from ..backend import SUBPIXEL_SCALE
 from ..constants import D3DCULL_CCW, D3DCULL_CW, D3DFILL_POINT, D3DFILL_WIREFRAME
 from ..varyings import PSIZE, VaryingLayout
-from .vertex import sat
+from .arith import sat
 
 F32 = np.float32
 _ZERO = F32(0.0)

@@ -36,6 +36,7 @@ from ..constants import (D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_UNUSED, D3DDECLUSAGE_
                          D3DRS_POINTSIZE_MIN)
 from ..state import StateSnapshot
 from ..varyings import COLOR, FOG, POSITION, PSIZE, TEXCOORD, VaryingLayout
+from .arith import sat
 from .fog import FOG_SPECULAR_ALPHA, FOG_VERTEX, fog_setup
 from .lighting import lighting_setup, transform_normal
 from .vertex_blend import blend_indices, camera_position, vertex_blend_setup
@@ -51,19 +52,6 @@ DEFAULT_DIFFUSE = (_ONE, _ONE, _ONE, _ONE)
 DEFAULT_SPECULAR = (_ZERO, _ZERO, _ZERO, _ONE)
 DEFAULT_POSITION = (_ZERO, _ZERO, _ZERO, _ONE)
 DEFAULT_TEXCOORD = (_ZERO, _ZERO, _ZERO, _ZERO)
-
-
-def sat(x):
-    """Contract `sat`: 0 for NaN, else clamp to [0, 1] (float32 in, float32 out).
-
-    −0 becomes +0, as `pyd3d9.formats.saturate` defines it, so that a float render target
-    never stores a negative zero from a saturated colour.
-    """
-    if x != x or x <= _ZERO:
-        return _ZERO
-    if x > _ONE:
-        return _ONE
-    return x
 
 
 def _as_rows(m) -> list:

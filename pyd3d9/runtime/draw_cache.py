@@ -22,8 +22,6 @@ the cached read (a cheap bytes comparison), so writes through any view stay visi
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..state import StateSnapshot
 from .snapshot import SNAPSHOT_BUILDERS, frozen_record
 
