@@ -11,6 +11,8 @@ that can no longer pass a monotone depth test before they are interpolated.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..constants import (D3DCMP_GREATER, D3DCMP_GREATEREQUAL, D3DCMP_LESS, D3DCMP_LESSEQUAL,
@@ -239,22 +241,29 @@ def w_buffer_far(projection: np.ndarray) -> np.float32:
     return _F32(zfar) if np.isfinite(_F32(zfar)) else _F32(1.0)
 
 
+@lru_cache(maxsize=None)
+def _depth_format(fmt: int) -> tuple:
+    """(bytes per pixel, stencil bits, has depth, raw UNORM depth bits or 0, depth field
+    (shift, bits) or None, stencil field or None) of a depth-stencil format: fixed per
+    format, so looked up once rather than at every draw."""
+    info = format_info(fmt)
+    ch = info.channel("d")
+    sc = info.channel("s")
+    return (info.bytes_per_pixel, info.stencil_bits, info.depth_bits > 0,
+            ch.bits if ch is not None and ch.encoding == "raw" else 0,
+            (ch.shift, ch.bits) if ch is not None else None,
+            (sc.shift, sc.bits) if sc is not None else None)
+
+
 class DepthStencilTarget:
     """Pixels `rect` of a depth-stencil surface: codes (uint32) and stencil (uint8), flat."""
 
     def __init__(self, mem: SurfaceMemory, rect: tuple):
         self.mem = mem
         self.rect = rect
-        info = format_info(mem.format)
         self.format = mem.format
-        self.bpp = info.bytes_per_pixel
-        self.stencil_bits = info.stencil_bits
-        self.has_depth = info.depth_bits > 0
-        ch = info.channel("d")
-        self._unorm_bits = ch.bits if ch is not None and ch.encoding == "raw" else 0
-        self._d = (ch.shift, ch.bits) if ch is not None else None
-        sc = info.channel("s")
-        self._s = (sc.shift, sc.bits) if sc is not None else None
+        (self.bpp, self.stencil_bits, self.has_depth, self._unorm_bits, self._d,
+         self._s) = _depth_format(mem.format)
         x0, y0, x1, y1 = rect
         self.w, self.h = x1 - x0, y1 - y0
         words = pixel_words(self._region(), self.bpp)

@@ -69,8 +69,10 @@ def _gather_bytes(data: np.ndarray, base: int, index: np.ndarray, stride: int, s
     if base < 0 or room < 0:
         return out
     rows = 1 if stride == 0 else room // stride + 1
-    view = np.lib.stride_tricks.as_strided(data[base:], shape=(rows, size), strides=(stride, 1),
-                                           writeable=False)
+    # the strided rows over the buffer's own memory (the ndarray constructor is much
+    # cheaper per call than as_strided, which matters for small draws)
+    view = np.ndarray((rows, size), dtype=np.uint8, buffer=data, offset=base,
+                      strides=(stride, 1))
     row = np.zeros_like(index) if stride == 0 else index
     if n and stride and int(row[0]) >= 0 and int(row[0]) + n <= rows \
             and not (row[1:] - row[:-1] != 1).any():
@@ -90,7 +92,8 @@ def _normalized(values: np.ndarray, scale: float) -> np.ndarray:
 def decode_element(raw: np.ndarray, decltype: int) -> np.ndarray:
     """Decode ``(n, size)`` bytes of one D3DDECLTYPE to float32 ``(n, 4)`` (spec §4)."""
     n = raw.shape[0]
-    out = np.tile(_DEFAULT, (n, 1))
+    out = np.empty((n, 4), dtype=np.float32)     # filled with the (0, 0, 0, 1) default:
+    out[:] = _DEFAULT                            # one broadcast, cheaper than np.tile
     raw = np.ascontiguousarray(raw)
     if decltype <= D3DDECLTYPE_FLOAT4:                 # FLOAT1-4
         k = decltype + 1
@@ -148,6 +151,8 @@ def primitive_vertices(primitive_type: int, count: int) -> tuple[np.ndarray, np.
     Strips: odd triangle k is (k+1, k, k+2); fans: (0, k+1, k+2); the provoking vertex is
     3k / k / k+1 (spec §11.6), i.e. the first vertex of a strip triangle in stream order.
     """
+    if primitive_type == D3DPT_TRIANGLELIST:       # the common list: a reshaped range
+        return np.arange(3 * count, dtype=np.int64).reshape(count, 3), np.zeros(count, np.int64)
     k = np.arange(count, dtype=np.int64)
     if primitive_type == D3DPT_POINTLIST:
         return k[:, None], np.zeros(count, np.int64)
@@ -155,8 +160,6 @@ def primitive_vertices(primitive_type: int, count: int) -> tuple[np.ndarray, np.
         return np.stack([2 * k, 2 * k + 1], 1), np.zeros(count, np.int64)
     if primitive_type == D3DPT_LINESTRIP:
         return np.stack([k, k + 1], 1), np.zeros(count, np.int64)
-    if primitive_type == D3DPT_TRIANGLELIST:
-        return np.stack([3 * k, 3 * k + 1, 3 * k + 2], 1), np.zeros(count, np.int64)
     if primitive_type == D3DPT_TRIANGLESTRIP:
         odd = (k & 1) == 1
         tri = np.stack([np.where(odd, k + 1, k), np.where(odd, k, k + 1), k + 2], 1)
@@ -182,8 +185,11 @@ def assemble(packet: DrawPacket, deduplicate: bool = True) -> Assembled:
     row_of = None                          # row of the table of each local vertex, if shared
     if packet.indices is not None and not instancing and deduplicate and local.shape[0]:
         local, row_of = referenced_vertices(local)
-    vert = np.tile(local, n_inst)
-    instance = np.repeat(np.arange(n_inst, dtype=np.int64), local.shape[0])
+    if n_inst == 1:                        # no instancing: the table is the vertices, once
+        vert, instance = local, np.zeros_like(local) if instancing else None
+    else:
+        vert = np.tile(local, n_inst)
+        instance = np.repeat(np.arange(n_inst, dtype=np.int64), local.shape[0])
     attrs: dict = {}
     unit_range = set()
     for el in packet.elements:
@@ -210,6 +216,12 @@ def assemble(packet: DrawPacket, deduplicate: bool = True) -> Assembled:
     local_prims, prov_col = primitive_vertices(packet.primitive_type, packet.primitive_count)
     if row_of is not None:
         local_prims = row_of[local_prims]
+    if n_inst == 1:                        # one instance: rows as listed, no offsets
+        provoking = local_prims[np.arange(local_prims.shape[0]), prov_col] \
+            if prov_col.any() else local_prims[:, 0]
+        prim_id = np.arange(local_prims.shape[0], dtype=np.int64)
+        return Assembled(attrs, local_prims, provoking, prim_id, vert.shape[0],
+                         frozenset(unit_range))
     offsets = (np.arange(n_inst, dtype=np.int64) * local.shape[0])[:, None, None]
     prims = (local_prims[None] + offsets).reshape(-1, local_prims.shape[1])
     prov_col = np.tile(prov_col, n_inst)

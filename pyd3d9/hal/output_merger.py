@@ -33,6 +33,7 @@ stored pixels, its own COLORWRITEENABLEn mask, packed to its own format.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -103,7 +104,7 @@ def stencil_op(op: int, s: np.ndarray, ref: int, bits: int) -> np.ndarray:
     return s
 
 
-@dataclass
+@dataclass(frozen=True)
 class MergeValues:
     """The numbers of the state that the key leaves out."""
 
@@ -116,9 +117,20 @@ class MergeValues:
 
 def merge_values(rs: np.ndarray) -> MergeValues:
     """ALPHAREF, STENCILREF and the masks cut to 8 bits (spec §12.10), BLENDFACTOR / 255."""
-    return MergeValues(int(rs[D3DRS_ALPHAREF]) & 0xFF, int(rs[D3DRS_STENCILREF]) & 0xFF,
-                       int(rs[D3DRS_STENCILMASK]) & 0xFF, int(rs[D3DRS_STENCILWRITEMASK]) & 0xFF,
-                       d3dcolor_to_rgba(int(rs[D3DRS_BLENDFACTOR])).astype(_F32))
+    return _merge_values(int(rs[D3DRS_ALPHAREF]) & 0xFF, int(rs[D3DRS_STENCILREF]) & 0xFF,
+                         int(rs[D3DRS_STENCILMASK]) & 0xFF, int(rs[D3DRS_STENCILWRITEMASK]) & 0xFF,
+                         int(rs[D3DRS_BLENDFACTOR]))
+
+
+@lru_cache(maxsize=64)
+def _merge_values(alpha_ref: int, stencil_ref: int, mask: int, write_mask: int,
+                  blend_factor: int) -> MergeValues:
+    """The `MergeValues` of those render-state words, made once per distinct set: the
+    same few values come back draw after draw, and building the blend factor costs more
+    than a small draw's merge.  The result is shared, so its array is read-only."""
+    bf = d3dcolor_to_rgba(blend_factor).astype(_F32)
+    bf.flags.writeable = False
+    return MergeValues(alpha_ref, stencil_ref, mask, write_mask, bf)
 
 
 # ----------------------------------------------------------------------------- blending

@@ -130,9 +130,11 @@ def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int
     elif cull == D3DCULL_CW:
         keep &= area < 0
     rx0, ry0, rx1, ry1 = rect
-    bbox = np.stack([np.maximum(_ceil256(xmin), rx0), np.maximum(_ceil256(ymin), ry0),
-                     np.minimum(xmax // SUBPIXEL_SCALE, rx1 - 1),
-                     np.minimum(ymax // SUBPIXEL_SCALE, ry1 - 1)], axis=1)
+    bbox = np.empty((xf.shape[0], 4), dtype=np.int64)
+    np.maximum(_ceil256(xmin), rx0, out=bbox[:, 0])
+    np.maximum(_ceil256(ymin), ry0, out=bbox[:, 1])
+    np.minimum(xmax // SUBPIXEL_SCALE, rx1 - 1, out=bbox[:, 2])
+    np.minimum(ymax // SUBPIXEL_SCALE, ry1 - 1, out=bbox[:, 3])
     if solid:
         keep &= (bbox[:, 0] <= bbox[:, 2]) & (bbox[:, 1] <= bbox[:, 3])
     idx = np.flatnonzero(keep)
@@ -187,23 +189,30 @@ def _triangle_parameters(sx, sy, area, bbox):
         small = extent.max(initial=0) < _INT32_EXTENT
         dt, big, zero_div = (np.int32, 1 << 30, 1 << 30) if small else (np.int64, 1 << 40, 1 << 62)
     n = sx.shape[0]
-    sx, sy = np.ascontiguousarray(sx.T, dtype=dt), np.ascontiguousarray(sy.T, dtype=dt)
+    # x and y together, (2, 3, T): each step below is one numpy call for both coordinates
+    # (integer arithmetic, so grouping the work changes no value)
+    v = np.empty((2, 3, n), dtype=dt)
+    v[0], v[1] = sx.T, sy.T
     s = np.where(area > 0, 1, -1).astype(dt)
     X0 = (bbox[:, 0] * SUBPIXEL_SCALE).astype(dt)
     Y0 = (bbox[:, 1] * SUBPIXEL_SCALE).astype(dt)
     params = np.empty((26, n), dtype=dt)
     # all three edges at once, row k of each (3, T) array being edge k: from vertex
     # (k + 1) % 3 to vertex (k + 2) % 3
-    ax, ay = sx[[1, 2, 0]], sy[[1, 2, 0]]
-    ex, ey = sx[[2, 0, 1]] - ax, sy[[2, 0, 1]] - ay
-    sex, sey = s * ex, s * ey
-    nb = ~(((sey == 0) & (sex > 0)) | (sey < 0))
+    a = v[:, [1, 2, 0]]
+    e = v[:, [2, 0, 1]] - a
+    ax, ay = a[0], a[1]
+    ey = e[1]
+    se = s * e
+    sex, sey = se[0], se[1]
+    flat, neg = sey == 0, sey < 0            # d = −sey·256 is 0 / positive
+    nb = ~((flat & (sex > 0)) | neg)
     d = -sey * SUBPIXEL_SCALE
     params[_CORNER:_CORNER + 3] = sex * (Y0 - ay) - sey * (X0 - ax) - nb
     params[_RSTEP:_RSTEP + 3] = sex * SUBPIXEL_SCALE
-    params[_DABS:_DABS + 3] = np.where(d == 0, zero_div, np.abs(d))
-    params[_MLO:_MLO + 3] = np.where(d > 0, -1, 0) - np.where(d == 0, big, 0)
-    params[_HOFF:_HOFF + 3] = np.where(d < 0, 0, big)
+    params[_DABS:_DABS + 3] = np.where(flat, zero_div, np.abs(d))
+    params[_MLO:_MLO + 3] = np.where(neg, -1, 0) - np.where(flat, big, 0)
+    params[_HOFF:_HOFF + 3] = np.where(neg | flat, big, 0)
     params[_NB:_NB + 3] = nb
     params[_DE:_DE + 3] = -ey * SUBPIXEL_SCALE
     params[_SIGN] = s

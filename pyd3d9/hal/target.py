@@ -49,6 +49,23 @@ def _unorm_table(bits: int) -> np.ndarray:
     return unorm_to_float(np.arange(1 << bits), bits)
 
 
+@lru_cache(maxsize=None)
+def _format_fields(fmt: int) -> tuple:
+    """A colour format's channel fields — (component index into rgba or None for X, word,
+    shift, bits, encoding, name) — and the read-only mask of all its bits per word: fixed
+    per format, so made once rather than at every draw."""
+    info = format_info(fmt)
+    nwords = -(-info.bytes_per_pixel // 8)
+    comp_of = {s: i for i, s in enumerate(info.swizzle) if isinstance(s, str)}
+    fields = [(comp_of.get(ch.name) if ch.name != "x" else None, ch.shift // 64,
+               ch.shift % 64, ch.bits, ch.encoding, ch.name) for ch in info.channels]
+    everything = np.zeros(nwords * 8, dtype=np.uint8)
+    everything[:info.bytes_per_pixel] = 0xFF
+    all_bits = everything.view("<u8")
+    all_bits.flags.writeable = False
+    return tuple(fields), all_bits
+
+
 class ColourTarget:
     """Pixels ``rect = (x0, y0, x1, y1)`` of a colour surface as words ``(n, nwords)``."""
 
@@ -69,13 +86,7 @@ class ColourTarget:
             raw[:, :self.bpp] = region.reshape(self.h * self.w, self.bpp)
             self.words = raw.view("<u8")
         self.dirty = False
-        # (component index into rgba or None for X, word, shift, bits, encoding)
-        comp_of = {s: i for i, s in enumerate(info.swizzle) if isinstance(s, str)}
-        self.fields = [(comp_of.get(ch.name) if ch.name != "x" else None, ch.shift // 64,
-                        ch.shift % 64, ch.bits, ch.encoding, ch.name) for ch in info.channels]
-        everything = np.zeros(self.nwords * 8, dtype=np.uint8)
-        everything[:self.bpp] = 0xFF
-        self._all_bits = everything.view("<u8")
+        self.fields, self._all_bits = _format_fields(mem.format)
 
     def write_mask_words(self, colorwrite: int) -> np.ndarray:
         """The bits a write with COLORWRITEENABLE `colorwrite` replaces (X bits included)."""
