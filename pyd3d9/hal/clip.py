@@ -20,6 +20,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..constants import D3DRS_CLIPPLANEENABLE
@@ -53,18 +55,24 @@ class ClipResult:
         return np.zeros(self.prims.shape[0], np.int64) if self.piece is None else self.piece
 
 
-def clip_planes(snapshot, width: int, height: int) -> list:
-    """The enabled planes in contract order, each a function of a float32 ``(n, k)`` table."""
+@lru_cache(maxsize=64)
+def _view_planes(width: int, height: int) -> tuple:
+    """The near, far and guard-band planes of a viewport size (made once per size)."""
     gx = _F32(32768.0) / (_F32(width) * _F32(0.5))
     gy = _F32(32768.0) / (_F32(height) * _F32(0.5))
-    planes = [
+    return (
         lambda v: v[:, Z],
         lambda v: v[:, W] - v[:, Z],
         lambda v: gx * v[:, W] - v[:, X],
         lambda v: gx * v[:, W] + v[:, X],
         lambda v: gy * v[:, W] - v[:, Y],
         lambda v: gy * v[:, W] + v[:, Y],
-    ]
+    )
+
+
+def clip_planes(snapshot, width: int, height: int) -> list:
+    """The enabled planes in contract order, each a function of a float32 ``(n, k)`` table."""
+    planes = list(_view_planes(width, height))
     enabled = int(snapshot.rs[D3DRS_CLIPPLANEENABLE]) & 0x3F
     if enabled:
         vp = snapshot.view.astype(np.float64) @ snapshot.projection.astype(np.float64)
@@ -84,10 +92,6 @@ def clip_planes(snapshot, width: int, height: int) -> list:
                 planes.append(lambda v, a=a, b=b, c=c, d=d:
                               ((a * v[:, X] + b * v[:, Y]) + c * v[:, Z]) + d * v[:, W])
     return planes
-
-
-def _distances(planes: list, rows: np.ndarray) -> np.ndarray:
-    return np.stack([p(rows) for p in planes], axis=1) if planes else np.zeros((rows.shape[0], 0), _F32)
 
 
 def _intersect(vin: np.ndarray, vout: np.ndarray, din: np.ndarray, dout: np.ndarray) -> np.ndarray:
@@ -169,11 +173,16 @@ def clip(table: np.ndarray, prims: np.ndarray, prim_id: np.ndarray, planes: list
     with np.errstate(all="ignore"):
         pos = table[:, 0:4]
         nan_vertex = np.isnan(pos[:, 0]) | np.isnan(pos[:, 1]) | np.isnan(pos[:, 2]) | np.isnan(pos[:, 3])
-        d = _distances(planes, table)                       # (N, planes)
-        # per vertex: inside every plane; bit p set when outside plane p
-        all_in = (d >= 0).all(axis=1)
+        dists = [p(table) for p in planes]
+        # per vertex: inside every plane (one comparison per plane, no (N, planes) array
+        # for the usual mesh in full view)
+        all_in = np.ones(table.shape[0], dtype=bool)
+        for dp in dists:
+            all_in &= dp >= 0
         if all_in.all() and not nan_vertex.any():           # the usual mesh in full view
             return ClipResult(table, prims, prim_id), None
+        d = np.stack(dists, axis=1) if dists else np.zeros((table.shape[0], 0), _F32)
+        # bit p of out_bits set when outside plane p
         out_bits = np.zeros(d.shape[0], dtype=np.int32)
         for p in range(d.shape[1]):                          # at most 12 planes
             out_bits |= (d[:, p] < 0).astype(np.int32) << p

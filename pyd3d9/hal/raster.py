@@ -335,21 +335,29 @@ def rasterize_triangles(xf: np.ndarray, yf: np.ndarray, ts: TriangleSetup,
     see `early_depth_cull`."""
     xs, ys = xf[ts.keep], yf[ts.keep]
     parts = []
-    for flag in (False, True):
-        sel = np.nonzero(huge == flag)[0]
-        if sel.size == 0:
-            continue
+    any_huge = xs.shape[0] == 0 or bool(huge.any())
+    for flag in (False, True) if any_huge else (False,):
+        if any_huge:
+            sel = np.nonzero(huge == flag)[0]
+            if sel.size == 0:
+                continue
+        else:                           # the usual draw: every triangle at once, no gathers
+            sel = None
         if flag:
             sx, sy, area = xs[sel].astype(object), ys[sel].astype(object), ts.area[sel]
+        elif sel is None:
+            sx, sy, area = xs, ys, ts.area.astype(np.int64)
         else:
             sx, sy, area = xs[sel], ys[sel], ts.area[sel].astype(np.int64)
-        part_cull = cull if cull is None or sel.size == huge.size else cull.subset(sel)
-        owner, pix, es, a = _spans(sx, sy, area, ts.bbox[sel], rect, part_cull)
+        whole = sel is None or sel.size == huge.size
+        part_cull = cull if cull is None or whole else cull.subset(sel)
+        owner, pix, es, a = _spans(sx, sy, area, ts.bbox if sel is None else ts.bbox[sel], rect,
+                                   part_cull)
         af = a.astype(np.float64, copy=False)
         bary = np.empty((3, owner.shape[0]), dtype=_F32)
         for c, e in enumerate(es):
             np.divide(e.astype(np.float64, copy=False), af, out=bary[c], casting="same_kind")
-        parts.append((sel[owner], pix, bary))
+        parts.append((owner if sel is None else sel[owner], pix, bary))
     if not parts:
         return TriangleFragments(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((3, 0), _F32))
     if len(parts) == 1:
