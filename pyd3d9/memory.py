@@ -168,6 +168,16 @@ def index_data_bytes(where: str, name: str, data, fmt: int) -> np.ndarray:
     return user_bytes(where, name, data)
 
 
+def _broadcasts(shape: tuple, target: tuple) -> bool:
+    """Whether numpy can broadcast an array of `shape` onto `target` (bytes as numpy writes
+    them, not a memcpy)."""
+    try:
+        np.broadcast_shapes(shape, target)
+    except ValueError:
+        return False
+    return True
+
+
 class LockedBytes(np.ndarray):
     """The uint8 view a `Lock` / `LockRect` / `LockBox` hands out: ordinary numpy for reading,
     `memcpy` for writing.
@@ -218,13 +228,9 @@ class LockedBytes(np.ndarray):
                                            f".astype(np.float32))")
             else:
                 index_data_bytes(where, "the value", value, self.content)
-        if isinstance(value, np.ndarray) and value.dtype == np.uint8:
-            target = np.ndarray.__getitem__(self, key)
-            try:
-                np.broadcast_shapes(value.shape, np.shape(target))
-                return np.ndarray.__setitem__(self, key, value)
-            except ValueError:
-                pass
+        if isinstance(value, np.ndarray) and value.dtype == np.uint8 \
+                and _broadcasts(value.shape, np.shape(np.ndarray.__getitem__(self, key))):
+            return np.ndarray.__setitem__(self, key, value)
         raw = user_bytes("LockedBytes", "the value", value) if not isinstance(value, np.generic) \
             else _array_bytes(np.asarray(value))
         target = np.ndarray.__getitem__(self, key)

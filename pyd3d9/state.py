@@ -208,6 +208,23 @@ class LightSnapshot:
     Theta: float
     Phi: float
 
+    _VECTORS = ("Diffuse", "Specular", "Ambient", "Position", "Direction")
+
+    @classmethod
+    def of(cls, index: int = 0, Type: int = 3, **fields) -> "LightSnapshot":
+        """A light from the D3DLIGHT9 fields given by keyword, every other field zero (as a
+        zeroed D3DLIGHT9), vectors as float tuples and scalars as floats: the form backend
+        tests use to build a draw's lights without a device."""
+        values = {name: 0.0 for name in ("Range", "Falloff", "Attenuation0", "Attenuation1",
+                                          "Attenuation2", "Theta", "Phi")}
+        values.update(Diffuse=(0.0,) * 4, Specular=(0.0,) * 4, Ambient=(0.0,) * 4,
+                      Position=(0.0,) * 3, Direction=(0.0,) * 3)
+        for name, value in fields.items():
+            if name not in values:
+                raise TypeError(f"LightSnapshot.of: no D3DLIGHT9 field {name!r}")
+            values[name] = tuple(map(float, value)) if name in cls._VECTORS else float(value)
+        return cls(index=int(index), Type=int(Type), **values)
+
 
 @dataclass(frozen=True, eq=False)
 class StateSnapshot:

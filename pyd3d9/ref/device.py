@@ -133,7 +133,7 @@ class _Draw:
 
     @staticmethod
     def _ignore(*_quad):
-        pass
+        """The sink of quads `quads()` does not report (wireframe and point fill): dropped."""
 
     # ---- primitive loop --------------------------------------------------------------
 

@@ -34,16 +34,13 @@ def perspective(zn=1.0, zf=10.0, fov=math.radians(60)) -> np.ndarray:
     return np.array([[s, 0, 0, 0], [0, s, 0, 0], [0, 0, q, 1], [0, 0, -zn * q, 0]], np.float32)
 
 
-def light(Type=DIRECTIONAL, Diffuse=(0, 0, 0, 0), Specular=(0, 0, 0, 0), Ambient=(0, 0, 0, 0),
-          Position=(0, 0, 0), Direction=(0, 0, 1), Range=100.0, Falloff=1.0, Attenuation0=1.0,
-          Attenuation1=0.0, Attenuation2=0.0, Theta=0.5, Phi=1.0, index=0) -> LightSnapshot:
-    return LightSnapshot(index=index, Type=Type, Diffuse=tuple(map(float, Diffuse)),
-                         Specular=tuple(map(float, Specular)), Ambient=tuple(map(float, Ambient)),
-                         Position=tuple(map(float, Position)),
-                         Direction=tuple(map(float, Direction)), Range=float(Range),
-                         Falloff=float(Falloff), Attenuation0=float(Attenuation0),
-                         Attenuation1=float(Attenuation1), Attenuation2=float(Attenuation2),
-                         Theta=float(Theta), Phi=float(Phi))
+_LIGHT_DEFAULTS = dict(Direction=(0, 0, 1), Range=100.0, Falloff=1.0, Attenuation0=1.0, Theta=0.5, Phi=1.0)
+
+
+def light(Type=DIRECTIONAL, index=0, **fields) -> LightSnapshot:
+    """A light that reaches the mesh: unit attenuation, Range 100, a 0.5/1.0 cone (pass what
+    the test sets)."""
+    return LightSnapshot.of(index, Type, **{**_LIGHT_DEFAULTS, **fields})
 
 
 def material(diffuse=(0.8, 0.6, 0.4, 0.7), ambient=(0.3, 0.3, 0.3, 1), specular=(0.9, 0.9, 0.9, 0.5),

@@ -27,17 +27,12 @@ A32B32G32R32F = 116
 SIZE = 8
 
 
-def light(Type=DIRECTIONAL, Diffuse=(0, 0, 0, 0), Specular=(0, 0, 0, 0), Ambient=(0, 0, 0, 0),
-          Position=(0, 0, 0), Direction=(0, 0, 1), Range=0.0, Falloff=0.0, Attenuation0=0.0,
-          Attenuation1=0.0, Attenuation2=0.0, Theta=0.0, Phi=0.0, index=0) -> LightSnapshot:
+_LIGHT_DEFAULTS = dict(Direction=(0, 0, 1))
+
+
+def light(Type=DIRECTIONAL, index=0, **fields) -> LightSnapshot:
     """An enabled light with D3DLIGHT9's zero defaults (pass what the test sets)."""
-    return LightSnapshot(index=index, Type=Type, Diffuse=tuple(map(float, Diffuse)),
-                         Specular=tuple(map(float, Specular)), Ambient=tuple(map(float, Ambient)),
-                         Position=tuple(map(float, Position)),
-                         Direction=tuple(map(float, Direction)), Range=float(Range),
-                         Falloff=float(Falloff), Attenuation0=float(Attenuation0),
-                         Attenuation1=float(Attenuation1), Attenuation2=float(Attenuation2),
-                         Theta=float(Theta), Phi=float(Phi))
+    return LightSnapshot.of(index, Type, **{**_LIGHT_DEFAULTS, **fields})
 
 
 def material(diffuse=(0, 0, 0, 0), ambient=(0, 0, 0, 0), specular=(0, 0, 0, 0),

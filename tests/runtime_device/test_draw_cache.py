@@ -27,7 +27,7 @@ class RecordingBackend:
         return 0
 
     def clear(self, *args):
-        pass
+        """Clears are not what these tests look at: nothing to record."""
 
 
 def _matrix(seed: float) -> np.ndarray:

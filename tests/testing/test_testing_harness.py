@@ -52,7 +52,7 @@ def test_identical_comparison():
 
 
 def _nothing(dev):
-    pass
+    """A scene that draws nothing (the blank-picture check must refuse it)."""
 
 
 def _one_point(dev):
