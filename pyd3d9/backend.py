@@ -141,8 +141,9 @@ class Backend(Protocol):
         """Draw the packet; return the number of samples that passed depth/stencil."""
 
     def quads(self, packet: DrawPacket) -> list:
-        """The `QuadRecord`s the packet's triangles rasterize to, without drawing anything:
-        in primitive order, then fan-piece order, then by (qy, qx). Inspection only: both
+        """The `QuadRecord`s the packet's primitives rasterize to, without drawing anything:
+        in primitive order, then fan-piece order, then in rasterizer order (contract §10:
+        triangles and points by (qy, qx), lines in pixel order). Inspection only: both
         devices must report the same records for the same packet."""
 
     def clear(self, rects: list, flags: int, color: int, z: float, stencil: int,

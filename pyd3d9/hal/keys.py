@@ -68,7 +68,7 @@ class PipelineKey(NamedTuple):
     srgb: bool
     colour_slots: tuple       # ((slot, format, COLORWRITEENABLEn & 0xF), ...) written targets
     layout: VaryingLayout     # the draw's varyings (pyd3d9.varyings)
-    derivatives: bool         # rasterize triangles in 2×2 quads with helpers (contract §10)
+    derivatives: bool         # rasterize in 2×2 quads with helpers, every primitive (§10)
     pixel_stage: object       # None: the fixed-function pixel stage; else the override
     ffp_vertex: tuple = (None, None, None)  # (lighting key, vertex fog kind, blend kind)
     fog: str | None = None    # pixel fog: "varying" (FOG), "table_z", "table_w" or None
@@ -123,7 +123,8 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
 
     `slots` is the device's NumSimultaneousRTs; the fixed-function pixel stage writes
     render target 0 only (contract §8), a `pixel_stage` override every bound target.
-    `derivatives` selects the 2×2 quad rasterizer (contract §10).
+    `derivatives` selects the 2×2 quad rasterizer (contract §10) for whatever the packet
+    draws: triangles in any fill mode, lines and points.
     """
     rs = packet.state.rs
     tri = packet.primitive_type >= D3DPT_TRIANGLELIST
@@ -182,5 +183,5 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         depth_format=ds.format if ds is not None else 0,
         stencil=stencil, blend=blend, srgb=bool(rs[D3DRS_SRGBWRITEENABLE]) and bool(colour_slots),
         colour_slots=colour_slots, layout=packet.varyings,
-        derivatives=bool(derivatives) and tri and fill == D3DFILL_SOLID,
+        derivatives=bool(derivatives),
         pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog)

@@ -59,7 +59,8 @@ class HalOptions:
     #: pass (its setup is done once, with the rasterization) and the batch estimate.
     small_draw_triangles: int = 64
 
-    #: Rasterize triangles in 2×2 quads with helper pixels (contract §10) even when the state
-    #: needs no derivatives.  The pictures are the same (helpers write nothing); it is slower.
-    #: Normally the quad path runs only when the pipeline key asks for derivatives.
+    #: Rasterize every primitive (triangles in any fill mode, lines, points) in 2×2 quads
+    #: with helper pixels (contract §10) even when the state needs no derivatives.  The
+    #: pictures are the same (helpers write nothing); it is slower.  Normally the quad path
+    #: runs only when the pipeline key asks for derivatives.
     always_quads: bool = False

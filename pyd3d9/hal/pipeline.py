@@ -36,7 +36,7 @@ from .keys import CLIP, LINES, NOCLIP, POINTS, TLCLIP, PipelineKey
 from .options import HalOptions
 from .output_merger import OutputMerger, merge_values
 from .pixel import ShadingSource, build_pixel_stage
-from .quads import quad_depth_and_w, triangle_quads
+from .quads import line_quads, point_quads, quad_records, triangle_quads
 from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points,
                      rasterize_triangles, setup_triangles, to_screen)
 from .target import ColourTarget
@@ -158,18 +158,24 @@ def _pixel_index(x: np.ndarray, y: np.ndarray, rect: tuple) -> np.ndarray:
     return (y - rect[1]) * (rect[2] - rect[0]) + (x - rect[0])
 
 
-def _positions(pix, rect, owner, bary, zs, rhw, bias=None):
+def _positions(pix, rect, owner, bary, zs, rhw, bias=None, xy=None):
     """``position(sel)`` of fragments: (pixel x, pixel y, depth before bias, w) rows, as the
     pixel-stage override sees them (`pixel.build_pixel_stage`); ``position(sel,
     biased=True)``: the depth after the per-owner `bias` (None: no bias) and `sat`, the
-    depth the output merger tests (z-based table fog, contract §11.4)."""
+    depth the output merger tests (z-based table fog, contract §11.4).  Pixels are `pix`
+    (numbered in `rect`) or, for quad pixels, which may lie outside `rect`, their
+    coordinates `xy` = (x, y)."""
     width = rect[2] - rect[0]
 
     def position(sel, biased: bool = False):
-        p, o = pix[sel], owner[sel]
-        out = np.empty((p.shape[0], 4), dtype=_F32)
-        out[:, 0] = p % width + rect[0]
-        out[:, 1] = p // width + rect[1]
+        o = owner[sel]
+        out = np.empty((o.shape[0], 4), dtype=_F32)
+        if xy is None:
+            p = pix[sel]
+            out[:, 0] = p % width + rect[0]
+            out[:, 1] = p // width + rect[1]
+        else:
+            out[:, 0], out[:, 1] = xy[0][sel], xy[1][sel]
         with np.errstate(all="ignore"):
             if bary is None:
                 out[:, 2] = zs[o, 0]
@@ -219,13 +225,16 @@ class Pipeline:
         self.two_sided = key.stencil is not None and key.stencil[4] is not None
         self.cull_first = (options.cull_before_batching and key.primitive == "triangles"
                            and key.cull != D3DCULL_NONE)
+        # every primitive in 2×2 quads with helper pixels (contract §10), or spans alone
+        in_quads = key.derivatives or options.always_quads
+        self._lines = self._quad_lines if in_quads else self._span_lines
+        self._points = self._quad_points if in_quads else self._span_points
         if key.primitive == POINTS:
             self.fragments = self._point_list
         elif key.primitive == LINES:
             self.fragments = self._line_list
         elif key.fill == D3DFILL_SOLID:
-            self.fragments = self._solid_quads if (key.derivatives or options.always_quads) \
-                else self._solid
+            self.fragments = self._solid_quads if in_quads else self._solid
         elif key.fill == D3DFILL_WIREFRAME:
             self.fragments = self._wireframe
         else:
@@ -290,20 +299,23 @@ class Pipeline:
         return ts, rows, ccw_tri, zs, bias, q, rhw, src
 
     def _solid_quads(self, dv, res, scr, flat, rect, ds):
-        """Solid triangles through the quad path: every quad pixel is shaded (so derivatives
-        exist for the whole quad), only covered pixels reach the output merger."""
         ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, dv, flat)
-        all_owner = q.pixel_owner
-        every = np.arange(all_owner.shape[0])
-        qpix = _pixel_index(q.px, q.py, rect)
-        colours = self.pixel_stage(src, every,
-                                   _positions(qpix, rect, all_owner, q.bary, zs, rhw, bias),
-                                   quads=True)
+        return self._quad_batch(
+            q, src, rect, _positions(None, rect, q.pixel_owner, q.bary, zs, rhw, bias, (q.px, q.py)),
+            lambda l, o: self.depth.triangle_fragments(l, zs, rhw, o, bias), ccw_tri)
+
+    def _quad_batch(self, q, src, rect, position, depth, ccw=None):
+        """Quads through the pixel stage: every quad pixel is shaded (so derivatives exist
+        for the whole quad), only the fragments reach the output merger.  `depth(bary,
+        owner)` gives the fragments' (z, w); `ccw` the facing per owner or None."""
+        owner = q.pixel_owner
+        colours = self.pixel_stage(src, np.arange(owner.shape[0]), position, quads=True)
         cov = np.flatnonzero(q.covered)
         colours = [None if c is None else c[cov] for c in colours]
-        owner = all_owner[cov]
-        z, w = self.depth.triangle_fragments(q.bary[:, cov], zs, rhw, owner, bias)
-        return Batch(qpix[cov], owner, z, w, ccw_tri[owner] if ccw_tri is not None else None,
+        owner = owner[cov]
+        z, w = depth(None if q.bary is None else q.bary[:, cov], owner)
+        return Batch(_pixel_index(q.px[cov], q.py[cov], rect), owner, z, w,
+                     ccw[owner] if ccw is not None else None,
                      lambda sel: [None if c is None else c[sel] for c in colours])
 
     def _edges(self, res, scr, rect, dv):
@@ -339,25 +351,57 @@ class Pipeline:
     def _point_list(self, dv, res, scr, flat, rect, ds):
         return self._points(res.prims, scr, res.table, None, rect)
 
-    def _lines(self, rows, scr, table, flat, rect, bias=None):
-        ok = scr.valid[rows].all(axis=1)[:, None]
-        xf, yf = np.where(ok, scr.xf[rows], 0), np.where(ok, scr.yf[rows], 0)  # invalid: empty
-        fr = rasterize_lines(xf[:, 0], yf[:, 0], xf[:, 1], yf[:, 1], self.key.lastpixel, rect)
+    def _quad_lines(self, rows, scr, table, flat, rect, bias=None):
+        rhw, zs = scr.rhw[rows], scr.zs[rows]
+        q, src = self._line_quads(rows, scr, table, flat, rect)
+        return self._quad_batch(
+            q, src, rect, _positions(None, rect, q.pixel_owner, q.bary, zs, rhw, bias, (q.px, q.py)),
+            lambda l, o: self.depth.line_fragments(l, zs, rhw, o))
+
+    def _span_lines(self, rows, scr, table, flat, rect, bias=None):
+        rhw, zs = scr.rhw[rows], scr.zs[rows]
+        xf, yf, fr = self._line_pixels(rows, scr, rect)
         owner = fr.owner
         l = np.stack([_F32(1.0) - fr.t, fr.t])
-        rhw, zs = scr.rhw[rows], scr.zs[rows]
         src = self._source(owner, l, table, rows, rhw, flat)
         z, w = self.depth.line_fragments(l, zs, rhw, owner)
         pix = _pixel_index(fr.x, fr.y, rect)
         return Batch(pix, owner, z, w, None, self._shader(src, _positions(pix, rect, owner, l, zs, rhw, bias)))
 
-    def _points(self, rows, scr, table, flat, rect):
+    def _line_pixels(self, rows, scr, rect):
+        """The snapped endpoints (x, y: (L, 2)) of lines `rows` and their pixels."""
+        ok = scr.valid[rows].all(axis=1)[:, None]
+        xf, yf = np.where(ok, scr.xf[rows], 0), np.where(ok, scr.yf[rows], 0)  # invalid: empty
+        return xf, yf, rasterize_lines(xf[:, 0], yf[:, 0], xf[:, 1], yf[:, 1], self.key.lastpixel, rect)
+
+    def _line_quads(self, rows, scr, table, flat, rect):
+        """The quads of lines `rows` (contract §10) and the shading source of their pixels."""
+        xf, yf, fr = self._line_pixels(rows, scr, rect)
+        q = line_quads(xf[:, 0], yf[:, 0], xf[:, 1], yf[:, 1], fr)
+        return q, self._source(q.pixel_owner, q.bary, table, rows, scr.rhw[rows], flat)
+
+    def _point_squares(self, rows, scr, table):
+        """Snapped centres and sizes of points `rows` (an unusable point: NaN size)."""
         v = rows[:, 0]
         ok = scr.valid[v]
         size = table[v, self.psize_column] if self.psize_column is not None else np.full(v.shape, np.nan)
-        owner, x, y = rasterize_points(np.where(ok, scr.xf[v], 0), np.where(ok, scr.yf[v], 0),
-                                       np.where(ok, size, np.nan), rect)
+        return np.where(ok, scr.xf[v], 0), np.where(ok, scr.yf[v], 0), np.where(ok, size, np.nan)
+
+    def _point_quads(self, rows, scr, table, flat, rect):
+        """The quads of points `rows` (contract §10) and the shading source of their pixels."""
+        q = point_quads(*self._point_squares(rows, scr, table), rect)
+        return q, self._source(q.pixel_owner, None, table, rows, scr.rhw[rows], flat)
+
+    def _quad_points(self, rows, scr, table, flat, rect):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
+        q, src = self._point_quads(rows, scr, table, flat, rect)
+        return self._quad_batch(
+            q, src, rect, _positions(None, rect, q.pixel_owner, None, zs, rhw, None, (q.px, q.py)),
+            lambda l, o: self.depth.point_fragments(zs, rhw, o))
+
+    def _span_points(self, rows, scr, table, flat, rect):
+        rhw, zs = scr.rhw[rows], scr.zs[rows]
+        owner, x, y = rasterize_points(*self._point_squares(rows, scr, table), rect)
         src = self._source(owner, None, table, rows, rhw, flat)
         z, w = self.depth.point_fragments(zs, rhw, owner)
         pix = _pixel_index(x, y, rect)
@@ -444,31 +488,42 @@ class Pipeline:
 
     # -- inspection -------------------------------------------------------------------
     def quads(self, packet: DrawPacket) -> list:
-        """The `QuadRecord`s of the packet's solid triangles (`Backend.quads`): the quad
-        path of `draw` without the output merger, with the varyings of every quad pixel."""
+        """The `QuadRecord`s of the packet's primitives (`Backend.quads`): the quad path of
+        `draw` without the output merger, with the varyings of every quad pixel."""
         key = self.key
         rect = allowed_rect(packet, key)
-        if rect is None or packet.primitive_count <= 0 or key.primitive != "triangles" \
-                or key.fill != D3DFILL_SOLID:
+        if rect is None or packet.primitive_count <= 0:
             return []
         res, flat, scr = self._geometry(packet)
         if res.prims.shape[0] == 0:
             return []
-        piece = res.pieces()
         dv = DrawValues(rect, self.depth.bias_values(packet.state))
-        ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, dv, flat)
-        n = q.px.shape[0]
+        table = res.table
+        if key.primitive == POINTS:
+            rows, of = res.prims, np.arange(res.prims.shape[0])
+            q, src = self._point_quads(rows, scr, table, None, rect)
+        elif key.primitive == LINES:
+            rows, of = res.prims, np.arange(res.prims.shape[0])
+            q, src = self._line_quads(rows, scr, table, flat[res.prim_id] if flat is not None else None,
+                                      rect)
+        elif key.fill == D3DFILL_SOLID:
+            ts, rows, _ccw, _zs, _bias, q, _rhw, src = self._quads(res, scr, rect, dv, flat)
+            of = ts.keep
+        else:
+            ts, tri_rows, _ccw, _bias, edges, tri_of = self._edges(res, scr, rect, dv)
+            flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
+            of = ts.keep[tri_of]
+            if key.fill == D3DFILL_WIREFRAME:
+                rows = edges
+                q, src = self._line_quads(rows, scr, table, flat_e, rect)
+            else:
+                rows = tri_rows.reshape(-1, 1)
+                q, src = self._point_quads(rows, scr, table, flat_e, rect)
+        owner = q.pixel_owner
         layout = key.layout
-        values = np.empty((n, layout.width), dtype=_F32)
-        values[:, 0] = q.px
-        values[:, 1] = q.py
-        values[:, 2], values[:, 3] = quad_depth_and_w(q, zs, rhw)
+        values = np.empty((owner.shape[0], layout.width), dtype=_F32)
+        values[:, 0:4] = _positions(None, rect, owner, q.bary, scr.zs[rows], scr.rhw[rows],
+                                    xy=(q.px, q.py))(slice(None))
         if layout.width > 4:
             values[:, 4:] = src.values(tuple(range(4, layout.width)), slice(None)).T
-        values = values.reshape(-1, 4, layout.width)
-        covered = q.covered.reshape(-1, 4)
-        ids, pieces = res.prim_id[ts.keep], piece[ts.keep]
-        return [QuadRecord(int(ids[o]), int(pieces[o]), int(x), int(y),
-                           tuple(bool(c) for c in covered[i]), values[i])
-                for i, (o, x, y) in enumerate(zip(q.owner.tolist(), q.qx.tolist(), q.qy.tolist()))]
-
+        return quad_records(q, values, res.prim_id[of], res.pieces()[of])

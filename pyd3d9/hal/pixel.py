@@ -172,11 +172,10 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
     An `override` is called as ``override(layout, values, ddx, ddy)``, the same form as
     REF's: `values` is the float32 ``(n, layout.width)`` varyings of the fragments, the
     position columns holding (pixel x, pixel y, interpolated depth before bias and
-    saturation, interpolated w) as in `QuadRecord`. Solid triangles run through the quad
-    path when an override is set (`HalDevice._key`), so there the rows come four per quad in
+    saturation, interpolated w) as in `QuadRecord`. Every primitive runs through the quad
+    path when an override is set (`HalDevice._key`), so the rows come four per quad in
     QuadRecord order, helper pixels included, and `ddx`/`ddy` repeat each quad's coarse
-    derivatives (contract §10) on its four rows. Lines, points and wireframe/point fill have
-    no quad model on HAL: they pass ``ddx = ddy = None``. The override returns up to four
+    derivatives (contract §10) on its four rows. The override returns up to four
     entries (slot 0..3), each a float32 ``(n, 4)`` RGBA array or None for a slot it does not
     write.
     """

@@ -448,8 +448,10 @@ def rasterize_lines(x0, y0, x1, y1, lastpixel: bool, rect: tuple) -> LineFragmen
 POINT_SIZE_CAP = float(1 << 26)
 
 
-def rasterize_points(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tuple):
-    """Squares ``xf − h ≤ px·256 < xf + h`` (same for y): (owner, x, y).
+def point_squares(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tuple) -> tuple:
+    """The pixels ``xf − h ≤ px·256 < xf + h`` (same for y) of each point, clamped to
+    `rect`: (px0, py0, nx, ny), the first pixel and the column and row counts (0 for a
+    point that covers nothing there, or whose size is not finite).
 
     Finite sizes are capped at `POINT_SIZE_CAP` pixels before the fixed-point conversion so
     that ``h`` fits int64: a point that big, centred within the 2^24-pixel drop limit,
@@ -466,6 +468,13 @@ def rasterize_points(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tup
     py1 = np.minimum(_ceil256(yf + h) - 1, ry1 - 1)
     nx = np.where(ok, np.maximum(px1 - px0 + 1, 0), 0)
     ny = np.where(ok, np.maximum(py1 - py0 + 1, 0), 0)
+    return px0, py0, nx, ny
+
+
+def rasterize_points(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tuple):
+    """The pixels of the points' squares (`point_squares`), point by point, row-major:
+    (owner, x, y)."""
+    px0, py0, nx, ny = point_squares(xf, yf, size, rect)
     owner, k = _repeat_ranges((nx * ny).astype(np.int64))
     nxo = nx[owner]
     return owner, px0[owner] + k % np.maximum(nxo, 1), py0[owner] + k // np.maximum(nxo, 1)

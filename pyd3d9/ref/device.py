@@ -57,8 +57,8 @@ def _intersect(a, b):
 class _Draw:
     """One draw call: per-draw stage objects, then the primitive loop.
 
-    With `records` (a list), the solid-filled triangles' quads are appended to it as
-    `QuadRecord`s and nothing reaches the pixel stage or the output merger.
+    With `records` (a list), every quad the rasterizer produces is appended to it as a
+    `QuadRecord` and nothing reaches the pixel stage or the output merger.
     """
 
     def __init__(self, packet: DrawPacket, pixel_stage_override=None, records=None):
@@ -93,14 +93,11 @@ class _Draw:
         rect = self._rect(state, rt0, packet.depth_stencil, self.om.uses_depth_surface)
         self.records = records
         self.tag = (0, 0)                       # (primitive, fan piece) being rasterized
-        if records is None:
-            sink, fill_sink = self._shade, None
-        else:
-            sink, fill_sink = self._ignore, self._record
         self.raster = Rasterizer(
             layout, rect, int(rs[D3DRS_CULLMODE]), fill_mode, self.flat,
             bool(rs[D3DRS_LASTPIXEL]), F32(state.rsf(D3DRS_DEPTHBIAS)),
-            F32(state.rsf(D3DRS_SLOPESCALEDEPTHBIAS)), sink, fill_sink)
+            F32(state.rsf(D3DRS_SLOPESCALEDEPTHBIAS)),
+            self._shade if records is None else self._record)
 
     @staticmethod
     def _rect(state, rt: SurfaceMemory | None, ds: SurfaceMemory | None, uses_ds: bool):
@@ -130,10 +127,6 @@ class _Draw:
         primitive, piece = self.tag
         self.records.append(QuadRecord(primitive, piece, qx, qy, mask,
                                        np.array(values, dtype=F32)))
-
-    @staticmethod
-    def _ignore(*_quad):
-        """The sink of quads `quads()` does not report (wireframe and point fill): dropped."""
 
     # ---- primitive loop --------------------------------------------------------------
 
@@ -242,10 +235,11 @@ class RefDevice:
             return _Draw(packet, self.pixel_stage_override).run()
 
     def quads(self, packet: DrawPacket) -> list:
-        """Backend.quads: the `QuadRecord`s of the packet's solid-filled triangles (contract
-        §10), in primitive order (instance-major: primitive = instance·primitive_count + k),
-        then fan piece, then (qy, qx); nothing is drawn. Lines, points and wireframe or
-        point-filled triangles give no records."""
+        """Backend.quads: the `QuadRecord`s of the packet's primitives (contract §10), in
+        primitive order (instance-major: primitive = instance·primitive_count + k), then fan
+        piece, then as the rasterizer hands them over: a solid triangle's and a point's by
+        (qy, qx), a line's (and each wireframe edge's, edge by edge) in its pixel order;
+        nothing is drawn."""
         self._check(packet)
         records = []
         with np.errstate(all="ignore"):

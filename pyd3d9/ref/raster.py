@@ -176,14 +176,11 @@ class Interpolator:
 
 
 class Rasterizer:
-    """Per-draw raster state: the allowed rect and the states of contract §5–§6, §10.
-
-    `sink` receives every quad; `fill_sink` (default: `sink`) the quads of solid-filled
-    triangles, so that `RefDevice.quads` can collect exactly those.
-    """
+    """Per-draw raster state: the allowed rect and the states of contract §5–§6, §10;
+    `sink` receives every quad."""
 
     def __init__(self, layout, rect, cull_mode, fill_mode, flat, last_pixel, depth_bias,
-                 slope_bias, sink, fill_sink=None):
+                 slope_bias, sink):
         self.rect = rect                      # (x0, y0, x1, y1), half-open pixel rect
         self.cull_mode = cull_mode
         self.fill_mode = fill_mode
@@ -192,7 +189,6 @@ class Rasterizer:
         self.depth_bias = depth_bias
         self.slope_bias = slope_bias
         self.sink = sink
-        self.fill_sink = fill_sink or sink
         self.interp = Interpolator(layout, flat)
         self.psize_col = layout.offset(PSIZE) if layout.has(PSIZE) else None
 
@@ -273,7 +269,7 @@ class Rasterizer:
         fa = float(area)
         z0, z1, z2 = v0.z, v1.z, v2.z
         values_at = self.interp.triangle(verts, flat_values)
-        sink = self.fill_sink
+        sink = self.sink
         (cx0, cy0, c00, t0), (cx1, cy1, c01, t1), (cx2, cy2, c02, t2) = edges
         # Edge values step by (cx·256, cy·256) from one pixel to the next.
         dx0, dx1, dx2, dy0, dy1, dy2 = cx0 * S, cx1 * S, cx2 * S, cy0 * S, cy1 * S, cy2 * S

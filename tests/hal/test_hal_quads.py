@@ -1,13 +1,25 @@
 """2×2 quads, helper pixels and coarse derivatives (contract §10) on HAL: exact
-`QuadRecord`s of hand-computed small triangles, and the quad path drawing exactly what the
-span rasterizer draws (helpers are never written)."""
+`QuadRecord`s of hand-computed small triangles, lines and points, wireframe and point fill
+as the lines and points of their edges and vertices, and the quad path drawing exactly
+what the span rasterizer draws for every primitive (helpers are never written)."""
 
 import numpy as np
 import pytest
 
 from packets_hal import TL, argb, packet, pixels32, state, surface
 from pyd3d9.backend import VertexElement
+from pyd3d9.constants import (D3DCMP_ALWAYS, D3DFILL_POINT, D3DFILL_WIREFRAME, D3DFOG_LINEAR,
+                              D3DPT_LINELIST, D3DPT_LINESTRIP, D3DPT_POINTLIST,
+                              D3DPT_TRIANGLEFAN, D3DPT_TRIANGLELIST, D3DPT_TRIANGLESTRIP,
+                              D3DRS_ALPHABLENDENABLE, D3DRS_CCW_STENCILPASS, D3DRS_DEPTHBIAS,
+                              D3DRS_DESTBLEND, D3DRS_FILLMODE, D3DRS_FOGCOLOR, D3DRS_FOGENABLE,
+                              D3DRS_FOGEND, D3DRS_FOGSTART, D3DRS_FOGTABLEMODE, D3DRS_LASTPIXEL,
+                              D3DRS_POINTSIZE, D3DRS_SCISSORTESTENABLE, D3DRS_SHADEMODE,
+                              D3DRS_SLOPESCALEDEPTHBIAS, D3DRS_SRCBLEND, D3DRS_STENCILENABLE,
+                              D3DRS_STENCILFUNC, D3DRS_STENCILPASS, D3DRS_TWOSIDEDSTENCILMODE,
+                              D3DRS_ZENABLE, D3DSHADE_FLAT, D3DSTENCILOP_DECR, D3DSTENCILOP_INCR)
 from pyd3d9.hal.device import HalDevice
+from pyd3d9.hal.keys import make_key
 from pyd3d9.hal.options import HalOptions
 from pyd3d9.hal.quads import derivatives
 
@@ -161,3 +173,181 @@ def test_flat_shading_replaces_colours_only():
         assert (f.values[:, diffuse] == first).all()
         assert np.array_equal(f.values[:, uv], s.values[:, uv])
     assert not all(np.array_equal(s.values[:, diffuse], np.tile(first, (4, 1))) for s in smooth)
+
+
+# ---- lines and points ------------------------------------------------------------------
+
+QUAD = ((0, 0), (1, 0), (0, 1), (1, 1))
+
+
+def _records(prim, count, verts, w=8, h=8, rs=None, **kw):
+    pkt = packet(prim, count, state(w, h, {D3DRS_ZENABLE: 0, **(rs or {})}, **kw), surface(21, w, h),
+                 verts=verts, layout="ffffcff", elements=TL_UV)
+    return HalDevice().quads(pkt), pkt.varyings
+
+
+def _line_values(px, py, t, v0, v1, layout):
+    """Contract §6 at a pixel with parameter t (float32): l0 = 1 − t, l1 = t, every varying
+    ``(q0·a0 + q1·a1) / s`` with q_i = l_i·rhw_i; depth l0·z0 + l1·z1; w = 1/s."""
+    l0, l1 = F(1) - t, t
+    q0, q1 = l0 * F(v0[3]), l1 * F(v1[3])
+    ssum = q0 + q1
+    out = np.zeros(layout.width, F)
+    out[0], out[1], out[2], out[3] = px, py, l0 * F(v0[2]) + l1 * F(v1[2]), F(1) / ssum
+    colour = [F(51) / F(255), F(102) / F(255), F(153) / F(255), F(1)]
+    per_vertex = {("COLOR", 0): (colour, colour), ("COLOR", 1): ([F(0), F(0), F(0), F(1)],) * 2,
+                  ("TEXCOORD", 0): ((F(v0[5]), F(v0[6])), (F(v1[5]), F(v1[6])))}
+    for (sem, idx), (a0, a1) in per_vertex.items():
+        sl = layout.slice(sem, idx)
+        for c in range(sl.stop - sl.start):
+            out[sl.start + c] = (q0 * a0[c] + q1 * a1[c]) / ssum
+    return out
+
+
+# (endpoints, expected line pixels (contract §6, LASTPIXEL TRUE), major axis 0 = x, 1 = y)
+LINES = [
+    # x-major (0,1) → (4,3): dx = 1024, dy = 512; py = floor(1.5 + px/2)
+    (((0.0, 1.0), (4.0, 3.0)), [(0, 1), (1, 2), (2, 2), (3, 3), (4, 3)], 0),
+    # y-major (1,0) → (2,4): dx = 256, dy = 1024; px = floor(1.5 + py/4)
+    (((1.0, 0.0), (2.0, 4.0)), [(1, 0), (1, 1), (2, 2), (2, 3), (2, 4)], 1),
+]
+
+
+@pytest.mark.parametrize("ends, pixels, axis", LINES)
+def test_line_quads_one_per_pixel_with_extrapolated_helpers(ends, pixels, axis):
+    """Every line pixel is the one fragment of its own quad (two pixels in quad (2,2) make
+    two quads); the helpers take t = (m·256 − a0)/da of their own major coordinate m,
+    beyond the last pixel too (t = 5/4), so the derivative across the major axis is
+    t's step 1/4 and the other one 0."""
+    (x0, y0), (x1, y1) = ends
+    v0 = (x0, y0, 0.25, 1.0, COLOUR, 0.0, 0.0)
+    v1 = (x1, y1, 0.75, 2.0, COLOUR, 1.0, 2.0)
+    records, layout = _records(D3DPT_LINELIST, 1, [v0, v1])
+    assert [(r.primitive, r.piece, r.qx, r.qy) for r in records] == [
+        (0, 0, x & ~1, y & ~1) for x, y in pixels]
+    for r, (x, y) in zip(records, pixels):
+        assert r.mask == tuple((r.qx + dx, r.qy + dy) == (x, y) for dx, dy in QUAD)
+        for i, (dx, dy) in enumerate(QUAD):
+            m = (r.qx + dx, r.qy + dy)[axis]
+            t = F(m / 4)                              # (m·256 − 0) / 1024, exact
+            assert np.array_equal(r.values[i], _line_values(r.qx + dx, r.qy + dy, t, v0, v1, layout))
+    assert records[-1].values[1 + axis, axis] == 5     # a helper beyond the end: t = 5/4
+    ddx, ddy = derivatives(np.stack([r.values for r in records]))
+    along, across = (ddx, ddy) if axis == 0 else (ddy, ddx)
+    assert (across[:, 4:] == 0).all() and (across[:, axis] == 0).all()
+    assert (along[:, axis] == 1).all()
+
+
+def test_point_quads_cover_the_square_with_vertex_values():
+    """A size-3 point at (2, 2): h = 384, pixels 1..3 in x and y (128 ≤ p·256 < 896), in the
+    quads (0,0), (2,0), (0,2), (2,2); every pixel carries the vertex's values, so the
+    derivatives of all varyings but the pixel position are 0."""
+    v = (2.0, 2.0, 0.375, 0.5, COLOUR, 0.25, -3.0)
+    records, layout = _records(D3DPT_POINTLIST, 1, [v], rs={D3DRS_POINTSIZE: 3.0})
+    covered = lambda x, y: 1 <= x <= 3 and 1 <= y <= 3
+    assert [(r.qx, r.qy) for r in records] == [(0, 0), (2, 0), (0, 2), (2, 2)]
+    psize = layout.offset("PSIZE")
+    uv = layout.slice("TEXCOORD", 0)
+    for r in records:
+        assert r.mask == tuple(covered(r.qx + dx, r.qy + dy) for dx, dy in QUAD)
+        for i, (dx, dy) in enumerate(QUAD):
+            row = r.values[i]
+            assert (row[0], row[1], row[2], row[3]) == (r.qx + dx, r.qy + dy, F(0.375), F(2.0))
+            assert row[psize] == 3.0 and tuple(row[uv]) == (F(0.25), F(-3.0))
+            assert tuple(row[layout.slice("COLOR", 0)]) == (F(51) / F(255), F(102) / F(255),
+                                                            F(153) / F(255), F(1))
+    ddx, ddy = derivatives(np.stack([r.values for r in records]))
+    assert (ddx[:, 0] == 1).all() and (ddy[:, 1] == 1).all()
+    assert not ddx[:, 1:].any() and not ddy[:, 0].any() and not ddy[:, 2:].any()
+
+
+def test_point_quads_are_cut_by_the_rect():
+    """A size-2 point at (0, 0) covers pixels −1..0; only pixel (0, 0) is inside the target,
+    so one quad with one fragment; a scissor from (1, 1) leaves none."""
+    v = (0.0, 0.0, 0.5, 1.0, COLOUR, 0.0, 0.0)
+    records, _ = _records(D3DPT_POINTLIST, 1, [v], rs={D3DRS_POINTSIZE: 2.0})
+    assert [(r.qx, r.qy, r.mask) for r in records] == [(0, 0, (True, False, False, False))]
+    records, _ = _records(D3DPT_POINTLIST, 1, [v], rs={D3DRS_POINTSIZE: 2.0, D3DRS_SCISSORTESTENABLE: 1},
+                          scissor=(1, 1, 8, 8))
+    assert records == []
+
+
+TRIANGLE = [(0.5, 0.5, 0.25, 1.0, COLOUR, 0.0, 0.0), (6.5, 2.0, 0.5, 2.0, argb(255, 255, 0, 0), 1.0, 0.0),
+            (2.0, 7.0, 0.75, 0.5, argb(0, 0, 255, 0), 0.0, 1.0)]
+
+
+def _strip_primitive(records):
+    return [(r.piece, r.qx, r.qy, r.mask, r.values.tobytes()) for r in records]
+
+
+@pytest.mark.parametrize("flat", [False, True])
+def test_wireframe_quads_are_the_quads_of_its_edges(flat):
+    """Contract §5, §10: a wireframe triangle's quads are those of the lines v0→v1, v1→v2,
+    v2→v0, in that order (under FLAT every edge has the triangle's provoking colours, v0's:
+    the lines are given v0's colour on both ends)."""
+    rs = {D3DRS_SHADEMODE: D3DSHADE_FLAT} if flat else {}
+    wire, _ = _records(D3DPT_TRIANGLELIST, 1, TRIANGLE, rs={D3DRS_FILLMODE: D3DFILL_WIREFRAME, **rs})
+    v0, v1, v2 = TRIANGLE if not flat else [v[:4] + TRIANGLE[0][4:5] + v[5:] for v in TRIANGLE]
+    edges = [_records(D3DPT_LINELIST, 1, [a, b], rs=rs)[0] for a, b in ((v0, v1), (v1, v2), (v2, v0))]
+    assert all(edges) and all(r.primitive == 0 for r in wire)
+    assert _strip_primitive(wire) == _strip_primitive(edges[0] + edges[1] + edges[2])
+
+
+def test_point_fill_quads_are_the_quads_of_its_vertices():
+    """Contract §5, §10: a point-filled triangle's quads are those of its three vertices as
+    points, in vertex order."""
+    rs = {D3DRS_POINTSIZE: 2.0}
+    filled, _ = _records(D3DPT_TRIANGLELIST, 1, TRIANGLE, rs={D3DRS_FILLMODE: D3DFILL_POINT, **rs})
+    points, _ = _records(D3DPT_POINTLIST, 3, TRIANGLE, rs=rs)
+    assert len(points) == 5 and {r.primitive for r in points} == {0, 1, 2}
+    assert all(r.primitive == 0 for r in filled)
+    assert _strip_primitive(filled) == _strip_primitive(points)
+
+
+def test_derivatives_key_bit_reaches_lines_and_points():
+    """The key bit that selects the quad rasterizer is kept for every primitive class (a
+    sampler that needs LOD sets it whatever is drawn)."""
+    for prim, rs in ((D3DPT_LINELIST, {}), (D3DPT_POINTLIST, {}),
+                     (D3DPT_TRIANGLELIST, {D3DRS_FILLMODE: D3DFILL_WIREFRAME}),
+                     (D3DPT_TRIANGLELIST, {D3DRS_FILLMODE: D3DFILL_POINT})):
+        pkt = packet(prim, 1, state(8, 8, rs), surface(21, 8, 8), verts=TRIANGLE,
+                     layout="ffffcff", elements=TL_UV)
+        assert make_key(pkt, 4, derivatives=True).derivatives
+        assert not make_key(pkt, 4).derivatives
+
+
+#: (primitive type, fill mode, primitive count) drawn from 30 vertices
+PICTURE_PRIMITIVES = [(D3DPT_TRIANGLELIST, None, 10), (D3DPT_LINELIST, None, 15),
+                      (D3DPT_LINESTRIP, None, 29), (D3DPT_POINTLIST, None, 30),
+                      (D3DPT_TRIANGLESTRIP, D3DFILL_WIREFRAME, 28),
+                      (D3DPT_TRIANGLEFAN, D3DFILL_POINT, 28)]
+PICTURE_STATES = [{}, {D3DRS_ALPHABLENDENABLE: 1, D3DRS_SRCBLEND: 5, D3DRS_DESTBLEND: 6},
+                  {D3DRS_SCISSORTESTENABLE: 1, D3DRS_SHADEMODE: D3DSHADE_FLAT, D3DRS_LASTPIXEL: 0},
+                  {D3DRS_FOGENABLE: 1, D3DRS_FOGTABLEMODE: D3DFOG_LINEAR, D3DRS_FOGSTART: 0.2,
+                   D3DRS_FOGEND: 0.9, D3DRS_FOGCOLOR: 0x00336699, D3DRS_DEPTHBIAS: 0.05,
+                   D3DRS_SLOPESCALEDEPTHBIAS: 0.5},
+                  {D3DRS_STENCILENABLE: 1, D3DRS_STENCILFUNC: D3DCMP_ALWAYS,
+                   D3DRS_STENCILPASS: D3DSTENCILOP_INCR, D3DRS_TWOSIDEDSTENCILMODE: 1,
+                   D3DRS_CCW_STENCILPASS: D3DSTENCILOP_DECR}]
+
+
+@pytest.mark.parametrize("prim, fill, count", PICTURE_PRIMITIVES)
+@pytest.mark.parametrize("rs", PICTURE_STATES)
+def test_quad_path_draws_what_the_span_path_draws_for_every_primitive(prim, fill, count, rs):
+    """Lines, points, wireframe and point fill through the quad path (`always_quads`) write
+    the same colour, depth and stencil bits and occlusion counts as the span path."""
+    rng = np.random.default_rng(count + len(rs))
+    verts = [(float(rng.uniform(-3, 19)), float(rng.uniform(-3, 19)), float(rng.uniform(0, 1)),
+              float(rng.uniform(0.5, 2)), argb(*(int(v) for v in rng.integers(0, 256, 4))),
+              float(rng.uniform(0, 1)), float(rng.uniform(0, 1))) for _ in range(30)]
+    states = {D3DRS_ZENABLE: 1, D3DRS_POINTSIZE: 3.0, **({D3DRS_FILLMODE: fill} if fill else {}), **rs}
+    out = []
+    for quads in (False, True):
+        rt, ds = surface(21, 16, 16), surface(75, 16, 16)
+        dev = HalDevice(options=HalOptions(always_quads=quads))
+        dev.clear([(0, 0, 16, 16)], 7, 0xFF000000, 1.0, 0, (rt, None, None, None), ds)
+        n = dev.draw(packet(prim, count, state(16, 16, states, scissor=(2, 3, 13, 11)), rt, ds,
+                            verts=verts, layout="ffffcff", elements=TL_UV))
+        out.append((n, rt.bits.tobytes(), ds.bits.tobytes()))
+    assert out[0][0] > 20 and (pixels32(rt) != 0xFF000000).sum() > 20
+    assert out[0] == out[1]

@@ -165,7 +165,11 @@ def test_line_quads_derive_along_the_line_only():
         qx = k & ~1
         np.testing.assert_array_equal(values[:, 4], np.float32([qx / 8, (qx + 1) / 8] * 2))
         assert ddx[4] == np.float32(0.125) and ddy[4] == 0 and ddy[0] == 0 and ddy[1] == 1
-    assert dev.quads(pk) == []                          # lines give no triangle records
+    records = dev.quads(pk)                             # the same quads, one per line pixel
+    assert [(r.primitive, r.qx, r.qy, r.mask) for r in records] == [
+        (0, k & ~1, 0, (False, False, k % 2 == 0, k % 2 == 1)) for k in range(9)]
+    for r, (values, _ddx, _ddy) in zip(records, calls):
+        np.testing.assert_array_equal(r.values, values)
     row = pixels32(rt)[1]
     assert [int(row[x]) >> 16 & 0xFF for x in range(9)] == [int(x / 8 * 255 + 0.5) for x in range(9)]
     assert not pixels32(rt)[[0, 2, 3]].any() and not row[9:].any()
