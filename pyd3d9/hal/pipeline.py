@@ -300,15 +300,17 @@ class Pipeline:
 
     def _solid_quads(self, dv, res, scr, flat, rect, ds):
         ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, dv, flat)
-        return self._quad_batch(
-            q, src, rect, _positions(None, rect, q.pixel_owner, q.bary, zs, rhw, bias, (q.px, q.py)),
-            lambda l, o: self.depth.triangle_fragments(l, zs, rhw, o, bias), ccw_tri)
+        return self._quad_batch(q, src, rect, zs, rhw, bias,
+                                lambda l, o: self.depth.triangle_fragments(l, zs, rhw, o, bias),
+                                ccw_tri)
 
-    def _quad_batch(self, q, src, rect, position, depth, ccw=None):
+    def _quad_batch(self, q, src, rect, zs, rhw, bias, depth, ccw=None):
         """Quads through the pixel stage: every quad pixel is shaded (so derivatives exist
-        for the whole quad), only the fragments reach the output merger.  `depth(bary,
-        owner)` gives the fragments' (z, w); `ccw` the facing per owner or None."""
+        for the whole quad), only the fragments reach the output merger.  `zs`, `rhw` and
+        `bias` (or None) are per owner; `depth(bary, owner)` gives the fragments' (z, w);
+        `ccw` the facing per owner or None."""
         owner = q.pixel_owner
+        position = _positions(None, rect, owner, q.bary, zs, rhw, bias, (q.px, q.py))
         colours = self.pixel_stage(src, np.arange(owner.shape[0]), position, quads=True)
         cov = np.flatnonzero(q.covered)
         colours = [None if c is None else c[cov] for c in colours]
@@ -354,13 +356,12 @@ class Pipeline:
     def _quad_lines(self, rows, scr, table, flat, rect, bias=None):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         q, src = self._line_quads(rows, scr, table, flat, rect)
-        return self._quad_batch(
-            q, src, rect, _positions(None, rect, q.pixel_owner, q.bary, zs, rhw, bias, (q.px, q.py)),
-            lambda l, o: self.depth.line_fragments(l, zs, rhw, o))
+        return self._quad_batch(q, src, rect, zs, rhw, bias,
+                                lambda l, o: self.depth.line_fragments(l, zs, rhw, o))
 
     def _span_lines(self, rows, scr, table, flat, rect, bias=None):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
-        xf, yf, fr = self._line_pixels(rows, scr, rect)
+        _xf, _yf, fr = self._line_pixels(rows, scr, rect)
         owner = fr.owner
         l = np.stack([_F32(1.0) - fr.t, fr.t])
         src = self._source(owner, l, table, rows, rhw, flat)
@@ -395,9 +396,8 @@ class Pipeline:
     def _quad_points(self, rows, scr, table, flat, rect):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         q, src = self._point_quads(rows, scr, table, flat, rect)
-        return self._quad_batch(
-            q, src, rect, _positions(None, rect, q.pixel_owner, None, zs, rhw, None, (q.px, q.py)),
-            lambda l, o: self.depth.point_fragments(zs, rhw, o))
+        return self._quad_batch(q, src, rect, zs, rhw, None,
+                                lambda l, o: self.depth.point_fragments(zs, rhw, o))
 
     def _span_points(self, rows, scr, table, flat, rect):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
