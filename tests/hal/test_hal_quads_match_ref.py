@@ -59,6 +59,8 @@ def test_quad_records_are_not_empty():
 
 
 def _seen_by_override(backend, pk):
+    """Every row (values, ddx, ddy) the override is called with, in call order: quads in
+    record order on both devices (REF one quad per call, HAL whole batches)."""
     rows = []
 
     def stage(layout, values, ddx, ddy):
@@ -66,7 +68,7 @@ def _seen_by_override(backend, pk):
         return [np.tile(np.float32([0.5, 0.25, 1.0, 1.0]), (len(values), 1))]
     backend.pixel_stage_override = stage
     backend.draw(pk)
-    return sorted(map(tuple, rows))
+    return list(map(tuple, rows))
 
 
 def test_override_sees_the_same_rows_and_derivatives():
