@@ -8,6 +8,17 @@ change a reference count or a lock by accident; it sees only memory, format and 
 formats one row per scanline, for DXT formats one row per 4-pixel block row. This is the
 same memory `LockRect` hands to the user, so what a device writes is what the user reads.
 
+Generations
+-----------
+`SurfaceMemory` and `VolumeMemory` carry a `generation` number that every write through the
+runtime bumps (`touch`): an Unlock after a lock without D3DLOCK_READONLY, ReleaseDC, the
+copies and fills (UpdateSurface, UpdateTexture, StretchRect, ColorFill, GetRenderTargetData,
+GetFrontBufferData, Present), Clear, GenerateMipSubLevels, and every draw for its bound
+render targets and depth-stencil surface. Whoever keeps something derived from the bytes
+(the decoded texels of `pyd3d9.texels`, a texture's generated sub-levels) keeps the
+generation it was derived from and derives again when it differs. Bytes written past these
+paths (through a lock's view after Unlock, or into ``bits`` directly) are not seen.
+
 User memory and numpy arrays
 ----------------------------
 D3D9 reads raw memory; a Python caller hands it bytes or numpy arrays. Raw bytes are always
@@ -46,6 +57,11 @@ class SurfaceMemory:
     height: int
     pitch: int
     bits: np.ndarray  # uint8, shape (rows, pitch)
+    generation: int = 0
+
+    def touch(self) -> None:
+        """Record a write of the bytes (module docstring: Generations)."""
+        self.generation += 1
 
     @classmethod
     def allocate(cls, fmt: int, width: int, height: int, pitch: int, rows: int) -> "SurfaceMemory":
@@ -79,6 +95,11 @@ class VolumeMemory:
     row_pitch: int
     slice_pitch: int
     bits: np.ndarray
+    generation: int = 0
+
+    def touch(self) -> None:
+        """Record a write of the bytes (module docstring: Generations)."""
+        self.generation += 1
 
 
 @dataclass(eq=False)

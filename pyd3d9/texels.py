@@ -1,13 +1,15 @@
-"""Decoded texture levels for the samplers, computed once per content of the memory.
+"""Decoded texture levels for the samplers, decoded once per content of the memory.
 
 Both samplers (`pyd3d9/ref/sampler.py`, `pyd3d9/hal/sampler.py`) read texels as float32
 RGBA; decoding the surface bytes through :mod:`pyd3d9.formats` for every draw would cost far
 more than most draws.  :class:`TexelCache` keeps the decoded levels of each
-:class:`~pyd3d9.memory.TextureMemory` and decodes again only when the bytes changed.
+:class:`~pyd3d9.memory.TextureMemory` and decodes again only when a level changed.
 
-Whether the bytes changed: a memory object with an integer ``generation`` attribute (bumped
-by whoever writes it) is trusted by that number; otherwise the cache keeps a copy of the raw
-bytes and compares it (a memcmp, far cheaper than decoding, and exact).
+Whether a level changed is its memory `generation` (:mod:`pyd3d9.memory`: every write
+through the runtime bumps it, a draw bumps its render targets), so a static texture is
+decoded once however many draws read it, and checking costs one tuple comparison per draw.
+P8 / A8P8 texels also depend on the palette they are read through, which is part of the key
+(other formats ignore it).
 
 This is shared *data* preparation (DESIGN §2), like the format tables: the filtering that
 reads these arrays is implemented separately by each device.
@@ -86,17 +88,13 @@ def decode_levels(memory, srgb: bool = False, palette=None) -> TexelImage:
     return TexelImage(memory.kind, faces, int(memory.lod))
 
 
-def _raw_bytes(memory) -> tuple:
-    return tuple(lv.bits for face in memory.levels for lv in face)
-
-
-def _version(memory):
-    gens = tuple(getattr(lv, "generation", None) for face in memory.levels for lv in face)
-    return None if None in gens else gens
+def _generations(memory) -> tuple:
+    return tuple(lv.generation for face in memory.levels for lv in face)
 
 
 class TexelCache:
-    """Decoded levels per (memory, SRGBTEXTURE, palette), decoded again when bytes change.
+    """Decoded levels per (memory, SRGBTEXTURE, palette), decoded again when a level's
+    generation changed.
 
     Entries die with their memory object (weak references), so a released texture does not
     keep its decoded copy alive.
@@ -108,19 +106,20 @@ class TexelCache:
     def get(self, memory, srgb: bool = False, palette=None) -> TexelImage:
         """The TexelImage of `memory` (a TextureMemory) as sampled with these settings."""
         srgb = bool(srgb)
-        pal_key = None if palette is None else np.asarray(palette, dtype=np.uint8).tobytes()
+        pal_key = None
+        if palette is not None and format_info(memory.format).kind is FormatKind.PALETTIZED:
+            pal_key = np.asarray(palette, dtype=np.uint8).tobytes()
         key = (id(memory), srgb, pal_key)
+        stamp = _generations(memory)
         entry = self._entries.get(key)
-        version = _version(memory)
         if entry is not None:
-            ref, stamp, image = entry
-            if ref() is memory and self._same(memory, stamp, version):
+            ref, built, image = entry
+            if ref() is memory and built == stamp:
                 if image.lod != memory.lod:
                     image = TexelImage(image.kind, image.faces, int(memory.lod))
-                    self._entries[key] = (ref, stamp, image)
+                    self._entries[key] = (ref, built, image)
                 return image
         image = decode_levels(memory, srgb, palette)
-        stamp = version if version is not None else tuple(b.copy() for b in _raw_bytes(memory))
         self._entries[key] = (weakref.ref(memory, lambda _r, k=key: self._entries.pop(k, None)),
                               stamp, image)
         return image
@@ -128,15 +127,6 @@ class TexelCache:
     def for_sampler(self, memory, ss, palette=None) -> TexelImage:
         """The TexelImage a sampler with DWORD row `ss` reads (SRGBTEXTURE = ``ss[11]``)."""
         return self.get(memory, srgb=int(ss[_SRGBTEXTURE]) != 0, palette=palette)
-
-    @staticmethod
-    def _same(memory, stamp, version) -> bool:
-        if version is not None:
-            return stamp == version
-        raw = _raw_bytes(memory)
-        return (isinstance(stamp, tuple) and len(stamp) == len(raw)
-                and all(isinstance(a, np.ndarray) and a.shape == b.shape and np.array_equal(a, b)
-                        for a, b in zip(stamp, raw)))
 
     def __len__(self) -> int:
         return len(self._entries)

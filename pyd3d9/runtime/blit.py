@@ -115,6 +115,7 @@ def copy_surface_memory(src_mem: SurfaceMemory, dst_mem: SurfaceMemory) -> None:
                                f"{format_name(src_mem.format)} cannot be copied to "
                                f"{dst_mem.width}x{dst_mem.height} {format_name(dst_mem.format)}")
     dst_mem.bits[...] = src_mem.bits
+    dst_mem.touch()
 
 
 # -- UpdateSurface / UpdateTexture ------------------------------------------------------------
@@ -147,6 +148,7 @@ def update_surface(src, pSourceRect, dst, pDestPoint):
                                f"be aligned to {block[0]}×{block[1]} blocks")
     if w and h:
         _byte_region(dm, x, y, x + w, y + h)[...] = _byte_region(sm, left, top, right, bottom)
+        dm.touch()
     return 0
 
 
@@ -182,6 +184,7 @@ def update_texture(src, dst):
     for src_face, dst_face in zip(src_chain, dst_chain):
         for i in range(count):
             dst_face[i].bits[...] = src_face[k + i].bits
+            dst_face[i].touch()
     return 0
 
 
@@ -203,6 +206,7 @@ def get_render_target_data(rt, dst):
                                f"must match the render target ({sm.width}×{sm.height} "
                                f"{format_name(sm.format)})")
     dm.bits[...] = sm.bits
+    dm.touch()
     return 0
 
 
@@ -225,6 +229,7 @@ def copy_front_buffer(front_mem: SurfaceMemory, dst):
     else:
         rgba = unpack_rgba(front_mem.format, front_mem.bits, front_mem.width, front_mem.height)
         dm.bits[...] = pack_rgba(D3DFMT_A8R8G8B8, rgba)
+    dm.touch()
     return 0
 
 
@@ -288,6 +293,7 @@ def stretch_rect(src, pSourceRect, dst, pDestRect, Filter, *, in_scene: bool = F
     if src._usage & D3DUSAGE_DEPTHSTENCIL or dst._usage & D3DUSAGE_DEPTHSTENCIL:
         _check_depth_stretch(where, src, pSourceRect, dst, pDestRect, filt, in_scene)
         dm.bits[...] = sm.bits
+        dm.touch()
         return 0
     sr = rect_arg(where, "pSourceRect", pSourceRect, sm.width, sm.height)
     dr = rect_arg(where, "pDestRect", pDestRect, dm.width, dm.height)
@@ -318,6 +324,7 @@ def stretch_rect(src, pSourceRect, dst, pDestRect, Filter, *, in_scene: bool = F
         rect_arg(where, "pSourceRect", sr, sm.width, sm.height, block)
         rect_arg(where, "pDestRect", dr, dm.width, dm.height, block)
         _byte_region(dm, *dr)[...] = _byte_region(sm, *sr)
+        dm.touch()
         return 0
     rgba = _read_rect(sm, *sr)
     if not same_size:
@@ -325,6 +332,7 @@ def stretch_rect(src, pSourceRect, dst, pDestRect, Filter, *, in_scene: bool = F
     info = format_info(dst._format)
     dm.bits[dr[1]:dr[3], dr[0] * info.bytes_per_pixel:dr[2] * info.bytes_per_pixel] = \
         pack_rgba(dst._format, rgba)
+    dm.touch()
     return 0
 
 
@@ -379,4 +387,5 @@ def color_fill(surface, pRect, color):
     bpp = pixel.size
     if right > left and bottom > top:
         m.bits[top:bottom, left * bpp:right * bpp] = np.tile(pixel, right - left)
+        m.touch()
     return 0

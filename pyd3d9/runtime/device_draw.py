@@ -14,6 +14,8 @@ hand it to the backend, and count the samples into active occlusion queries.
   numbers in rows of stride bytes; float64/int64 are INVALIDCALL).
 - Instancing applies to indexed draws only: stream 0 with D3DSTREAMSOURCE_INDEXEDDATA | n
   draws n instances (spec §4).
+- Memory a draw reads or writes is kept current by `_submit`: AUTOGENMIPMAP sub-levels are
+  rebuilt before, the targets' generations bumped after (`pyd3d9.memory`: Generations).
 
 Depends on (other mixins of IDirect3DDevice9): `_state`, `_render_targets`, `_depth_stencil`,
 `_in_scene`, `_lost` (device_targets); `_write` (state_routing); `_caps`, `_backend`,
@@ -67,9 +69,28 @@ class DeviceDrawMixin(metaclass=ComMeta):
         return ptype, count
 
     def _submit(self, packet) -> None:
+        """Hand a packet to the backend. Before: the bound AUTOGENMIPMAP textures rebuild their
+        sub-levels if level 0 changed. After: the bound render targets and depth-stencil
+        surface are marked written (their memory generation, `pyd3d9.memory`), so whatever
+        was derived from them (decoded texels, generated sub-levels) is derived again."""
+        for texture in self._bound_autogen_textures():
+            texture._refresh_sublevels()
         samples = self._backend.draw(packet)
+        for target in packet.render_targets:
+            if target is not None:
+                target.touch()
+        if packet.depth_stencil is not None:
+            packet.depth_stencil.touch()
         for query in list(self._active_queries):
             query._count_samples(samples)
+
+    def _bound_autogen_textures(self) -> tuple:
+        """The bound textures with hidden sub-levels (kept in the draw cache until SetTexture)."""
+        parts = self._draw_cache.parts
+        bound = parts.get("autogen")
+        if bound is None:
+            bound = parts["autogen"] = tuple(t for t in self._state.textures.values() if t._autogen)
+        return bound
 
     def DrawPrimitive(self, PrimitiveType, StartVertex, PrimitiveCount):
         """Draw primitives from the bound vertex streams.

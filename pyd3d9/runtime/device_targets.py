@@ -420,6 +420,8 @@ class DeviceTargetsMixin(metaclass=ComMeta):
             color = srgb_clear_color(color)
         self._backend.clear(clipped, flags, color, z, stencil, rts,
                             ds.memory if ds is not None else None)
+        for surface in targets:
+            surface.memory.touch()
         return D3D_OK
 
     # -- Reset -------------------------------------------------------------------------------------

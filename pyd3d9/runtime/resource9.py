@@ -21,7 +21,7 @@ from ..com import DeviceChild, IUnknown
 from ..constants import (D3DLOCK_DISCARD, D3DLOCK_DONOTWAIT, D3DLOCK_NO_DIRTY_UPDATE,
                          D3DLOCK_NOOVERWRITE, D3DLOCK_NOSYSLOCK, D3DLOCK_READONLY, D3DPOOL_MANAGED,
                          D3DSPD_IUNKNOWN, D3DUSAGE_DYNAMIC)
-from ..errors import InvalidCallError, NotFoundError
+from ..errors import D3D_OK, D3DOK_NOAUTOGEN, InvalidCallError, NotFoundError
 from ..formats.descriptors import FormatKind, format_info, format_name
 from ..structs import as_index
 
@@ -318,14 +318,15 @@ def adapter_format(device) -> int:
 
 def check_format_supported(where: str, device, usage: int, rtype: int, fmt) -> int:
     """INVALIDCALL unless CheckDeviceFormat says yes for this usage, resource type and format
-    (what the D3D9 runtime does on Create*). Returns the format as an int."""
+    (what the D3D9 runtime does on Create*; D3DOK_NOAUTOGEN is a yes, and the texture then
+    gets one level). Returns the format as an int."""
     from ..format_support import check_device_format
     index = as_index(fmt)
     if index is None:
         raise InvalidCallError(f"{where}: Format must be a D3DFORMAT, got {fmt!r}")
     fmt = index
     hr = check_device_format(device._devtype, adapter_format(device), usage, rtype, fmt)
-    if hr != 0:
+    if hr not in (D3D_OK, D3DOK_NOAUTOGEN):
         raise InvalidCallError(f"{where}: {format_name(fmt)} is not supported for usage 0x{usage:X} "
                                f"on this resource type (CheckDeviceFormat says D3DERR_NOTAVAILABLE)")
     return fmt

@@ -58,7 +58,7 @@ STATE_KINDS: dict[str, StateKind] = {
     "light": StateKind(S._r_light, S._w_light, _parts("lights")),
     "light_enable": StateKind(S._r_light_enable, S._w_light_enable, _parts("lights")),
     "npatch": StateKind(S._r_npatch, S._w_npatch, _parts()),
-    "texture": StateKind(B._r_texture, B._w_texture, _parts("textures", "features")),
+    "texture": StateKind(B._r_texture, B._w_texture, _parts("textures", "features", "autogen")),
     "vdecl": StateKind(B._r_vdecl, B._w_vdecl, _parts("vertex_input", "features", "layout")),
     "stream": StateKind(B._r_stream, B._w_stream, _parts()),
     "freq": StateKind(B._r_freq, B._w_freq, _parts()),

@@ -146,6 +146,7 @@ class IDirect3DSurface9(IDirect3DResource9):
         self._container = container
         self._multisample = multisample
         self._dc = None
+        self._lock_writes = False
 
     # -- IDirect3DSurface9 -------------------------------------------------------------
     def GetContainer(self, riid):
@@ -194,10 +195,11 @@ class IDirect3DSurface9(IDirect3DResource9):
         info = format_info(self._format)
         left, top, right, bottom = lock_rect_arg(where, pRect, m.width, m.height,
                                                  (info.block_width, info.block_height))
+        readonly = bool(flags & D3DLOCK_READONLY)
         bits = locked_bytes(m.bits[top // info.block_height:-(-bottom // info.block_height),
-                                   (left // info.block_width) * info.block_bytes:],
-                            bool(flags & D3DLOCK_READONLY))
+                                   (left // info.block_width) * info.block_bytes:], readonly)
         self._locked = True
+        self._lock_writes = not readonly
         self._on_lock()
         return D3DLOCKED_RECT(Pitch=m.pitch, pBits=bits)
 
@@ -214,6 +216,8 @@ class IDirect3DSurface9(IDirect3DResource9):
                 return 0
             raise InvalidCallError(f"{self._iface}.UnlockRect: the surface is not locked")
         self._locked = False
+        if self._lock_writes:
+            self.memory.touch()        # a writable lock may have changed the bytes
         self._on_unlock()
         return 0
 
@@ -254,6 +258,7 @@ class IDirect3DSurface9(IDirect3DResource9):
         m = self.memory
         m.bits[:, :m.width * format_info(self._format).bytes_per_pixel] = pack_rgba(
             self._format, image_to_rgba(self._dc.image)).reshape(m.height, -1)
+        m.touch()
         self._dc = None
         return 0
 

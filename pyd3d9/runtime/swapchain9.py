@@ -75,6 +75,9 @@ class IDirect3DSwapChain9(DeviceChild):
             for i in range(len(bbs) - 1):
                 np.copyto(bbs[i].bits, bbs[i + 1].bits)
             np.copyto(bbs[-1].bits, old_front)
+            for bb in bbs:
+                bb.touch()
+        self.front.touch()
         self.present_count += 1
         present_to_window(self._destination_window(hDestWindowOverride), self.front)
         return D3D_OK

@@ -15,16 +15,17 @@ depth-stencil; SCRATCH takes any format and size.
 
 AUTOGENMIPMAP: Levels must be 0 or 1 and GetLevelCount reports 1; the sub-levels exist in
 `memory` (the samplers can mip-map) but not through the API. They are rebuilt from level 0
-by a 2×2 box filter in float32 (D3DTEXF_POINT as the autogen filter takes the top-left texel
-instead) whenever level 0 changed: GenerateMipSubLevels rebuilds at once, and reading
-`memory` rebuilds if level 0's bytes differ from the last build (a CRC of level 0), so
-drawing into level 0 or locking it needs no extra call.
+(`downsample`, the formula in docs/pipeline-contract.md "Texture resources") when level 0
+changed since the last build (its memory generation, `pyd3d9.memory`) or the filter type
+changed: by GenerateMipSubLevels at once, else by the next draw with the texture bound
+(`_refresh_sublevels`, called by the runtime's draw path) or the next read of `memory`. So
+drawing into level 0 or locking it needs no extra call. A format whose CheckDeviceFormat
+answer for AUTOGENMIPMAP is D3DOK_NOAUTOGEN (the palettized ones) gets level 0 only.
 """
 
 from __future__ import annotations
 
 import contextlib
-import zlib
 
 import numpy as np
 
@@ -39,6 +40,7 @@ from ..constants import (D3DPOOL_DEFAULT, D3DPOOL_MANAGED, D3DPOOL_SCRATCH,
                          D3DUSAGE_DMAP, D3DUSAGE_DYNAMIC, D3DUSAGE_RENDERTARGET,
                          D3DUSAGE_SOFTWAREPROCESSING)
 from ..errors import InvalidCallError
+from ..format_support import autogen_supported
 from ..formats.descriptors import full_mip_count, mip_dimension
 from ..formats.pack import pack_rgba, unpack_rgba
 from ..memory import TextureMemory
@@ -79,15 +81,17 @@ def _is_pow2(n: int) -> bool:
     return n & (n - 1) == 0
 
 
-def resolve_levels(where: str, levels, usage: int, *sizes: int, mip_cap: bool) -> tuple[int, int]:
-    """(levels allocated, levels reported by GetLevelCount) for a Levels argument."""
+def resolve_levels(where: str, levels, usage: int, *sizes: int, mip_cap: bool,
+                   fmt: int | None = None) -> tuple[int, int]:
+    """(levels allocated, levels reported by GetLevelCount) for a Levels argument; `fmt` is
+    the format of an AUTOGENMIPMAP texture (one that cannot autogen gets one level)."""
     levels = check_uint(where, "Levels", levels)
     full = full_mip_count(*sizes)
     if usage & D3DUSAGE_AUTOGENMIPMAP:
         if levels not in (0, 1):
             raise InvalidCallError(f"{where}: with D3DUSAGE_AUTOGENMIPMAP, Levels must be 0 or 1, "
                                    f"got {levels}")
-        return full, 1
+        return (full if fmt is None or autogen_supported(fmt) else 1), 1
     if levels == 0:
         levels = full if mip_cap else 1
     if levels > full:
@@ -115,8 +119,9 @@ def check_texture_format(where: str, device, pool: int, usage: int, rtype: int, 
 
 
 def downsample(rgba: np.ndarray, width: int, height: int, point: bool) -> np.ndarray:
-    """The next mip level of float32 RGBA `rgba`, `width` × `height` (2×2 box in float32:
-    ``((a + b)·0.5 + (c + d)·0.5)·0.5`` by columns then rows; POINT keeps the top-left texel)."""
+    """The next mip level of float32 RGBA `rgba`, `width` × `height`: a 2×2 box in float32,
+    columns first (``(a + b)·0.5`` of texels 2x and 2x + 1) then rows the same way; an axis of
+    size 1 is kept; POINT keeps the top-left texel of each 2×2 block instead."""
     h, w = rgba.shape[:2]
     if point:
         return rgba[:2 * height:2 if h > 1 else 1, :2 * width:2 if w > 1 else 1][:height, :width]
@@ -145,17 +150,23 @@ class IDirect3DBaseTexture9(IDirect3DResource9):
         # D3D9 starts AUTOGENMIPMAP textures at LINEAR and the others at NONE.
         self._autogen_filter = D3DTEXF_LINEAR if usage & D3DUSAGE_AUTOGENMIPMAP else D3DTEXF_NONE
         self._lock_count = 0
-        self._autogen_crc = None
+        self._autogen = bool(usage & D3DUSAGE_AUTOGENMIPMAP) and len(faces[0]) > 1
+        # The level-0 generations the sub-levels were built from (new memory is all zero,
+        # and so are the box averages of zero).
+        self._built_from = self._top_generations()
         self._levels: list = []     # level objects, [face][level], set by subclasses
 
     @property
     def memory(self) -> TextureMemory:
         """What the samplers read; autogen sub-levels are brought up to date first."""
-        if self._usage & D3DUSAGE_AUTOGENMIPMAP:
-            crc = [zlib.crc32(face[0].bits) for face in self._memory.levels]
-            if crc != self._autogen_crc:
-                self._generate_sublevels()
+        self._refresh_sublevels()
         return self._memory
+
+    def _refresh_sublevels(self) -> None:
+        """Rebuild the hidden sub-levels of an AUTOGENMIPMAP texture if level 0 or the filter
+        type changed since they were built (what a draw that binds the texture does first)."""
+        if self._autogen and self._built_from != self._top_generations():
+            self._generate_sublevels()
 
     # -- IDirect3DBaseTexture9 -----------------------------------------------------------
     def SetLOD(self, LODNew):
@@ -208,8 +219,9 @@ class IDirect3DBaseTexture9(IDirect3DResource9):
         if filt not in _AUTOGEN_FILTERS:
             raise InvalidCallError(f"{where}: FilterType {filt} is not a mip-generation filter "
                                    f"(POINT, LINEAR, ANISOTROPIC, PYRAMIDALQUAD, GAUSSIANQUAD)")
-        self._autogen_filter = filt
-        self._autogen_crc = None      # the next read rebuilds the sub-levels with this filter
+        if filt != self._autogen_filter:
+            self._autogen_filter = filt
+            self._built_from = None      # "dirties" the sub-levels: the next use rebuilds them
         return 0
 
     def GetAutoGenFilterType(self):
@@ -230,12 +242,17 @@ class IDirect3DBaseTexture9(IDirect3DResource9):
 
         Rebuild the hidden sub-levels of an AUTOGENMIPMAP texture (nothing otherwise).
         """
-        if self._usage & D3DUSAGE_AUTOGENMIPMAP:
+        if self._autogen:
             self._generate_sublevels()
         return None
 
     # -- internals -----------------------------------------------------------------------
+    def _top_generations(self) -> tuple:
+        return tuple(face[0].generation for face in self._memory.levels)
+
     def _generate_sublevels(self) -> None:
+        """Each sub-level from the one above it, through float32 RGBA (`downsample`), written
+        back with the format's packing (UNORM rounding, DXT encoding)."""
         fmt = self._format
         point = self._autogen_filter == D3DTEXF_POINT
         for face in self._memory.levels:
@@ -244,7 +261,8 @@ class IDirect3DBaseTexture9(IDirect3DResource9):
             for mem in face[1:]:
                 rgba = downsample(rgba, mem.width, mem.height, point)
                 mem.bits[...] = pack_rgba(fmt, rgba)
-        self._autogen_crc = [zlib.crc32(face[0].bits) for face in self._memory.levels]
+                mem.touch()
+        self._built_from = self._top_generations()
 
     def _level_locked(self, level, locked: bool) -> None:
         self._lock_count += 1 if locked else -1
@@ -456,7 +474,7 @@ def create_texture(device, Width, Height, Levels, Usage, Format, Pool):
     width = check_extent(where, "Width", Width, None if scratch else caps.MaxTextureWidth)
     height = check_extent(where, "Height", Height, None if scratch else caps.MaxTextureHeight)
     fmt = check_texture_format(where, device, pool, usage, D3DRTYPE_TEXTURE, Format)
-    levels, reported = resolve_levels(where, Levels, usage, width, height,
+    levels, reported = resolve_levels(where, Levels, usage, width, height, fmt=fmt,
                                       mip_cap=scratch or bool(caps.TextureCaps & D3DPTEXTURECAPS_MIPMAP))
     if not scratch:
         check_pow2(where, (width, height), levels, bool(caps.TextureCaps & D3DPTEXTURECAPS_POW2),
@@ -477,7 +495,7 @@ def create_cube_texture(device, EdgeLength, Levels, Usage, Format, Pool):
         raise InvalidCallError(f"{where}: the device has no cube maps (D3DPTEXTURECAPS_CUBEMAP)")
     edge = check_extent(where, "EdgeLength", EdgeLength, None if scratch else caps.MaxTextureWidth)
     fmt = check_texture_format(where, device, pool, usage, D3DRTYPE_CUBETEXTURE, Format)
-    levels, reported = resolve_levels(where, Levels, usage, edge, edge,
+    levels, reported = resolve_levels(where, Levels, usage, edge, edge, fmt=fmt,
                                       mip_cap=scratch or bool(caps.TextureCaps & D3DPTEXTURECAPS_MIPCUBEMAP))
     if not scratch:
         check_pow2(where, (edge,), levels, bool(caps.TextureCaps & D3DPTEXTURECAPS_CUBEMAP_POW2), False)

@@ -74,6 +74,7 @@ class IDirect3DVolume9(SubObjectMixin, IDirect3DResource9):
         self._container = texture
         self.memory = memory
         self._lock_refusal = lock_refusal
+        self._lock_writes = False
 
     def GetContainer(self, riid):
         """Get the volume texture that contains this level.
@@ -120,9 +121,11 @@ class IDirect3DVolume9(SubObjectMixin, IDirect3DResource9):
             raise InvalidCallError(f"{where}: pBox ({left}, {top}, {right}, {bottom}, {front}, "
                                    f"{back}) is empty; a lock box needs Right > Left, Bottom > Top "
                                    f"and Back > Front")
+        readonly = bool(flags & D3DLOCK_READONLY)
         bits = locked_bytes(m.bits[front:back, top // bh:-(-bottom // bh),
-                                   (left // bw) * info.block_bytes:], bool(flags & D3DLOCK_READONLY))
+                                   (left // bw) * info.block_bytes:], readonly)
         self._locked = True
+        self._lock_writes = not readonly
         self._container._level_locked(self, True)
         return D3DLOCKED_BOX(RowPitch=m.row_pitch, SlicePitch=m.slice_pitch, pBits=bits)
 
@@ -136,6 +139,8 @@ class IDirect3DVolume9(SubObjectMixin, IDirect3DResource9):
         if not self._locked:
             raise InvalidCallError(f"{self._iface}.UnlockBox: the volume is not locked")
         self._locked = False
+        if self._lock_writes:
+            self.memory.touch()        # a writable lock may have changed the bytes
         self._container._level_locked(self, False)
         return 0
 

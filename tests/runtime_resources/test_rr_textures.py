@@ -86,7 +86,7 @@ def test_texture_lock_state_and_unlock_rule(dev):
     (8, 8, 1, D3DUSAGE_DMAP, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED),
     (8, 8, 2, D3DUSAGE_AUTOGENMIPMAP, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED),
     (8, 8, 0, D3DUSAGE_AUTOGENMIPMAP, D3DFMT_A8R8G8B8, D3DPOOL_SYSTEMMEM),
-    (8, 8, 1, 0, D3DFMT_P8, D3DPOOL_MANAGED),
+    (8, 8, 1, D3DUSAGE_RENDERTARGET, D3DFMT_P8, D3DPOOL_DEFAULT),
     (8, 8, 1, 0, D3DFMT_UYVY, D3DPOOL_MANAGED),
     (8, 8, 1, 0, D3DFMT_D16, D3DPOOL_MANAGED),
     (8, 8, 1, 0, 12345, D3DPOOL_MANAGED),
@@ -156,8 +156,11 @@ def test_autogen_hides_sublevels_and_regenerates(dev):
     t.GenerateMipSubLevels()
     assert levels[1].bits.tolist() == [[50, 0, 0, 0, 25, 0, 0, 0]]
     assert hr(t.SetAutoGenFilterType, D3DTEXF_NONE) == D3DERR_INVALIDCALL
-    # writing level 0 directly (as a draw would) is picked up when the samplers read memory
-    t.GetSurfaceLevel(0).memory.bits[:] = 200
+    # a write of level 0 (its generation moves, as after a lock or a draw) is picked up when
+    # the samplers read memory
+    top = t.GetSurfaceLevel(0).memory
+    top.bits[:] = 200
+    top.touch()
     assert t.memory.levels[0][2].bits.tolist() == [[200, 200, 200, 200]]
 
 

@@ -122,14 +122,16 @@ def test_volume_levels_decode_per_slice():
     assert t[1, 1, 1].tolist() == [float(F(v / 255)) for v in (30, 29, 28, 31)]
 
 
-def test_cache_decodes_once_per_content():
+def test_cache_decodes_once_per_generation():
     raw = np.zeros((2, 8), dtype=np.uint8)
     tex = TextureMemory("2d", 21, [[surface(21, raw, 2)]])
     cache = TexelCache()
     first = cache.get(tex)
     assert cache.get(tex) is first
     assert not first.faces[0][0].flags.writeable
-    tex.levels[0][0].bits[0, 2] = 255                     # red of texel (0, 0)
+    tex.levels[0][0].bits[0, 2] = 255          # red of texel (0, 0), not announced yet:
+    assert cache.get(tex) is first              # the generation says nothing changed
+    tex.levels[0][0].touch()
     second = cache.get(tex)
     assert second is not first and second.faces[0][0][0, 0, 0] == 1.0
     assert cache.get(tex, srgb=True) is not second       # SRGBTEXTURE is part of the key
@@ -140,16 +142,25 @@ def test_cache_decodes_once_per_content():
     assert len(cache) == 0
 
 
-def test_cache_trusts_a_generation_counter_when_memory_has_one():
-    mem = surface(21, np.zeros((1, 4), np.uint8), 1)
-    mem.generation = 0
-    tex = TextureMemory("2d", 21, [[mem]])
+def test_cache_keys_the_palette_only_for_palettized_formats(monkeypatch):
+    import pyd3d9.texels as texels
+    decodes = []
+    real = texels.decode_levels
+    monkeypatch.setattr(texels, "decode_levels", lambda *a: decodes.append(a) or real(*a))
+    pal_a = np.zeros((256, 4), np.uint8)
+    pal_a[7] = (10, 20, 30, 255)
+    pal_b = pal_a.copy()
+    pal_b[7] = (40, 50, 60, 255)
+    p8 = TextureMemory("2d", 41, [[surface(41, np.full((1, 1), 7, np.uint8), 1)]])
+    argb = TextureMemory("2d", 21, [[surface(21, np.zeros((1, 4), np.uint8), 1)]])
     cache = TexelCache()
-    first = cache.get(tex)
-    mem.bits[0, 2] = 255            # not announced: the generation says nothing changed
-    assert cache.get(tex) is first
-    mem.generation = 1
-    assert cache.get(tex).faces[0][0][0, 0, 0] == 1.0
+    assert cache.get(p8, palette=pal_a).faces[0][0][0, 0].tolist() == \
+        [float(F(v / 255)) for v in (10, 20, 30, 255)]
+    assert cache.get(p8, palette=pal_b).faces[0][0][0, 0, 0] == F(40 / 255)
+    assert cache.get(p8, palette=pal_a.copy()) is cache.get(p8, palette=pal_a)
+    first = cache.get(argb, palette=pal_a)
+    assert cache.get(argb, palette=pal_b) is first and cache.get(argb) is first
+    assert len(decodes) == 3                   # p8 twice (two palettes), argb once
 
 
 def test_cache_for_sampler_reads_srgbtexture_from_the_state_row():
