@@ -181,6 +181,22 @@ class DeviceState:
     ps_const_i: np.ndarray = field(default_factory=lambda: np.zeros((CONST_I, 4), np.int32))
     ps_const_b: np.ndarray = field(default_factory=lambda: np.zeros(CONST_B, np.int32))
     npatch_mode: float = 0.0
+    # Texture palettes (not state-block state): number -> read-only (256, 4) uint8 entries
+    # (peRed, peGreen, peBlue, peFlags) as SetPaletteEntries gave them; a number never set
+    # has D3D9's default entries, all 0xFF (`DEFAULT_PALETTE`).
+    palettes: dict = field(default_factory=dict)
+    current_palette: int = 0
+
+
+def _default_palette() -> np.ndarray:
+    pal = np.full((256, 4), 0xFF, dtype=np.uint8)
+    pal.flags.writeable = False
+    return pal
+
+
+#: The entries of a palette never set: every PALETTEENTRY 0xFFFFFFFF (D3D9 documentation,
+#: "Texture Palettes").
+DEFAULT_PALETTE = _default_palette()
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -231,6 +247,9 @@ class StateSnapshot:
     """The immutable state of one draw, as both backends read it.
 
     Arrays are read-only copies. `textures` maps sampler number -> TextureMemory;
+    `palette` is the current texture palette (SetCurrentTexturePalette) as a read-only
+    ``(256, 4)`` uint8 array of PALETTEENTRY rows (r, g, b, flags), what P8 / A8P8 texels
+    are read through (`pyd3d9.texels`); None only in snapshots built without a device;
     `lights` lists the enabled lights in index order (all of them: the backend applies
     MaxActiveLights); `material` is ((Diffuse), (Ambient), (Specular), (Emissive), Power)
     with colours as float RGBA tuples. Shaders are the decoded program objects (or None).
@@ -257,6 +276,7 @@ class StateSnapshot:
     ps_const_f: np.ndarray
     ps_const_i: np.ndarray
     ps_const_b: np.ndarray
+    palette: np.ndarray | None = None
 
     def rsf(self, state: int) -> float:
         """A float render state (its DWORD reinterpreted as IEEE float32)."""

@@ -63,6 +63,16 @@ class POINT:
 
 
 @_struct
+class PALETTEENTRY:
+    """One texture-palette entry (wingdi.h); for D3D9 palettes peFlags is the alpha."""
+
+    peRed: int = 0
+    peGreen: int = 0
+    peBlue: int = 0
+    peFlags: int = 0
+
+
+@_struct
 class D3DBOX:
     Left: int = 0
     Top: int = 0
@@ -596,7 +606,7 @@ def as_vector(x, name: str = "vector") -> D3DVECTOR:
 
 
 __all__ = [
-    "D3DVECTOR", "D3DCOLORVALUE", "D3DRECT", "RECT", "POINT", "D3DBOX", "D3DMATRIX",
+    "D3DVECTOR", "D3DCOLORVALUE", "D3DRECT", "RECT", "POINT", "PALETTEENTRY", "D3DBOX", "D3DMATRIX",
     "D3DMATERIAL9", "D3DLIGHT9", "D3DVIEWPORT9", "D3DCLIPSTATUS9", "D3DPRESENT_PARAMETERS",
     "D3DDISPLAYMODE", "D3DDEVICE_CREATION_PARAMETERS", "D3DRASTER_STATUS", "D3DGAMMARAMP",
     "D3DADAPTER_IDENTIFIER9", "D3DVSHADERCAPS2_0", "D3DPSHADERCAPS2_0", "D3DCAPS9",

@@ -3,7 +3,8 @@
 The methods live in mixins named after what they cover, so each file stays readable:
 `device_states` (render/stage/sampler states, transforms, viewport, lights, material …),
 `device_bindings` (textures, vertex input, streams, indices, shaders and their constants,
-and the internal references bindings hold), `device_stateblocks` (state blocks),
+and the internal references bindings hold), `device_palettes` (texture palettes),
+`device_stateblocks` (state blocks),
 `device_targets` (swap chains, render targets, Clear, Present, Reset), `device_create`
 (resource creation, copies, queries), `device_draw` (the Draw* calls) and `state_routing`
 (the table of state readers and writers every Set* goes through). Each mixin's docstring
@@ -35,6 +36,7 @@ from ..structs import D3DDEVICE_CREATION_PARAMETERS, D3DGAMMARAMP, D3DRASTER_STA
 from .device_bindings import DeviceBindingsMixin
 from .device_create import DeviceCreateMixin
 from .device_draw import DeviceDrawMixin
+from .device_palettes import DevicePalettesMixin
 from .device_stateblocks import DeviceStateBlocksMixin
 from .device_states import DeviceStatesMixin, bool_arg
 from .device_targets import DEVICE_LOST, DEVICE_NOTRESET, DEVICE_OK, DeviceTargetsMixin
@@ -64,8 +66,8 @@ def _backend_for(devtype: int):
 
 
 class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
-                       DeviceStateBlocksMixin, DeviceBindingsMixin, DeviceStatesMixin,
-                       DeviceStateRoutingMixin, IUnknown):
+                       DeviceStateBlocksMixin, DeviceBindingsMixin, DevicePalettesMixin,
+                       DeviceStatesMixin, DeviceStateRoutingMixin, IUnknown):
     """A rendering device (created by IDirect3D9.CreateDevice)."""
 
     _interfaces = ("IDirect3DDevice9",)
@@ -376,45 +378,6 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
         Python: returns 1 or 0.
         """
         return 1 if self._software_vp else 0
-
-    def SetPaletteEntries(self, PaletteNumber, pEntries):
-        """Set the entries of a texture palette.
-
-        HRESULT SetPaletteEntries(UINT PaletteNumber, CONST PALETTEENTRY* pEntries);
-
-        Python: returns D3D_OK.
-
-        Palettized textures are not supported by the devices; the call does nothing.
-        """
-        return D3D_OK
-
-    def GetPaletteEntries(self, PaletteNumber):
-        """Get the entries of a texture palette.
-
-        HRESULT GetPaletteEntries(UINT PaletteNumber, PALETTEENTRY* pEntries);
-
-        Python: the out-parameter pEntries is the return value: a list of 256 entries (all 0, since
-        palettes are not kept).
-        """
-        return [0] * 256
-
-    def SetCurrentTexturePalette(self, PaletteNumber):
-        """Select the current texture palette.
-
-        HRESULT SetCurrentTexturePalette(UINT PaletteNumber);
-
-        Python: returns D3D_OK; palettized textures are not supported, so the number is not kept.
-        """
-        return D3D_OK
-
-    def GetCurrentTexturePalette(self):
-        """Get the current texture palette.
-
-        HRESULT GetCurrentTexturePalette(UINT* PaletteNumber);
-
-        Python: the out-parameter PaletteNumber is the return value (always 0).
-        """
-        return 0
 
     def ValidateDevice(self):
         """Tell whether the device can render the current state in one pass.

@@ -1,7 +1,8 @@
 """Building the immutable StateSnapshot a draw hands to a backend from the DeviceState.
 
 The snapshot holds no COM object (DESIGN §1: a backend knows nothing of COM): textures
-become their TextureMemory, lights and the material become plain numbers. Arrays are
+become their TextureMemory, lights and the material become plain numbers, the current
+texture palette its entries (stored read-only by SetPaletteEntries, so shared). Arrays are
 read-only copies, so later Set* calls cannot change a packet already handed over. The
 fields come in parts (`SNAPSHOT_BUILDERS`) so that `draw_cache` can rebuild only the parts a
 Set* call changed and reuse the others, frozen copies being immutable.
@@ -17,7 +18,7 @@ import dataclasses
 
 import numpy as np
 
-from ..state import DeviceState, LightSnapshot, StateSnapshot
+from ..state import DEFAULT_PALETTE, DeviceState, LightSnapshot, StateSnapshot
 
 __all__ = ["build_snapshot", "SNAPSHOT_BUILDERS", "frozen_record"]
 
@@ -103,6 +104,7 @@ SNAPSHOT_BUILDERS = {
                            "vertex_shader": None, "pixel_shader": None},
     "vs_consts": _consts("vs"),
     "ps_consts": _consts("ps"),
+    "palette": lambda s: {"palette": s.palettes.get(s.current_palette, DEFAULT_PALETTE)},
 }
 
 

@@ -14,7 +14,7 @@ marks the draw cache stale.
 
 Depends on (other mixins of IDirect3DDevice9): `_recording` (device_states), `_draw_cache`
 (device_targets makes it with the state), the `_r_*` / `_w_*` methods named in the table
-(device_states, device_bindings).
+(device_states, device_bindings, device_palettes).
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from typing import Callable, NamedTuple
 
 from ..com import ComMeta
 from .device_bindings import DeviceBindingsMixin as B
+from .device_palettes import DevicePalettesMixin as P
 from .device_states import DeviceStatesMixin as S
 from .draw_cache import transform_parts
 
@@ -68,6 +69,8 @@ STATE_KINDS: dict[str, StateKind] = {
     "vsf": _const("vsf", "vs_consts"), "vsi": _const("vsi", "vs_consts"),
     "vsb": _const("vsb", "vs_consts"), "psf": _const("psf", "ps_consts"),
     "psi": _const("psi", "ps_consts"), "psb": _const("psb", "ps_consts"),
+    "palette": StateKind(P._r_palette, P._w_palette, _parts("palette")),
+    "current_palette": StateKind(P._r_current_palette, P._w_current_palette, _parts("palette")),
 }
 
 

@@ -90,7 +90,7 @@ def test_misc_calls(device, devtype):
     assert device.TestCooperativeLevel() == D3D_OK
     with pytest.raises(InvalidCallError):
         device.CreateTexture(4, 4, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, pSharedHandle=1)
-    assert device.SetPaletteEntries(0, [0] * 256) == D3D_OK
+    assert device.SetPaletteEntries(0, [(0, 0, 0, 0xFF)] * 256) == D3D_OK
 
 
 def test_copies_delegate(device):
