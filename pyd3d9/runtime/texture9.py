@@ -251,16 +251,14 @@ class IDirect3DBaseTexture9(IDirect3DResource9):
         return tuple(face[0].generation for face in self._memory.levels)
 
     def _generate_sublevels(self) -> None:
-        """Each sub-level from the one above it, through float32 RGBA (`downsample`), written
-        back with the format's packing (UNORM rounding, DXT encoding)."""
+        """Each sub-level from the level above it as stored: unpacked to float32 RGBA,
+        `downsample`d, packed with the format's rule (UNORM rounding, DXT encoding)."""
         fmt = self._format
         point = self._autogen_filter == D3DTEXF_POINT
         for face in self._memory.levels:
-            top = face[0]
-            rgba = unpack_rgba(fmt, top.bits, top.width, top.height)
-            for mem in face[1:]:
-                rgba = downsample(rgba, mem.width, mem.height, point)
-                mem.bits[...] = pack_rgba(fmt, rgba)
+            for above, mem in zip(face, face[1:]):
+                rgba = unpack_rgba(fmt, above.bits, above.width, above.height)
+                mem.bits[...] = pack_rgba(fmt, downsample(rgba, mem.width, mem.height, point))
                 mem.touch()
         self._built_from = self._top_generations()
 
