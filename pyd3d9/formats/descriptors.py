@@ -198,7 +198,7 @@ _colour(34, "G16R16", ("r", "g", 1.0, 1.0))
 _colour(35, "A2R10G10B10")
 _colour(36, "A16B16G16R16")
 
-# Palettes do nothing in pyd3d9 (spec §3), so palettized pixels have no colour to sample.
+# Palettized pixels are indices: their colour comes from the device's palette (`.palette`).
 _add(40, "A8P8", FormatKind.PALETTIZED, 16, _fields("a8p8"))
 _add(41, "P8", FormatKind.PALETTIZED, 8, _fields("p8"))
 

@@ -15,7 +15,7 @@ depth-stencil; SCRATCH takes any format and size.
 
 AUTOGENMIPMAP: Levels must be 0 or 1 and GetLevelCount reports 1; the sub-levels exist in
 `memory` (the samplers can mip-map) but not through the API. They are rebuilt from level 0
-(`downsample`, the formula in docs/pipeline-contract.md "Texture resources") when level 0
+(`downsample`, the formula in docs/pipeline-contract.md §12.1) when level 0
 changed since the last build (its memory generation, `pyd3d9.memory`) or the filter type
 changed: by GenerateMipSubLevels at once, else by the next draw with the texture bound
 (`_refresh_sublevels`, called by the runtime's draw path) or the next read of `memory`. So

@@ -1,6 +1,6 @@
 """AUTOGENMIPMAP textures: one visible level, the chain below kept and rebuilt from level 0
 (2×2 box of the level above, or its top-left texel with POINT; docs/pipeline-contract.md
-"Texture resources"), the filter type rules and D3DOK_NOAUTOGEN.
+§12.1), the filter type rules and D3DOK_NOAUTOGEN.
 
 Expected mip values are hand-computed box averages of 8-bit red values: the mean of four
 bytes, rounded to the nearest byte (no mean here lands on a half)."""
