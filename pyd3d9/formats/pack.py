@@ -19,8 +19,8 @@ formats (u, v, l|w|1, q|a|1) signed in [−1, 1], CxV8U8 (u, v, √(1 − u² �
 
 Inputs are rounded to float32 first (the pipeline's precision).  Depth formats go through
 :mod:`.depth`; ``unpack_rgba`` of one gives (d, d, d, 1) for looking at it.  Palettized
-(P8, A8P8: indices, read through a palette by :mod:`.palette`), YUV, index and vertex-data formats have no colour
-conversion and raise D3DERR_INVALIDCALL.
+(P8, A8P8: indices, read through a palette by :mod:`.palette`), YUV, index and vertex-data
+formats have no colour conversion and raise D3DERR_INVALIDCALL.
 
 Regions
 -------
