@@ -8,8 +8,10 @@ more than most draws.  :class:`TexelCache` keeps the decoded levels of each
 Whether a level changed is its memory `generation` (:mod:`pyd3d9.memory`: every write
 through the runtime bumps it, a draw bumps its render targets), so a static texture is
 decoded once however many draws read it, and checking costs one tuple comparison per draw.
-P8 / A8P8 texels also depend on the palette they are read through, which is part of the key
-(other formats ignore it).
+P8 / A8P8 texels also depend on the palette they are read through: the entry remembers the
+palette's bytes too, and another palette replaces the entry (one entry per texture and
+SRGBTEXTURE setting, however often a program animates its palette; other formats ignore
+the palette).
 
 This is shared *data* preparation (DESIGN §2), like the format tables: the filtering that
 reads these arrays is implemented separately by each device.
@@ -93,8 +95,8 @@ def _generations(memory) -> tuple:
 
 
 class TexelCache:
-    """Decoded levels per (memory, SRGBTEXTURE, palette), decoded again when a level's
-    generation changed.
+    """Decoded levels per (memory, SRGBTEXTURE), decoded again when a level's generation (or,
+    for P8 / A8P8, the palette) changed.
 
     Entries die with their memory object (weak references), so a released texture does not
     keep its decoded copy alive.
@@ -109,8 +111,8 @@ class TexelCache:
         pal_key = None
         if palette is not None and format_info(memory.format).kind is FormatKind.PALETTIZED:
             pal_key = np.asarray(palette, dtype=np.uint8).tobytes()
-        key = (id(memory), srgb, pal_key)
-        stamp = _generations(memory)
+        key = (id(memory), srgb)
+        stamp = (_generations(memory), pal_key)
         entry = self._entries.get(key)
         if entry is not None:
             ref, built, image = entry

@@ -32,7 +32,7 @@ from pyd3d9.constants import (D3DFMT_A8R8G8B8, D3DFMT_UNKNOWN, D3DFMT_X8R8G8B8,
                               D3DPTEXTURECAPS_SQUAREONLY, D3DPTEXTURECAPS_VOLUMEMAP_POW2,
                               D3DRTYPE_CUBETEXTURE, D3DRTYPE_TEXTURE, D3DRTYPE_VOLUMETEXTURE,
                               D3DUSAGE_AUTOGENMIPMAP)
-from pyd3d9.errors import InvalidCallError
+from pyd3d9.errors import SUCCEEDED, InvalidCallError
 from pyd3d9.formats import format_info, full_mip_count, is_known_format, known_formats
 from pyd3d9.formats.descriptors import FormatKind
 
@@ -66,8 +66,8 @@ def _format_supported(device, usage: int, rtype: int, fmt: int) -> bool:
     try:
         params = device.GetCreationParameters()
         adapter_fmt = device.GetDisplayMode(0).Format
-        return d3d.CheckDeviceFormat(params.AdapterOrdinal, params.DeviceType, adapter_fmt,
-                                     usage, rtype, fmt) == 0
+        return SUCCEEDED(d3d.CheckDeviceFormat(params.AdapterOrdinal, params.DeviceType,
+                                               adapter_fmt, usage, rtype, fmt))   # NOAUTOGEN too
     finally:
         d3d.Release()
 

@@ -94,6 +94,8 @@ def test_check_requirements_defaults(dev):
         D3DFMT_P8  # P8 textures are supported (read through the device's palette)
     assert D3DXCheckTextureRequirements(dev, 4, 4, 1, D3DUSAGE_RENDERTARGET, D3DFMT_P8,
                                         D3DPOOL_DEFAULT)[3] == D3DFMT_A8R8G8B8  # no P8 targets
+    assert D3DXCheckTextureRequirements(dev, 4, 4, 0, D3DUSAGE_AUTOGENMIPMAP, D3DFMT_P8,
+                                        D3DPOOL_MANAGED)[3] == D3DFMT_P8  # D3DOK_NOAUTOGEN: kept
     assert D3DXCheckTextureRequirements(dev, 4, 4, 1, 0, D3DFMT_YUY2, D3DPOOL_MANAGED)[3] == \
         D3DFMT_R8G8B8  # YUY2 textures are unsupported: 8-bit RGB in the fewest bits
     assert D3DXCheckCubeTextureRequirements(dev, 4, 0, 0, D3DFMT_UNKNOWN, D3DPOOL_MANAGED) == (

@@ -14,3 +14,16 @@ def present_params(**overrides) -> D3DPRESENT_PARAMETERS:
                   EnableAutoDepthStencil=1, AutoDepthStencilFormat=D3DFMT_D24S8, Flags=1)
     fields.update(overrides)
     return D3DPRESENT_PARAMETERS(**fields)
+
+
+def capture_packets(device) -> list:
+    """The draw packets the device's backend receives from now on (each draw still runs)."""
+    packets = []
+    backend = device._backend
+    real = backend.draw
+
+    def draw(packet):
+        packets.append(packet)
+        return real(packet)
+    backend.draw = draw
+    return packets

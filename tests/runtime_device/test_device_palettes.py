@@ -12,7 +12,7 @@ from pyd3d9.errors import D3D_OK, D3DERR_INVALIDCALL, D3DError
 from pyd3d9.structs import PALETTEENTRY
 from pyd3d9.testing import draw_up, vertices
 from pyd3d9.texels import TexelCache
-from device_test_helpers import present_params
+from device_test_helpers import capture_packets, present_params
 
 F = np.float32
 
@@ -114,16 +114,8 @@ def _draw(device, packets):
     return packets[-1].state
 
 
-def _capture(device) -> list:
-    packets = []
-    backend = device._backend
-    real = backend.draw
-    backend.draw = lambda packet: packets.append(packet) or real(packet)
-    return packets
-
-
 def test_the_snapshot_carries_the_current_palette(device):
-    packets = _capture(device)
+    packets = capture_packets(device)
     s0 = _draw(device, packets)
     assert s0.palette.shape == (256, 4) and s0.palette.dtype == np.uint8
     assert not s0.palette.flags.writeable and (s0.palette == 0xFF).all()
@@ -154,7 +146,7 @@ def test_p8_and_a8p8_textures_read_through_the_current_palette(device):
         lr.pBits[0, :2] = [200, 0x40]                 # index 200, alpha 0x40
     device.SetTexture(1, p8)
     device.SetTexture(2, a8p8)
-    packets = _capture(device)
+    packets = capture_packets(device)
     state = _draw(device, packets)
     cache = TexelCache()
     p8_texels = cache.for_sampler(state.textures[1], state.ss[1], state.palette).faces[0][0]
@@ -167,3 +159,14 @@ def test_p8_and_a8p8_textures_read_through_the_current_palette(device):
     state = _draw(device, packets)
     p8_texels = cache.for_sampler(state.textures[1], state.ss[1], state.palette).faces[0][0]
     assert p8_texels[0, 1].tolist() == unorm(1, 2, 3, 0xFF)
+
+
+def test_palettized_formats_through_idirect3d9(d3d, devtype):
+    from pyd3d9.errors import D3DERR_NOTAVAILABLE, D3DOK_NOAUTOGEN
+    check = lambda usage, rtype, fmt: d3d.CheckDeviceFormat(   # noqa: E731
+        0, devtype, D3DFMT_X8R8G8B8, usage, rtype, fmt)
+    assert check(0, D3DRTYPE_TEXTURE, D3DFMT_P8) == D3D_OK
+    assert check(0, D3DRTYPE_VOLUMETEXTURE, D3DFMT_A8P8) == D3D_OK
+    assert check(0, D3DRTYPE_SURFACE, D3DFMT_P8) == D3DERR_NOTAVAILABLE
+    assert check(D3DUSAGE_AUTOGENMIPMAP, D3DRTYPE_TEXTURE, D3DFMT_P8) == D3DOK_NOAUTOGEN
+    assert check(D3DUSAGE_AUTOGENMIPMAP, D3DRTYPE_TEXTURE, D3DFMT_A8R8G8B8) == D3D_OK

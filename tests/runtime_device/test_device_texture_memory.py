@@ -15,22 +15,10 @@ import pyd3d9.texels as texels
 from pyd3d9.constants import *  # noqa: F403
 from pyd3d9.texels import TexelCache
 from pyd3d9.testing import draw_up, vertices
+from device_test_helpers import capture_packets
 
 F = np.float32
 FVF = D3DFVF_XYZRHW | D3DFVF_DIFFUSE
-
-
-def capture_packets(device) -> list:
-    """The draw packets the device's backend receives from now on."""
-    packets = []
-    backend = device._backend
-    real = backend.draw
-
-    def draw(packet):
-        packets.append(packet)
-        return real(packet)
-    backend.draw = draw
-    return packets
 
 
 def fill_viewport(device, color: int, w: int = 64, h: int = 48) -> None:

@@ -157,10 +157,11 @@ def test_cache_keys_the_palette_only_for_palettized_formats(monkeypatch):
     assert cache.get(p8, palette=pal_a).faces[0][0][0, 0].tolist() == \
         [float(F(v / 255)) for v in (10, 20, 30, 255)]
     assert cache.get(p8, palette=pal_b).faces[0][0][0, 0, 0] == F(40 / 255)
-    assert cache.get(p8, palette=pal_a.copy()) is cache.get(p8, palette=pal_a)
+    again = cache.get(p8, palette=pal_a.copy())       # pal_b replaced the entry: decoded anew
+    assert cache.get(p8, palette=pal_a) is again       # equal bytes, the same entry
     first = cache.get(argb, palette=pal_a)
     assert cache.get(argb, palette=pal_b) is first and cache.get(argb) is first
-    assert len(decodes) == 3                   # p8 twice (two palettes), argb once
+    assert len(decodes) == 4 and len(cache) == 2       # p8 three times, argb once
 
 
 def test_cache_for_sampler_reads_srgbtexture_from_the_state_row():
