@@ -127,7 +127,8 @@ class TexelCache:
         return image
 
     def for_sampler(self, memory, ss, palette=None) -> TexelImage:
-        """The TexelImage a sampler with DWORD row `ss` reads (SRGBTEXTURE = ``ss[11]``)."""
+        """The TexelImage a sampler with DWORD row `ss` reads (SRGBTEXTURE = ``ss[11]``);
+        `palette` is the draw's current palette (``StateSnapshot.palette``)."""
         return self.get(memory, srgb=int(ss[_SRGBTEXTURE]) != 0, palette=palette)
 
     def __len__(self) -> int:
