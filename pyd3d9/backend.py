@@ -72,12 +72,15 @@ class StreamBinding:
 
     `data` is the whole buffer (read-only uint8 view); `frequency` is the raw
     SetStreamSourceFreq value (1, or D3DSTREAMSOURCE_INDEXEDDATA / INSTANCEDATA | n).
+    `memory` is the vertex buffer's `BufferMemory` that `data` views (None for the private
+    copy of an UP call): a backend that defers the draw watches it (`memory.pending_draws`).
     """
 
     data: np.ndarray
     offset: int
     stride: int
     frequency: int = 1
+    memory: object = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,8 +140,17 @@ class QuadRecord(NamedTuple):
 class Backend(Protocol):
     """What `D3DDEVTYPE_REF` (pyd3d9.ref.device) and `D3DDEVTYPE_HAL` (pyd3d9.hal.device) implement."""
 
-    def draw(self, packet: DrawPacket) -> int:
-        """Draw the packet; return the number of samples that passed depth/stencil."""
+    def draw(self, packet: DrawPacket, defer: bool = False) -> int:
+        """Draw the packet; return the number of samples that passed depth/stencil.
+
+        With `defer` the backend may queue the draw instead (and return 0: the runtime asks
+        for it only while no occlusion query counts); it must then run the queue before
+        anything can observe or change the memory the queued draws use, and at `flush`
+        (docs/pipeline-contract.md "Deferred draws (HAL)")."""
+
+    def flush(self) -> None:
+        """Run every deferred draw now (the runtime calls it at EndScene, target changes,
+        queries, Reset and destruction)."""
 
     def quads(self, packet: DrawPacket) -> list:
         """The `QuadRecord`s the packet's triangles rasterize to, without drawing anything:

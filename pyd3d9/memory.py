@@ -8,6 +8,13 @@ change a reference count or a lock by accident; it sees only memory, format and 
 formats one row per scanline, for DXT formats one row per 4-pixel block row. This is the
 same memory `LockRect` hands to the user, so what a device writes is what the user reads.
 
+Every access to `bits` (and to a texture's `lod`) goes through one accessor (`_watched`):
+when a backend has deferred draws that read or write a memory object, it sets the object's
+`pending_draws` to a callable that runs them, and the first access to `bits` (read or
+write, by anyone) runs them first.  So nothing can observe a render target before the draws queued into it, nor
+change a buffer under a draw that has not read it yet (docs/pipeline-contract.md
+"Deferred draws (HAL)").
+
 User memory and numpy arrays
 ----------------------------
 D3D9 reads raw memory; a Python caller hands it bytes or numpy arrays. Raw bytes are always
@@ -37,6 +44,39 @@ import numpy as np
 from .errors import InvalidCallError
 
 
+def _watched_field(name: str) -> property:
+    """A property for dataclass field `name` that first runs the draws deferred on the
+    object (`pending_draws`, see the module docstring); the value lives in ``_<name>``."""
+    slot = "_" + name
+
+    def get(self):
+        pending = self.pending_draws
+        if pending is not None:
+            pending()
+        return getattr(self, slot)
+
+    def put(self, value):
+        pending = self.pending_draws
+        if pending is not None:
+            pending()
+        setattr(self, slot, value)
+
+    return property(get, put, doc=f"The memory's {name} (runs deferred draws first).")
+
+
+def _watched(*names: str):
+    """Route the dataclass fields `names` through `_watched_field`.  A backend that defers
+    draws sets `pending_draws` and must set it back to None before it touches the fields
+    itself."""
+    def decorate(cls):
+        cls.pending_draws = None
+        for name in names:
+            setattr(cls, name, _watched_field(name))
+        return cls
+    return decorate
+
+
+@_watched("bits")
 @dataclass(eq=False)
 class SurfaceMemory:
     """One 2D image in format `format` (a D3DFORMAT integer)."""
@@ -53,6 +93,7 @@ class SurfaceMemory:
         return cls(fmt, width, height, pitch, np.zeros((rows, pitch), dtype=np.uint8))
 
 
+@_watched("lod")
 @dataclass(eq=False)
 class TextureMemory:
     """A mip chain as the samplers see it.
@@ -68,6 +109,7 @@ class TextureMemory:
     lod: int = 0
 
 
+@_watched("bits")
 @dataclass(eq=False)
 class VolumeMemory:
     """One 3D image: `bits` is uint8 of shape (depth, rows, row_pitch)."""
@@ -81,6 +123,7 @@ class VolumeMemory:
     bits: np.ndarray
 
 
+@_watched("bits")
 @dataclass(eq=False)
 class BufferMemory:
     """A vertex or index buffer: `bits` is a 1-D uint8 array of `size` bytes."""

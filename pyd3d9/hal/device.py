@@ -6,6 +6,11 @@ follow docs/pipeline-contract.md bit for bit, so REF and HAL draw the same image
 device only gets there by batching: no Python loop per pixel, and none per primitive on the
 hot path (only primitives that cross a clip plane are clipped one by one).
 
+Draws the runtime lets it defer are queued while they are compatible and run as one pass
+(`deferred.py`; docs/pipeline-contract.md "Deferred draws (HAL)"): `flush` runs the queue,
+and so does the first access to the memory the queued draws use, any draw or clear that
+cannot join them, `quads`, and a change of `options` or `pixel_stage_override`.
+
 The key of a draw is computed once per state: it is remembered for the last snapshot object
 (the runtime hands the same snapshot to every draw until a state changes) and, across
 snapshots, by the bytes of the render states and the packet's few other selecting fields.
@@ -21,6 +26,7 @@ from ..constants import D3DCLEAR_STENCIL, D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3D
 from ..formats import depth_to_uint, format_info, pack_d3dcolor_fill, write_depth_stencil
 from ..memory import SurfaceMemory
 from .cache import PipelineCache
+from .deferred import DrawQueue, passes
 from .keys import make_key, structure_inputs
 from .options import HalOptions
 from .target import merge_field, pixel_words
@@ -43,13 +49,15 @@ class HalDevice:
         caps = device_caps(D3DDEVTYPE_HAL)
         self.max_point_size = float(caps.MaxPointSize if max_point_size is None else max_point_size)
         self.render_target_slots = int(caps.NumSimultaneousRTs)
-        self.pixel_stage_override = None
+        self._pixel_stage_override = None
         self._options = options or HalOptions()
         self.cache = PipelineCache(self.max_point_size, self._options)
         self._last_snapshot = None
         self._last_inputs = None
         self._last_key = None
         self._keys: dict = {}
+        self._run_deferred = self.flush       # one bound method: what watched memory holds
+        self._queue = DrawQueue(self._run_deferred)
 
     @property
     def options(self) -> HalOptions:
@@ -58,6 +66,7 @@ class HalDevice:
 
     @options.setter
     def options(self, value: HalOptions) -> None:
+        self.flush()
         self._options = value
         self.cache = PipelineCache(self.max_point_size, value)
         self._last_snapshot = self._last_key = None
@@ -85,12 +94,53 @@ class HalDevice:
         self._last_snapshot, self._last_inputs, self._last_key = snapshot, inputs, key
         return key
 
-    def draw(self, packet: DrawPacket) -> int:
-        """Backend.draw: draw the packet into its targets; return the occlusion count."""
-        return self.cache.get(self._key(packet)).draw(packet)
+    @property
+    def pixel_stage_override(self):
+        """The pixel-stage override (see the class docstring); setting it runs the queue."""
+        return self._pixel_stage_override
+
+    @pixel_stage_override.setter
+    def pixel_stage_override(self, value) -> None:
+        self.flush()
+        self._pixel_stage_override = value
+
+    def draw(self, packet: DrawPacket, defer: bool = False) -> int:
+        """Backend.draw: draw the packet into its targets; return the occlusion count.
+
+        With `defer` (and `HalOptions.coalesce_draws`) the packet joins the queued draws when
+        it is compatible with them, or starts a new queue after running them; a queued draw
+        returns 0.  Otherwise the queue runs first and the packet is drawn now."""
+        queue = self._queue
+        if defer and self._options.coalesce_draws:
+            if queue.packets:
+                if queue.accepts(packet):
+                    queue.add(packet)
+                    return 0
+                self.flush()
+            key = self._key(packet)
+            if queue.start(packet, key):
+                return 0
+        else:
+            if queue.packets:
+                self.flush()
+            key = self._key(packet)
+        return self.cache.get(key).draw(packet)
+
+    def flush(self) -> None:
+        """Backend.flush: run the queued draws, in order, as passes of their pipeline."""
+        key, packets, world_differs = self._queue.take()
+        if not packets:
+            return
+        pipe = self.cache.get(key)
+        if len(packets) == 1:
+            pipe.draw(packets[0])
+            return
+        for first, inputs in passes(packets, self._options.deduplicate_indexed, world_differs):
+            pipe.draw(first, inputs)
 
     def quads(self, packet: DrawPacket) -> list:
         """Backend.quads: the packet's `QuadRecord`s from the quad rasterizer, nothing drawn."""
+        self.flush()
         return self.cache.get(self._key(packet, derivatives=True)).quads(packet)
 
     def clear(self, rects: list, flags: int, color: int, z: float, stencil: int,
@@ -98,6 +148,7 @@ class HalDevice:
         """Backend.clear: fill `rects` (half-open, already clipped) of the targets `flags`
         names (D3DCLEAR_TARGET every bound render target, ZBUFFER / STENCIL the depth-stencil
         surface)."""
+        self.flush()
         for x1, y1, x2, y2 in rects:
             if flags & D3DCLEAR_TARGET:
                 for mem in render_targets:

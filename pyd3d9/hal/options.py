@@ -63,3 +63,9 @@ class HalOptions:
     #: needs no derivatives.  The pictures are the same (helpers write nothing); it is slower.
     #: Normally the quad path runs only when the pipeline key asks for derivatives.
     always_quads: bool = False
+
+    #: Whether draws the runtime lets HAL defer are queued and run as one pass of their
+    #: pipeline with the compatible draws after them (`deferred`, contract "Deferred draws
+    #: (HAL)"): 2000 small draws cost about what one draw of all their triangles costs.  Off,
+    #: every draw runs when it is made.  The pictures are the same either way.
+    coalesce_draws: bool = True

@@ -232,13 +232,19 @@ class Pipeline:
             self.fragments = self._point_fill
 
     # -- geometry ---------------------------------------------------------------------
-    def _geometry(self, packet: DrawPacket):
-        """(clipped primitives, flat colours per primitive or None, screen values)."""
+    def _geometry(self, packet: DrawPacket, inputs=None):
+        """(clipped primitives, flat colours per primitive or None, screen values) of the
+        packet, or of a pass of deferred draws: `inputs` = (their stacked `Assembled`, World
+        0 per vertex or None), `packet` the first of them (`deferred.passes`)."""
         st = packet.state
-        asm = assemble(packet, self.options.deduplicate_indexed)
+        world = None
+        if inputs is None:
+            asm = assemble(packet, self.options.deduplicate_indexed)
+        else:
+            asm, world = inputs
         table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
                                  self.max_point_size, self.key.layout, asm.unit_range,
-                                 self.key.ffp_vertex, packet.elements)
+                                 self.key.ffp_vertex, packet.elements, world)
         res = self.clipper(table, asm, st)
         flat = table[asm.provoking][:, list(self.flat_columns)] if self.flat_columns else None
         scr = to_screen(res.table, st.viewport, packet.pretransformed)
@@ -406,14 +412,16 @@ class Pipeline:
             yield res.select(slice(a, b))
 
     # -- the draw ---------------------------------------------------------------------
-    def draw(self, packet: DrawPacket) -> int:
-        """Draw the packet into its targets; return the occlusion count."""
+    def draw(self, packet: DrawPacket, inputs=None) -> int:
+        """Draw the packet into its targets; return the occlusion count.  With `inputs`, draw
+        a pass of deferred draws instead (see `_geometry`): their primitives in order, as
+        one draw of the shared state."""
         key = self.key
         allowed = rect = allowed_rect(packet, key)
         if rect is None or packet.primitive_count <= 0:
             return 0
         st = packet.state
-        res, flat, scr = self._geometry(packet)
+        res, flat, scr = self._geometry(packet, inputs)
         rect = touched_rect(res, scr, rect, self.psize_column
                             if key.primitive == POINTS or key.fill == D3DFILL_POINT else None)
         if rect is None:

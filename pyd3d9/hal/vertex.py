@@ -50,9 +50,14 @@ _COLOUR_DEFAULTS = {0: (1.0, 1.0, 1.0, 1.0), 1: (0.0, 0.0, 0.0, 1.0)}
 def row_times_matrix(v: np.ndarray, m: np.ndarray) -> np.ndarray:
     """``v · M`` for float32 rows ``(n, 4)``, summed left to right as the contract writes it:
     element (i, c) is ``((v_i0·M0c + v_i1·M1c) + v_i2·M2c) + v_i3·M3c``, every column at once
-    (a column of `v` broadcast against a row of `M`)."""
+    (a column of `v` broadcast against a row of `M`).  `m` is one ``(4, 4)`` matrix or one
+    per row, ``(n, 4, 4)`` (deferred draws): the same products and sums, element by element."""
     m = np.asarray(m, dtype=np.float32)
-    return ((v[:, 0:1] * m[0] + v[:, 1:2] * m[1]) + v[:, 2:3] * m[2]) + v[:, 3:4] * m[3]
+    if m.ndim == 3:
+        r0, r1, r2, r3 = m[:, 0], m[:, 1], m[:, 2], m[:, 3]
+    else:
+        r0, r1, r2, r3 = m[0], m[1], m[2], m[3]
+    return ((v[:, 0:1] * r0 + v[:, 1:2] * r1) + v[:, 2:3] * r2) + v[:, 3:4] * r3
 
 
 def _colour(attrs: dict, unit_range: frozenset, key: tuple, default: tuple) -> np.ndarray:
@@ -108,7 +113,7 @@ def ffp_vertex_key(state: st.StateSnapshot, elements, pretransformed: bool) -> t
 def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransformed: bool,
                      max_point_size: float, layout: VaryingLayout,
                      unit_range: frozenset = frozenset(), ffp: tuple = (None, None, None),
-                     elements=()) -> np.ndarray:
+                     elements=(), world: np.ndarray | None = None) -> np.ndarray:
     """The vertex table ``(n, layout.width)``: every varying of `layout` for every vertex.
 
     `attrs` maps (D3DDECLUSAGE, usage index) to the decoded float32 ``(n, 4)`` elements.
@@ -116,7 +121,9 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
     (`pyd3d9.ref.vertex`): blend to the eye vector (and camera-space normals when lighting),
     `clip = e·Projection`, lighting at `camera_position(e)`, then the fog factor (vertex
     fog, or the saturated specular alpha).  `elements` give the declared types (D3DCOLOR
-    blend indices).
+    blend indices).  `world`, when given, is World 0 per vertex ``(n, 4, 4)`` (a pass of
+    deferred draws, `deferred.passes`; only without lighting and blending), else the
+    snapshot's World 0 transforms every vertex.
     """
     light_key, fog_kind, blend_kind = ffp
     out = np.empty((n, layout.width), dtype=np.float32)
@@ -132,7 +139,11 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
             p[:, 3] = _F1                         # the position's w is ignored (spec §12.7)
             normal = attrs.get((D3DDECLUSAGE_NORMAL, 0)) if light_key is not None else None
             if blend_kind is None and normal is None:
-                eye = row_times_matrix(row_times_matrix(p, snapshot.world[0]), snapshot.view)
+                eye = row_times_matrix(row_times_matrix(
+                    p, snapshot.world[0] if world is None else world), snapshot.view)
+            elif world is not None:
+                raise ValueError("per-vertex World matrices are for unlit, unblended draws "
+                                 "(deferred.world_may_differ)")
             else:
                 blend = vertex_blend_setup(snapshot)
                 raw = attrs.get((D3DDECLUSAGE_BLENDINDICES, 0))

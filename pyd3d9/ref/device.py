@@ -231,15 +231,19 @@ class RefDevice:
             raise NotAvailableError("REF device: vertex and pixel shaders are not implemented "
                                     "(D3DERR_NOTAVAILABLE instead of drawing something else)")
 
-    def draw(self, packet: DrawPacket) -> int:
+    def draw(self, packet: DrawPacket, defer: bool = False) -> int:
         """Draw `packet` into its render targets and depth-stencil surface; return the
         number of samples that passed the depth and stencil tests (contract §8.4).
 
-        A packet with a vertex or pixel shader raises NotAvailableError.
+        REF always draws at once (`defer` is ignored). A packet with a vertex or pixel
+        shader raises NotAvailableError.
         """
         self._check(packet)
         with np.errstate(all="ignore"):
             return _Draw(packet, self.pixel_stage_override).run()
+
+    def flush(self) -> None:
+        """Backend.flush: REF defers nothing, so there is nothing to run."""
 
     def quads(self, packet: DrawPacket) -> list:
         """Backend.quads: the `QuadRecord`s of the packet's solid-filled triangles (contract

@@ -102,6 +102,14 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
             self._backend_obj = _backend_for(self._devtype)
         return self._backend_obj
 
+    def _flush_draws(self) -> None:
+        """Run the draws the backend deferred (docs/pipeline-contract.md "Deferred draws
+        (HAL)"): at the calls that end a scene, change what the draws target, count or time
+        them, or rebuild and destroy the device.  Every other observation of their memory
+        runs them through the memory itself (`memory.pending_draws`)."""
+        if self._backend_obj is not None:
+            self._backend_obj.flush()
+
     # -- child registry (com.DeviceChild calls these) -------------------------------------
     def _register_child(self, obj) -> None:
         self._children[id(obj)] = obj
@@ -146,6 +154,7 @@ class IDirect3DDevice9(DeviceDrawMixin, DeviceCreateMixin, DeviceTargetsMixin,
     def _destroy(self) -> None:
         """The public count reached 0: unbind everything, free implicit objects, release the
         IDirect3D9."""
+        self._flush_draws()
         self._release_all_bindings()
         self._destroy_implicit_objects()
         self._freed = True

@@ -67,8 +67,11 @@ class DeviceDrawMixin(metaclass=ComMeta):
         return ptype, count
 
     def _submit(self, packet) -> None:
-        samples = self._backend.draw(packet)
-        for query in list(self._active_queries):
+        # The backend may defer the draw (docs/pipeline-contract.md "Deferred draws (HAL)")
+        # unless an occlusion query needs its count now.
+        queries = self._active_queries
+        samples = self._backend.draw(packet, defer=not queries)
+        for query in list(queries):
             query._count_samples(samples)
 
     def DrawPrimitive(self, PrimitiveType, StartVertex, PrimitiveCount):

@@ -264,6 +264,7 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         else:
             self._check_surface(where, "pRenderTarget", pRenderTarget, D3DUSAGE_RENDERTARGET,
                                 "D3DUSAGE_RENDERTARGET")
+        self._flush_draws()
         self._rebind(self._render_targets[index], pRenderTarget)
         self._render_targets[index] = pRenderTarget
         if index == 0:
@@ -299,6 +300,7 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         if pNewZStencil is not None:
             self._check_surface(where, "pNewZStencil", pNewZStencil, D3DUSAGE_DEPTHSTENCIL,
                                 "D3DUSAGE_DEPTHSTENCIL")
+        self._flush_draws()
         self._rebind(self._depth_stencil, pNewZStencil)
         self._depth_stencil = pNewZStencil
         return D3D_OK
@@ -338,6 +340,7 @@ class DeviceTargetsMixin(metaclass=ComMeta):
         """
         if not self._in_scene:
             raise InvalidCallError("EndScene: BeginScene was not called")
+        self._flush_draws()
         self._in_scene = False
         return D3D_OK
 
@@ -461,6 +464,7 @@ class DeviceTargetsMixin(metaclass=ComMeta):
                 f"{where}: {len(blockers)} D3DPOOL_DEFAULT resource(s) or implicit-surface "
                 f"reference(s) are still alive; release them first:\n  "
                 + "\n  ".join(b._describe_leak() for b in blockers))
+        self._flush_draws()
         self._end_recording()
         self._unbind_everything()
         self._destroy_implicit_objects()

@@ -170,6 +170,7 @@ def make_stream_bindings(where: str, state, vin: VertexInput, first: int, last: 
     for n, extent, holds_position in vin.plan:
         if n == 0 and stream0 is not None:
             data, offset, stride, freq = stream0[0], 0, stream0[1], 1
+            memory = None
             size = data.size
         else:
             binding = state.streams[n]
@@ -180,8 +181,9 @@ def make_stream_bindings(where: str, state, vin: VertexInput, first: int, last: 
             vb, offset, stride = binding
             if vb._locked:
                 raise InvalidCallError(f"{where}: the vertex buffer on stream {n} is locked")
-            data = vb.memory.read_only()
-            size, freq = vb.memory.size, state.stream_freq[n]
+            memory = vb.memory
+            data = memory.read_only()
+            size, freq = memory.size, state.stream_freq[n]
         if stride and stride < extent:
             raise InvalidCallError(f"{where}: stream {n} has stride {stride}, smaller than the "
                                    f"{extent} bytes the declaration reads from it")
@@ -198,7 +200,8 @@ def make_stream_bindings(where: str, state, vin: VertexInput, first: int, last: 
                                    f"buffer holds {size} (vertex {top}, offset {offset}, stride "
                                    f"{stride})")
         bindings[n] = frozen_record(StreamBinding, {"data": data, "offset": offset,
-                                                    "stride": stride, "frequency": freq})
+                                                    "stride": stride, "frequency": freq,
+                                                    "memory": memory})
     return tuple(bindings)
 
 

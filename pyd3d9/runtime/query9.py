@@ -1,7 +1,9 @@
 """IDirect3DQuery9: EVENT, OCCLUSION and the timestamp queries.
 
-The devices are synchronous: a draw has finished when its call returns. So a query's
-result is ready as soon as it is ended, and `GetData` never has to wait:
+The devices are synchronous: a draw has finished when its call returns, or, when HAL
+deferred it, at the latest when a query is issued or polled (both run the deferred draws
+first; an occlusion query counts draws that are never deferred). So a query's result is
+ready as soon as it is ended, and `GetData` never has to wait:
 - before any Issue the query is *signaled* with its initial value: `(S_OK, value)` (EVENT
   TRUE, OCCLUSION 0 samples, TIMESTAMP 0, TIMESTAMPDISJOINT FALSE, TIMESTAMPFREQ 1 GHz);
 - between Issue(BEGIN) and Issue(END) the result does not exist yet: `(S_FALSE, None)`;
@@ -85,6 +87,7 @@ class IDirect3DQuery9(DeviceChild):
         if as_index(dwIssueFlags) not in (_ISSUE_END, _ISSUE_BEGIN):
             raise InvalidCallError(f"{where}: dwIssueFlags {dwIssueFlags!r} must be D3DISSUE_BEGIN "
                                    f"(2) or D3DISSUE_END (1)")
+        self._device._flush_draws()       # what the query brackets are the draws before it
         if dwIssueFlags == _ISSUE_BEGIN:
             if self._type not in BRACKETED_QUERIES:
                 raise InvalidCallError(f"{where}: this query type ({self._type}) takes only "
@@ -124,6 +127,7 @@ class IDirect3DQuery9(DeviceChild):
         if as_index(dwGetDataFlags) not in (0, 1):
             raise InvalidCallError(f"{where}: dwGetDataFlags {dwGetDataFlags!r} must be 0 or "
                                    f"D3DGETDATA_FLUSH")
+        self._device._flush_draws()
         if self._building:
             return S_FALSE, None
         return D3D_OK, (self._value if size else None)

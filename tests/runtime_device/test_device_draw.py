@@ -22,9 +22,12 @@ class FakeBackend:
     def __init__(self):
         self.packets = []
 
-    def draw(self, packet):
+    def draw(self, packet, defer=False):
         self.packets.append(packet)
         return 7
+
+    def flush(self):
+        """Every draw is recorded when it is made: nothing is deferred."""
 
     def clear(self, *args):
         raise AssertionError("not used")

@@ -22,9 +22,12 @@ class RecordingBackend:
     def __init__(self):
         self.packets = []
 
-    def draw(self, packet):
+    def draw(self, packet, defer=False):
         self.packets.append(packet)
         return 0
+
+    def flush(self):
+        """Every draw is recorded when it is made: nothing is deferred."""
 
     def clear(self, *args):
         """Clears are not what these tests look at: nothing to record."""
