@@ -2,10 +2,12 @@
 
 Speed is measured here and printed, never asserted by a test (DESIGN §5). A frame is
 Clear + BeginScene + the scene's state and draw calls + EndScene, timed with
-`time.perf_counter`; the read-back is not part of it. HAL first draws one untimed warm-up
+`time.perf_counter`; the read-back is not part of it. EndScene runs the draws HAL deferred
+(docs/pipeline-contract.md "Deferred draws (HAL)"), so a frame's time includes them. HAL first draws one untimed warm-up
 frame (its pipelines are built from state keys and cached, and that one-time cost is not
 a frame's cost); the warm-up frame also carries an occlusion query, whose count is the
-"pixels" of HAL's pixel throughput (every fragment that passed depth and stencil). REF has
+"pixels" of HAL's pixel throughput (every fragment that passed depth and stencil; draws
+inside a query run one by one, so the warm-up frame is not a timed frame's speed). REF has
 no cache and is slow, so it draws only its timed frames (default 1). The µs/draw columns
 divide a frame by the scene's `draws` (Draw* calls per frame): for `draws2k` that is the
 fixed cost of one small draw call, validation and state snapshot included. "HAL Mvtx lit/s"

@@ -17,7 +17,8 @@ BeginScene, the state and draw calls, and EndScene.
 - `draws2k`: 2000 `DrawIndexedPrimitive` calls of one 12-triangle cube (vertex + index
   buffer, XYZ|DIFFUSE, LIGHTING FALSE), each after its own `SetTransform(D3DTS_WORLD, …)`:
   the cost of a draw call itself (validation, state snapshot, stage setup), which is what
-  tutorials and meshes made of many small draws pay.
+  tutorials and meshes made of many small draws pay. HAL queues the 2000 draws and runs
+  them as one pass at EndScene (contract "Deferred draws (HAL)").
 - `lit3`: `sphere`'s 20 000 triangles with XYZ|NORMAL vertices lit by the fixed-function
   pipeline (contract §11): a directional, a point and a spot light, specular on (Power 24),
   and linear vertex fog: the cost of per-vertex lighting and fog.

@@ -184,6 +184,14 @@ def _combine(pieces: list) -> Assembled:
     if len(pieces) == 1:
         return pieces[0]
     first = pieces[0]
+    if all(a is first for a in pieces):          # one input drawn again and again: tile it
+        d, v, npr = len(pieces), first.n_vertices, first.prims.shape[0]
+        vbase = np.arange(d, dtype=np.int64) * v
+        return Assembled({k: np.tile(a, (d, 1)) for k, a in first.attrs.items()},
+                         (first.prims[None] + vbase[:, None, None]).reshape(-1, first.prims.shape[1]),
+                         (first.provoking[None] + vbase[:, None]).reshape(-1),
+                         (first.prim_id[None] + (np.arange(d, dtype=np.int64) * npr)[:, None]).reshape(-1),
+                         d * v, first.unit_range)
     nv = np.array([a.n_vertices for a in pieces], dtype=np.int64)
     npr = np.array([a.prims.shape[0] for a in pieces], dtype=np.int64)
     vbase = np.repeat(np.cumsum(nv) - nv, npr)

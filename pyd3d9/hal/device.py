@@ -118,13 +118,14 @@ class HalDevice:
                     return 0
                 self.flush()
             key = self._key(packet)
+            pipe = self.cache.get(key)           # built now: a building error shows at the call
             if queue.start(packet, key):
                 return 0
         else:
             if queue.packets:
                 self.flush()
-            key = self._key(packet)
-        return self.cache.get(key).draw(packet)
+            pipe = self.cache.get(self._key(packet))
+        return pipe.draw(packet)
 
     def flush(self) -> None:
         """Backend.flush: run the queued draws, in order, as passes of their pipeline."""

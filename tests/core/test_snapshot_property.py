@@ -574,7 +574,7 @@ class Recorder:
     def __init__(self):
         self.packets = []
 
-    def __call__(self, packet):
+    def __call__(self, packet, defer=False):
         self.packets.append(packet)
         return 0
 

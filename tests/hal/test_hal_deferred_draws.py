@@ -232,19 +232,23 @@ def test_pretransformed_up_draws_keep_their_copies():
     assert_coalesced_match(scene, 3)
 
 
+def _position_and_colour_streams(dev, colours):
+    """The camera, a declaration of positions (stream 0, bound to the quad) and colours
+    (stream 1); returns the colour buffer holding `colours`, not bound yet."""
+    _camera(dev)
+    dev.SetVertexDeclaration(declaration(dev, [
+        D3DVERTEXELEMENT9(0, 0, D3DDECLTYPE_FLOAT3, 0, D3DDECLUSAGE_POSITION, 0),
+        D3DVERTEXELEMENT9(1, 0, D3DDECLTYPE_D3DCOLOR, 0, D3DDECLUSAGE_COLOR, 0),
+        D3DDECL_END()]))
+    vb = raw_buffer(dev, np.array([(x, y, 0.0) for x, y, _, _ in QUAD], np.float32))
+    dev.SetStreamSource(0, vb, 0, 12)
+    return raw_buffer(dev, np.array(colours, np.uint32))
+
+
 def test_instanced_draws_are_coalesced():
     """Instancing (INDEXEDDATA geometry, INSTANCEDATA colours and offsets) in queued draws."""
     def scene(dev):
-        _camera(dev)
-        decl = declaration(dev, [
-            D3DVERTEXELEMENT9(0, 0, D3DDECLTYPE_FLOAT3, 0, D3DDECLUSAGE_POSITION, 0),
-            D3DVERTEXELEMENT9(1, 0, D3DDECLTYPE_D3DCOLOR, 0, D3DDECLUSAGE_COLOR, 0),
-            D3DDECL_END()])
-        dev.SetVertexDeclaration(decl)
-        vb = raw_buffer(dev, np.array([(x, y, 0.0) for x, y, _, _ in QUAD], np.float32))
-        colours = np.array([0xFFFF8000, 0xFF00FF80, 0xFF8000FF], np.uint32)
-        cb = raw_buffer(dev, colours)
-        dev.SetStreamSource(0, vb, 0, 12)
+        cb = _position_and_colour_streams(dev, [0xFFFF8000, 0xFF00FF80, 0xFF8000FF])
         dev.SetStreamSource(1, cb, 0, 4)
         dev.SetIndices(index_buffer(dev, QUAD_INDICES))
         for i, n in enumerate((3, 2, 1)):
@@ -261,16 +265,7 @@ def test_a_stream_unbound_in_one_draw_splits_the_pass():
     """Stream 1 (colours) unbound in the middle draw reads zeros there; the queue keeps all
     three draws and runs them as passes of equal attribute kinds, in order."""
     def scene(dev):
-        _camera(dev)
-        decl = declaration(dev, [
-            D3DVERTEXELEMENT9(0, 0, D3DDECLTYPE_FLOAT3, 0, D3DDECLUSAGE_POSITION, 0),
-            D3DVERTEXELEMENT9(1, 0, D3DDECLTYPE_D3DCOLOR, 0, D3DDECLUSAGE_COLOR, 0),
-            D3DDECL_END()])
-        dev.SetVertexDeclaration(decl)
-        vb = raw_buffer(dev, np.array([(x, y, 0.0) for x, y, _, _ in QUAD], np.float32))
-        colours = np.array([0xFFFF8000, 0xFF00FF80, 0xFF8000FF, 0xFFFFFFFF], np.uint32)
-        cb = raw_buffer(dev, colours)
-        dev.SetStreamSource(0, vb, 0, 12)
+        cb = _position_and_colour_streams(dev, [0xFFFF8000, 0xFF00FF80, 0xFF8000FF, 0xFFFFFFFF])
         for i in range(3):
             dev.SetStreamSource(1, None if i == 1 else cb, 0, 4)
             dev.SetTransform(D3DTS_WORLD, translate(0.5 * i - 0.5, 0.0, 1.0, 0.45))

@@ -13,7 +13,9 @@ from packets_hal import TL as TL_ELEMENTS
 from packets_hal import packet, pixels32, state, surface
 
 from d3dx import D3DXIFF_BMP, D3DXSaveSurfaceToFileInMemory
-from pyd3d9.constants import (D3DCLEAR_TARGET, D3DDEVTYPE_HAL, D3DDEVTYPE_REF, D3DFMT_A8R8G8B8,
+from pyd3d9 import Direct3DCreate9
+from pyd3d9.constants import (D3D_SDK_VERSION, D3DCREATE_SOFTWARE_VERTEXPROCESSING, D3DCLEAR_TARGET,
+                              D3DCLEAR_ZBUFFER, D3DDEVTYPE_HAL, D3DDEVTYPE_REF, D3DFMT_A8R8G8B8,
                               D3DFMT_D16_LOCKABLE, D3DFMT_D24S8, D3DFVF_DIFFUSE, D3DFVF_XYZRHW,
                               D3DISSUE_BEGIN, D3DISSUE_END, D3DLOCK_READONLY, D3DMULTISAMPLE_NONE,
                               D3DPOOL_MANAGED, D3DPOOL_SYSTEMMEM, D3DPT_TRIANGLELIST,
@@ -23,6 +25,7 @@ from pyd3d9.hal.device import HalDevice
 from pyd3d9.memory import TextureMemory
 from pyd3d9.structs import POINT, RECT, D3DRECT
 from pyd3d9.testing import HeadlessDevice, vertices
+from pyd3d9.testing.harness import present_parameters
 
 N = 16
 RED, GREEN, CLEAR = 0xFFFF0000, 0xFF00FF00, 0xFF203040
@@ -310,6 +313,29 @@ def test_end_scene_reset_and_release_run_the_queue():
     finally:
         s.close()                               # EndScene, releases, then the device
     assert not backend._queue.packets
+
+
+@pytest.mark.parametrize("end", ["Reset", "Release"])
+def test_reset_and_device_release_run_the_queue(end):
+    """Draws queued into the back buffer when the device is reset or its last reference goes."""
+    d3d = Direct3DCreate9(D3D_SDK_VERSION)
+    dev = d3d.CreateDevice(0, D3DDEVTYPE_HAL, None, D3DCREATE_SOFTWARE_VERTEXPROCESSING,
+                           present_parameters(N, N, D3DFMT_A8R8G8B8, D3DFMT_D24S8))
+    backend = dev._backend
+    back = dev._render_targets[0].memory
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, CLEAR, 1.0, 0)
+    dev.BeginScene()
+    draw_two(dev)
+    assert back.pending_draws is not None
+    if end == "Reset":
+        dev.Reset(present_parameters(N, N, D3DFMT_A8R8G8B8, D3DFMT_D24S8))
+        dev.Release()
+    else:
+        assert dev.Release() == 0
+    d3d.Release()
+    assert not backend._queue.packets and back.pending_draws is None
+    img = back._bits[:, :N * 4].copy().view("<u4")
+    assert np.array_equal(img, expected())
 
 
 def test_validation_stays_at_the_call_while_draws_are_queued():
