@@ -234,7 +234,8 @@ def test_frozen_record_is_the_dataclass_with_those_fields():
     from pyd3d9.backend import StreamBinding
     from pyd3d9.runtime.snapshot import frozen_record
     data = np.zeros(4, np.uint8)
-    made = frozen_record(StreamBinding, {"data": data, "offset": 4, "stride": 20, "frequency": 1})
+    made = frozen_record(StreamBinding, {"data": data, "offset": 4, "stride": 20, "frequency": 1,
+                                         "memory": None})
     normal = StreamBinding(data=data, offset=4, stride=20, frequency=1)
     assert type(made) is StreamBinding and vars(made) == vars(normal)
     with pytest.raises(AttributeError):

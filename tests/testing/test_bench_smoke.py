@@ -70,7 +70,7 @@ def test_draws2k_issues_its_draws():
     packets = []
     with HeadlessDevice(D3DDEVTYPE_HAL, 640, 480, D3DFMT_A8R8G8B8, D3DFMT_D24S8) as target:
         prepared = scene.prepare(target.device)
-        target.device._backend.draw = lambda packet: packets.append(packet) or 0
+        target.device._backend.draw = lambda packet, defer=False: packets.append(packet) or 0
         target.draw(prepared.draw)
         prepared.release()
     assert len(packets) == 2000
@@ -93,7 +93,7 @@ def test_lit3_submits_a_lit_fogged_sphere():
     packets = []
     with HeadlessDevice(D3DDEVTYPE_HAL, 640, 480, D3DFMT_A8R8G8B8, D3DFMT_D24S8) as target:
         prepared = scene.prepare(target.device)
-        target.device._backend.draw = lambda packet: packets.append(packet) or 0
+        target.device._backend.draw = lambda packet, defer=False: packets.append(packet) or 0
         target.draw(prepared.draw)
         prepared.release()
     (packet,) = packets
