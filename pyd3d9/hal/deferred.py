@@ -12,7 +12,8 @@ Compatible (`DrawQueue.accepts`): the same `PipelineKey`, the same render target
 depth-stencil surface, declaration and varying layout, and equal snapshots apart from the
 `world` matrices — those only where World 0 reaches the vertex table through the position
 transform alone (`world_may_differ`).  Vertex and index data may differ between queued
-draws (each draw is assembled from its own streams and indices).
+draws (each draw is assembled from its own streams and indices; a draw with the same input
+as the one before it shares its assembly).
 
 The queue watches every memory object its draws read or write (`memory.pending_draws`): the
 first access to their bytes by anyone runs the queue first.  The device runs it too before
