@@ -46,15 +46,21 @@ def _camera(dev):
     dev.SetTransform(D3DTS_PROJECTION, perspective())
 
 
+def _quad_on_stream0(dev):
+    """The camera, and the quad's vertex buffer on stream 0 (XYZ | DIFFUSE); returns its stride."""
+    _camera(dev)
+    vb, stride = vertex_buffer(dev, XYZ_DIFFUSE, QUAD)
+    dev.SetFVF(XYZ_DIFFUSE)
+    dev.SetStreamSource(0, vb, 0, stride)
+    return stride
+
+
 def test_indexed_draws_with_own_world_matrices_are_one_pass():
     """Depth-tested quads, each with its own world matrix, overlapping in depth."""
     def scene(dev):
-        _camera(dev)
+        _quad_on_stream0(dev)
         dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
         dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_LESS)
-        vb, stride = vertex_buffer(dev, XYZ_DIFFUSE, QUAD)
-        dev.SetFVF(XYZ_DIFFUSE)
-        dev.SetStreamSource(0, vb, 0, stride)
         dev.SetIndices(index_buffer(dev, QUAD_INDICES))
         for i in range(6):
             dev.SetTransform(D3DTS_WORLD, translate(0.25 * (i - 2.5), 0.15 * (i % 3) - 0.1,
@@ -122,15 +128,12 @@ def test_clipped_flat_shaded_draws():
 def test_vertex_fog_and_wireframe_batch_with_own_worlds():
     """Linear vertex fog reads only the eye-space position: it batches; so does wireframe."""
     def scene(dev):
-        _camera(dev)
+        _quad_on_stream0(dev)
         dev.SetRenderState(D3DRS_FOGENABLE, 1)
         dev.SetRenderState(D3DRS_FOGVERTEXMODE, D3DFOG_LINEAR)
         dev.SetRenderState(D3DRS_FOGSTART, _f(0.8))
         dev.SetRenderState(D3DRS_FOGEND, _f(2.6))
         dev.SetRenderState(D3DRS_FOGCOLOR, 0xFF80C0FF)
-        vb, stride = vertex_buffer(dev, XYZ_DIFFUSE, QUAD)
-        dev.SetFVF(XYZ_DIFFUSE)
-        dev.SetStreamSource(0, vb, 0, stride)
         for i in range(5):
             dev.SetTransform(D3DTS_WORLD, translate(0.3 * i - 0.6, 0.2 * (i % 2) - 0.1, 0.9 + 0.4 * i, 0.9))
             dev.DrawPrimitive(D3DPT_TRIANGLEFAN, 0, 2)
@@ -165,12 +168,9 @@ def test_stencil_counts_overlaps_in_draw_order():
     each pixel got from the queued pass decides the last draw (a state change ends the
     queue)."""
     def scene(dev):
-        _camera(dev)
+        stride = _quad_on_stream0(dev)
         dev.SetRenderState(D3DRS_STENCILENABLE, 1)
         dev.SetRenderState(D3DRS_STENCILPASS, D3DSTENCILOP_INCRSAT)
-        vb, stride = vertex_buffer(dev, XYZ_DIFFUSE, QUAD)
-        dev.SetFVF(XYZ_DIFFUSE)
-        dev.SetStreamSource(0, vb, 0, stride)
         for i in range(4):
             dev.SetTransform(D3DTS_WORLD, translate(0.25 * i - 0.35, 0.1 * i - 0.15, 1.0, 1.1))
             dev.DrawPrimitive(D3DPT_TRIANGLEFAN, 0, 2)
@@ -277,10 +277,7 @@ def test_a_stream_unbound_in_one_draw_splits_the_pass():
 def test_a_cull_mode_change_ends_the_queue():
     """A state the key reads (CULLMODE) changes between draws: the queue runs first."""
     def scene(dev):
-        _camera(dev)
-        vb, stride = vertex_buffer(dev, XYZ_DIFFUSE, QUAD)
-        dev.SetFVF(XYZ_DIFFUSE)
-        dev.SetStreamSource(0, vb, 0, stride)
+        _quad_on_stream0(dev)
         for i in range(4):
             dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_CCW if i % 2 else D3DCULL_NONE)
             dev.SetTransform(D3DTS_WORLD, translate(0.4 * i - 0.6, 0.0, 1.0, 0.6, math.pi * (i // 2)))
@@ -291,10 +288,7 @@ def test_a_cull_mode_change_ends_the_queue():
 def test_coalescing_off_draws_each_call_at_once():
     """With `coalesce_draws` False nothing is queued (the helper asserts 0), same picture."""
     def scene(dev):
-        _camera(dev)
-        vb, stride = vertex_buffer(dev, XYZ_DIFFUSE, QUAD)
-        dev.SetFVF(XYZ_DIFFUSE)
-        dev.SetStreamSource(0, vb, 0, stride)
+        _quad_on_stream0(dev)
         dev.SetTransform(D3DTS_WORLD, translate(0.0, 0.0, 1.0))
         dev.DrawPrimitive(D3DPT_TRIANGLEFAN, 0, 2)
     raw, longest = render(D3DDEVTYPE_HAL, scene, coalesce=False)
