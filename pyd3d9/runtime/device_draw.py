@@ -69,19 +69,23 @@ class DeviceDrawMixin(metaclass=ComMeta):
         return ptype, count
 
     def _submit(self, packet) -> None:
-        """Hand a packet to the backend. Before: the bound AUTOGENMIPMAP textures rebuild their
-        sub-levels if level 0 changed. After: the bound render targets and depth-stencil
-        surface are marked written (their memory generation, `pyd3d9.memory`), so whatever
-        was derived from them (decoded texels, generated sub-levels) is derived again."""
+        """Hand a packet to the backend, which may defer it (docs/pipeline-contract.md
+        "Deferred draws (HAL)") unless an occlusion query needs its count now. Before: the
+        bound AUTOGENMIPMAP textures rebuild their sub-levels if level 0 changed. After: the
+        bound render targets and depth-stencil surface are marked written (their memory
+        generation, `pyd3d9.memory`), so whatever was derived from them (decoded texels,
+        generated sub-levels) is derived again; deriving reads `bits`, which first runs any
+        deferred draw into them."""
         for texture in self._bound_autogen_textures():
             texture._refresh_sublevels()
-        samples = self._backend.draw(packet)
+        queries = self._active_queries
+        samples = self._backend.draw(packet, defer=not queries)
         for target in packet.render_targets:
             if target is not None:
                 target.touch()
         if packet.depth_stencil is not None:
             packet.depth_stencil.touch()
-        for query in list(self._active_queries):
+        for query in list(queries):
             query._count_samples(samples)
 
     def _bound_autogen_textures(self) -> tuple:
