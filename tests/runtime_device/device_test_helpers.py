@@ -22,8 +22,8 @@ def capture_packets(device) -> list:
     backend = device._backend
     real = backend.draw
 
-    def draw(packet):
+    def draw(packet, defer=False):
         packets.append(packet)
-        return real(packet)
+        return real(packet, defer=defer)
     backend.draw = draw
     return packets
