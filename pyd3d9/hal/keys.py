@@ -36,6 +36,7 @@ from ..formats import format_info
 from ..varyings import VaryingLayout
 from .fog import fog_setup, uses_w_fog
 from .lighting import MAX_ACTIVE_LIGHTS
+from .texture_stages import needs_derivatives, stage_key
 from .vertex import ffp_vertex_key
 
 POINTS, LINES, TRIANGLES = "points", "lines", "triangles"
@@ -72,6 +73,7 @@ class PipelineKey(NamedTuple):
     pixel_stage: object       # None: the fixed-function pixel stage; else the override
     ffp_vertex: tuple = (None, None, None)  # (lighting key, vertex fog kind, blend kind)
     fog: str | None = None    # pixel fog: "varying" (FOG), "table_z", "table_w" or None
+    texture_stages: tuple | None = None  # texture_stages.stage_key: the running stages
 
     # -- sub-keys: what each stage is built from ----------------------------------------
     def vertex_key(self) -> tuple:
@@ -82,7 +84,7 @@ class PipelineKey(NamedTuple):
                 self.depth_bias, self.derivatives)
 
     def pixel_key(self) -> tuple:
-        return (self.specular, self.layout, self.pixel_stage, self.fog)
+        return (self.specular, self.layout, self.pixel_stage, self.fog, self.texture_stages)
 
     def merger_key(self) -> tuple:
         return (self.alpha_func, self.depth, self.zfunc, self.zwrite, self.stencil,
@@ -107,14 +109,16 @@ def _float_nonzero(rs, state: int) -> bool:
 def structure_inputs(packet: DrawPacket) -> tuple:
     """What the key reads beyond the render states and the packet's formats: the
     declaration (NORMAL, COLOR and BLENDINDICES presence and types select lighting and
-    blending code), the active light types when lighting, and whether table fog reads w
-    (the projection's 4th column) when fogging — a memo of keys must include these."""
+    blending code), the active light types when lighting, whether table fog reads w
+    (the projection's 4th column) when fogging, and the texture-stage sub-key (stage and
+    sampler states, which textures are bound and their kinds) — a memo of keys must
+    include these."""
     rs = packet.state.rs
     lights = None
     if rs[D3DRS_LIGHTING] and not packet.pretransformed:
         lights = tuple(int(L.Type) for L in packet.state.lights[:MAX_ACTIVE_LIGHTS])
     w_fog = uses_w_fog(packet.state.projection) if rs[D3DRS_FOGENABLE] else None
-    return (tuple(packet.elements), lights, w_fog)
+    return (tuple(packet.elements), lights, w_fog, stage_key(packet.state))
 
 
 def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
@@ -123,7 +127,8 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
 
     `slots` is the device's NumSimultaneousRTs; the fixed-function pixel stage writes
     render target 0 only (contract §8), a `pixel_stage` override every bound target.
-    `derivatives` selects the 2×2 quad rasterizer (contract §10).
+    `derivatives` selects the 2×2 quad rasterizer (contract §10); the fixed-function stage
+    asks for it too when a texture stage's sampler needs a LOD.
     """
     rs = packet.state.rs
     tri = packet.primitive_type >= D3DPT_TRIANGLELIST
@@ -157,8 +162,10 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         else:
             blend = (src, dst, op, src, dst, op)
     ffp = ffp_vertex_key(packet.state, packet.elements, packet.pretransformed)
-    fog = None
+    fog = stages = None
     if pixel_stage is None:
+        stages = stage_key(packet.state)
+        derivatives = derivatives or needs_derivatives(stages)
         fog_kind = fog_setup(packet.state, packet.pretransformed)
         if fog_kind.kind == "table":
             fog = "table_w" if fog_kind.table_uses_w else "table_z"
@@ -183,4 +190,4 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         stencil=stencil, blend=blend, srgb=bool(rs[D3DRS_SRGBWRITEENABLE]) and bool(colour_slots),
         colour_slots=colour_slots, layout=packet.varyings,
         derivatives=bool(derivatives) and tri and fill == D3DFILL_SOLID,
-        pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog)
+        pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog, texture_stages=stages)

@@ -214,7 +214,8 @@ class Pipeline:
         self.flat_columns = layout.flat_columns() if key.flat else ()
         self.psize_column = layout.offset(PSIZE) if layout.has(PSIZE) else None
         self.depth = DepthStage(key, options)
-        self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage, key.fog)
+        self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage, key.fog,
+                                             key.texture_stages)
         self.merger = OutputMerger(key, options.primitive_layer_min)
         self.two_sided = key.stencil is not None and key.stencil[4] is not None
         self.cull_first = (options.cull_before_batching and key.primitive == "triangles"

@@ -27,6 +27,7 @@ from .arith import saturate
 from .fog import fog_setup
 from .quads import derivatives as quad_derivatives
 from .runs import owner_runs
+from .texture_stages import TextureStages
 
 _F32 = np.float32
 
@@ -156,10 +157,13 @@ def columns_of(layout: VaryingLayout, semantic: str, index: int) -> tuple:
     return tuple(range(s.start, s.stop))
 
 
-def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog: str | None = None):
+def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog: str | None = None,
+                      stages: tuple | None = None):
     """The pixel stage for a pipeline: ``stage(src, sel, position) -> [colour per slot]``.
 
-    Fixed function (contract §7): colour = interpolated diffuse (`COLOR` 0); with
+    Fixed function (contract §7): colour = CURRENT after the texture stages of the key's
+    stage sub-key `stages` (`texture_stages.py`, contract §13), or the interpolated diffuse
+    (`COLOR` 0) when it is None; with
     SPECULARENABLE ``rgb = sat(rgb + specular.rgb)``, alpha from diffuse; slot 0 only.
     Then fog (contract §11.4), by `fog` (the key's pixel fog): "varying" takes the factor
     as `sat` of the interpolated `FOG` varying, "table_w" is `table_factors` of the
@@ -199,14 +203,24 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
         override_stage.begin = lambda snapshot, pretransformed: None
         return override_stage
     diffuse = columns_of(layout, COLOR, 0)
-    spec = columns_of(layout, COLOR, 1) if specular else ()
+    spec_cols = columns_of(layout, COLOR, 1)
+    spec = spec_cols if specular else ()
     fog_cols = columns_of(layout, FOG, 0) if fog == "varying" else ()
-    cols = diffuse + spec + fog_cols
+    cascade = None
+    if stages is not None:
+        cascade = TextureStages(stages, layout, diffuse, spec_cols)
+        cols = cascade.columns + fog_cols        # diffuse, specular, texture coordinates
+    else:
+        cols = diffuse + spec + fog_cols
     draw = {}
 
     def ffp_stage(src: ShadingSource, sel, position, quads: bool = False):
         c = src.values(cols, sel)
-        rgba = c[0:4]
+        if cascade is not None:
+            with np.errstate(all="ignore"):
+                rgba = cascade(c, quads)
+        else:
+            rgba = c[0:4]
         if specular:
             with np.errstate(all="ignore"):
                 rgba[0:3] = saturate(rgba[0:3] + c[4:7])
@@ -226,5 +240,7 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
         """Take the draw's fog constants (FOGCOLOR, start, end, density)."""
         if fog is not None:
             draw["fog"] = fog_setup(snapshot, pretransformed)
+        if cascade is not None:
+            cascade.begin(snapshot)
     ffp_stage.begin = begin
     return ffp_stage

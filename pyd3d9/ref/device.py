@@ -37,6 +37,7 @@ from .input_assembler import VertexFetcher, primitives, vertex_index
 from .output_merger import OutputMerger, clear
 from .pixel import OverrideStage, PixelStage
 from .raster import Rasterizer, ViewportTransform
+from .texture_stages import texture_stages
 from .vertex import VertexStage
 
 F32 = np.float32
@@ -88,7 +89,8 @@ class _Draw:
         if pixel_stage_override is not None:
             self.pixel = OverrideStage(layout, pixel_stage_override, NUM_RENDER_TARGETS)
         else:
-            self.pixel = PixelStage(layout, bool(rs[D3DRS_SPECULARENABLE]), self.vertex_stage.fog)
+            self.pixel = PixelStage(layout, bool(rs[D3DRS_SPECULARENABLE]), self.vertex_stage.fog,
+                                    texture_stages(state, layout))
         rt0 = targets[0] if targets else None
         rect = self._rect(state, rt0, packet.depth_stencil, self.om.uses_depth_surface)
         self.records = records

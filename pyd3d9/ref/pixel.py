@@ -8,15 +8,15 @@ slot the stage gives no colour to is None or absent), or None for a pixel it doe
 shade. The output merger writes each colour to its own target (contract §8).
 
 The fixed-function stage reads its varyings by (semantic, index) from the layout: the
-colour is the interpolated diffuse (`COLOR` 0), and SPECULARENABLE adds the interpolated
+colour is CURRENT after the texture stages (`texture_stages.py`, contract §13), or the
+interpolated diffuse (`COLOR` 0) when stage 0 is disabled, and SPECULARENABLE adds the interpolated
 specular (`COLOR` 1), `rgb = sat(rgb + specular.rgb)` with alpha from the diffuse, then
 fogs (contract §11.4): the factor is `sat` of the interpolated `FOG` varying (vertex or
 specular-alpha fog), or for table fog `table_factor` of the pixel's eye w (the position's
 4th float, `table_uses_w`) or of its depth after depth bias and `sat` (the depth the output
 merger tests); `rgb = sat(f·rgb + (1 − f)·FOGCOLOR)`, alpha unchanged. It
-produces colour 0 only (contract §8: the FFP writes render target 0 only). A fixed-function
-colour depends on its own pixel's values alone and reads no derivative, so helper pixels,
-which only supply derivatives (§10), are not shaded by it.
+produces colour 0 only (contract §8: the FFP writes render target 0 only). Helper pixels, which
+only supply derivatives (§10), get no colour; the texture stages read their coordinates.
 
 `OverrideStage` puts a caller's callable in the stage's place (`RefDevice.pixel_stage_override`).
 """
@@ -28,6 +28,7 @@ import numpy as np
 from ..varyings import COLOR, FOG, VaryingLayout
 from .arith import sat
 from .fog import FOG_NONE, FOG_TABLE, FogSetup
+from .texture_stages import TextureStages
 
 F32 = np.float32
 
@@ -42,8 +43,11 @@ def derivatives(values: list) -> tuple:
 class PixelStage:
     """The fixed-function pixel stage of contract §7 for one draw."""
 
-    def __init__(self, layout: VaryingLayout, specular_enable: bool, fog: FogSetup | None = None):
-        """`fog` is the draw's `fog.fog_setup(snapshot, pretransformed)` (None: no fog)."""
+    def __init__(self, layout: VaryingLayout, specular_enable: bool, fog: FogSetup | None = None,
+                 stages: TextureStages | None = None):
+        """`fog` is the draw's `fog.fog_setup(snapshot, pretransformed)` (None: no fog);
+        `stages` its `texture_stages.texture_stages(snapshot, layout)` (None: diffuse)."""
+        self.stages = stages
         self.diffuse = layout.offset(COLOR, 0)
         self.specular = layout.offset(COLOR, 1) if specular_enable else None
         self.fog = fog if fog is not None and fog.kind != FOG_NONE else None
@@ -61,11 +65,16 @@ class PixelStage:
         (the output merger's depths, None for helpers) is read by z-based table fog."""
         if depths is None:
             depths = (None,) * len(values)
-        return [self._colour(v, z) if m else None for v, m, z in zip(values, mask, depths)]
+        if self.stages is not None:
+            bases = self.stages.quad(values, mask)
+        else:
+            d = self.diffuse
+            bases = [(v[d], v[d + 1], v[d + 2], v[d + 3]) for v in values]
+        return [self._colour(v, c, z) if m else None
+                for v, c, m, z in zip(values, bases, mask, depths)]
 
-    def _colour(self, v, depth) -> tuple:
-        d = self.diffuse
-        r, g, b, a = v[d], v[d + 1], v[d + 2], v[d + 3]
+    def _colour(self, v, base, depth) -> tuple:
+        r, g, b, a = base
         s = self.specular
         if s is not None:
             r = sat(r + v[s])

@@ -11,8 +11,8 @@ whose index buffer (for DrawIndexedPrimitive), is not bound draws nothing and re
 D3D_OK; other unbound streams read as zeros (spec §12.5).
 
 Features the devices do not implement are refused with a NotImplementedD3DError ("not
-implemented yet: …", naming the feature) instead of drawing something wrong: texturing,
-vertex and pixel shaders. (Fixed-function lighting, fog and vertex blending are drawn.)
+implemented yet: …", naming the feature) instead of drawing something wrong: vertex and
+pixel shaders. (Fixed-function lighting, fog, vertex blending and texture stages are drawn.)
 
 Cost: a small draw is cheap only if nothing is rebuilt that did not change. The vertex input
 (elements, per-stream extents), the passed feature check, the varying layouts and the state
@@ -129,14 +129,8 @@ def _check_features(where: str, state, pretransformed: bool) -> None:
         refuse("vertex shaders (a vertex shader is set)")
     if state.pixel_shader is not None:
         refuse("pixel shaders (a pixel shader is set)")
-    # Fixed-function lighting, vertex blending and fog are drawn by both devices
-    # (pipeline contract §11).
-    for stage in range(8):
-        if state.tss[stage, 1] == 1:            # D3DTOP_DISABLE ends the cascade
-            break
-        if state.textures.get(stage) is not None:
-            refuse(f"texturing (a texture is bound to sampler {stage}, which enabled texture "
-                   f"stage {stage} reads)")
+    # Fixed-function lighting, vertex blending, fog (pipeline contract §11) and the texture
+    # stages (§13) are drawn by both devices.
 
 
 def _private_copy(raw: np.ndarray) -> np.ndarray:

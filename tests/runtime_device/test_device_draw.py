@@ -184,8 +184,6 @@ def test_up_draws_unbind_stream0_and_indices(dev):
 
 
 @pytest.mark.parametrize("setup,feature", [
-    (lambda d: d.SetTexture(0, d.CreateTexture(4, 4, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED)),
-     "texturing"),
     (lambda d: d.SetVertexShader(d.CreateVertexShader(np.array([0xFFFE0200, 0xFFFF], np.uint32))),
      "vertex shaders"),
     (lambda d: d.SetPixelShader(d.CreatePixelShader(np.array([0xFFFF0200, 0xFFFF], np.uint32))),

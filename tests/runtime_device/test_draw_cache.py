@@ -189,12 +189,12 @@ def test_vertex_input_layout_and_feature_checks_follow_their_states(dev):
     p = dev._backend.packets[-1]
     assert p.fvf == FVF_TL | D3DFVF_TEX1 and p.varyings.width == width + 1 + 2
     tex = dev.CreateTexture(4, 4, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED)
-    dev.SetTexture(0, tex)                                        # stage 0 reads it: refused
-    with pytest.raises(NotImplementedD3DError, match="texturing"):
-        dev.DrawPrimitive(D3DPT_POINTLIST, 0, 2)
-    dev.SetTextureStageState(0, D3DTSS_COLOROP, D3DTOP_DISABLE)
+    dev.SetTexture(0, tex)                                        # stage 0 reads it: drawn
     dev.DrawPrimitive(D3DPT_POINTLIST, 0, 2)
     assert dev._backend.packets[-1].state.textures == {0: tex.memory}
+    dev.SetTextureStageState(0, D3DTSS_COLOROP, D3DTOP_DISABLE)
+    dev.DrawPrimitive(D3DPT_POINTLIST, 0, 2)
+    assert dev._backend.packets[-1].state.tss[0, D3DTSS_COLOROP] == D3DTOP_DISABLE
     dev.SetTexture(0, None)
     dev.SetFVF(D3DFVF_XYZ | D3DFVF_DIFFUSE)                       # lighting is on by default
     dev.SetStreamSource(0, dev.test_vb, 0, 16)
