@@ -50,7 +50,8 @@ _COLOUR_ONLY = frozenset((D3DTOP_MODULATEALPHA_ADDCOLOR, D3DTOP_MODULATECOLOR_AD
                           D3DTOP_MODULATEINVALPHA_ADDCOLOR, D3DTOP_MODULATEINVCOLOR_ADDALPHA) + _BUMP)
 _TEXEL_ALPHA = (D3DTOP_BLENDTEXTUREALPHA, D3DTOP_BLENDTEXTUREALPHAPM)
 _MAX_OP = D3DTOP_LERP
-_POINT, _ANISO = 1, 3
+_ANISO = 3
+_ZEROS = np.zeros((4, 1), dtype=F)
 
 #: Decoded texture levels, one cache for every HAL draw (entries die with their memory).
 TEXELS = TexelCache()
@@ -277,12 +278,19 @@ def _source(arg: int, ctx, premodulated: bool) -> np.ndarray:
     elif sel == D3DTA_CONSTANT:
         x = constant
     else:
-        x = np.zeros((4, 1), dtype=F)
+        x = _ZEROS
     if arg & D3DTA_COMPLEMENT:
         x = _ONE - x
     if arg & D3DTA_ALPHAREPLICATE:
         x = np.broadcast_to(x[3:4], x.shape)
     return x
+
+
+def _arguments(op: int, args: tuple, ctx, premodulated: bool) -> list:
+    """ARG0, ARG1, ARG2 of an op; the ones it does not read are zeros."""
+    used = _used(op)
+    return [_source(arg, ctx, premodulated) if i in used else _ZEROS
+            for i, arg in enumerate(args)]
 
 
 def _blend_alpha(op: int, ctx):
@@ -305,7 +313,7 @@ def _stage_result(st: StageKey, ctx) -> np.ndarray:
     out = np.empty((4, n), dtype=F)
     op = st.colour_op
     with np.errstate(all="ignore"):
-        a0, a1, a2 = (_source(arg, ctx, st.premodulated[0]) for arg in st.colour_args)
+        a0, a1, a2 = _arguments(op, st.colour_args, ctx, st.premodulated[0])
         if op == D3DTOP_DOTPRODUCT3:
             t = (a1[0:3] - _HALF) * (a2[0:3] - _HALF)
             d = saturate(((t[0] + t[1]) + t[2]) * _FOUR)
@@ -319,7 +327,7 @@ def _stage_result(st: StageKey, ctx) -> np.ndarray:
         if aop == D3DTOP_DISABLE:
             out[3] = saturate(current[3])
             return out
-        b0, b1, b2 = (_source(arg, ctx, st.premodulated[1])[3] for arg in st.alpha_args)
+        b0, b1, b2 = (x[3] for x in _arguments(aop, st.alpha_args, ctx, st.premodulated[1]))
         if aop == D3DTOP_DOTPRODUCT3:
             a = ((b1 - _HALF) * (b2 - _HALF)) * _FOUR
         else:

@@ -265,11 +265,18 @@ def _source(arg: int, ctx, premodulated: bool) -> tuple:
     return x
 
 
+def _arguments(op: int, args: tuple, ctx, premodulated: bool) -> list:
+    """ARG0, ARG1, ARG2 of an op; the ones it does not read are (0, 0, 0, 0)."""
+    used = used_args(op)
+    return [_source(arg, ctx, premodulated) if i in used else (_ZERO,) * 4
+            for i, arg in enumerate(args)]
+
+
 def _stage_result(st: Stage, ctx, premod) -> tuple:
     """The stage's sat-ed RGBA result at one pixel."""
     current = ctx[1]
     op = st.colour_op
-    a0, a1, a2 = (_source(arg, ctx, premod[0]) for arg in st.colour_args)
+    a0, a1, a2 = _arguments(op, st.colour_args, ctx, premod[0])
     if op == D3DTOP_DOTPRODUCT3:
         t = [(a1[c] - _HALF) * (a2[c] - _HALF) for c in range(3)]
         d = sat(((t[0] + t[1]) + t[2]) * _FOUR)
@@ -283,7 +290,7 @@ def _stage_result(st: Stage, ctx, premod) -> tuple:
     if aop == D3DTOP_DISABLE:
         a = current[3]
     else:
-        b0, b1, b2 = (_source(arg, ctx, premod[1])[3] for arg in st.alpha_args)
+        b0, b1, b2 = (x[3] for x in _arguments(aop, st.alpha_args, ctx, premod[1]))
         if aop == D3DTOP_DOTPRODUCT3:
             a = ((b1 - _HALF) * (b2 - _HALF)) * _FOUR
         else:
