@@ -62,8 +62,9 @@ OPS = {
 ALPHA_OF = {12: D[3], 13: T[3], 14: TF[3], 15: T[3], 16: D[3]}
 
 
-def scene(stage_states, samplers=(0,), texel=TEXEL):
-    """The quad with a 1×1 texture of `texel` bound to each of `samplers`."""
+def scene(stage_states, samplers=(0,), texel=TEXEL, extra=None):
+    """The quad with a 1×1 texture of `texel` bound to each of `samplers`; `extra(device)`
+    sets more state before the draw."""
     def run(d):
         base_states(d)
         d.SetRenderState(D3DRS_SHADEMODE, D3DSHADE_FLAT)
@@ -74,6 +75,8 @@ def scene(stage_states, samplers=(0,), texel=TEXEL):
         for stage, states in enumerate(stage_states):
             for state, value in states.items():
                 d.SetTextureStageState(stage, state, value)
+        if extra is not None:
+            extra(d)
         draw_quad(d, quad(0, 0, 4, 4, diffuse=DIFFUSE, specular=SPECULAR))
         for s in samplers:
             d.SetTexture(s, None)
