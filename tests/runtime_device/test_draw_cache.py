@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 from pyd3d9.constants import *  # noqa: F403
-from pyd3d9.errors import NotImplementedD3DError
 from pyd3d9.structs import (D3DCOLORVALUE, D3DLIGHT9, D3DMATERIAL9, D3DVECTOR, D3DVIEWPORT9, RECT)
 from device_test_helpers import present_params
 

@@ -13,7 +13,7 @@ from pyd3d9.constants import (D3DFOG_LINEAR, D3DRS_FOGCOLOR, D3DRS_FOGENABLE, D3
                               D3DTSS_COLOROP, D3DTSS_TEXTURETRANSFORMFLAGS, D3DTTFF_COUNT3,
                               D3DTTFF_PROJECTED)
 from test_texstages_bump import COLOURS, floats_of
-from test_texstages_ops import DEVICES, S, T, TEXEL, assert_bits, one_pixel, sat
+from test_texstages_ops import DEVICES, S, T, assert_bits, one_pixel, sat
 from ts_helpers import base_states, draw_quad, quad, render_floats, texture, unit
 
 F = np.float32
