@@ -85,7 +85,7 @@ def reads_texture(op: int, args: tuple) -> bool:
 class Stage:
     """One running stage's states, with the unbound-texture rule already applied."""
 
-    def __init__(self, s: int, row, image, ss):
+    def __init__(self, s: int, row, memory, ss):
         self.index = s
         self.colour_op = int(row[D3DTSS_COLOROP])
         self.colour_args = tuple(int(row[i]) for i in (D3DTSS_COLORARG0, D3DTSS_COLORARG1,
@@ -96,19 +96,20 @@ class Stage:
         if self.alpha_op < D3DTOP_SELECTARG1 or self.alpha_op > _LAST_OP \
                 or self.alpha_op in _COLOUR_ONLY:
             self.alpha_op = D3DTOP_DISABLE
-        if image is None:                      # contract §13 "Unbound textures"
+        if memory is None:                     # contract §13 "Unbound textures"
             if reads_texture(self.colour_op, self.colour_args):
                 self.colour_op, self.colour_args = D3DTOP_SELECTARG1, (0, D3DTA_CURRENT, 0)
             if self.alpha_op != D3DTOP_DISABLE and reads_texture(self.alpha_op, self.alpha_args):
                 self.alpha_op, self.alpha_args = D3DTOP_SELECTARG1, (0, D3DTA_CURRENT, 0)
         self.to_temp = int(row[D3DTSS_RESULTARG]) == D3DTA_TEMP
         self.constant = _d3dcolor(row[D3DTSS_CONSTANT])
-        self.image = image
-        self.states = read_states(ss) if image is not None else None
+        self.memory = memory
+        self.image = None                      # the decoded texels, when the stage reads them
+        self.states = read_states(ss) if memory is not None else None
         flags = int(row[D3DTSS_TEXTURETRANSFORMFLAGS])
         count = flags & 0xFF
         self.divide_by = count - 1 if flags & D3DTTFF_PROJECTED and 2 <= count <= 4 else None
-        self.bump = self.colour_op in _BUMP_OPS and image is not None
+        self.bump = self.colour_op in _BUMP_OPS and memory is not None
         self.luminance = self.bump and self.colour_op == D3DTOP_BUMPENVMAPLUMINANCE
         self.matrix = tuple(_float_state(row[i]) for i in (D3DTSS_BUMPENVMAT00, D3DTSS_BUMPENVMAT01,
                                                            D3DTSS_BUMPENVMAT10, D3DTSS_BUMPENVMAT11))
@@ -118,7 +119,7 @@ class Stage:
 
     def needs_texel(self) -> bool:
         """Whether the stage reads its texel T (ops, PREMODULATE before it, bump map)."""
-        if self.image is None:
+        if self.memory is None:
             return False
         return (self.premodulated[0] or self.premodulated[1]
                 or reads_texture(self.colour_op, self.colour_args)
@@ -143,17 +144,16 @@ def texture_stages(snapshot, layout: VaryingLayout):
         op = int(row[D3DTSS_COLOROP])
         if op <= D3DTOP_DISABLE or op > _LAST_OP:
             break
-        memory = snapshot.textures.get(s)
-        image = None
-        if memory is not None:
-            image = TEXELS.for_sampler(memory, snapshot.ss[s], palette)
-        stages.append(Stage(s, row, image, snapshot.ss[s]))
+        stages.append(Stage(s, row, snapshot.textures.get(s), snapshot.ss[s]))
     for before, st in zip(stages, stages[1:]):
         st.premodulated = (before.colour_op == D3DTOP_PREMODULATE,
                            before.alpha_op == D3DTOP_PREMODULATE)
     stages = [st for st in stages if not st.passes_current()]
     if not stages:
         return None
+    for st in stages:
+        if st.needs_texel():
+            st.image = TEXELS.for_sampler(st.memory, snapshot.ss[st.index], palette)
     return TextureStages(stages, layout, _d3dcolor(snapshot.rs[D3DRS_TEXTUREFACTOR]))
 
 
