@@ -46,6 +46,7 @@ _BUMP_OPS = (D3DTOP_BUMPENVMAP, D3DTOP_BUMPENVMAPLUMINANCE)
 _COLOUR_ONLY = (D3DTOP_MODULATEALPHA_ADDCOLOR, D3DTOP_MODULATECOLOR_ADDALPHA,
                 D3DTOP_MODULATEINVALPHA_ADDCOLOR, D3DTOP_MODULATEINVCOLOR_ADDALPHA) + _BUMP_OPS
 _LAST_OP = D3DTOP_LERP
+_ARG_BITS = 0x3F          # D3DTA source (0xF) and the COMPLEMENT, ALPHAREPLICATE modifiers
 
 #: Decoded texture levels, one cache for every REF draw (entries die with their memory).
 TEXELS = TexelCache()
@@ -88,11 +89,11 @@ class Stage:
     def __init__(self, s: int, row, memory, ss):
         self.index = s
         self.colour_op = int(row[D3DTSS_COLOROP])
-        self.colour_args = tuple(int(row[i]) for i in (D3DTSS_COLORARG0, D3DTSS_COLORARG1,
-                                                       D3DTSS_COLORARG2))
+        self.colour_args = tuple(int(row[i]) & _ARG_BITS for i in (
+            D3DTSS_COLORARG0, D3DTSS_COLORARG1, D3DTSS_COLORARG2))
         self.alpha_op = int(row[D3DTSS_ALPHAOP])
-        self.alpha_args = tuple(int(row[i]) for i in (D3DTSS_ALPHAARG0, D3DTSS_ALPHAARG1,
-                                                      D3DTSS_ALPHAARG2))
+        self.alpha_args = tuple(int(row[i]) & _ARG_BITS for i in (
+            D3DTSS_ALPHAARG0, D3DTSS_ALPHAARG1, D3DTSS_ALPHAARG2))
         if self.alpha_op < D3DTOP_SELECTARG1 or self.alpha_op > _LAST_OP \
                 or self.alpha_op in _COLOUR_ONLY:
             self.alpha_op = D3DTOP_DISABLE

@@ -12,8 +12,9 @@ one with the state on creation and Reset). Every change of device state goes thr
   is exact because a snapshot is immutable;
 - "vertex_input": the declaration's elements and the per-stream extents (SetFVF /
   SetVertexDeclaration);
-- "features": the not-implemented-feature check passed for this state (render states,
-  stage states, textures, shaders, the declaration);
+- "features": the not-implemented-feature check (shaders) passed for this state (made
+  stale by more Set* calls than it reads: render states, stage states, textures, shaders,
+  the declaration);
 - "layout": the varying layouts per primitive kind (FILLMODE, the declaration).
 
 Index reads are cached by content: an index range is re-read only when its bytes differ from
