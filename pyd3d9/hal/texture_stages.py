@@ -96,9 +96,23 @@ def _only_used(op: int, args: tuple) -> tuple:
     return tuple(a & 0x3F if i in used else 0 for i, a in enumerate(args))
 
 
+#: The last (tss, ss, textures) objects seen and their key: a snapshot reuses the frozen
+#: parts no Set* call changed, so draws that only change transforms skip the work below.
+_LAST: list = [None, None, None, None]
+
+
 def stage_key(snapshot) -> tuple | None:
     """The texture-stage sub-key of a draw's state, or None when no stage changes CURRENT."""
-    tss, textures = snapshot.tss, snapshot.textures
+    tss, ss, textures = snapshot.tss, snapshot.ss, snapshot.textures
+    last = _LAST
+    if last[0] is tss and last[1] is ss and last[2] is textures:
+        return last[3]
+    key = _stage_key(tss, ss, textures)
+    last[:] = [tss, ss, textures, key]
+    return key
+
+
+def _stage_key(tss, ss, textures) -> tuple | None:
     raw = []
     for s in range(tss.shape[0]):
         row = tss[s]
@@ -140,7 +154,7 @@ def stage_key(snapshot) -> tuple | None:
                  and not reads)
         if plain:
             continue
-        sampler = sampler_key(memory.kind, snapshot.ss[s]) if reads else None
+        sampler = sampler_key(memory.kind, ss[s]) if reads else None
         out.append(StageKey(s, cop, cargs, aop, aargs, to_temp, sampler,
                             divide_by if reads else None, premod, bump,
                             bump and cop == D3DTOP_BUMPENVMAPLUMINANCE, after_bump and reads))
