@@ -163,8 +163,8 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
 
     Fixed function (contract §7): colour = CURRENT after the texture stages of the key's
     stage sub-key `stages` (`texture_stages.py`, contract §13), or the interpolated diffuse
-    (`COLOR` 0) when it is None; with
-    SPECULARENABLE ``rgb = sat(rgb + specular.rgb)``, alpha from diffuse; slot 0 only.
+    (`COLOR` 0) when it is None; with SPECULARENABLE ``rgb = sat(rgb + specular.rgb)``,
+    alpha unchanged; slot 0 only.
     Then fog (contract §11.4), by `fog` (the key's pixel fog): "varying" takes the factor
     as `sat` of the interpolated `FOG` varying, "table_w" is `table_factors` of the
     fragments' w, "table_z" of their depth after depth bias and `sat` (the depth the
@@ -237,7 +237,8 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
             return [setup.apply(rgba.T, f)]
 
     def begin(snapshot, pretransformed: bool):
-        """Take the draw's fog constants (FOGCOLOR, start, end, density)."""
+        """Take the draw's fog constants (FOGCOLOR, start, end, density) and the texture
+        stages' values (factor, constants, bump matrices, texels)."""
         if fog is not None:
             draw["fog"] = fog_setup(snapshot, pretransformed)
         if cascade is not None:

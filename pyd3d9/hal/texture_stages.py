@@ -234,6 +234,8 @@ class TextureStages:
         return np.stack(comps[:dims], axis=1)
 
     def __call__(self, c: np.ndarray, quads: bool) -> np.ndarray:
+        """CURRENT ``(4, n)`` after the stages; `quads`: the rows come four per 2×2 quad
+        (helpers included), so the samplers get the quads' derivatives (contract §10)."""
         n = c.shape[1]
         diffuse = c[0:4]
         specular = c[4:8]

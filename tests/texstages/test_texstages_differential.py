@@ -1,6 +1,7 @@
 """REF against HAL on random texture-stage cascades (contract §13): random ops, arguments
-with modifiers, result registers, stage counts, bound or unbound textures with random
-filters and mip chains, Gouraud colours and SPECULARENABLE, on a perspective quad.
+with modifiers, result registers, stage counts, projective divides, bound or unbound
+textures with random filters and mip chains, Gouraud colours and SPECULARENABLE, on a
+perspective quad.
 
 The target is cleared to a colour no cascade result is expected to equal everywhere, so
 every example must have drawn something."""
@@ -17,7 +18,7 @@ from pyd3d9.constants import (D3DPT_LINELIST, D3DPT_POINTLIST, D3DRS_SPECULARENA
                               D3DTSS_ALPHAARG2, D3DTSS_ALPHAOP, D3DTSS_BUMPENVMAT00,
                               D3DTSS_BUMPENVMAT11, D3DTSS_COLORARG0, D3DTSS_COLORARG1,
                               D3DTSS_COLORARG2, D3DTSS_COLOROP, D3DTSS_CONSTANT,
-                              D3DTSS_RESULTARG)
+                              D3DTSS_RESULTARG, D3DTSS_TEXTURETRANSFORMFLAGS)
 from pyd3d9.testing import assert_devices_match, draw_up, vertices
 from ts_helpers import base_states, fvf, texture
 
@@ -33,6 +34,8 @@ STAGE = st.fixed_dictionaries({
     D3DTSS_RESULTARG: st.sampled_from([1, 1, 5]), D3DTSS_CONSTANT: COLOUR,
     D3DTSS_BUMPENVMAT00: st.sampled_from([0, 0x3F000000, 0xBE800000]),
     D3DTSS_BUMPENVMAT11: st.sampled_from([0, 0x3F000000, 0x3E800000]),
+    # PROJECTED | COUNT2 divides by v; | COUNT3 by a component the 2-float set lacks (0)
+    D3DTSS_TEXTURETRANSFORMFLAGS: st.sampled_from([0, 0, 0x102, 0x103]),
 })
 SAMPLER = st.tuples(st.integers(1, 3), st.integers(1, 3), st.integers(0, 2))   # mag, min, mip
 PARAMS = st.fixed_dictionaries({
