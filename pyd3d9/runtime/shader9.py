@@ -1,23 +1,19 @@
-"""IDirect3DVertexShader9 / IDirect3DPixelShader9: validated token streams (spec §2, bytecode §2).
+"""IDirect3DVertexShader9 / IDirect3DPixelShader9: decoded, validated programs (spec §2).
 
 CreateVertexShader / CreatePixelShader take the function as ``bytes``-like data, an
 ID3DXBuffer-like object (``GetBufferPointer()`` returning bytes), a numpy integer array or a
-sequence of DWORDs. The runtime checks, INVALIDCALL otherwise:
+sequence of DWORDs. The runtime checks that the data is a whole number of 32-bit tokens,
+that the version token is of the right kind and no higher than the caps'
+VertexShaderVersion / PixelShaderVersion, and then decodes and validates the stream once
+through :func:`pyd3d9.shader.decode_program` with the device's caps limits (register
+counts, instruction slots): every rule of the version, INVALIDCALL with the offending
+token's offset otherwise. Words after the end token are not part of the function.
 
-- the data is a whole number of 32-bit tokens;
-- the version token has the right type (0xFFFE.... vertex, 0xFFFF.... pixel) and names a
-  D3D9 hardware version — vs 1.1, 2.0, 2.x (minor 1), 3.0; ps 1.1–1.4, 2.0, 2.x, 3.0 (the
-  software versions vs_2_sw / vs_3_sw / ps_*_sw, minor 0xFF, are not accepted) — no higher
-  than the caps' VertexShaderVersion / PixelShaderVersion;
-- an end token 0x0000FFFF follows. The stream is walked as D3D9 does to find it: comment
-  blocks (0xFFFE with a length in bits 30–16) are skipped whole, SM2+ instructions by their
-  length field (bits 27–24), and in SM1 the four raw constants of ``def``; any other SM1
-  word has bit 31 set (parameters) or is an instruction token, so the first 0x0000FFFF
-  instruction is the end. Words after the end token are not part of the function.
-
-GetFunction returns the bytes up to and including the end token. The devices do not execute
-shaders (a draw with a shader set is refused, see `draw_validation.check_features`); `tokens` (np.uint32)
-and `version` ((major, minor)) are the validated program a decoder reads.
+The shader object keeps the immutable :class:`~pyd3d9.shader.Program` as ``program`` (what
+a state snapshot hands to a device), with ``tokens`` (np.uint32, version to end token) and
+``version`` ((major, minor)). GetFunction returns those tokens as bytes. The devices do not
+execute shaders yet (a draw with a shader set is refused, see
+`draw_validation.check_features`).
 """
 
 from __future__ import annotations
@@ -26,13 +22,11 @@ import numpy as np
 
 from ..com import DeviceChild
 from ..errors import InvalidCallError
+from ..shader import Limits, Program, decode_program
 
 __all__ = ["IDirect3DVertexShader9", "IDirect3DPixelShader9", "create_vertex_shader",
            "create_pixel_shader", "shader_tokens"]
 
-_END = 0x0000FFFF
-_COMMENT = 0xFFFE
-_DEF = 0x51
 _VS_VERSIONS = {(1, 1), (2, 0), (2, 1), (3, 0)}
 _PS_VERSIONS = {(1, 1), (1, 2), (1, 3), (1, 4), (2, 0), (2, 1), (3, 0)}
 
@@ -63,35 +57,15 @@ def shader_tokens(where: str, pFunction) -> np.ndarray:
     return np.frombuffer(bytes(raw), dtype="<u4").astype(np.uint32)
 
 
-def _function_length(where: str, tokens: np.ndarray, major: int) -> int:
-    """Number of tokens up to and including the end token."""
-    i, n = 1, len(tokens)
-    while i < n:
-        token = int(tokens[i])
-        opcode = token & 0xFFFF
-        if token == _END:
-            return i + 1
-        if opcode == _COMMENT and not token & 0x80000000:
-            i += 1 + ((token >> 16) & 0x7FFF)
-        elif token & 0x80000000:
-            i += 1                       # a parameter token (SM1 streams have no lengths)
-        elif major >= 2:
-            i += 1 + ((token >> 24) & 0xF)
-        elif opcode == _DEF:
-            i += 6                       # def: destination + four raw floats
-        else:
-            i += 1
-    raise InvalidCallError(f"{where}: the token stream has no end token 0x0000FFFF")
-
-
 class _Shader(DeviceChild):
     _kind = ""
 
-    def __init__(self, device, tokens: np.ndarray, version: tuple[int, int]):
+    def __init__(self, device, program: Program):
         super().__init__(device)
-        self.tokens = tokens
+        self.program = program
+        self.tokens = np.frombuffer(program.tokens, dtype="<u4").astype(np.uint32)
         self.tokens.flags.writeable = False
-        self.version = version
+        self.version = program.version
 
     def GetDevice(self):
         """Get the device of the shader.
@@ -116,9 +90,8 @@ class _Shader(DeviceChild):
         return self.tokens.astype("<u4").tobytes()
 
     def _describe_leak(self) -> str:
-        major, minor = self.version
-        return (f"{type(self).__name__} {self._kind}_{major}_{'x' if minor == 1 and major == 2 else minor} "
-                f"{len(self.tokens)} tokens (refcount {self._refcount})")
+        return (f"{type(self).__name__} {self.program.profile} {len(self.tokens)} tokens "
+                f"(refcount {self._refcount})")
 
 
 class IDirect3DVertexShader9(_Shader):
@@ -148,8 +121,13 @@ def _create(device, pFunction, cls, where: str, type_word: int, known, caps_vers
     if (major, minor) > cap:
         raise InvalidCallError(f"{where}: {cls._kind}_{major}_{minor} is above the device's "
                                f"{cls._kind} {cap[0]}.{cap[1]} (caps)")
-    length = _function_length(where, tokens, major)
-    return cls(device, np.array(tokens[:length], dtype=np.uint32), (major, minor))
+    caps = device._caps
+    limits = Limits(vs_consts=caps.MaxVertexShaderConst, vs2x_temps=caps.VS20Caps.NumTemps,
+                    ps2x_temps=caps.PS20Caps.NumTemps,
+                    ps2x_slots=caps.PS20Caps.NumInstructionSlots,
+                    vs3_slots=caps.MaxVertexShader30InstructionSlots,
+                    ps3_slots=caps.MaxPixelShader30InstructionSlots)
+    return cls(device, decode_program(tokens, cls._kind, where, limits))
 
 
 def create_vertex_shader(device, pFunction):
