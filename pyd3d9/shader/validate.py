@@ -148,7 +148,8 @@ def validate(kind: str, version: tuple[int, int], instructions: list, where: str
         elif d is not None:
             _destination(c, ins, d, ps1)
             c.relative(ins, d.type, d.relative, "destination")
-            if sm2 and d.type in (OUTPUT,) and kind == "vs" and (d.type, d.index) not in declared \
+            if kind == "vs" and version >= (3, 0) and d.type == OUTPUT \
+                    and (d.type, d.index) not in declared \
                     and d.relative is None:
                 c.fail(ins, f"{c.name(d.type, d.index)} is written but not declared (dcl)")
             writes[(d.type, d.index)] = writes.get((d.type, d.index), 0) | d.mask

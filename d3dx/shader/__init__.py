@@ -1,0 +1,14 @@
+"""d3dx.shader: the shader half of d3dx9shader.h that works on bytecode.
+
+D3DXAssembleShader(FromFile) (:mod:`.assemble`, with the preprocessor of
+:mod:`.preprocess`), D3DXDisassembleShader (:mod:`.disassemble`), the D3DXGetShader*
+helpers (:mod:`.info`) and D3DXGetShaderConstantTable with ID3DXConstantTable
+(:mod:`.constant_table`). All of them read bytecode through pyd3d9's decoder
+(:mod:`pyd3d9.shader`), so the assembler, the disassembler and CreateVertexShader agree on
+every field.
+"""
+
+from . import assemble
+from .assemble import *  # noqa: F401,F403
+
+__all__ = list(assemble.__all__)
