@@ -8,6 +8,7 @@ submodule named `math` would otherwise shadow the standard library's `math`).
 from .math import *  # noqa: F401,F403
 from .buffer import *  # noqa: F401,F403
 from .texture import *  # noqa: F401,F403
-from . import buffer as _buffer, math as _math, texture as _texture
+from .shader import *  # noqa: F401,F403
+from . import buffer as _buffer, math as _math, shader as _shader, texture as _texture
 
-__all__ = list(_math.__all__) + list(_buffer.__all__) + list(_texture.__all__)
+__all__ = list(_math.__all__) + list(_buffer.__all__) + list(_texture.__all__) + list(_shader.__all__)

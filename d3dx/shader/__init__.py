@@ -8,7 +8,11 @@ helpers (:mod:`.info`) and D3DXGetShaderConstantTable with ID3DXConstantTable
 every field.
 """
 
-from . import assemble
+from . import assemble, constant_table, disassemble, info
 from .assemble import *  # noqa: F401,F403
+from .constant_table import *  # noqa: F401,F403
+from .disassemble import D3DXDisassembleShader  # noqa: F401
+from .info import *  # noqa: F401,F403
 
-__all__ = list(assemble.__all__)
+__all__ = (list(assemble.__all__) + [n for n in constant_table.__all__ if n != "parse_ctab"]
+           + ["D3DXDisassembleShader"] + list(info.__all__))

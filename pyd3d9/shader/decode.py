@@ -21,7 +21,7 @@ from . import opcodes as ops
 from .failure import ShaderError
 from .program import (Comment, Declaration, DstParam, Instruction, Program, RelativeAddress,
                       SrcParam)
-from .registers import ADDR, LOOP, SAMPLER, Limits
+from .registers import ADDR, INPUT, LOOP, OUTPUT, SAMPLER, Limits
 from .validate import validate
 
 __all__ = ["decode_program", "version_of"]
@@ -149,7 +149,8 @@ def _instruction(r: _Reader, kind: str, version: tuple[int, int]) -> Instruction
         dst = _dst(r, start, sm2, vs11)
         if usage & 0x07F0FFE0:
             r.fail(usage_offset, "dcl usage token has bits outside usage, index and texture type")
-        semantic = dst.type != SAMPLER and (kind == "vs" or version >= (3, 0))
+        semantic = dst.type == INPUT and (kind == "vs" or version >= (3, 0)) \
+            or (kind, dst.type) == ("vs", OUTPUT) and version >= (3, 0)
         dcl = Declaration(usage & 0x1F if semantic else None, (usage >> 16) & 0xF,
                           (usage >> 27) & 0xF if dst.type == SAMPLER else None, usage)
     elif code in (81, 48, 47):

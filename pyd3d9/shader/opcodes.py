@@ -23,7 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = ["Opcode", "OPCODES", "BY_NAME", "VERSIONS", "opcode_name", "operand_count",
-           "available", "slot_cost", "COMPARISONS", "COMMENT", "END", "PHASE"]
+           "available", "slot_cost", "texture_slots", "COMPARISONS", "COMMENT", "END", "PHASE"]
 
 COMMENT = 0xFFFE
 END = 0xFFFF
@@ -62,7 +62,7 @@ def _op(code, name, dst, srcs, kind, vs, ps, slots=1):
 
 
 _TABLE = [
-    _op(0, "nop", False, 0, ARITH, _ALL, _ALL),
+    _op(0, "nop", False, 0, ARITH, _ALL, _ALL, 0),
     _op(1, "mov", True, 1, ARITH, _ALL, _ALL),
     _op(2, "add", True, 2, ARITH, _ALL, _ALL),
     _op(3, "sub", True, 2, ARITH, _ALL, _ALL),
@@ -135,7 +135,7 @@ _TABLE = [
     _op(86, "texm3x3", True, 1, TEXTURE, None, ((1, 2), (1, 3))),
     _op(87, "texdepth", True, 0, TEXTURE, None, ((1, 4), (1, 4))),
     _op(88, "cmp", True, 3, ARITH, None, ((1, 2), (3, 0))),
-    _op(89, "bem", True, 2, ARITH, None, ((1, 4), (1, 4)), 2),
+    _op(89, "bem", True, 2, ARITH, None, ((1, 4), (1, 4))),
     _op(90, "dp2add", True, 3, ARITH, None, _SM2, 2),
     _op(91, "dsx", True, 1, ARITH, None, _SM2X, 2),
     _op(92, "dsy", True, 1, ARITH, None, _SM2X, 2),
@@ -188,22 +188,34 @@ def operand_count(op: Opcode, kind: str, version: tuple[int, int]) -> tuple[bool
     return op.dst, op.srcs
 
 
-def slot_cost(op: Opcode, kind: str, version: tuple[int, int]) -> int:
+def slot_cost(op: Opcode, kind: str, version: tuple[int, int], predicated: bool = False) -> int:
     """Instruction slots the instruction uses, from the per-version instruction lists.
 
+    A predicated instruction takes one slot more (as fxc counts it).
     vs_1_1 expands exp and log into 10 slots and frc into 3, while lit is 1 slot there;
-    ps_1_x counts nop as 0; sincos in SM3 is 8 like SM2.
+    sincos in SM3 is 8 like SM2. Where the lists and fxc's listing disagree, the numbers
+    are fxc's: nop counts 0, bem 1, texkill 1.
     """
+    if predicated:
+        return 1 + slot_cost(op, kind, version)
     if kind == "vs" and version == (1, 1):
         return {14: 10, 15: 10, 19: 3, 16: 1}.get(op.code, op.slots)
     if kind == "ps" and version < (2, 0):
-        if op.code == 0:
-            return 0
         if op.code in (88, 9) and version < (1, 4):
             return 2
         if op.code == 68:
             return 2
-        if op.code == 89:
-            return 2
         return op.slots
     return op.slots
+
+
+def texture_slots(op: Opcode, kind: str, version: tuple[int, int]) -> int:
+    """How many of the instruction's slots are texture slots (the rest are arithmetic).
+
+    As fxc's listing counts them: the sampling and texture-coordinate instructions are all
+    texture slots, except texldd (1 texture + 2 arithmetic); texkill and texdepth are
+    arithmetic.
+    """
+    if op.kind != TEXTURE or op.code in (65, 87):
+        return 0
+    return 1 if op.code == 93 else slot_cost(op, kind, version)

@@ -252,12 +252,12 @@ def validate(kind: str, version: tuple[int, int], instructions: list, where: str
             if ins.coissue and op.kind != ops.ARITH:
                 c.fail(ins, "only arithmetic instructions can be co-issued")
         elif not setup:
-            total_slots += ops.slot_cost(op, kind, version)
+            cost = ops.slot_cost(op, kind, version, ins.predicate is not None)
+            total_slots += cost
             if kind == "ps" and version == (2, 0):
-                if op.kind == ops.TEXTURE:
-                    tex_slots += ops.slot_cost(op, kind, version)
-                else:
-                    arith_slots += ops.slot_cost(op, kind, version)
+                texture = ops.texture_slots(op, kind, version)
+                tex_slots += texture
+                arith_slots += cost - texture
 
     if blocks:
         opened = blocks[-1][1]
