@@ -232,7 +232,6 @@ def validate(kind: str, version: tuple[int, int], instructions: list, where: str
                 if phase_seen:
                     c.fail(ins, "ps_1_4 has at most one phase instruction")
                 phase_seen = True
-                _ps1_slots(c, ins, tex_slots, arith_slots)
                 tex_slots = arith_slots = 0
                 previous_arith = False
                 continue
@@ -240,6 +239,7 @@ def validate(kind: str, version: tuple[int, int], instructions: list, where: str
                 if arith_slots:
                     c.fail(ins, "texture instructions must come before arithmetic instructions")
                 tex_slots += ops.slot_cost(op, kind, version)
+                _ps1_slots(c, ins, tex_slots, arith_slots)
                 previous_arith = False
             elif op.kind == ops.ARITH:
                 if ins.coissue and not previous_arith:
@@ -248,6 +248,7 @@ def validate(kind: str, version: tuple[int, int], instructions: list, where: str
                     c.fail(ins, "only two instructions can be co-issued")
                 if not ins.coissue:
                     arith_slots += ops.slot_cost(op, kind, version)
+                    _ps1_slots(c, ins, tex_slots, arith_slots)
                 previous_arith = True
             if ins.coissue and op.kind != ops.ARITH:
                 c.fail(ins, "only arithmetic instructions can be co-issued")
@@ -258,6 +259,7 @@ def validate(kind: str, version: tuple[int, int], instructions: list, where: str
                 texture = ops.texture_slots(op, kind, version)
                 tex_slots += texture
                 arith_slots += cost - texture
+            _sm2_slots(c, ins, total_slots, tex_slots, arith_slots)
 
     if blocks:
         opened = blocks[-1][1]
@@ -266,12 +268,8 @@ def validate(kind: str, version: tuple[int, int], instructions: list, where: str
         if number not in labels:
             c.fail(ins, f"label l{number} is not defined")
     if ps1:
-        last = instructions[-1] if instructions else None
-        _ps1_slots(c, last, tex_slots, arith_slots)
         total_slots = sum(ops.slot_cost(ops.OPCODES[i.opcode], kind, version)
                           for i in instructions if i.opcode not in _SETUP and not i.coissue)
-    else:
-        _sm2_slots(c, instructions, total_slots, tex_slots, arith_slots)
 
     return _usage(c, declared, float_defs, int_defs, bool_defs, reads, writes, out_masks,
                   ps1_inputs, ps1_samplers, labels, total_slots)
@@ -380,25 +378,21 @@ def _operand_kinds(c, ins):
 def _ps1_slots(c, ins, tex, arith):
     tex_max = 6 if c.version == (1, 4) else 4
     if tex > tex_max or arith > 8:
-        raise ShaderError(c.where, ins.offset if ins is not None else 0, None,
-                          f"{c.profile} allows {tex_max} texture and 8 arithmetic instruction "
-                          f"slots{' per phase' if c.version == (1, 4) else ''}; "
-                          f"this uses {tex} and {arith}")
+        c.fail(ins, f"{c.profile} allows {tex_max} texture and 8 arithmetic instruction slots"
+                    f"{' per phase' if c.version == (1, 4) else ''}; this makes {tex} and {arith}")
 
 
-def _sm2_slots(c, instructions, total, tex, arith):
-    where = instructions[-1].offset if instructions else 0
+def _sm2_slots(c, ins, total, tex, arith):
     if c.kind == "ps" and c.version == (2, 0):
         if tex > 32 or arith > 64:
-            raise ShaderError(c.where, where, None, f"ps_2_0 allows 32 texture and 64 arithmetic "
-                                                    f"instruction slots; this uses {tex} and {arith}")
+            c.fail(ins, f"ps_2_0 allows 32 texture and 64 arithmetic instruction slots; this "
+                        f"makes {tex} and {arith}")
         return
     limit = {("vs", (1, 1)): 128, ("vs", (2, 0)): 256, ("vs", (2, 1)): 256,
              ("vs", (3, 0)): c.limits.vs3_slots, ("ps", (2, 1)): c.limits.ps2x_slots,
              ("ps", (3, 0)): c.limits.ps3_slots}[(c.kind, c.version)]
     if total > limit:
-        raise ShaderError(c.where, where, None, f"{c.profile} allows {limit} instruction slots; "
-                                                f"this uses {total}")
+        c.fail(ins, f"{c.profile} allows {limit} instruction slots; this makes {total}")
 
 
 def _usage(c, declared, float_defs, int_defs, bool_defs, reads, writes, out_masks, ps1_inputs,
