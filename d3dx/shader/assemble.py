@@ -182,7 +182,8 @@ class _Assembler:
             comps = [_COMPONENT.get(ch) for ch in swz]
             if None in comps or comps != sorted(set(comps)) or \
                     (set(swz) & set("xyzw") and set(swz) & set("rgba")):
-                raise _AsmError(col + text.find(".") + 1, "X2003", f"invalid mask '{m.group('swz')}'")
+                raise _AsmError(col + text.strip().find(".") + 1, "X2003",
+                                f"invalid mask '{m.group('swz')}'")
             mask = sum(1 << c for c in comps)
         token = self._reg_bits(type_, index) | mask << 16
         token |= (mods.get("sat", 0) | mods.get("pp", 0) << 1 | mods.get("centroid", 0) << 2) << 20
@@ -218,7 +219,7 @@ class _Assembler:
             swz = m.group("swz").lower()
             comps = [_COMPONENT.get(ch) for ch in swz]
             if None in comps or len(comps) > 4:
-                raise _AsmError(col + text.find(".") + 1, "X2004",
+                raise _AsmError(col + text.strip().find(".") + 1, "X2004",
                                 f"invalid swizzle '{m.group('swz')}'")
             comps += [comps[-1]] * (4 - len(comps))
             swizzle = sum(c << (2 * k) for k, c in enumerate(comps))
@@ -267,7 +268,7 @@ class _Assembler:
             has_dst, nsrc = ops.operand_count(op, self.kind, self.version)
             want = int(has_dst) + nsrc
             if len(operands) != want:
-                where = cols[want] - 1 if len(operands) > want else col
+                where = text.rfind(",", 0, cols[want] - 1) + 1 if len(operands) > want else col
                 raise _AsmError(where, "X2000", f"syntax error : {mnemonic} takes {want} "
                                                 f"operand{'s' * (want != 1)}, found {len(operands)}")
             k = 0
@@ -314,13 +315,17 @@ class _Assembler:
         if op.code == 31:
             dcl = [s for s in suffixes if s not in ("pp", "centroid")]
             suffixes = [s for s in suffixes if s in ("pp", "centroid")]
+        rank = -1                       # the modifiers come in the order shift, sat, pp, centroid
         for s in suffixes:
-            if s in ("sat", "pp", "centroid") and s not in mods:
-                mods[s] = 1
-            elif s in _SHIFTS and "shift" not in mods:
+            order = 0 if s in _SHIFTS else ("", "sat", "pp", "centroid").index(s) \
+                if s in ("sat", "pp", "centroid") else -1
+            if order <= rank:
+                raise _AsmError(col, "X2024", f"invalid instruction modifiers '{name}'")
+            rank = order
+            if s in _SHIFTS:
                 mods["shift"] = _SHIFTS[s]
             else:
-                raise _AsmError(col, "X2024", f"invalid instruction modifiers '{name}'")
+                mods[s] = 1
         return op, control, mods, dcl
 
     def declaration(self, dcl, operands, cols, mods, col, name) -> list[int]:

@@ -289,7 +289,7 @@ def _run(source, file, folder, macros, include, diag, out, depth):
                 if params == [""]:
                     params = []
                 if name in macros:
-                    diag.warning(file, first, line.index(name) + 1 + len(name), "X1519",
+                    diag.warning(file, first, len(line.rstrip()) + 1, "X1519",
                                  f"'{name}' : macro redefinition")
                 macros[name] = _Macro(m.group(4).strip(), params)
             elif word == "undef":
@@ -303,7 +303,7 @@ def _run(source, file, folder, macros, include, diag, out, depth):
                 data = None if depth >= _MAX_DEPTH else _open_include(include, name,
                                                                       m.group(2) is not None, folder)
                 if data is None:
-                    diag.error(file, first, line.index(rest[0]) + 2, "X1507",
+                    diag.error(file, first, line.index(rest[0]) + 1, "X1507",
                                f"failed to open source file: '{name}'")
                     continue
                 sub_folder = os.path.dirname(os.path.join(folder, name)) if folder else None

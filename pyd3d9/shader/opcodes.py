@@ -168,7 +168,7 @@ def opcode_name(op: Opcode, kind: str, version: tuple[int, int], control: int = 
     if op.code == 66 and version >= (2, 0):
         return {0: "texld", 1: "texldp", 2: "texldb"}.get(control, "texld")
     if op.code in (41, 45, 94):
-        return f"{'if' if op.code == 41 else op.name}_{COMPARISONS.get(control, '?')}"
+        return f"{ {41: 'if', 45: 'break', 94: 'setp'}[op.code]}_{COMPARISONS.get(control, '?')}"
     return op.name
 
 
