@@ -202,7 +202,7 @@ def parse_ctab(blob: bytes) -> tuple[D3DXCONSTANTTABLE_DESC, list[Constant], int
 
 
 def _leaves(c: Constant, out: list, base: int = 0) -> None:
-    """Append (register, component) of every value of c in D3DX order, element-major."""
+    """Append (register, component, type) of every value of c in D3DX order, element-major."""
     t = c.type
     per_element = _registers(t, c.regset, one_element=True)
     for e in range(max(t.elements, 1)):
@@ -216,11 +216,11 @@ def _leaves(c: Constant, out: list, base: int = 0) -> None:
         for r in range(t.rows):
             for col in range(t.columns):
                 if c.regset == D3DXRS_BOOL:
-                    out.append((start + r * t.columns + col, 0))
+                    out.append((start + r * t.columns + col, 0, t.type))
                 elif t.cls == D3DXPC_MATRIX_COLUMNS:
-                    out.append((start + col, r))
+                    out.append((start + col, r, t.type))
                 else:
-                    out.append((start + r, col))
+                    out.append((start + r, col, t.type))
 
 
 def _round(v: float) -> int:
@@ -390,9 +390,10 @@ class ID3DXConstantTable:
         width = 1 if c.regset == D3DXRS_BOOL else 4
         registers = np.zeros((c.count, width), np.float64)
         written = np.zeros(c.count, bool)
-        for (reg, comp), value in zip(leaves, values):
+        for (reg, comp, leaf_type), value in zip(leaves, values):
             if reg < c.count:
-                registers[reg, comp] = value
+                registers[reg, comp] = (1.0 if value else 0.0) if leaf_type == D3DXPT_BOOL \
+                    else value
                 written[reg] = True
         if not written.any():
             return 0
@@ -468,8 +469,6 @@ class ID3DXConstantTable:
         raw = raw[:len(raw) // 4 * 4]
         kind = "<f4" if c.type.type == D3DXPT_FLOAT else "<i4"
         values = [float(v) for v in np.frombuffer(raw, kind)]
-        if c.type.type == D3DXPT_BOOL:
-            values = [1.0 if v else 0.0 for v in values]
         return self._write(pDevice, c, values, "SetValue")
 
     def SetBool(self, pDevice, hConstant, b):
@@ -504,8 +503,6 @@ class ID3DXConstantTable:
         """
         c = self._handle(hConstant, "SetIntArray")
         values = self._numbers(pn, "SetIntArray", Count)
-        if c.type.type == D3DXPT_BOOL:
-            values = [1.0 if v else 0.0 for v in values]
         return self._write(pDevice, c, values, "SetIntArray")
 
     def SetFloat(self, pDevice, hConstant, f):
@@ -523,8 +520,6 @@ class ID3DXConstantTable:
         """
         c = self._handle(hConstant, "SetFloatArray")
         values = np.float32(self._numbers(pf, "SetFloatArray", Count)).astype(np.float64).tolist()
-        if c.type.type == D3DXPT_BOOL:
-            values = [1.0 if v else 0.0 for v in values]
         return self._write(pDevice, c, values, "SetFloatArray")
 
     def SetVector(self, pDevice, hConstant, pVector):
@@ -550,8 +545,6 @@ class ID3DXConstantTable:
                              else pVector, "SetVectorArray", 4 * Count)
         flat = np.float32(flat).astype(np.float64).tolist()
         values = self._vectors(c, flat)
-        if c.type.type == D3DXPT_BOOL:
-            values = [1.0 if v else 0.0 for v in values]
         return self._write(pDevice, c, values, "SetVectorArray")
 
     def SetMatrix(self, pDevice, hConstant, pMatrix):
