@@ -27,6 +27,8 @@ import numpy as np
 
 from pyd3d9.errors import D3DError, D3DXERR_INVALIDDATA, InvalidCallError
 
+from ..buffer import ID3DXBuffer
+
 __all__ = ["D3DXGetShaderConstantTable", "D3DXGetShaderConstantTableEx", "ID3DXConstantTable",
            "D3DXCONSTANTTABLE_DESC", "D3DXCONSTANT_DESC", "D3DXRS_BOOL", "D3DXRS_INT4",
            "D3DXRS_FLOAT4", "D3DXRS_SAMPLER", "D3DXPC_SCALAR", "D3DXPC_VECTOR",
@@ -167,6 +169,8 @@ def _type(blob: bytes, offset: int, depth: int = 0) -> _Type:
     if depth > 16:
         raise ValueError("struct types nest too deep")
     cls, typ, rows, columns, elements, members = _u16s(blob, offset, 6)
+    if cls > D3DXPC_STRUCT:
+        raise ValueError(f"parameter class {cls} is not one of D3DXPC_SCALAR-D3DXPC_STRUCT")
     (info,) = struct.unpack_from("<I", blob, offset + 12)
     out = []
     for k in range(members):
@@ -177,6 +181,13 @@ def _type(blob: bytes, offset: int, depth: int = 0) -> _Type:
 
 def parse_ctab(blob: bytes) -> tuple[D3DXCONSTANTTABLE_DESC, list[Constant], int]:
     """The CTAB payload after the FourCC -> (desc, constants, flags); ValueError if broken."""
+    try:
+        return _parse_ctab(blob)
+    except struct.error as e:
+        raise ValueError(f"a structure runs past the table's end ({e})") from None
+
+
+def _parse_ctab(blob: bytes):
     if len(blob) < 28:
         raise ValueError("the CTAB is shorter than its 28-byte header")
     size, creator, version, count, info, flags, target = struct.unpack_from("<7I", blob, 0)
@@ -189,6 +200,8 @@ def parse_ctab(blob: bytes) -> tuple[D3DXCONSTANTTABLE_DESC, list[Constant], int
             raise ValueError("the ConstantInfo array runs past the table's end")
         name_off, regset, index, reg_count, _reserved, type_off, default_off = \
             struct.unpack_from("<IHHHHII", blob, base)
+        if regset > D3DXRS_SAMPLER:
+            raise ValueError(f"register set {regset} is not BOOL, INT4, FLOAT4 or SAMPLER")
         t = _type(blob, type_off)
         default = None
         if default_off:
@@ -227,57 +240,23 @@ def _round(v: float) -> int:
     return int(math.floor(v + 0.5)) if v >= 0 else -int(math.floor(-v + 0.5))
 
 
-class ID3DXConstantTable:
-    """The constant table of a shader (D3DXGetShaderConstantTable)."""
+class ID3DXConstantTable(ID3DXBuffer):
+    """The constant table of a shader (D3DXGetShaderConstantTable).
+
+    As in d3dx9shader.h it is an ID3DXBuffer too: GetBufferPointer / GetBufferSize give the
+    CTAB bytes (the D3DXSHADER_CONSTANTTABLE and what follows it).
+    """
 
     def __init__(self, blob: bytes, kind: str):
         try:
             self._desc, self._constants, self._flags = parse_ctab(blob)
-        except (ValueError, struct.error) as e:
+        except ValueError as e:
             raise D3DError(D3DXERR_INVALIDDATA, f"D3DXGetShaderConstantTable: the CTAB is "
                                                 f"broken: {e}") from None
         for c in self._constants:
             c.table = self
-        self._blob, self._kind, self._refs = bytes(blob), kind, 1
-
-    # -- IUnknown / ID3DXBuffer ---------------------------------------------------
-    def AddRef(self) -> int:
-        """Add a reference.
-
-        ULONG AddRef();
-
-        Python: returns the new count.
-        """
-        self._refs += 1
-        return self._refs
-
-    def Release(self) -> int:
-        """Drop a reference.
-
-        ULONG Release();
-
-        Python: returns the new count.
-        """
-        if self._refs == 0:
-            raise InvalidCallError("ID3DXConstantTable.Release: already released")
-        self._refs -= 1
-        return self._refs
-
-    def GetBufferPointer(self) -> bytes:
-        """The CTAB bytes (the D3DXSHADER_CONSTANTTABLE and what follows it).
-
-        LPVOID GetBufferPointer();
-
-        Python: bytes.
-        """
-        return self._blob
-
-    def GetBufferSize(self) -> int:
-        """The size of the CTAB in bytes.
-
-        DWORD GetBufferSize();
-        """
-        return len(self._blob)
+        super().__init__(blob)
+        self._kind = kind
 
     # -- descriptions -------------------------------------------------------------
     def GetDesc(self):
