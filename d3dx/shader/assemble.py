@@ -140,8 +140,8 @@ class _Assembler:
                 address = (regs.LOOP if m.group(1).lower() == "al" else regs.ADDR, component)
             else:
                 raise _AsmError(col, "X2005", f"invalid register '{term}'")
-        if address is None:
-            raise _AsmError(col, "X2000", f"syntax error : a relative address needs a0 or aL")
+        if address is None:                     # c[10 + 15] is just c25
+            return offset, None, 0
         return offset, address[0], address[1]
 
     def address_token(self, type_: int, component: int) -> list[int]:
@@ -167,8 +167,8 @@ class _Assembler:
         if rel is not None:
             extra, atype, component = self.relative(rel, col)
             index += extra
-            address = (atype, component)
-            if not self.sm2 and (atype != regs.ADDR or component != 0):
+            address = None if atype is None else (atype, component)
+            if address and not self.sm2 and (atype != regs.ADDR or component != 0):
                 raise _AsmError(col, "X2005", f"invalid register '{rel.strip()}'")
         return m, type_, index, address
 
@@ -466,12 +466,14 @@ def D3DXAssembleShader(pSrcData, pDefines, pInclude, Flags):
     pInclude is None or an object with Open(IncludeType, pFileName, pParentData) returning
     the included bytes (None when absent) and optionally Close(pData). Returns
     ``(code, errors)``: two ID3DXBuffer, ``errors`` holding the warnings or None. Failure
-    raises D3DError(D3DXERR_INVALIDDATA) with the diagnostics in the message and the
-    ``errors`` attribute.
+    (a NULL pSrcData too) raises D3DError(D3DXERR_INVALIDDATA) with the diagnostics in the
+    message and the ``errors`` attribute.
     """
     where = "D3DXAssembleShader"
     if pSrcData is None:
-        raise InvalidCallError(f"{where}: pSrcData is NULL")
+        error = D3DError(D3DXERR_INVALIDDATA, f"{where}: pSrcData is NULL")
+        error.errors = None
+        raise error
     return _assemble(_text(pSrcData, where), "", None, pDefines, pInclude, Flags, where)
 
 

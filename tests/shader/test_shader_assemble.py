@@ -320,3 +320,12 @@ def test_from_file_names_the_file_and_includes_beside_it(tmp_path):
     with pytest.raises(D3DError) as info:
         D3DXAssembleShaderFromFile(tmp_path / "missing.asm", None, None, 0)
     assert info.value.hresult == D3DXERR_INVALIDDATA and info.value.errors is None
+
+
+def test_null_source_and_constant_brackets():
+    with pytest.raises(D3DError) as info:
+        D3DXAssembleShader(None, None, None, 0)
+    assert info.value.hresult == D3DXERR_INVALIDDATA and info.value.errors is None
+    code, _ = D3DXAssembleShader("vs.1.1\ndcl_position v0\nmov DEF2, c[DEF1]\n",
+                                 [D3DXMACRO("DEF1", "10 + 15"), D3DXMACRO("DEF2", "r0")], None, 0)
+    assert words(code)[4:] == [0x00000001, 0x800F0000, 0xA0E40019, END]
