@@ -12,9 +12,12 @@ the kind of the table's shader). The values are laid out as D3DX lays them: a sc
 vector element fills one register from .x; a MATRIX_ROWS matrix puts each row in a
 register, a MATRIX_COLUMNS matrix each column; struct members follow one another; array
 elements take consecutive registers; only the first RegisterCount registers are written.
-Components a value does not reach are written as 0. Values are converted to the register
-set: float registers take 1.0/0.0 for bools, int registers round floats to the nearest
-integer (halves away from zero), bool registers take nonzero as TRUE (1).
+Components a value does not reach are written as 0. Values are converted to the
+constant's type and register set: bools become 1.0/0.0 (TRUE = 1 in bool registers), ints
+are truncated toward zero (C's cast), both also inside float registers. As in D3DX,
+SetBool/SetInt/SetFloat write scalar constants only and SetVector(Array) scalars and
+vectors only (anything else is left unchanged, D3D_OK); SetMatrix on a vector takes the
+matrix rows as its elements and on a scalar the first value of each row.
 """
 
 from __future__ import annotations
@@ -236,8 +239,9 @@ def _leaves(c: Constant, out: list, base: int = 0) -> None:
                     out.append((start + r, col, t.type))
 
 
-def _round(v: float) -> int:
-    return int(math.floor(v + 0.5)) if v >= 0 else -int(math.floor(-v + 0.5))
+def _truncate(v: float) -> int:
+    """C's (INT) cast of a float: toward zero."""
+    return int(math.trunc(v)) if math.isfinite(v) else 0
 
 
 class ID3DXConstantTable(ID3DXBuffer):
@@ -371,8 +375,11 @@ class ID3DXConstantTable(ID3DXBuffer):
         written = np.zeros(c.count, bool)
         for (reg, comp, leaf_type), value in zip(leaves, values):
             if reg < c.count:
-                registers[reg, comp] = (1.0 if value else 0.0) if leaf_type == D3DXPT_BOOL \
-                    else value
+                if leaf_type == D3DXPT_BOOL:
+                    value = 1.0 if value else 0.0
+                elif leaf_type == D3DXPT_INT:
+                    value = float(_truncate(value))
+                registers[reg, comp] = value
                 written[reg] = True
         if not written.any():
             return 0
@@ -382,7 +389,7 @@ class ID3DXConstantTable(ID3DXBuffer):
             data = registers[:last].astype(np.float32).reshape(-1)
             getattr(pDevice, f"Set{stage}ShaderConstantF")(c.index, data, last)
         elif c.regset == D3DXRS_INT4:
-            data = np.array([_round(v) for v in registers[:last].reshape(-1)], np.int32)
+            data = np.array([_truncate(v) for v in registers[:last].reshape(-1)], np.int32)
             getattr(pDevice, f"Set{stage}ShaderConstantI")(c.index, data, last)
         else:
             data = (registers[:last, 0] != 0).astype(np.int32)
@@ -450,12 +457,21 @@ class ID3DXConstantTable(ID3DXBuffer):
         values = [float(v) for v in np.frombuffer(raw, kind)]
         return self._write(pDevice, c, values, "SetValue")
 
+    def _scalar(self, pDevice, hConstant, value, setter: str, where: str):
+        """SetBool/SetInt/SetFloat: D3DX writes scalar constants only (others stay as they are)."""
+        c = self._handle(hConstant, where)
+        if c.type.cls != D3DXPC_SCALAR:
+            return 0
+        return getattr(self, setter)(pDevice, c, [value], 1)
+
     def SetBool(self, pDevice, hConstant, b):
-        """Set a bool constant (any type: converted to the register set).
+        """Set a scalar constant from a BOOL (any type: converted to the register set).
 
         HRESULT SetBool(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, BOOL b);
+
+        Python: a constant that is not a scalar is left unchanged (D3D_OK), as in D3DX.
         """
-        return self.SetBoolArray(pDevice, hConstant, [b], 1)
+        return self._scalar(pDevice, hConstant, b, "SetBoolArray", "SetBool")
 
     def SetBoolArray(self, pDevice, hConstant, pB, Count):
         """Set Count bools, in the constant's value order.
@@ -468,11 +484,13 @@ class ID3DXConstantTable(ID3DXBuffer):
         return self._write(pDevice, c, values, "SetBoolArray")
 
     def SetInt(self, pDevice, hConstant, n):
-        """Set an int constant (any type: converted to the register set).
+        """Set a scalar constant from an INT (any type: converted to the register set).
 
         HRESULT SetInt(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, INT n);
+
+        Python: a constant that is not a scalar is left unchanged (D3D_OK), as in D3DX.
         """
-        return self.SetIntArray(pDevice, hConstant, [n], 1)
+        return self._scalar(pDevice, hConstant, n, "SetIntArray", "SetInt")
 
     def SetIntArray(self, pDevice, hConstant, pn, Count):
         """Set Count ints, in the constant's value order.
@@ -485,11 +503,13 @@ class ID3DXConstantTable(ID3DXBuffer):
         return self._write(pDevice, c, values, "SetIntArray")
 
     def SetFloat(self, pDevice, hConstant, f):
-        """Set a float constant (any type: converted to the register set).
+        """Set a scalar constant from a FLOAT (any type: converted to the register set).
 
         HRESULT SetFloat(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, FLOAT f);
+
+        Python: a constant that is not a scalar is left unchanged (D3D_OK), as in D3DX.
         """
-        return self.SetFloatArray(pDevice, hConstant, [f], 1)
+        return self._scalar(pDevice, hConstant, f, "SetFloatArray", "SetFloat")
 
     def SetFloatArray(self, pDevice, hConstant, pf, Count):
         """Set Count floats, in the constant's value order (row by row, element by element).
@@ -518,8 +538,11 @@ class ID3DXConstantTable(ID3DXBuffer):
             CONST D3DXVECTOR4* pVector, UINT Count);
 
         Python: pVector is a sequence of D3DXVECTOR4 or of 4 numbers, or 4·Count numbers.
+        Matrices and structs are left unchanged (D3D_OK), as in D3DX.
         """
         c = self._handle(hConstant, "SetVectorArray")
+        if c.type.cls not in (D3DXPC_SCALAR, D3DXPC_VECTOR):
+            return 0
         flat = self._numbers([_four(v) for v in pVector] if not isinstance(pVector, np.ndarray)
                              else pVector, "SetVectorArray", 4 * Count)
         flat = np.float32(flat).astype(np.float64).tolist()

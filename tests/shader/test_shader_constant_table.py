@@ -156,18 +156,24 @@ def test_vectors_scalars_and_defaults(d3d9_device):
     _fresh(dev)
     t.SetVector(dev, "Light", D3DXVECTOR4(7, 8, 9, 10))
     assert regs(dev, 3, 2) == [(7, 8, 9, 0), tuple(SENTINEL)]
-    t.SetFloat(dev, "Light", 2.5)
-    assert regs(dev, 3, 1) == [(2.5, 0, 0, 0)]
+    t.SetFloat(dev, "Light", 2.5)                       # not a scalar: left as it is
+    assert regs(dev, 3, 1) == [(7, 8, 9, 0)]
+    t.SetMatrix(dev, "Light", M)                        # a vector takes the first row
+    assert regs(dev, 3, 1) == [(1, 2, 3, 0)]
+    t.SetMatrixTranspose(dev, "Light", M)               # ... of the transpose
+    assert regs(dev, 3, 1) == [(1, 5, 9, 0)]
+    t.SetVector(dev, "W", [1, 1, 1, 1])                 # not a vector: left as it is
+    assert regs(dev, 0, 1) == [tuple(SENTINEL)]
     t.SetValue(dev, "Light", struct.pack("<3f", 0.5, -1, 4), 12)
     assert regs(dev, 3, 1) == [(0.5, -1, 4, 0)]
     t.SetDefaults(dev)
     assert regs(dev, 3, 1) == [(1, 2, 3, 0)]
     t.SetInt(dev, "Steps", 3)
     assert dev.GetVertexShaderConstantI(0, 3) == [77] * 4 + [3, 0, 0, 0] + [77] * 4
-    t.SetFloat(dev, "Steps", 2.5)
-    assert dev.GetVertexShaderConstantI(1, 1) == [3, 0, 0, 0]
-    t.SetFloat(dev, "Steps", -2.5)
-    assert dev.GetVertexShaderConstantI(1, 1) == [-3, 0, 0, 0]
+    t.SetFloat(dev, "Steps", 2.75)                      # C's (INT) cast: toward zero
+    assert dev.GetVertexShaderConstantI(1, 1) == [2, 0, 0, 0]
+    t.SetFloat(dev, "Steps", -2.75)
+    assert dev.GetVertexShaderConstantI(1, 1) == [-2, 0, 0, 0]
     t.SetBool(dev, "On", 5)
     assert dev.GetVertexShaderConstantB(0, 4) == [0, 0, 1, 0]
     t.SetFloatArray(dev, "On", [0.0], 1)
@@ -182,9 +188,10 @@ def test_struct_arrays(d3d9_device):
                                tuple(SENTINEL)]
     t.SetFloatArray(dev, "S[1].a", [9, 8, 7], 3)
     assert regs(dev, 6, 2) == [(9, 8, 0, 0), (0, 0, 0, 0)]
-    t.SetVectorArray(dev, "S", [D3DXVECTOR4(1, 2, 3, 4), D3DXVECTOR4(5, 6, 7, 8),
-                                D3DXVECTOR4(0, 1, 1, 1), D3DXVECTOR4(-1, -2, -3, -4)], 4)
-    assert regs(dev, 4, 4) == [(1, 2, 0, 0), (1, 0, 0, 0), (0, 1, 0, 0), (1, 0, 0, 0)]
+    t.SetVectorArray(dev, "S", [D3DXVECTOR4(1, 2, 3, 4)] * 4, 4)   # a struct: unchanged
+    assert regs(dev, 6, 1) == [(9, 8, 0, 0)]
+    t.SetVector(dev, "S[0].a", D3DXVECTOR4(5, 6, 7, 8))
+    assert regs(dev, 4, 1) == [(5, 6, 0, 0)]
 
 
 def test_pixel_shader_tables_write_pixel_constants(d3d9_device):
@@ -213,5 +220,7 @@ def test_fxc_tables_set_their_registers(d3d9_device):
     assert dev.GetVertexShaderConstantI(0, 1) == [5, 0, 0, 0]
     flow.SetBool(dev, "UseFog", True)                   # a bool in a float register: c18
     assert regs(dev, 18, 1) == [(1, 0, 0, 0)]
+    flow.SetFloat(dev, "Count", -3.9)
+    assert dev.GetVertexShaderConstantI(0, 1) == [-3, 0, 0, 0]
     flow.SetFloatArray(dev, "Params", [1, 2, 3, 4, 5, 6], 6)
     assert regs(dev, 16, 2) == [(1, 2, 3, 4), (5, 6, 0, 0)]
