@@ -335,6 +335,8 @@ def _destination(c, ins, d, ps1):
     if d.type == ADDR and c.kind == "vs":
         if code != (1 if c.version < (2, 0) else 46):
             c.fail(ins, "a0 is written by mov in vs_1_1 and by mova from vs_2_0 on")
+        if c.version < (2, 0) and d.mask != 1:
+            c.fail(ins, "vs_1_1 has only a0.x")
     elif code == 46:
         c.fail(ins, "mova writes a0")
     if d.type == PREDICATE and code != 94:
