@@ -105,7 +105,7 @@ def validate(kind: str, version: tuple[int, int], instructions: list, where: str
     reads, writes, out_masks = set(), {}, {}
     ps1_inputs, ps1_samplers = set(), set()
     labels, calls = {}, []
-    blocks: list = []           # (kind, instruction) of the open flow-control blocks
+    blocks: list = []           # [kind, opening instruction, else seen] of the open blocks
     code_started = main_done = between = False
     needs_dcl = {SAMPLER, INPUT, MISCTYPE} | ({TEXTURE} if kind == "ps" else set())
     phase_seen = False
@@ -320,6 +320,8 @@ def _declare(c, ins, declared):
             c.fail(ins, f"usage {dcl.usage} is not a D3DDECLUSAGE (0-13)")
         if d.type == MISCTYPE and d.mask != 0xF and d.index == 1:
             c.fail(ins, "vFace is declared without a mask")
+        if d.type == MISCTYPE and d.index == 0 and d.mask not in (1, 2, 3):
+            c.fail(ins, "vPos is declared with the mask .x, .y or .xy")
     if (d.type, d.index) in declared:
         c.fail(ins, f"{c.name(d.type, d.index)} is declared twice")
     declared[(d.type, d.index)] = ins

@@ -174,6 +174,8 @@ def test_broken_streams(tokens, offset, rule):
     ([0xFFFE0200, 0x02000001, 0xB00F0000, 0xA0E40000, END], 1,
      "mov: a0 is written by mov in vs_1_1 and by mova from vs_2_0 on"),
     ([0xFFFE0101, 0x00000001, 0xB0030000, 0xA0E40000, END], 1, "mov: vs_1_1 has only a0.x"),
+    ([0xFFFF0300, 0x0200001F, 0x80000000, 0x900F1000, END], 1,
+     "dcl: vPos is declared with the mask .x, .y or .xy"),
     ([0xFFFE0200, 0x0000002A, END], 1, "else: else without an open if"),
     ([0xFFFE0200, 0x01000026, 0xF0E40000, 0x0000002B, END], 3, "endif: endif without an open if"),
     ([0xFFFE0200, 0x01000026, 0xF0E40000, END], 1, "rep: this rep block is never closed"),

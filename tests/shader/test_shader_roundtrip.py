@@ -86,3 +86,58 @@ def test_round_trip(example):
     again, _ = D3DXAssembleShader(listing, None, None, 0)
     assert _words(again) == _words(code)
     assert D3DXDisassembleShader(again, False, None).GetBufferPointer()[:-1].decode() == listing
+
+
+COMPARE = ["gt", "eq", "ge", "lt", "ne", "le"]
+
+
+@st.composite
+def sm3_programs(draw):
+    """ps_3_0 / vs_3_0 code with samplers, comparisons, predication, loops and aL."""
+    kind = draw(st.sampled_from(["vs", "ps"]))
+    samplers = 4 if kind == "vs" else 16
+    stage = draw(st.integers(0, samplers - 1))
+    texture = draw(st.sampled_from(["2d", "cube", "volume"]))
+    lines = [f"{kind}_3_0", "defi i0, 3, 0, 1, 0", "dcl_texcoord1 v1",
+             f"dcl_{texture} s{stage}"]
+    if kind == "vs":
+        lines.append("dcl_position o0")
+    depth = 0
+    for _ in range(draw(st.integers(1, 10))):
+        choice = draw(st.integers(0, 6))
+        a, b = draw(st.integers(0, 31)), draw(st.integers(0, 31))
+        if choice == 0:
+            lines.append(f"texldl r{a}, v1, s{stage}")
+        elif choice == 1:
+            lines.append(f"if_{draw(st.sampled_from(COMPARE))} r{a}.x, c{b}.y")
+            depth += 1
+        elif choice == 2 and depth:
+            lines.append("endif")
+            depth -= 1
+        elif choice == 3:
+            lines.append(f"setp_{draw(st.sampled_from(COMPARE))} p0, r{a}, c{b}")
+            lines.append(f"({draw(st.sampled_from(['', '!']))}p0.{draw(st.sampled_from('xyzw'))})"
+                         f" mad r{b}, r{a}, c{a}, -r{b}_abs.wzyx")
+        elif choice == 4:
+            indexed = f"c{b}[aL]" if kind == "vs" else "v1[aL]"   # ps_3_0 indexes v# only
+            lines += ["loop aL, i0", f"add r{a}, r{a}, {indexed}", "endloop"]
+        elif choice == 5:
+            lines.append(f"sincos r{a}.xy, r{b}.w")
+        else:
+            lines.append(f"nrm_{'pp' if kind == 'ps' else 'sat'} r{a}.xyz, r{b}")
+    lines += ["endif"] * depth
+    lines.append("mov o0, r0" if kind == "vs" else "mov oC0, r0")
+    return "\n".join(lines) + "\n"
+
+
+@settings(max_examples=40)
+@given(sm3_programs())
+def test_sm3_round_trip(source):
+    code, errors = D3DXAssembleShader(source, None, None, 0)
+    assert errors is None
+    listing = D3DXDisassembleShader(code, False, None).GetBufferPointer()[:-1].decode()
+    again, _ = D3DXAssembleShader(listing, None, None, 0)
+    assert _words(again) == _words(code)
+    body = [line.strip() for line in listing.splitlines()[1:] if line.strip()
+            and not line.startswith("//")]
+    assert len(body) == len(source.splitlines()) - 1
