@@ -74,9 +74,9 @@ def test_hal_draws_untextured_and_unfiltered_draws_without_quads():
         backend = d._backend
         original = backend.draw
 
-        def spy(packet):
+        def spy(packet, defer=False):
             seen.append(make_key(packet, 1).derivatives)
-            return original(packet)
+            return original(packet, defer=defer)
         backend.draw = spy
         base_states(d)
         d.BeginScene()
