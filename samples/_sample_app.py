@@ -23,10 +23,11 @@ from pyd3d9.window import NoDisplayError
 __all__ = ["parse_args", "save_front_buffer", "startup"]
 
 
-def parse_args(argv, doc, default_size=(300, 300), frames=None):
+def parse_args(argv, doc, default_size=(300, 300), frames=None, flags=None):
     """The tutorials' command line; `doc` is the tutorial's docstring (its first line is the
     --help description). `frames`, when given, adds --frames with that default: the headless
-    stand-in for a tutorial that animates with the clock."""
+    stand-in for a tutorial that animates with the clock. `flags` maps extra on/off options
+    ("--tci") to their help: a tutorial's compile-time variants (#define SHOW_…)."""
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
     parser.add_argument("--out", default="gallery", help="output folder for the PNGs (default gallery/)")
     parser.add_argument("--device", choices=["HAL", "REF"], default="HAL", type=str.upper,
@@ -36,6 +37,8 @@ def parse_args(argv, doc, default_size=(300, 300), frames=None):
     if frames is not None:
         parser.add_argument("--frames", type=int, default=frames,
                             help="frames over the one-second turn (default %d)" % frames)
+    for flag, help_text in (flags or {}).items():
+        parser.add_argument(flag, action="store_true", help=help_text)
     parser.add_argument("--window", action="store_true",
                         help="show the tutorial in a window until it is closed (no PNG)")
     args = parser.parse_args(argv)

@@ -21,6 +21,12 @@ BeginScene, the state and draw calls, and EndScene.
 - `lit3`: `sphere`'s 20 000 triangles with XYZ|NORMAL vertices lit by the fixed-function
   pipeline (contract §11): a directional, a point and a spot light, specular on (Power 24),
   and linear vertex fog: the cost of per-vertex lighting and fog.
+- `trilinear`: one full-screen pre-transformed quad textured with a 256×256 A8R8G8B8 picture
+  and its full mip chain, MIN/MAG/MIPFILTER LINEAR, WRAP, uv 0..6 × 0..4.5 across the target:
+  about 2.4 texels per pixel on each axis, so every pixel blends two levels (8 texels).
+- `aniso16`: the same texture on a floor receding from the camera (XYZ|TEX1 through
+  world/view/projection), MINFILTER ANISOTROPIC with MAXANISOTROPY 16, MAG and MIP LINEAR: the
+  cost of anisotropic filtering where the footprint is long and thin.
 
 `draws` is how many Draw* calls a frame makes, so that the table can give the time per draw;
 `lit_vertices` is how many vertices a frame lights (0 when LIGHTING is off), for the
@@ -45,7 +51,11 @@ from ..constants import (D3DBLEND_INVSRCALPHA, D3DBLEND_SRCALPHA, D3DCMP_LESS, D
                          D3DRS_FOGTABLEMODE, D3DRS_FOGVERTEXMODE, D3DRS_LIGHTING,
                          D3DRS_SPECULARENABLE, D3DRS_SRCBLEND, D3DRS_ZENABLE, D3DRS_ZFUNC,
                          D3DTS_PROJECTION, D3DTS_VIEW, D3DTS_WORLD, D3DUSAGE_WRITEONLY,
-                         D3DZB_FALSE, D3DZB_TRUE)
+                         D3DZB_FALSE, D3DZB_TRUE, D3DFMT_A8R8G8B8, D3DFVF_TEX1, D3DPT_TRIANGLESTRIP,
+                         D3DSAMP_ADDRESSU, D3DSAMP_ADDRESSV, D3DSAMP_MAGFILTER, D3DSAMP_MAXANISOTROPY,
+                         D3DSAMP_MINFILTER, D3DSAMP_MIPFILTER, D3DTA_TEXTURE, D3DTADDRESS_WRAP,
+                         D3DTEXF_ANISOTROPIC, D3DTEXF_LINEAR, D3DTOP_SELECTARG1, D3DTSS_ALPHAARG1,
+                         D3DTSS_ALPHAOP, D3DTSS_COLORARG1, D3DTSS_COLOROP)
 from ..structs import D3DCOLORVALUE, D3DLIGHT9, D3DMATERIAL9, D3DVECTOR
 from ..testing.matrices import identity, look_at_lh, perspective_fov_lh
 from ..testing.vertices import fvf_dtype, write_indices, write_vertices
@@ -53,6 +63,8 @@ from ..testing.vertices import fvf_dtype, write_indices, write_vertices
 XYZRHW_DIFFUSE = D3DFVF_XYZRHW | D3DFVF_DIFFUSE
 XYZ_DIFFUSE = D3DFVF_XYZ | D3DFVF_DIFFUSE
 XYZ_NORMAL = D3DFVF_XYZ | D3DFVF_NORMAL
+XYZRHW_TEX1 = D3DFVF_XYZRHW | D3DFVF_TEX1
+XYZ_TEX1 = D3DFVF_XYZ | D3DFVF_TEX1
 
 
 @dataclass
@@ -409,4 +421,121 @@ class Lit3(Sphere):
         return Prepared(draw, [vb, ib])
 
 
-SCENES = {cls.name: cls for cls in (Sphere, Soup100k, Blend8, Depth50, Draws2k, Lit3)}
+def _mip_pictures(size: int, seed: int) -> list:
+    """A seeded (size, size, 4) B, G, R, A picture — soft colour blobs under a fine grid —
+    and its box-filtered chain down to 1×1 (each level the rounded mean of 2×2 of the one
+    above), level 0 first."""
+    rng = np.random.default_rng(seed)
+    y, x = np.mgrid[0:size, 0:size] / size
+    rgb = np.zeros((size, size, 3))
+    for _ in range(12):
+        cx, cy, r = rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0.05, 0.25)
+        d2 = np.minimum(abs(x - cx), 1 - abs(x - cx)) ** 2 + np.minimum(abs(y - cy), 1 - abs(y - cy)) ** 2
+        rgb += rng.uniform(0.2, 1.0, 3) * np.exp(-d2 / (r * r))[..., None]
+    rgb = np.clip(rgb, 0, 1)
+    grid = (np.arange(size) % 16 < 1)
+    rgb[grid[:, None] | grid[None, :]] *= 0.3
+    level = np.round(np.concatenate([rgb[..., ::-1], np.ones((size, size, 1))], axis=-1) * 255).astype(np.uint8)
+    levels = [level]
+    while level.shape[0] > 1:
+        quads = level.astype(np.uint32).reshape(level.shape[0] // 2, 2, level.shape[1] // 2, 2, 4)
+        level = ((quads.sum(axis=(1, 3)) + 2) // 4).astype(np.uint8)
+        levels.append(level)
+    return levels
+
+
+def _mip_texture(device, levels: list):
+    """A MANAGED A8R8G8B8 texture holding `levels`, filled through LockRect as an
+    application would."""
+    size = levels[0].shape[0]
+    texture = device.CreateTexture(size, size, len(levels), 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, None)
+    for n, picture in enumerate(levels):
+        locked = texture.LockRect(n, None, 0)
+        h, w, _ = picture.shape
+        locked.pBits[:h, :4 * w] = picture.reshape(h, 4 * w)
+        texture.UnlockRect(n)
+    return texture
+
+
+def _texture_states(dev, minfilter: int, anisotropy: int = 1) -> None:
+    """Stage 0 shows the texture (colour and alpha); sampler 0 filters with `minfilter`,
+    MAGFILTER and MIPFILTER LINEAR, WRAP on both axes."""
+    dev.SetRenderState(D3DRS_LIGHTING, 0)
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    dev.SetTextureStageState(0, D3DTSS_COLOROP, D3DTOP_SELECTARG1)
+    dev.SetTextureStageState(0, D3DTSS_COLORARG1, D3DTA_TEXTURE)
+    dev.SetTextureStageState(0, D3DTSS_ALPHAOP, D3DTOP_SELECTARG1)
+    dev.SetTextureStageState(0, D3DTSS_ALPHAARG1, D3DTA_TEXTURE)
+    dev.SetSamplerState(0, D3DSAMP_MINFILTER, minfilter)
+    dev.SetSamplerState(0, D3DSAMP_MAGFILTER, D3DTEXF_LINEAR)
+    dev.SetSamplerState(0, D3DSAMP_MIPFILTER, D3DTEXF_LINEAR)
+    dev.SetSamplerState(0, D3DSAMP_MAXANISOTROPY, anisotropy)
+    dev.SetSamplerState(0, D3DSAMP_ADDRESSU, D3DTADDRESS_WRAP)
+    dev.SetSamplerState(0, D3DSAMP_ADDRESSV, D3DTADDRESS_WRAP)
+
+
+class Trilinear(BenchScene):
+    name = "trilinear"
+    description = "full-screen quad, 256x256 RGBA mip-mapped texture, trilinear, WRAP, uv 0..6 x 0..4.5"
+    triangles = 2
+    size, seed, repeats = 256, 256, (6.0, 4.5)
+
+    def __init__(self, width: int, height: int):
+        super().__init__(width, height)
+        self.levels = _mip_pictures(self.size, self.seed)
+        # Pixel centres are at integer coordinates: the quad's edges at -0.5 and W - 0.5.
+        ru, rv = self.repeats
+        corners = [(-0.5, -0.5, 0.0, 0.0), (width - 0.5, -0.5, ru, 0.0),
+                   (-0.5, height - 0.5, 0.0, rv), (width - 0.5, height - 0.5, ru, rv)]
+        self.vertices = np.zeros(4, dtype=fvf_dtype(XYZRHW_TEX1))
+        for n, (x, y, u, v) in enumerate(corners):
+            self.vertices[n] = ((x, y, 0.5, 1.0), (u, v))
+
+    def prepare(self, device) -> Prepared:
+        texture = _mip_texture(device, self.levels)
+        vb = _vertex_buffer(device, self.vertices, XYZRHW_TEX1)
+
+        def draw(dev):
+            _texture_states(dev, D3DTEXF_LINEAR)
+            dev.SetRenderState(D3DRS_ZENABLE, D3DZB_FALSE)
+            dev.SetTexture(0, texture)
+            dev.SetFVF(XYZRHW_TEX1)
+            dev.SetStreamSource(0, vb, 0, self.vertices.dtype.itemsize)
+            dev.DrawPrimitive(D3DPT_TRIANGLESTRIP, 0, 2)
+            dev.SetTexture(0, None)
+        return Prepared(draw, [vb, texture])
+
+
+class Aniso16(Trilinear):
+    name = "aniso16"
+    description = "receding textured floor, ANISOTROPIC 16x min filter, LINEAR mag and mip"
+    floor_x, floor_z, tile = (-30.0, 30.0), (0.3, 120.0), 2.0
+
+    def __init__(self, width: int, height: int):
+        super().__init__(width, height)
+        (x0, x1), (z0, z1) = self.floor_x, self.floor_z
+        self.vertices = np.zeros(4, dtype=fvf_dtype(XYZ_TEX1))
+        for n, (x, z) in enumerate([(x0, z0), (x0, z1), (x1, z0), (x1, z1)]):
+            self.vertices[n] = ((x, -1.0, z), (x / self.tile, z / self.tile))
+        self.view = look_at_lh((0.0, 0.0, 0.0), (0.0, -0.35, 1.0), (0.0, 1.0, 0.0))
+        self.projection = perspective_fov_lh(math.pi / 3, width / height, 0.1, 200.0)
+
+    def prepare(self, device) -> Prepared:
+        texture = _mip_texture(device, self.levels)
+        vb = _vertex_buffer(device, self.vertices, XYZ_TEX1)
+
+        def draw(dev):
+            _texture_states(dev, D3DTEXF_ANISOTROPIC, 16)
+            dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
+            dev.SetTransform(D3DTS_WORLD, identity())
+            dev.SetTransform(D3DTS_VIEW, self.view)
+            dev.SetTransform(D3DTS_PROJECTION, self.projection)
+            dev.SetTexture(0, texture)
+            dev.SetFVF(XYZ_TEX1)
+            dev.SetStreamSource(0, vb, 0, self.vertices.dtype.itemsize)
+            dev.DrawPrimitive(D3DPT_TRIANGLESTRIP, 0, 2)
+            dev.SetTexture(0, None)
+        return Prepared(draw, [vb, texture])
+
+
+SCENES = {cls.name: cls for cls in (Sphere, Soup100k, Blend8, Depth50, Draws2k, Lit3, Trilinear, Aniso16)}
