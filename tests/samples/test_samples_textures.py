@@ -11,7 +11,7 @@ from PIL import Image
 
 from pyd3d9.cli.gallery import DEFAULT_SAMPLES, load_sample
 
-TUT05_SIZE = 128
+TUT05_SIZE = 96            # not the texture's 128: camera-projected texel edges fall between pixels
 
 
 def unit(v):
