@@ -22,11 +22,18 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from .constants import (D3DDECLTYPE_FLOAT1, D3DDECLTYPE_FLOAT2, D3DDECLTYPE_FLOAT3,
-                        D3DDECLUSAGE_TEXCOORD, D3DFOG_NONE, D3DPT_POINTLIST, D3DFILL_POINT,
-                        D3DRS_FILLMODE, D3DRS_FOGENABLE, D3DRS_FOGTABLEMODE)
+                        D3DDECLTYPE_UNUSED, D3DDECLUSAGE_POSITIONT, D3DDECLUSAGE_TEXCOORD,
+                        D3DFOG_NONE, D3DPT_POINTLIST, D3DFILL_POINT, D3DRS_FILLMODE,
+                        D3DRS_FOGENABLE, D3DRS_FOGTABLEMODE, D3DRS_WRAP0, D3DRS_WRAP8,
+                        D3DTOP_DISABLE, D3DTOP_LERP, D3DTSS_COLOROP, D3DTSS_TCI_CAMERASPACENORMAL,
+                        D3DTSS_TCI_CAMERASPACEPOSITION, D3DTSS_TCI_CAMERASPACEREFLECTIONVECTOR,
+                        D3DTSS_TCI_PASSTHRU, D3DTSS_TCI_SPHEREMAP, D3DTSS_TEXCOORDINDEX,
+                        D3DTSS_TEXTURETRANSFORMFLAGS, D3DTTFF_PROJECTED)
+from .state import default_stage_states
 
 __all__ = ["POSITION", "COLOR", "TEXCOORD", "FOG", "PSIZE", "Varying", "VaryingLayout",
-           "ffp_layout"]
+           "ffp_layout", "TexcoordSource", "texcoord_plan", "cascade_length", "TEXCOORD_TSS",
+           "wrap_columns"]
 
 POSITION = "POSITION"
 COLOR = "COLOR"
@@ -110,27 +117,115 @@ class VaryingLayout:
                      for c in range(o, o + v.components))
 
 
+#: The texture-stage states the texture-coordinate plan reads (COLOROP ends the cascade).
+TEXCOORD_TSS = (D3DTSS_COLOROP, D3DTSS_TEXCOORDINDEX, D3DTSS_TEXTURETRANSFORMFLAGS)
+#: Camera-space modes (TCI high bits) with their natural component count (contract §14).
+_GENERATED = {D3DTSS_TCI_CAMERASPACENORMAL: 3, D3DTSS_TCI_CAMERASPACEPOSITION: 3,
+              D3DTSS_TCI_CAMERASPACEREFLECTIONVECTOR: 3, D3DTSS_TCI_SPHEREMAP: 2}
+_DEFAULT_TSS = default_stage_states()
+_MAX_SETS = 8
+_STAGES = 8
+
+
+class TexcoordSource(NamedTuple):
+    """How the vertex side fills (`TEXCOORD`, stage) (pipeline contract §14).
+
+    `mode` is the TEXCOORDINDEX generation mode (PASSTHRU 0 or a camera-space mode), `set`
+    the source set (PASSTHRU), `k` the natural component count of the source 4-vector,
+    `count` the transform's COUNT (2 … 4) when the stage's texture matrix applies, else 0,
+    `components` the varying's float count, `wrap` the D3DRS_WRAPn bits that apply to it
+    (WRAPn with n = TEXCOORDINDEX & 0xFFFF, cut to its components).
+    """
+
+    stage: int
+    mode: int
+    set: int
+    k: int
+    count: int
+    components: int
+    wrap: int
+
+
+def cascade_length(tss) -> int:
+    """The number of texture stages that run: up to the first whose COLOROP is DISABLE or no
+    D3DTEXTUREOP (0, or above LERP) — contract §13, §14."""
+    for s in range(_STAGES):
+        op = int(tss[s][D3DTSS_COLOROP])
+        if op == D3DTOP_DISABLE or not 0 < op <= D3DTOP_LERP:
+            return s
+    return _STAGES
+
+
+def _wrap_state(n: int) -> int | None:
+    if n < 8:
+        return D3DRS_WRAP0 + n
+    return D3DRS_WRAP8 + n - 8 if n < 16 else None
+
+
+def _set_counts(elements) -> dict:
+    sets: dict = {}
+    for e in elements:
+        if e.Usage == D3DDECLUSAGE_TEXCOORD and e.Type != D3DDECLTYPE_UNUSED:
+            sets[e.UsageIndex] = max(sets.get(e.UsageIndex, 0), _DECL_COMPONENTS.get(e.Type, 4))
+    return sets
+
+
+def texcoord_plan(elements, rs, tss=None, pretransformed: bool | None = None) -> tuple:
+    """The `TexcoordSource` of every cascade stage whose coordinate is not missing, in stage
+    order (contract §14). `tss` is the stage-state table (None: the defaults);
+    `pretransformed` defaults to whether the declaration has POSITIONT."""
+    if tss is None:
+        tss = _DEFAULT_TSS
+    if pretransformed is None:
+        pretransformed = any(e.Usage == D3DDECLUSAGE_POSITIONT for e in elements)
+    sets = _set_counts(elements)
+    plan = []
+    for s in range(cascade_length(tss)):
+        tci = int(tss[s][D3DTSS_TEXCOORDINDEX])
+        index, mode = tci & 0xFFFF, tci & 0xFFFF0000
+        if mode == D3DTSS_TCI_PASSTHRU:
+            if index >= _MAX_SETS or index not in sets:
+                continue
+            k = sets[index]
+        elif mode in _GENERATED and not pretransformed:
+            k = _GENERATED[mode]
+        else:
+            continue
+        flags = int(tss[s][D3DTSS_TEXTURETRANSFORMFLAGS])
+        count = flags & 0xFF
+        projected = bool(flags & D3DTTFF_PROJECTED) and 2 <= count <= 4
+        if 2 <= count <= 4 and not pretransformed:
+            components = count
+        else:
+            components = max(k, count) if projected else k
+            count = 0
+        state = _wrap_state(index)
+        wrap = (int(rs[state]) & ((1 << components) - 1)) if state is not None else 0
+        plan.append(TexcoordSource(s, mode, index if mode == D3DTSS_TCI_PASSTHRU else 0, k,
+                                   count, components, wrap))
+    return tuple(plan)
+
+
 _layout_cache: dict = {}
 
 
-def ffp_layout(elements, primitive_type: int, rs) -> VaryingLayout:
+def ffp_layout(elements, primitive_type: int, rs, tss=None,
+               pretransformed: bool | None = None) -> VaryingLayout:
     """The layout of a fixed-function vertex stage for a draw.
 
     Position, diffuse (`COLOR` 0) and specular (`COLOR` 1, both 4 floats, present whether or
     not the declaration has them: missing colours take contract §1's defaults), then the
     per-vertex fog factor (`FOG`, 1 float) when the draw fogs per vertex (FOGENABLE with
     FOGTABLEMODE NONE: vertex fog, or specular-alpha fog, contract §11.4; table fog is
-    computed per pixel and needs no varying), then the point size (`PSIZE`, 1 float) when the draw rasterizes points (a point list, or
-    `D3DFILL_POINT`), then each declared `TEXCOORD` set in index order with the float count
-    its declaration type yields. `elements` are the declaration's `VertexElement`s, `rs` the
-    render-state table. Layouts are interned: equal inputs give the same object.
+    computed per pixel and needs no varying), then the point size (`PSIZE`, 1 float) when
+    the draw rasterizes points (a point list, or `D3DFILL_POINT`), then (`TEXCOORD`, s) for
+    each stage s of `texcoord_plan` with its component count (contract §14). `elements` are
+    the declaration's `VertexElement`s, `rs` the render-state table, `tss` the stage states
+    (None: the defaults). Layouts are interned: equal inputs give the same object.
     """
     points = primitive_type == D3DPT_POINTLIST or int(rs[D3DRS_FILLMODE]) == D3DFILL_POINT
-    sets: dict = {}
-    for e in elements:
-        if e.Usage == D3DDECLUSAGE_TEXCOORD:
-            sets[e.UsageIndex] = max(sets.get(e.UsageIndex, 0), _DECL_COMPONENTS.get(e.Type, 4))
-    texcoords = tuple(sorted(sets.items()))
+    texcoords = tuple((t.stage, t.components)
+                      for t in texcoord_plan(elements, rs, tss, pretransformed))
     fog = bool(rs[D3DRS_FOGENABLE]) and int(rs[D3DRS_FOGTABLEMODE]) == D3DFOG_NONE
     key = (points, fog, texcoords)
     layout = _layout_cache.get(key)
@@ -140,6 +235,13 @@ def ffp_layout(elements, primitive_type: int, rs) -> VaryingLayout:
             varyings.append((FOG, 0, 1))
         if points:
             varyings.append((PSIZE, 0, 1))
-        varyings += [(TEXCOORD, index, components) for index, components in texcoords]
+        varyings += [(TEXCOORD, stage, components) for stage, components in texcoords]
         layout = _layout_cache[key] = VaryingLayout(varyings)
     return layout
+
+
+def wrap_columns(layout: VaryingLayout, plan: tuple) -> tuple:
+    """The per-vertex float indices D3DRS_WRAPn wraps (contract §14): component j of
+    (`TEXCOORD`, s) for each bit j of its source's WRAPn."""
+    return tuple(layout.offset(TEXCOORD, t.stage) + j for t in plan if t.wrap
+                 for j in range(t.components) if t.wrap >> j & 1)

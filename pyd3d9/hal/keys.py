@@ -33,7 +33,7 @@ from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIR
                          D3DRS_ZENABLE, D3DRS_ZFUNC, D3DRS_ZWRITEENABLE, D3DCMP_ALWAYS,
                          D3DSHADE_FLAT, D3DZB_TRUE, D3DZB_USEW)
 from ..formats import format_info
-from ..varyings import VaryingLayout
+from ..varyings import TEXCOORD_TSS, VaryingLayout, texcoord_plan
 from .fog import fog_setup, uses_w_fog
 from .lighting import MAX_ACTIVE_LIGHTS
 from .vertex import ffp_vertex_key
@@ -72,10 +72,11 @@ class PipelineKey(NamedTuple):
     pixel_stage: object       # None: the fixed-function pixel stage; else the override
     ffp_vertex: tuple = (None, None, None)  # (lighting key, vertex fog kind, blend kind)
     fog: str | None = None    # pixel fog: "varying" (FOG), "table_z", "table_w" or None
+    texcoord: tuple = ()      # the draw's texcoord_plan: stage coordinates and WRAPn (§14)
 
     # -- sub-keys: what each stage is built from ----------------------------------------
     def vertex_key(self) -> tuple:
-        return (self.transform, self.layout, self.flat, self.ffp_vertex)
+        return (self.transform, self.layout, self.flat, self.ffp_vertex, self.texcoord)
 
     def raster_key(self) -> tuple:
         return (self.primitive, self.fill, self.cull, self.lastpixel, self.depth,
@@ -107,14 +108,16 @@ def _float_nonzero(rs, state: int) -> bool:
 def structure_inputs(packet: DrawPacket) -> tuple:
     """What the key reads beyond the render states and the packet's formats: the
     declaration (NORMAL, COLOR and BLENDINDICES presence and types select lighting and
-    blending code), the active light types when lighting, and whether table fog reads w
-    (the projection's 4th column) when fogging — a memo of keys must include these."""
+    blending code), the active light types when lighting, whether table fog reads w
+    (the projection's 4th column) when fogging, and the stage states that shape the
+    texture coordinates — a memo of keys must include these."""
     rs = packet.state.rs
     lights = None
     if rs[D3DRS_LIGHTING] and not packet.pretransformed:
         lights = tuple(int(L.Type) for L in packet.state.lights[:MAX_ACTIVE_LIGHTS])
     w_fog = uses_w_fog(packet.state.projection) if rs[D3DRS_FOGENABLE] else None
-    return (tuple(packet.elements), lights, w_fog)
+    return (tuple(packet.elements), lights, w_fog,
+            packet.state.tss[:, list(TEXCOORD_TSS)].tobytes())
 
 
 def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
@@ -183,4 +186,5 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         stencil=stencil, blend=blend, srgb=bool(rs[D3DRS_SRGBWRITEENABLE]) and bool(colour_slots),
         colour_slots=colour_slots, layout=packet.varyings,
         derivatives=bool(derivatives) and tri and fill == D3DFILL_SOLID,
-        pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog)
+        pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog,
+        texcoord=texcoord_plan(packet.elements, rs, packet.state.tss, packet.pretransformed))

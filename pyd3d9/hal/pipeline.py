@@ -27,7 +27,7 @@ import numpy as np
 from ..backend import DrawPacket, QuadRecord
 from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIREFRAME,
                          D3DRS_SCISSORTESTENABLE)
-from ..varyings import PSIZE
+from ..varyings import PSIZE, wrap_columns
 from .arith import saturate
 from .clip import ClipResult, clip, clip_planes, clip_pretransformed, drop_unclippable
 from .depth import DepthStage, DepthStencilTarget
@@ -40,6 +40,7 @@ from .quads import quad_depth_and_w, triangle_quads
 from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points,
                      rasterize_triangles, setup_triangles, to_screen)
 from .target import ColourTarget
+from .texcoord import build_texcoords, needs, wrap_primitives
 from .vertex import process_vertices
 
 _F32 = np.float32
@@ -191,15 +192,16 @@ def _positions(pix, rect, owner, bary, zs, rhw, bias=None):
 
 
 def _clipper(transform: str):
-    """The clipping stage for the key's transform: ``(table, asm, snapshot) -> ClipResult``."""
+    """The clipping stage for the key's transform: ``(table, prims, prim_id, snapshot) ->
+    ClipResult``."""
     if transform == CLIP:
-        return lambda table, asm, st: clip(table, asm.prims, asm.prim_id,
-                                           clip_planes(st, int(st.viewport[2]), int(st.viewport[3])))[0]
+        return lambda table, prims, prim_id, st: clip(
+            table, prims, prim_id, clip_planes(st, int(st.viewport[2]), int(st.viewport[3])))[0]
     if transform == NOCLIP:
-        return lambda table, asm, st: drop_unclippable(table, asm.prims, asm.prim_id)
+        return lambda table, prims, prim_id, st: drop_unclippable(table, prims, prim_id)
     if transform == TLCLIP:
-        return lambda table, asm, st: clip_pretransformed(table, asm.prims, asm.prim_id)
-    return lambda table, asm, st: ClipResult(table, asm.prims, asm.prim_id)
+        return lambda table, prims, prim_id, st: clip_pretransformed(table, prims, prim_id)
+    return lambda table, prims, prim_id, st: ClipResult(table, prims, prim_id)
 
 
 class Pipeline:
@@ -211,6 +213,9 @@ class Pipeline:
         self.max_point_size = max_point_size
         layout = key.layout
         self.clipper = _clipper(key.transform)
+        self.texcoords = build_texcoords(key.texcoord) if key.texcoord else None
+        self.texcoord_needs = needs(key.texcoord)
+        self.wrap = wrap_columns(layout, key.texcoord)
         self.flat_columns = layout.flat_columns() if key.flat else ()
         self.psize_column = layout.offset(PSIZE) if layout.has(PSIZE) else None
         self.depth = DepthStage(key, options)
@@ -238,9 +243,13 @@ class Pipeline:
         asm = assemble(packet, self.options.deduplicate_indexed)
         table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
                                  self.max_point_size, self.key.layout, asm.unit_range,
-                                 self.key.ffp_vertex, packet.elements)
-        res = self.clipper(table, asm, st)
+                                 self.key.ffp_vertex, packet.elements, self.texcoords,
+                                 self.texcoord_needs)
         flat = table[asm.provoking][:, list(self.flat_columns)] if self.flat_columns else None
+        prims = asm.prims
+        if self.wrap:                               # D3DRS_WRAPn before clipping (contract §14)
+            table, prims = wrap_primitives(table, prims, self.wrap)
+        res = self.clipper(table, prims, asm.prim_id, st)
         scr = to_screen(res.table, st.viewport, packet.pretransformed)
         if self.key.primitive not in (POINTS, LINES):
             res = drop_unusable_triangles(res, scr)

@@ -29,7 +29,7 @@ from .. import state as st
 from ..constants import (D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_UNUSED, D3DDECLUSAGE_BLENDINDICES,
                          D3DDECLUSAGE_BLENDWEIGHT, D3DDECLUSAGE_NORMAL, D3DRS_LIGHTING,
                          D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT,
-                         D3DDECLUSAGE_PSIZE, D3DDECLUSAGE_TEXCOORD, D3DRS_POINTSCALE_A,
+                         D3DDECLUSAGE_PSIZE, D3DRS_POINTSCALE_A,
                          D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C, D3DRS_POINTSCALEENABLE,
                          D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN)
 from ..varyings import COLOR, FOG, PSIZE, TEXCOORD, VaryingLayout
@@ -108,7 +108,7 @@ def ffp_vertex_key(state: st.StateSnapshot, elements, pretransformed: bool) -> t
 def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransformed: bool,
                      max_point_size: float, layout: VaryingLayout,
                      unit_range: frozenset = frozenset(), ffp: tuple = (None, None, None),
-                     elements=()) -> np.ndarray:
+                     elements=(), texcoords=None, texcoord_needs: tuple = (False, False)) -> np.ndarray:
     """The vertex table ``(n, layout.width)``: every varying of `layout` for every vertex.
 
     `attrs` maps (D3DDECLUSAGE, usage index) to the decoded float32 ``(n, 4)`` elements.
@@ -116,13 +116,16 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
     (`pyd3d9.ref.vertex`): blend to the eye vector (and camera-space normals when lighting),
     `clip = e·Projection`, lighting at `camera_position(e)`, then the fog factor (vertex
     fog, or the saturated specular alpha).  `elements` give the declared types (D3DCOLOR
-    blend indices).
+    blend indices).  `texcoords` is the pipeline's `texcoord.build_texcoords` step (None
+    when the layout has no texture coordinates) and `texcoord_needs` its `texcoord.needs`:
+    the camera-space position and normal are then made for it too (contract §14).
     """
     light_key, fog_kind, blend_kind = ffp
+    tex_eye, tex_normal = texcoord_needs
     out = np.empty((n, layout.width), dtype=np.float32)
     diffuse = specular = fog = None
     with np.errstate(all="ignore"):
-        eye = None
+        eye = cam = n_cam = normal = None
         if pretransformed:
             pos = attrs.get((D3DDECLUSAGE_POSITIONT, 0))
             out[:, 0:4] = 0.0 if pos is None else pos
@@ -130,7 +133,8 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
             p = attrs.get((D3DDECLUSAGE_POSITION, 0))
             p = np.zeros((n, 4), np.float32) if p is None else p.copy()
             p[:, 3] = _F1                         # the position's w is ignored (spec §12.7)
-            normal = attrs.get((D3DDECLUSAGE_NORMAL, 0)) if light_key is not None else None
+            normal = attrs.get((D3DDECLUSAGE_NORMAL, 0)) if light_key is not None or tex_normal \
+                else None
             if blend_kind is None and normal is None:
                 eye = row_times_matrix(row_times_matrix(p, snapshot.world[0]), snapshot.view)
             else:
@@ -145,7 +149,7 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
                 eye, n_cam = blend(p[:, :3], normal, attrs.get((D3DDECLUSAGE_BLENDWEIGHT, 0)),
                                    indices, attrs.get((D3DDECLUSAGE_POSITION, 1)), normal1)
             out[:, 0:4] = row_times_matrix(eye, snapshot.projection)
-            if light_key is not None or fog_kind == "vertex":
+            if light_key is not None or fog_kind == "vertex" or tex_eye:
                 cam = camera_position(eye)
             if light_key is not None:
                 light = lighting_setup(snapshot, light_key[1], (D3DDECLUSAGE_COLOR, 0) in attrs,
@@ -160,6 +164,8 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
                 specular = _colour(attrs, unit_range, (D3DDECLUSAGE_COLOR, 1), _COLOUR_DEFAULTS[1])
             fog = np.broadcast_to(specular, (n, 4))[:, 3]
         lit = {0: diffuse, 1: specular} if diffuse is not None else {}
+        coords = texcoords(snapshot, attrs, n, cam, n_cam) \
+            if texcoords is not None else {}
         for v, at in zip(layout.varyings[1:], layout.offsets[1:]):
             cols = slice(at, at + v.components)
             if v.semantic == COLOR:
@@ -176,8 +182,7 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
             elif v.semantic == PSIZE:
                 out[:, at] = _point_size(snapshot, attrs, eye, n, max_point_size)
             elif v.semantic == TEXCOORD:
-                tc = attrs.get((D3DDECLUSAGE_TEXCOORD, v.index))
-                out[:, cols] = 0.0 if tc is None else tc[:, :v.components]
+                out[:, cols] = coords[v.index]
             else:
                 raise ValueError(f"the fixed-function vertex stage has no output {v}")
     return out

@@ -9,7 +9,8 @@ the layout holds. All float warnings are silenced for the draw because the contr
 defines every such result (NaN and infinite positions drop primitives, NaN colours
 saturate to 0, …).
 
-The rules this file applies are contract §3 (which clipper, CLIPPING FALSE), §4 (a clipped
+The rules this file applies are contract §3 (which clipper, CLIPPING FALSE), §14 (D3DRS_WRAPn
+adjusts each primitive's vertices before clipping), §4 (a clipped
 polygon with any vertex failing the viewport transform drops the whole original triangle)
 and §9 (each fan piece set up on its own snapped vertices, keeping the original vertex
 order; wireframe and point-fill fragments take their triangle's FLAT colours and face; the
@@ -31,12 +32,13 @@ from ..constants import (D3DDEVTYPE_REF, D3DFILL_POINT, D3DPT_LINELIST, D3DPT_LI
                          D3DRS_SPECULARENABLE, D3DSHADE_FLAT)
 from ..errors import NotAvailableError
 from ..memory import SurfaceMemory
-from ..varyings import PSIZE
+from ..varyings import PSIZE, wrap_columns
 from .clip import Clipper, PretransformedClipper, user_planes_to_clip
 from .input_assembler import VertexFetcher, primitives, vertex_index
 from .output_merger import OutputMerger, clear
 from .pixel import OverrideStage, PixelStage
 from .raster import Rasterizer, ViewportTransform
+from .texcoord import wrap_primitive
 from .vertex import VertexStage
 
 F32 = np.float32
@@ -69,6 +71,7 @@ class _Draw:
         self.pretransformed = packet.pretransformed
         self.fetcher = VertexFetcher(packet)
         self.vertex_stage = VertexStage(state, packet.pretransformed, layout, packet.elements)
+        self.wrap = wrap_columns(layout, self.vertex_stage.texcoord.plan)
         self.flat = int(rs[D3DRS_SHADEMODE]) == D3DSHADE_FLAT
         fill_mode = int(rs[D3DRS_FILLMODE])
         if (packet.primitive_type == D3DPT_POINTLIST or fill_mode == D3DFILL_POINT) and not layout.has(PSIZE):
@@ -144,6 +147,8 @@ class _Draw:
             cache = {}
             for k, positions, provoking in primitives(packet.primitive_type, packet.primitive_count):
                 verts = [self._vertex(j, instance, cache) for j in positions]
+                if self.wrap and len(verts) > 1:
+                    verts = wrap_primitive(verts, self.wrap)        # D3DRS_WRAPn, contract §14
                 flat = self._vertex(provoking, instance, cache)
                 self.tag = (instance * packet.primitive_count + k, 0)
                 if packet.primitive_type == D3DPT_POINTLIST:

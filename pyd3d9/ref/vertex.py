@@ -16,7 +16,8 @@ A transformed vertex goes, in this order (contract §11; HAL follows the same se
    specular; with LIGHTING FALSE the vertex colours, saturated;
 4. the fog factor when the layout carries `FOG`: vertex fog `vertex_factor(V, clip.z)`,
    or the saturated specular alpha of step 3 (specular-alpha fog);
-5. point size, texture coordinates.
+5. point size, texture coordinates (`texcoord`, contract §14: the camera-space position
+   and normal of steps 1 and 3 are made for texcoord generation too).
 
 A pretransformed vertex keeps its screen position, its saturated colours, and (with `FOG`)
 the saturated specular alpha as its fog factor (spec §12.6).
@@ -30,15 +31,16 @@ from ..caps import device_caps
 from ..constants import (D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_UNUSED, D3DDECLUSAGE_BLENDINDICES,
                          D3DDECLUSAGE_BLENDWEIGHT, D3DDECLUSAGE_COLOR, D3DDECLUSAGE_NORMAL,
                          D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT, D3DDECLUSAGE_PSIZE,
-                         D3DDECLUSAGE_TEXCOORD, D3DDEVTYPE_REF, D3DRS_LIGHTING,
+                         D3DDEVTYPE_REF, D3DRS_LIGHTING,
                          D3DRS_POINTSCALE_A, D3DRS_POINTSCALE_B, D3DRS_POINTSCALE_C,
                          D3DRS_POINTSCALEENABLE, D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX,
                          D3DRS_POINTSIZE_MIN)
 from ..state import StateSnapshot
-from ..varyings import COLOR, FOG, POSITION, PSIZE, TEXCOORD, VaryingLayout
+from ..varyings import COLOR, FOG, POSITION, PSIZE, TEXCOORD, VaryingLayout, texcoord_plan
 from .arith import sat
 from .fog import FOG_SPECULAR_ALPHA, FOG_VERTEX, fog_setup
 from .lighting import lighting_setup, transform_normal
+from .texcoord import TexcoordStage
 from .vertex_blend import blend_indices, camera_position, vertex_blend_setup
 
 F32 = np.float32
@@ -46,12 +48,10 @@ _ZERO = F32(0.0)
 _ONE = F32(1.0)
 # REF's D3DCAPS9.MaxPointSize, read from the caps profile so the two cannot drift apart.
 MAX_POINT_SIZE = F32(device_caps(D3DDEVTYPE_REF).MaxPointSize)
-# Missing FFP inputs (contract §1, spec §11.4): white diffuse, black specular with alpha 1,
-# texture coordinates 0.
+# Missing FFP inputs (contract §1, spec §11.4): white diffuse, black specular with alpha 1.
 DEFAULT_DIFFUSE = (_ONE, _ONE, _ONE, _ONE)
 DEFAULT_SPECULAR = (_ZERO, _ZERO, _ZERO, _ONE)
 DEFAULT_POSITION = (_ZERO, _ZERO, _ZERO, _ONE)
-DEFAULT_TEXCOORD = (_ZERO, _ZERO, _ZERO, _ZERO)
 
 
 def _as_rows(m) -> list:
@@ -89,6 +89,14 @@ class VertexStage:
                              f"the draw's fog is {self.fog.kind!r} (pyd3d9.varyings.ffp_layout)")
         self.lighting = bool(rs[D3DRS_LIGHTING]) and not pretransformed
         self.has_normal = (D3DDECLUSAGE_NORMAL, 0) in declared
+        plan = texcoord_plan(elements, rs, state.tss, pretransformed)
+        if tuple((TEXCOORD, t.stage, t.components) for t in plan) != tuple(
+                v for v in layout if v.semantic == TEXCOORD):
+            raise ValueError(f"the varying layout's texture coordinates do not match the draw's "
+                             f"stage states {plan} (pyd3d9.varyings.ffp_layout)")
+        self.texcoord = TexcoordStage(state, plan)
+        # The camera-space normal is made when lighting or texcoord generation reads it.
+        self.wants_normal = (self.lighting or self.texcoord.needs_normal) and self.has_normal
         self.indices_d3dcolor = declared.get((D3DDECLUSAGE_BLENDINDICES, 0)) == D3DDECLTYPE_D3DCOLOR
         self.blend = None if pretransformed else vertex_blend_setup(state)
         # One matrix of weight 1 (blending off, no tweening): `blend` computes exactly
@@ -123,12 +131,12 @@ class VertexStage:
         fog = None
         if self.pretransformed:
             pos = el.get((D3DDECLUSAGE_POSITIONT, 0), DEFAULT_POSITION)
-            eye = None
+            eye = cam = n_cam = None
         else:
             x, y, z, _w = el.get((D3DDECLUSAGE_POSITION, 0), DEFAULT_POSITION)
             # The position's w is ignored (spec §12.7): blending uses (x, y, z, 1).
             normal = normal1 = None
-            if self.lighting and self.has_normal:
+            if self.wants_normal:
                 normal = el[(D3DDECLUSAGE_NORMAL, 0)]
                 normal1 = el.get((D3DDECLUSAGE_NORMAL, 1))
             if self.world0 is not None:
@@ -142,7 +150,8 @@ class VertexStage:
                 eye, n_cam = self.blend((x, y, z), normal, el.get((D3DDECLUSAGE_BLENDWEIGHT, 0)),
                                         indices, el.get((D3DDECLUSAGE_POSITION, 1)), normal1)
             pos = row_times_matrix(eye, self.proj)
-            if self.lighting or self.fog_kind == FOG_VERTEX:
+            cam = None
+            if self.lighting or self.fog_kind == FOG_VERTEX or self.texcoord.needs_eye:
                 cam = camera_position(eye)
             if self.lighting:
                 diffuse, specular = self.light(cam, n_cam, diffuse, specular)
@@ -155,6 +164,7 @@ class VertexStage:
             specular = tuple(sat(c) for c in (DEFAULT_SPECULAR if specular is None else specular))
         if self.fog_kind == FOG_SPECULAR_ALPHA:
             fog = specular[3]
+        texcoords = self.texcoord(el, cam, n_cam) if self.texcoord.plan else None
         out = []
         for v in self.layout:
             if v.semantic == POSITION:
@@ -165,8 +175,8 @@ class VertexStage:
                 out.append(fog)
             elif v.semantic == PSIZE:
                 out.append(self._point_size(el.get((D3DDECLUSAGE_PSIZE, 0)), eye))
-            else:                                            # TEXCOORD: passes through
-                out.extend(el.get((D3DDECLUSAGE_TEXCOORD, v.index), DEFAULT_TEXCOORD)[:v.components])
+            else:                                            # TEXCOORD of stage v.index
+                out.extend(texcoords[v.index])
         return out
 
     def _point_size(self, psize_el, eye):

@@ -14,7 +14,9 @@ one with the state on creation and Reset). Every change of device state goes thr
   SetVertexDeclaration);
 - "features": the not-implemented-feature check passed for this state (render states,
   stage states, textures, shaders, the declaration);
-- "layout": the varying layouts per primitive kind (FILLMODE, the declaration).
+- "layout": the varying layouts per primitive kind (render states such as FILLMODE and
+  FOGENABLE, the declaration, and the stage states COLOROP, TEXCOORDINDEX and
+  TEXTURETRANSFORMFLAGS that shape the texture coordinates, contract §14).
 
 Index reads are cached by content: an index range is re-read only when its bytes differ from
 the cached read (a cheap bytes comparison), so writes through any view stay visible.

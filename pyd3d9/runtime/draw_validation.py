@@ -248,7 +248,8 @@ def make_packet(device, ptype: int, count: int, vin: VertexInput, streams, start
         layouts = cache.parts["layout"] = {}
     layout = layouts.get(ptype)
     if layout is None:
-        layout = layouts[ptype] = ffp_layout(vin.elements, ptype, state.rs)
+        layout = layouts[ptype] = ffp_layout(vin.elements, ptype, state.rs, state.tss,
+                                             vin.pretransformed)
     return frozen_record(DrawPacket, {
         "primitive_type": ptype, "primitive_count": count, "elements": vin.elements,
         "streams": streams, "start_vertex": start_vertex, "indices": indices,

@@ -24,6 +24,7 @@ from typing import Callable, NamedTuple
 from ..com import ComMeta
 from .device_bindings import DeviceBindingsMixin as B
 from .device_states import DeviceStatesMixin as S
+from ..varyings import TEXCOORD_TSS
 from .draw_cache import transform_parts
 
 __all__ = ["StateKind", "STATE_KINDS", "DeviceStateRoutingMixin"]
@@ -41,6 +42,14 @@ def _parts(*names: str) -> Callable:
     return lambda _key: names
 
 
+def _tss_parts(key) -> tuple:
+    """A stage state's parts: the varying layout too for the states it reads (COLOROP ends
+    the cascade, TEXCOORDINDEX and TEXTURETRANSFORMFLAGS shape the texture coordinates)."""
+    if key[1] in TEXCOORD_TSS:
+        return ("tss", "features", "layout")
+    return ("tss", "features")
+
+
 def _const(kind: str, part: str) -> StateKind:
     return StateKind(lambda dev, reg: dev._r_const(kind, reg),
                      lambda dev, reg, value: dev._w_const(kind, reg, value), _parts(part))
@@ -48,7 +57,7 @@ def _const(kind: str, part: str) -> StateKind:
 
 STATE_KINDS: dict[str, StateKind] = {
     "rs": StateKind(S._r_rs, S._w_rs, _parts("rs", "features", "layout")),
-    "tss": StateKind(S._r_tss, S._w_tss, _parts("tss", "features")),
+    "tss": StateKind(S._r_tss, S._w_tss, _tss_parts),
     "ss": StateKind(S._r_ss, S._w_ss, _parts("ss")),
     "xform": StateKind(S._r_xform, S._w_xform, transform_parts),
     "viewport": StateKind(S._r_viewport, S._w_viewport, _parts("viewport")),

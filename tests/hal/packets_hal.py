@@ -90,7 +90,7 @@ def packet(prim: int, count: int, snapshot, rt, ds=None, *, verts=None, layout="
                       None if indices is None else np.asarray(indices, np.int64), base_vertex,
                       instance_count, pretransformed, 0, snapshot,
                       render_targets or (rt, None, None, None), ds,
-                      ffp_layout(elements, prim, snapshot.rs))
+                      ffp_layout(elements, prim, snapshot.rs, snapshot.tss, pretransformed))
 
 
 def pixels32(mem: SurfaceMemory) -> np.ndarray:

@@ -102,7 +102,7 @@ def packet(data, elements, stride: int, primitive_type: int, primitive_count: in
         base_vertex_index=base_vertex_index, instance_count=instance_count,
         pretransformed=pretransformed, fvf=0, state=state,
         render_targets=(rt, None, None, None), depth_stencil=ds,
-        varyings=ffp_layout(elements, primitive_type, state.rs))
+        varyings=ffp_layout(elements, primitive_type, state.rs, state.tss, pretransformed))
 
 
 def pixels32(rt: SurfaceMemory) -> np.ndarray:

@@ -197,9 +197,10 @@ def test_point_quads_have_zero_derivatives():
 
 
 def test_layout_order_and_flat_shading_of_colours_only():
-    # Declared TEXCOORD1 (FLOAT3) before TEXCOORD0 (FLOAT1): the layout puts set 0 (1 float,
-    # column 12) before set 1 (3 floats, columns 13-15). SHADEMODE FLAT takes diffuse and
-    # specular from the provoking vertex 0, and still interpolates the texcoords.
+    # Declared TEXCOORD1 (FLOAT3) before TEXCOORD0 (FLOAT1), two texture stages running:
+    # the layout puts stage 0's set 0 (1 float, column 12) before stage 1's set 1 (3 floats,
+    # columns 13-15). SHADEMODE FLAT takes diffuse and specular from the provoking vertex
+    # 0, and still interpolates the texcoords.
     decl = (VertexElement(0, 0, FLOAT4, 0, POSITIONT, 0), VertexElement(0, 16, FLOAT4, 0, COLOR, 0),
             VertexElement(0, 32, FLOAT3, 0, TEXCOORD, 1), VertexElement(0, 44, FLOAT1, 0, TEXCOORD, 0))
     rows = [((0, 0, 0.5, 1), (0.5, 0.25, 0.75, 1), (0, 0, 1), (0,)),
@@ -207,6 +208,7 @@ def test_layout_order_and_flat_shading_of_colours_only():
             ((0, 8, 0.5, 1), (0, 1, 0, 0), (0, 4, 1), (-4,))]
     raw = b"".join(struct.pack("<4f4f3f1f", *p, *c, *t1, *t0) for p, c, t1, t0 in rows)
     state = snapshot(16, 16, {D3DRS_SHADEMODE: D3DSHADE_FLAT})
+    state.tss[1, 1] = 4                      # stage 1 COLOROP MODULATE: the cascade has two stages
     pk = packet(raw, decl, 48, TRIANGLELIST, 1, surface(A8R8G8B8, 16, 16), state)
     assert [(v.semantic, v.index, v.components) for v in pk.varyings] == [
         ("POSITION", 0, 4), ("COLOR", 0, 4), ("COLOR", 1, 4), ("TEXCOORD", 0, 1), ("TEXCOORD", 1, 3)]
