@@ -8,12 +8,10 @@ that the draw reached the render target at all.
 
 from __future__ import annotations
 
-import struct
-
 import numpy as np
 
-from pyd3d9.constants import (D3DCULL_NONE, D3DDEVTYPE_HAL, D3DDEVTYPE_REF, D3DPT_TRIANGLELIST,
-                              D3DRS_CULLMODE, D3DRS_LIGHTING)
+from pyd3d9.constants import (D3DCULL_NONE, D3DDEVTYPE_HAL, D3DDEVTYPE_REF, D3DFMT_A8R8G8B8,
+                              D3DPT_TRIANGLELIST, D3DRS_CULLMODE, D3DRS_LIGHTING)
 from pyd3d9.testing import HeadlessDevice, draw_up, vertices
 from pyd3d9.varyings import TEXCOORD
 
@@ -24,11 +22,13 @@ F32 = np.float32
 class Seen:
     """What one draw's pixel stage saw: its layout, the rows by pixel, the target's RGBA8."""
 
-    def __init__(self, layouts, rows, rgba, all_rows):
+    def __init__(self, layouts, rows, raw, rgba, all_rows, row_bytes):
         self.layouts = layouts
         self.rows = rows
+        self.raw = raw                    # the render target's bytes
         self.rgba = rgba
         self.all_rows = all_rows
+        self.row_bytes = row_bytes        # every row's float32 bytes, sorted (NaN-safe)
 
     @property
     def layout(self):
@@ -43,17 +43,23 @@ class Seen:
         return bool((self.rgba[y, x] == 255).all())
 
 
+def white(layout, values):
+    """The default colour of `capture`'s pixel stage: opaque white."""
+    return np.ones((len(values), 4), dtype=F32)
+
+
 def capture(devtype: int, fvf: int, verts, setup=None, primitive: int = D3DPT_TRIANGLELIST,
-            size: int = 8, data=None, stride: int | None = None) -> Seen:
-    """Draw `verts` (rows for `pyd3d9.testing.vertices`, or raw `data` bytes with `stride`)
-    with `fvf` after `setup(device)`; LIGHTING FALSE and CULLMODE NONE first."""
+            size: int = 8, fmt: int = D3DFMT_A8R8G8B8, colour=white) -> Seen:
+    """Draw `verts` (rows for `pyd3d9.testing.vertices`) with `fvf` after `setup(device)`
+    into a `fmt` target; LIGHTING FALSE and CULLMODE NONE first. The pixel stage writes
+    `colour(layout, values)`."""
     seen = []
 
     def stage(layout, values, ddx, ddy):
         seen.append((layout, np.array(values, dtype=F32)))
-        return [np.ones((len(values), 4), dtype=F32)]
+        return [colour(layout, values)]
 
-    with HeadlessDevice(devtype, size, size, depth=None) as hd:
+    with HeadlessDevice(devtype, size, size, fmt=fmt, depth=None) as hd:
         dev = hd.device
         dev.SetRenderState(D3DRS_LIGHTING, 0)
         dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
@@ -61,36 +67,17 @@ def capture(devtype: int, fvf: int, verts, setup=None, primitive: int = D3DPT_TR
         if setup is not None:
             setup(dev)
         hd.clear(0xFF000000)
-        if data is None:
-            hd.draw(lambda d: draw_up(d, primitive, vertices(fvf, verts), fvf))
-        else:
-            def scene(d):
-                d.SetFVF(fvf)
-                d.DrawPrimitiveUP(primitive, len(data) // stride // 3, data, stride)
-            hd.draw(scene)
-        _, rgba = hd.read()
+        hd.draw(lambda d: draw_up(d, primitive, vertices(fvf, verts), fvf))
+        raw, rgba = hd.read()
     layouts = []
     rows = {}
     all_rows = []
+    row_bytes = []
     for layout, values in seen:
         if layout not in layouts:
             layouts.append(layout)
         for row in values:
             rows[(int(row[0]), int(row[1]))] = row
             all_rows.append(tuple(row.tolist()))
-    return Seen(layouts, rows, rgba, sorted(all_rows))
-
-
-def pack(fmt: str, rows) -> bytes:
-    """Raw vertex bytes: each row packed with struct format `fmt` (little endian)."""
-    return b"".join(struct.pack("<" + fmt, *r) for r in rows)
-
-
-def matrix(rows) -> np.ndarray:
-    """A D3DMATRIX-like float32 (4, 4) from nested rows."""
-    return np.array(rows, dtype=F32)
-
-
-def f32(x) -> F32:
-    """A float64 expectation rounded once to float32."""
-    return F32(x)
+            row_bytes.append(row.tobytes())
+    return Seen(layouts, rows, raw, rgba, sorted(all_rows), sorted(row_bytes))
