@@ -20,7 +20,7 @@ from ..constants import (D3DDECLUSAGE_TEXCOORD, D3DRS_LOCALVIEWER, D3DRS_NORMALI
                          D3DTSS_TCI_CAMERASPACENORMAL, D3DTSS_TCI_CAMERASPACEPOSITION,
                          D3DTSS_TCI_CAMERASPACEREFLECTIONVECTOR, D3DTSS_TCI_PASSTHRU,
                          D3DTSS_TCI_SPHEREMAP)
-from .lighting import _norm_cols
+from .lighting import normalize_rows
 
 _F0 = np.float32(0.0)
 _F1 = np.float32(1.0)
@@ -74,12 +74,13 @@ def build_texcoords(plan: tuple):
                 if n_cam is None:
                     nrm = (np.zeros(n, np.float32),) * 3
                 else:
-                    nrm = tuple(np.ascontiguousarray(n_cam[:, c], dtype=np.float32) for c in range(3))
+                    rows = np.asarray(n_cam, dtype=np.float32)
                     if rs[D3DRS_NORMALIZENORMALS]:
-                        nrm = _norm_cols(*nrm)
-                pos = tuple(np.ascontiguousarray(cam[:, c], dtype=np.float32) for c in range(3))
+                        rows = normalize_rows(rows)
+                    nrm = tuple(rows[:, c] for c in range(3))
                 if rs[D3DRS_LOCALVIEWER]:
-                    eye = _norm_cols(-pos[0], -pos[1], -pos[2])
+                    e = normalize_rows(-np.asarray(cam, dtype=np.float32))
+                    eye = tuple(e[:, c] for c in range(3))
                 else:
                     eye = (_F0, _F0, np.float32(-1.0))
             out = {}

@@ -15,6 +15,10 @@ whole columns, through `lighting`, `vertex_blend` and `fog`; which of them exist
 draw's `ffp_vertex_key`, part of the pipeline's vertex sub-key, so an unlit, unblended,
 unfogged draw runs none of that code (the setups' constants are read per draw).
 
+Texture coordinates (contract §14) come from `texcoord.build_texcoords`, built per
+pipeline from the key's plan; the camera-space position and normal are made for it when a
+stage generates coordinates, as for lighting.
+
 Colours are saturated for pretransformed vertices too (contract §9).  Point scale (spec §5)
 in float32: ``De = sqrt((ex·ex + ey·ey) + ez·ez)``,
 ``Ss = (Vh·Si)·sqrt(1 / ((A + B·De) + C·(De·De)))``; pretransformed points are never scaled
@@ -182,6 +186,9 @@ def process_vertices(snapshot: st.StateSnapshot, attrs: dict, n: int, pretransfo
             elif v.semantic == PSIZE:
                 out[:, at] = _point_size(snapshot, attrs, eye, n, max_point_size)
             elif v.semantic == TEXCOORD:
+                if v.index not in coords:
+                    raise ValueError(f"the varying layout has {v} but the draw's stage states "
+                                     f"give stage {v.index} no coordinate (pyd3d9.varyings.ffp_layout)")
                 out[:, cols] = coords[v.index]
             else:
                 raise ValueError(f"the fixed-function vertex stage has no output {v}")

@@ -9,8 +9,9 @@ values are hand sums of the adjusted vertex values.
 import numpy as np
 import pytest
 
-from pyd3d9.constants import (D3DFVF_TEX1, D3DFVF_TEX2, D3DFVF_XYZ, D3DFVF_XYZRHW, D3DFMT_INDEX16,
-                              D3DPT_TRIANGLELIST, D3DRS_WRAP0, D3DRS_WRAP1, D3DTS_PROJECTION,
+from pyd3d9.constants import (D3DCULL_NONE, D3DFMT_INDEX16, D3DFVF_TEX1, D3DFVF_TEX2, D3DFVF_XYZ,
+                              D3DFVF_XYZRHW, D3DPT_TRIANGLELIST, D3DPT_TRIANGLESTRIP,
+                              D3DRS_CULLMODE, D3DRS_WRAP0, D3DRS_WRAP1, D3DTS_PROJECTION,
                               D3DTSS_TEXCOORDINDEX, D3DWRAP_U, D3DWRAP_V)
 from pyd3d9.testing import HeadlessDevice, vertices
 from tc_helpers import DEVICES, capture
@@ -78,7 +79,7 @@ def test_shared_vertex_is_wrapped_per_primitive(devtype):
         dev = hd.device
         dev._backend.pixel_stage_override = stage
         dev.SetRenderState(D3DRS_WRAP0, D3DWRAP_U)
-        dev.SetRenderState(22, 1)                                 # CULLMODE NONE
+        dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
         idx = np.array([0, 1, 2, 1, 3, 2], np.uint16)
         hd.draw(lambda d: (d.SetFVF(FVF), d.DrawIndexedPrimitiveUP(
             D3DPT_TRIANGLELIST, 0, 4, 2, idx, D3DFMT_INDEX16, verts, verts.dtype.itemsize)))
@@ -107,3 +108,20 @@ def test_wrap_happens_before_clipping(devtype):
     by_hand = draw([(0.9375, 0.125), (1.0625, -0.125), (1.25, 0.25)], 0)
     assert len(wrapped.all_rows) > 8 and wrapped.all_rows == by_hand.all_rows
     assert (wrapped.rgba == by_hand.rgba).all() and (wrapped.rgba == 255).any()
+
+
+@pytest.mark.parametrize("devtype", DEVICES)
+def test_odd_strip_triangle_wraps_against_its_first_rasterized_vertex(devtype):
+    """Strip triangle 1 is (v2, v1, v3) (spec §4), so v2 (u = 0.875) is its reference: v1's
+    0.25 becomes 1.25 and v3's 0.125 becomes 1.125. At pixel (3, 2), l = (¼, ½, ¼) gives
+    u = 1.125; against v1 it would be 0.125, as triangle 0 (reference v0, u = 0) also gives."""
+    pos = [(0.0, 0.0), (4.0, 0.0), (0.0, 4.0), (4.0, 4.0)]
+    u = [0.0, 0.25, 0.875, 0.125]
+    values = []
+
+    def colour(layout, rows):
+        values.extend(float(r[-2]) for r in rows if (r[0], r[1]) == (3, 2))
+        return np.ones((len(rows), 4), np.float32)
+    capture(devtype, FVF, [p + (0.5, 1.0, t, 0.0) for p, t in zip(pos, u)],
+            _wrap(D3DRS_WRAP0, D3DWRAP_U), primitive=D3DPT_TRIANGLESTRIP, colour=colour)
+    assert 1.125 in values and set(values) <= {1.125, 0.125}
