@@ -85,6 +85,11 @@ def build_texcoords(plan: tuple):
                     eye = (_F0, _F0, np.float32(-1.0))
             out = {}
             for t in plan:
+                if t.mode == D3DTSS_TCI_PASSTHRU and not t.count and t.components <= t.k:
+                    values = attrs.get((D3DDECLUSAGE_TEXCOORD, t.set))     # the set as declared
+                    out[t.stage] = np.zeros((n, t.components), np.float32) if values is None \
+                        else values[:, :t.components]
+                    continue
                 if t.mode == D3DTSS_TCI_PASSTHRU:
                     src = _extend(attrs.get((D3DDECLUSAGE_TEXCOORD, t.set)), t.k, n)
                 elif t.mode == D3DTSS_TCI_CAMERASPACEPOSITION:
