@@ -33,7 +33,7 @@ from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIR
                          D3DRS_ZENABLE, D3DRS_ZFUNC, D3DRS_ZWRITEENABLE, D3DCMP_ALWAYS,
                          D3DSHADE_FLAT, D3DZB_TRUE, D3DZB_USEW)
 from ..formats import format_info
-from ..varyings import VaryingLayout
+from ..varyings import TEXCOORD_TSS, VaryingLayout, texcoord_plan
 from .fog import fog_setup, uses_w_fog
 from .lighting import MAX_ACTIVE_LIGHTS
 from .texture_stages import needs_derivatives, stage_key
@@ -74,10 +74,11 @@ class PipelineKey(NamedTuple):
     ffp_vertex: tuple = (None, None, None)  # (lighting key, vertex fog kind, blend kind)
     fog: str | None = None    # pixel fog: "varying" (FOG), "table_z", "table_w" or None
     texture_stages: tuple | None = None  # texture_stages.stage_key: the running stages
+    texcoord: tuple = ()      # the draw's texcoord_plan: stage coordinates and WRAPn (§14)
 
     # -- sub-keys: what each stage is built from ----------------------------------------
     def vertex_key(self) -> tuple:
-        return (self.transform, self.layout, self.flat, self.ffp_vertex)
+        return (self.transform, self.layout, self.flat, self.ffp_vertex, self.texcoord)
 
     def raster_key(self) -> tuple:
         return (self.primitive, self.fill, self.cull, self.lastpixel, self.depth,
@@ -110,15 +111,16 @@ def structure_inputs(packet: DrawPacket) -> tuple:
     """What the key reads beyond the render states and the packet's formats: the
     declaration (NORMAL, COLOR and BLENDINDICES presence and types select lighting and
     blending code), the active light types when lighting, whether table fog reads w
-    (the projection's 4th column) when fogging, and the texture-stage sub-key (stage and
-    sampler states, which textures are bound and their kinds) — a memo of keys must
-    include these."""
+    (the projection's 4th column) when fogging, the texture-stage sub-key (stage and
+    sampler states, which textures are bound and their kinds) and the stage states that
+    shape the texture coordinates — a memo of keys must include these."""
     rs = packet.state.rs
     lights = None
     if rs[D3DRS_LIGHTING] and not packet.pretransformed:
         lights = tuple(int(L.Type) for L in packet.state.lights[:MAX_ACTIVE_LIGHTS])
     w_fog = uses_w_fog(packet.state.projection) if rs[D3DRS_FOGENABLE] else None
-    return (tuple(packet.elements), lights, w_fog, stage_key(packet.state))
+    return (tuple(packet.elements), lights, w_fog, stage_key(packet.state),
+            packet.state.tss[:, list(TEXCOORD_TSS)].tobytes())
 
 
 def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
@@ -191,4 +193,5 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         stencil=stencil, blend=blend, srgb=bool(rs[D3DRS_SRGBWRITEENABLE]) and bool(colour_slots),
         colour_slots=colour_slots, layout=packet.varyings,
         derivatives=bool(derivatives),
-        pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog, texture_stages=stages)
+        pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog, texture_stages=stages,
+        texcoord=texcoord_plan(packet.elements, rs, packet.state.tss, packet.pretransformed))

@@ -15,7 +15,9 @@ one with the state on creation and Reset). Every change of device state goes thr
 - "features": the not-implemented-feature check (shaders) passed for this state (made
   stale by more Set* calls than it reads: render states, stage states, textures, shaders,
   the declaration);
-- "layout": the varying layouts per primitive kind (FILLMODE, the declaration);
+- "layout": the varying layouts per primitive kind (render states such as FILLMODE and
+  FOGENABLE, the declaration, and the stage states COLOROP, TEXCOORDINDEX and
+  TEXTURETRANSFORMFLAGS that shape the texture coordinates, contract §14);
 - "autogen": the bound AUTOGENMIPMAP textures, whose sub-levels a draw brings up to date
   (SetTexture).
 
