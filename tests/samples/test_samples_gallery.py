@@ -24,8 +24,9 @@ def test_gallery_writes_images_and_index(tmp_path, capsys):
 def test_gallery_finds_the_samples_but_not_itself():
     names = [p.stem for p in find_samples(DEFAULT_SAMPLES)]
     assert [n for n in names if n.startswith("tut")] == ["tut01_createdevice", "tut02_vertices",
-                                                         "tut03_matrices", "tut04_lights"]
-    assert "lights_course" in names
+                                                         "tut03_matrices", "tut04_lights",
+                                                         "tut05_textures"]
+    assert "lights_course" in names and "mipmapping" in names
     assert "gallery" not in names
 
 

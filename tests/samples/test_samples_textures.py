@@ -117,8 +117,8 @@ def test_tut05_pixels_are_modulated_texels(tut05, device, tci):
     module, images = tut05
     image = images[(device, tci)]
     checked = 0
-    for py in range(4, TUT05_SIZE - 4, 5):
-        for px in range(4, TUT05_SIZE - 4, 5):
+    for py in range(4, TUT05_SIZE - 4, 3):
+        for px in range(4, TUT05_SIZE - 4, 3):
             expected = expected_tut05(module, px, py, tci)
             if expected is None:
                 continue
