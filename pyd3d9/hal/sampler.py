@@ -3,13 +3,25 @@
 :func:`build_sampler` turns a sampler's state row into a ``SamplerKey`` and returns the
 function built for that key (cached): a state combination that never needs a LOD
 (MIPFILTER NONE with equal, non-anisotropic MAG and MIN filters) skips derivatives, log2 and
-level selection, and point sampling with CLAMP on every axis is one clip and one gather.
-Everything else runs the general path of contract §12, vectorised with numpy: fragments are
-grouped by (cube face, mip level), texel indices are int64, blends float32.
-
+level selection altogether.  Everything else follows contract §12 vectorised with numpy.
 The REF twin (`pyd3d9/ref/sampler.py`) is scalar and independent; both follow contract §12
-to the bit.  The exact log2 here is a table of the 256 float32 thresholds
-``2^((2k−1)/512)`` rounded up, built once with integer arithmetic, searched per fragment.
+to the bit.
+
+How it is fast (each step gives the bits contract §12 defines):
+
+- Texels are read from a :class:`~pyd3d9.hal.sampler_layout.PackedTexels`: every level of
+  every face in one float32 ``(T, 4)`` array, each level padded per axis for the address
+  modes, so that one flat index per tap reads the addressed texel (or the border colour)
+  of any level: fragments at different mip levels or cube faces need one gather per tap.
+- The LOD is computed once per 2×2 quad when the derivatives repeat per quad (§10 coarse
+  derivatives do; detected with four comparisons), and levels that agree over the whole
+  draw become plain integers.
+- Texel coordinates use int32 and float32 when every coordinate of an axis is in a range
+  where that is provably the same as the contract's float64 / int64 formula, the literal
+  formula otherwise (NaN, ±inf, huge coordinates).
+- Fragments are processed in chunks that keep the intermediate arrays in the cache.
+- For textures without NaN, ±inf or −0 texels the contract's ``lerp`` special cases are
+  dropped (see :func:`_lerp_fast`).
 """
 
 from __future__ import annotations
@@ -19,14 +31,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidCallError
+from .sampler_layout import CLAMP, LINEAR_WEIGHTS, packed_texels
 
-__all__ = ["SamplerKey", "sampler_key", "build_sampler"]
+__all__ = ["SamplerKey", "sampler_key", "build_sampler", "log2_256", "cube_faces"]
 
 F = np.float32
 _WRAP, _MIRROR, _CLAMP, _BORDER, _MIRRORONCE = 1, 2, 3, 4, 5
 _POINT, _LINEAR, _ANISO = 1, 2, 3
 _MIP_NONE, _MIP_POINT, _MIP_LINEAR = 0, 1, 2
 _R_ZERO, _R_INF = -(1 << 30), 1 << 30
+#: Fragments per chunk: the working set of one chunk (a few dozen (n,) and (n, 4) arrays)
+#: stays in the second-level cache.
+_CHUNK = 8192
 
 
 @dataclass(frozen=True)
@@ -84,18 +100,39 @@ def _threshold_table() -> np.ndarray:
     return np.array(out, dtype=np.float32)
 
 
+def _bucket_tables(thresholds: np.ndarray, bits: int = 12):
+    """Per bucket of the top `bits` of the 23 fraction bits of m: how many thresholds lie
+    below the bucket, and the fraction bits of the one threshold inside it (thresholds are
+    more than 2^-12 apart, so at most one), or 2^23 (above every fraction) where none is."""
+    thresholds = (thresholds.astype(np.float64) * (1 << 23)).astype(np.int64)
+    shift = 23 - bits
+    starts = np.arange(1 << bits, dtype=np.int64) << shift
+    below = np.searchsorted(thresholds & ((1 << 23) - 1), starts, side="left")
+    inside = np.full(1 << bits, 1 << 23, dtype=np.int64)
+    frac = thresholds & ((1 << 23) - 1)
+    assert (np.diff(thresholds) > (1 << shift)).all()
+    inside[frac >> shift] = frac
+    return below.astype(np.int32), inside.astype(np.int32), shift
+
+
 _THRESHOLDS = _threshold_table()
+_BELOW, _INSIDE, _SHIFT = _bucket_tables(_THRESHOLDS)
 
 
 def log2_256(rho: np.ndarray) -> np.ndarray:
-    """R = floor(256·log2(rho) + 1/2) exactly, int64, for float32 rho (contract §12)."""
+    """R = floor(256·log2(rho) + 1/2) exactly, int64, for float32 rho (contract §12).
+
+    rho = m·2^e with m in [1, 2): R = 256e + k, k the number of thresholds t_j ≤ m, found in
+    the bucket of m's top 12 mantissa bits (one table look-up and one integer comparison)."""
     rho = np.asarray(rho, dtype=np.float32)
-    finite = np.isfinite(rho) & (rho > 0)
-    safe = np.where(finite, rho, F(1))
-    mant, exp = np.frexp(safe)
-    m = mant * F(2)
-    k = np.searchsorted(_THRESHOLDS, m, side="right").astype(np.int64)
+    plain = rho.size and F(0) < rho.min() and rho.max() < F(np.inf)   # False with a NaN
+    mant, exp = np.frexp(rho if plain else np.where(np.isfinite(rho) & (rho > 0), rho, F(1)))
+    frac = (mant * F(1 << 24)).astype(np.int32) - (1 << 23)     # m = 1 + frac·2^-23, exact
+    bucket = frac >> _SHIFT
+    k = np.take(_BELOW, bucket) + (frac >= np.take(_INSIDE, bucket))
     r = 256 * (exp.astype(np.int64) - 1) + k
+    if plain:
+        return r
     r = np.where(rho == 0, _R_ZERO, r)
     r = np.where(np.isposinf(rho), _R_INF, r)
     return np.where(np.isnan(rho), 0, r)
@@ -108,84 +145,186 @@ def _round256(x) -> np.ndarray:
     return np.floor(x * 256.0 + 0.5).astype(np.int64)
 
 
-# --- texel coordinates, addressing, blending --------------------------------------------------
+# --- texel coordinates ------------------------------------------------------------------------
 
-def _snap(x: np.ndarray) -> np.ndarray:
+_FAST_LIMIT = F(2.0 ** 30)
+
+
+def _snap(t: np.ndarray, scale, linear: bool) -> np.ndarray:
+    """X = floor(float64(x)·256 + 0.5) of x = t·n (− 0.5 when linear), contract §12, for
+    coordinates `t` ``(dims, n)`` and `scale` the float32 256·n (``(dims, 1)`` or per row).
+
+    When every 256·x lies within ±2^30 (so no NaN, no inf) the result is int32 and computed
+    in float32: y = t·(256n) − 128 equals 256·(float32(t·n) − 0.5) (scaling by 2^8 commutes
+    with float32 rounding; a subnormal t·n only occurs where both give y = −128 or |y| < 1/2
+    and X = 0), and floor(y + 1/2) = floor(y) + (y − floor(y) ≥ 1/2) with y − floor(y) exact
+    or rounded only above 1/2.  Otherwise the contract's formula in int64 (NaN → 0, clamp to
+    ±2^40)."""
+    y = t * scale
+    if linear:
+        y -= F(128)
+    if y.size == 0 or (-_FAST_LIMIT <= y.min() and y.max() <= _FAST_LIMIT):
+        fl = np.floor(y)
+        up = y - fl >= F(0.5)
+        x = fl.astype(np.int32)
+        x += up
+        return x
+    x = t * (scale * F(1 / 256))
+    if linear:
+        x = x - F(0.5)
     x = np.where(np.isnan(x), F(0), x)
     x = np.clip(x, F(-2.0 ** 40), F(2.0 ** 40))
     return np.floor(x.astype(np.float64) * 256.0 + 0.5).astype(np.int64)
 
 
-def _address(i: np.ndarray, n: int, mode: int):
-    """(index, inside) arrays: the addressed index and False where the border colour applies."""
-    pow2 = n & (n - 1) == 0           # int64 two's complement: i & (n − 1) is i mod n
-    if mode == _MIRROR:
-        k = (i & (2 * n - 1)) if pow2 else np.mod(i, 2 * n)
-        return np.where(k < n, k, 2 * n - 1 - k), None
-    if mode == _CLAMP:
-        return np.clip(i, 0, n - 1), None
-    if mode == _MIRRORONCE:
-        return np.minimum(np.where(i < 0, -1 - i, i), n - 1), None
-    if mode == _BORDER:
-        return np.clip(i, 0, n - 1), (i >= 0) & (i < n)
-    return ((i & (n - 1)) if pow2 else np.mod(i, n)), None
+# --- blends -----------------------------------------------------------------------------------
 
-
-def _blend(a: np.ndarray, b: np.ndarray, f: np.ndarray) -> np.ndarray:
-    f = f[:, None]
+def _lerp_exact(a: np.ndarray, b: np.ndarray, f) -> np.ndarray:
+    """Contract §12's lerp: a where f == 0 or a == b, else a + f·(b − a) (float32)."""
     out = np.subtract(b, a)
     out *= f
     out += a
     keep = a == b
-    keep |= f == 0
+    keep |= np.asarray(f) == 0
     np.copyto(out, a, where=keep)
     return out
 
 
-class _Level:
-    """One level array with its per-axis sizes (w, h[, d]) and the fetch of addressed texels."""
+def _lerp_fast(a: np.ndarray, b: np.ndarray, f) -> np.ndarray:
+    """a + f·(b − a): contract §12's lerp when no texel is NaN, ±inf or −0.
 
-    def __init__(self, arr: np.ndarray, modes, border: np.ndarray):
-        self.arr = arr
-        self.sizes = (arr.shape[1], arr.shape[0]) if arr.ndim == 3 else \
-            (arr.shape[2], arr.shape[1], arr.shape[0])
-        self.modes = modes
-        self.border = border
-        self.flat = arr.reshape(-1, 4)
-        self.strides = (1, self.sizes[0], self.sizes[0] * self.sizes[1])
+    Then every a, b (texels, border colours, and blends of those) is finite and not −0, so
+    f == 0 gives a + (±0) = a and a == b gives a + f·(+0) = a: the special cases of §12's
+    lerp are already what the formula computes."""
+    out = np.subtract(b, a)
+    out *= f
+    out += a
+    return out
 
-    def fetch(self, idx):
-        """Texels at integer indices (one int64 array per axis), addressed per axis."""
-        flat, inside = None, None
-        for i, n, m, step in zip(idx, self.sizes, self.modes, self.strides):
-            a, ok = _address(i, n, m)
-            flat = a if flat is None else flat + a * step
-            if ok is not None:
-                inside = ok if inside is None else inside & ok
-        texels = np.take(self.flat, flat, axis=0)
-        if inside is not None:
-            texels = np.where(inside[:, None], texels, self.border)
-        return texels
 
-    def point(self, c: np.ndarray) -> np.ndarray:
-        return self.fetch([_snap(c[:, j] * F(n)) >> 8 for j, n in enumerate(self.sizes)])
+def _weights(x: np.ndarray) -> np.ndarray:
+    """The (n, 4) float32 weights (X & 255) / 256 of snapped coordinates, one row per texel."""
+    return np.take(LINEAR_WEIGHTS, (x & 255).astype(np.intp), axis=0)
 
-    def linear(self, c: np.ndarray) -> np.ndarray:
-        xs = [_snap(c[:, j] * F(n) - F(0.5)) for j, n in enumerate(self.sizes)]
-        i0 = [x >> 8 for x in xs]
-        w = [(x & 255).astype(np.float32) / F(256) for x in xs]
 
-        def plane(dk):
-            extra = [] if dk is None else [i0[2] + dk]
-            t00 = self.fetch([i0[0], i0[1]] + extra)
-            t10 = self.fetch([i0[0] + 1, i0[1]] + extra)
-            t01 = self.fetch([i0[0], i0[1] + 1] + extra)
-            t11 = self.fetch([i0[0] + 1, i0[1] + 1] + extra)
-            return _blend(_blend(t00, t10, w[0]), _blend(t01, t11, w[0]), w[1])
+# --- sampling one level choice ----------------------------------------------------------------
 
-        if len(self.sizes) == 2:
+class _Sampling:
+    """Fragments' sampling at one level choice: for each fragment its slot in a
+    :class:`PackedTexels` (face·levels + level), either one int for all or an array."""
+
+    def __init__(self, packed, slot):
+        self.packed = packed
+        self.fast = packed.clean
+        self.lerp = _lerp_fast if packed.clean else _lerp_exact
+        self.slot = slot
+        self.uniform = not isinstance(slot, np.ndarray)
+        p = packed
+        if self.uniform:
+            self.sizes = [int(s) for s in p.sizes[slot]]
+            self.strides = [int(s) for s in p.strides[slot]]
+            self.offset = int(p.offsets[slot])
+            self.scale = p.scales[slot][:, None]
+        else:
+            self.sizes = list(p.sizes[slot].T)
+            self.strides = list(p.strides[slot].T)
+            self.offset = p.offsets[slot]
+            self.scale = np.ascontiguousarray(p.scales[slot].T)
+
+    def part(self, rows):
+        """The same sampling for fragments `rows` (a slice)."""
+        if self.uniform:
+            return self
+        return _Sampling(self.packed, self.slot[rows])
+
+    def _flat(self, parts) -> np.ndarray:
+        """Flat rows from stored positions per axis (offset included), as intp."""
+        acc = self.offset
+        for j, pos in enumerate(parts):
+            acc = acc + (pos if j == 0 else pos * self.strides[j])
+        return acc.astype(np.intp, copy=False)
+
+    def point(self, t: np.ndarray) -> np.ndarray:
+        """Point samples at coordinates `t` ``(dims, n)``."""
+        p = self.packed
+        i = _snap(t, self.scale, False) >> 8
+        pos = [p.point(j, i[j], self.sizes[j]) for j in range(p.dims)]
+        return np.take(p.rows, self._flat(pos), axis=0)
+
+    def linear(self, t: np.ndarray) -> np.ndarray:
+        """Bilinear (volume: trilinear) samples at coordinates `t` ``(dims, n)``."""
+        p = self.packed
+        x = _snap(t, self.scale, True)
+        i0 = x >> 8
+        weights = np.take(LINEAR_WEIGHTS, (x & 255).astype(np.intp), axis=0)
+        # Per axis the two taps' stored positions; a second tap that is the next stored
+        # element is read through a view shifted by the axis stride.
+        taps, shifts = [], []
+        for j in range(p.dims):
+            first, second = p.taps(j, i0[j], self.sizes[j])
+            shift = 0
+            if second is None:
+                if j == 0 or self.uniform:
+                    shift, second = (self.strides[j] if j else 1), first
+                else:
+                    second = first + 1
+            taps.append((first, second))
+            shifts.append(shift)
+        flats = {}
+
+        def flat(corner):
+            parts = [taps[j][k] for j, k in enumerate(corner)]
+            key = tuple(id(a) for a in parts)
+            if key not in flats:
+                flats[key] = self._flat(parts)
+            return flats[key], sum(s for s, k in zip(shifts, corner) if k)
+
+        def texels(corner, table=p.rows):
+            rows, shift = flat(corner)
+            return np.take(table[shift:], rows, axis=0)
+
+        lerp, wu = self.lerp, weights[0]
+        if self.fast and shifts[0] == 1:
+            # Horizontal pairs from the table of differences to the next stored texel
+            # (the same float32 b − a the blend would compute).
+            diffs = p.differences()
+
+            def row(rest):
+                a = texels((0,) + rest)
+                d = texels((0,) + rest, diffs)
+                d *= wu
+                d += a
+                return d
+        else:
+            def row(rest):
+                return lerp(texels((0,) + rest), texels((1,) + rest), wu)
+
+        def plane(k):
+            extra = () if k is None else (k,)
+            return lerp(row((0,) + extra), row((1,) + extra), weights[1])
+
+        if p.dims == 2:
             return plane(None)
-        return _blend(plane(0), plane(1), w[2])
+        return lerp(plane(0), plane(1), weights[2])
+
+
+def _filtered(sites0, sites1, mip_w, c, linear: bool) -> np.ndarray:
+    """Samples at level choice `sites0` (blended with `sites1` by weights `mip_w` when
+    given: None, a float32 scalar, or (n, 4) rows) of coordinates `c` ``(n, dims)``, in
+    chunks of `_CHUNK` fragments."""
+    n = len(c)
+    out = np.empty((n, 4), dtype=np.float32)
+    for start in range(0, n, _CHUNK):
+        rows = slice(start, min(start + _CHUNK, n))
+        t = np.ascontiguousarray(c[rows].T)
+        s0 = sites0.part(rows)
+        s = s0.linear(t) if linear else s0.point(t)
+        if sites1 is not None:
+            s1 = sites1.part(rows)
+            w = mip_w if not isinstance(mip_w, np.ndarray) else mip_w[rows]
+            s = s0.lerp(s, s1.linear(t) if linear else s1.point(t), w)
+        out[rows] = s
+    return out
 
 
 # --- cube faces -------------------------------------------------------------------------------
@@ -239,7 +378,8 @@ def build_sampler(kind: str, ss):
     `image` a :class:`pyd3d9.texels.TexelImage` of that kind, `coords` ``(n, 2|3)`` float32,
     `ddx`/`ddy` the same shape (quad derivatives, contract §10) or None, `bias` ``(n,)`` shader
     bias (texldb) or None, `lod` ``(n,)`` explicit LOD (texldl) or None.  Functions are built
-    once per :class:`SamplerKey`.
+    once per :class:`SamplerKey`.  Rows that come four per 2×2 quad with equal derivatives
+    (the pixel stage's quad order) get their LOD computed once per quad.
     """
     key = sampler_key(kind, ss)
     fn = _BUILT.get(key)
@@ -249,10 +389,10 @@ def build_sampler(kind: str, ss):
     return fn
 
 
-def _border(key: SamplerKey) -> np.ndarray:
+def _border(key: SamplerKey):
     c = key.border
-    return np.array([(c >> 16) & 255, (c >> 8) & 255, c & 255, (c >> 24) & 255],
-                    dtype=np.float32) / F(255)
+    return tuple(np.array([(c >> 16) & 255, (c >> 8) & 255, c & 255, (c >> 24) & 255],
+                          dtype=np.float32) / F(255))
 
 
 def _base_level(key: SamplerKey, image) -> int:
@@ -263,38 +403,28 @@ def _base_level(key: SamplerKey, image) -> int:
 
 
 def _build(key: SamplerKey):
-    border = _border(key)
     dims = 3 if key.kind == "volume" else 2
     modes = key.address[:dims]
+    border = _border(key) if _BORDER in modes else None
     needs_lod = not (key.mip == _MIP_NONE and key.mag == key.min and key.mag != _ANISO)
     if not needs_lod and key.kind != "cube":
         linear = key.mag == _LINEAR
-        if not linear and all(m == _CLAMP for m in modes):
-            return _clamped_point_sampler(dims)
+        point_clamped = not linear and all(m == _CLAMP for m in modes)
 
         def single_level(image, coords, ddx=None, ddy=None, bias=None, lod=None):
-            lv = _Level(image.faces[0][_base_level(key, image)], modes, border)
             c = _as_coords(coords, dims)
+            packed = packed_texels(image, modes, border)
+            sites = _Sampling(packed, _base_level(key, image))
             with np.errstate(all="ignore"):
-                return lv.linear(c) if linear else lv.point(c)
+                return _filtered(sites, None, None, c, linear)
+        # Point sampling with CLAMP everywhere: one snap, one clip and one gather per axis.
+        single_level.__name__ = "clamped_point" if point_clamped else "single_level"
         return single_level
 
     def general(image, coords, ddx=None, ddy=None, bias=None, lod=None):
         with np.errstate(all="ignore"):
-            return _general(key, border, modes, image, coords, ddx, ddy, bias, lod)
+            return _general(key, modes, border, image, coords, ddx, ddy, bias, lod)
     return general
-
-
-def _clamped_point_sampler(dims: int):
-    def clamped_point(image, coords, ddx=None, ddy=None, bias=None, lod=None):
-        arr = image.faces[0][min(image.lod, image.level_count - 1)]
-        sizes = (arr.shape[1], arr.shape[0]) if dims == 2 else (arr.shape[2], arr.shape[1],
-                                                                  arr.shape[0])
-        c = _as_coords(coords, dims)
-        with np.errstate(all="ignore"):
-            idx = [np.clip(_snap(c[:, j] * F(n)) >> 8, 0, n - 1) for j, n in enumerate(sizes)]
-        return arr[tuple(reversed(idx))]
-    return clamped_point
 
 
 def _lengths(d: np.ndarray, sizes) -> np.ndarray:
@@ -313,7 +443,64 @@ def _as_coords(coords, dims: int, what: str = "coords") -> np.ndarray:
     return c
 
 
-def _general(key, border, modes, image, coords, ddx, ddy, bias, lod):
+def _per_quad(ddx: np.ndarray, ddy: np.ndarray) -> bool:
+    """Whether rows come four per quad with bit-equal derivatives (the pixel stage's quad
+    order, contract §10); then the LOD is computed once per quad."""
+    if len(ddx) < 8 or len(ddx) % 4:
+        return False
+    for d in (ddx, ddy):
+        # One integer per row holding the row's bits (uint64 for 2 components).
+        bits = np.ascontiguousarray(d).view(np.uint64 if d.shape[1] == 2 else np.uint32)
+        q = bits.reshape(len(d) // 4, -1)
+        width = q.shape[1] // 4
+        for part in (q[:16], q):                 # a quick look first, then all quads
+            first = part[:, :width]
+            if not all(np.array_equal(part[:, k * width:(k + 1) * width], first)
+                       for k in (1, 2, 3)):
+                return False
+    return True
+
+
+def _footprint(key, sizes, ddx, ddy):
+    """(R, taps, major) per row of derivatives: R = the rounded log2 of rho, taps the
+    anisotropic tap count and major the derivative rows along the major axis (both None
+    without an ANISOTROPIC filter), contract §12."""
+    lx, ly = _lengths(ddx, sizes), _lengths(ddy, sizes)
+    if _ANISO not in (key.mag, key.min):
+        return log2_256(np.maximum(lx, ly)), None, None     # NaN when lx or ly is NaN
+    bad = np.isnan(lx) | np.isnan(ly)
+    hi, lo = np.maximum(lx, ly), np.minimum(lx, ly)
+    a = key.max_aniso
+    ratio = hi / lo
+    ceil = np.ceil(np.where(np.isfinite(ratio), ratio, F(1))).astype(np.int64)
+    taps = np.where((lo == 0) | (ratio >= F(a)), a, np.where(np.isnan(ratio), 1, ceil))
+    taps = np.where((hi == 0) | bad, 1, taps)
+    rho = np.where(bad, F(np.nan), hi / taps.astype(np.float32))
+    return log2_256(rho), taps, np.where((lx >= ly)[:, None], ddx, ddy)
+
+
+def _uniform(a):
+    """`a` as a Python int when all its values are equal (or it is a scalar), else `a`."""
+    if not isinstance(a, np.ndarray) or a.ndim == 0:
+        return int(a)
+    if len(a) and a.min() == a.max():
+        return int(a[0])
+    return a
+
+
+def _rows(units, per: int):
+    """The rows of `units` (quads when per = 4, rows when per = 1), in unit order."""
+    if per == 1:
+        return units
+    return (units[:, None] * per + np.arange(per)).ravel()
+
+
+def _expand(a, per: int):
+    """A per-unit value for each row: ints stay ints."""
+    return a if isinstance(a, int) or per == 1 else np.repeat(a, per, axis=0)
+
+
+def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
     dims = 2 if key.kind == "2d" else 3
     c = _as_coords(coords, dims)
     count = len(c)
@@ -322,107 +509,108 @@ def _general(key, border, modes, image, coords, ddx, ddy, bias, lod):
     for what, d in (("ddx", ddx), ("ddy", ddy)):
         if d is not None and len(d) != len(c):
             raise InvalidCallError(f"{what} has {len(d)} rows for {len(c)} coordinates")
+    if count == 0:
+        return np.empty((0, 4), dtype=np.float32)
+    face = 0
     if key.kind == "cube":
         face, c, ddx, ddy = _cube(c, ddx, ddy)
-    else:
-        face = np.zeros(count, dtype=np.int64)
+        face = _uniform(face)
+    packed = packed_texels(image, modes, border)
     last = image.level_count - 1
     b = _base_level(key, image)
-    n_taps = np.ones(count, dtype=np.int64)
-    major = None
+    # The LOD per unit: per quad (per = 4) when the derivatives repeat over quads.
+    per, taps, major = 1, 1, None
     if lod is not None:
-        r = _round256(np.broadcast_to(np.asarray(lod, dtype=np.float32), (count,)))
+        L = _round256(np.broadcast_to(np.asarray(lod, dtype=np.float32), (count,)))
     elif ddx is None or ddy is None:
-        r = np.zeros(count, dtype=np.int64)
+        L = 0
     else:
-        arr = image.faces[0][b]
-        sizes = (arr.shape[1], arr.shape[0]) if arr.ndim == 3 else (arr.shape[2], arr.shape[1],
-                                                                      arr.shape[0])
-        lx, ly = _lengths(ddx, sizes), _lengths(ddy, sizes)
-        bad = np.isnan(lx) | np.isnan(ly)
-        hi, lo = np.maximum(lx, ly), np.minimum(lx, ly)
-        rho = hi
-        if _ANISO in (key.mag, key.min):
-            a = key.max_aniso
-            ratio = hi / lo
-            ceil = np.ceil(np.where(np.isfinite(ratio), ratio, F(1))).astype(np.int64)
-            n_taps = np.where((lo == 0) | (ratio >= F(a)), a,
-                              np.where(np.isnan(ratio), 1, ceil))
-            n_taps = np.where((hi == 0) | bad, 1, n_taps)
-            rho = hi / n_taps.astype(np.float32)
-        rho = np.where(bad, F(np.nan), rho)
-        major = np.where((lx >= ly)[:, None], ddx, ddy)
-        r = log2_256(rho)
-    L = r + int(_round256(np.float32(np.uint32(key.bias_bits).view(np.float32))))
+        if bias is None and _per_quad(ddx, ddy):
+            per, ddx, ddy = 4, ddx[0::4], ddy[0::4]
+        L, taps, major = _footprint(key, packed.sizes[b], ddx, ddy)
+        taps = 1 if taps is None else _uniform(taps)
+    L = L + int(_round256(np.float32(np.uint32(key.bias_bits).view(np.float32))))
     if bias is not None:
         L = L + _round256(np.broadcast_to(np.asarray(bias, dtype=np.float32), (count,)))
-    filt = np.where(L <= 0, key.mag, key.min)
-    aniso = (filt == _ANISO) & (n_taps > 1)
-    linear = filt != _POINT
+    L = _uniform(L)
+    units = count // per
+    filt = np.where(np.asarray(L) <= 0, key.mag, key.min)
+    kinds = _uniform(np.where(filt == _POINT, 0,
+                              np.where((filt == _ANISO) & (np.asarray(taps) > 1), 2, 1)))
+    levels = packed.levels
 
-    # Mip levels per fragment (contract §12).
-    if key.mip == _MIP_NONE:
-        l0, l1, f = np.full(count, b), None, None
-    elif key.mip == _MIP_POINT:
-        l0, l1, f = b + np.clip((L + 128) >> 8, 0, last - b), None, None
-    else:
-        lc = np.clip(L, 0, 256 * (last - b))
+    def choice(sel):
+        """(sites0, sites1 or None, weight) of the mip rule for the rows of units `sel`
+        (None: all), in that order."""
+        Ls = L if (isinstance(L, int) or sel is None) else L[sel]
+        fs = face if (isinstance(face, int) or sel is None) else face[_rows(sel, per)]
+
+        def sites(level):
+            return _Sampling(packed, fs * levels + _expand(_uniform(level), per))
+
+        if key.mip == _MIP_NONE:
+            return sites(b), None, None
+        if key.mip == _MIP_POINT:
+            return sites(b + np.clip((np.asarray(Ls) + 128) >> 8, 0, last - b)), None, None
+        lc = np.clip(Ls, 0, 256 * (last - b))
         l0 = b + (lc >> 8)
-        l1 = np.minimum(l0 + 1, last)
-        f = (lc & 255).astype(np.float32) / F(256)
-
-    def levels_at(sel, cc, level, lin):
-        """Samples of fragments `sel` at coordinates `cc`, each at its (face, level[sel])."""
-        out = np.empty((len(sel), 4), dtype=np.float32)
-        groups = face[sel] * 64 + level[sel]
-        first = groups[0] if len(groups) else 0
-        if (groups == first).all():
-            order, starts, keys = None, [0, len(sel)], [first]
+        frac = _uniform(lc & 255)
+        if isinstance(frac, int):
+            if frac == 0:
+                return sites(l0), None, None
+            w = F(frac) / F(256)
         else:
-            order = np.argsort(groups, kind="stable")
-            keys, starts = np.unique(groups[order], return_index=True)
-            starts = list(starts) + [len(sel)]
-        for j, g in enumerate(keys):
-            rows = slice(starts[j], starts[j + 1]) if order is None else order[starts[j]:starts[j + 1]]
-            lv = _Level(image.faces[int(g) // 64][int(g) % 64], modes, border)
-            cm, lm = cc[rows], lin[rows]
-            if lm.all():
-                out[rows] = lv.linear(cm)
-            elif not lm.any():
-                out[rows] = lv.point(cm)
-            else:
-                part = np.empty((len(cm), 4), dtype=np.float32)
-                part[lm] = lv.linear(cm[lm])
-                part[~lm] = lv.point(cm[~lm])
-                out[rows] = part
-        return out
+            w = np.take(LINEAR_WEIGHTS, _expand(frac, per).astype(np.intp), axis=0)
+        return sites(l0), sites(np.minimum(l0 + 1, last)), w
 
-    def filtered(sel, cc, lin):
-        s0 = levels_at(sel, cc, l0, lin)
-        if f is None:
-            return s0
-        fs = f[sel]
-        need = fs != 0
-        if need.any():
-            s1 = levels_at(sel[need], cc[need], l1, lin[need])
-            s0[need] = _blend(s0[need], s1, fs[need])
-        return s0
-
-    everyone = np.arange(count)
-    result = filtered(everyone, c, linear)
-    if aniso.any():
-        sel = everyone[aniso]
-        n = n_taps[sel]
-        d = major[sel]
-        acc = None
-        for k in range(int(n.max())):
-            on = k < n
-            t = (2 * k + 1 - n[on]).astype(np.float32) / (2 * n[on]).astype(np.float32)
-            ck = c[sel[on]] + t[:, None] * d[on]
-            s = filtered(sel[on], ck, np.ones(len(ck), dtype=bool))
-            if acc is None:
-                acc = s
-            else:
-                acc[on] = acc[on] + s
-        result[sel] = acc / n.astype(np.float32)[:, None]
+    if isinstance(kinds, int):
+        groups = [(kinds, None)]
+    else:
+        groups = [(g, np.flatnonzero(kinds == g)) for g in (0, 1, 2)]
+    result = np.empty((count, 4), dtype=np.float32)
+    for g, sel in groups:
+        if sel is not None and len(sel) == 0:
+            continue
+        if g == 2:
+            rows, out = _anisotropic(choice, sel, units, per, c, taps, major)
+        else:
+            rows = None if sel is None else _rows(sel, per)
+            out = _filtered(*choice(sel), c if rows is None else c[rows], g == 1)
+        if rows is None:
+            result = out
+        else:
+            result[rows] = out
     return result
+
+
+def _anisotropic(choice, sel, units, per, c, taps, major):
+    """(rows, samples): the anisotropic filter for the rows of units `sel` (None: all).
+
+    Units are ordered by tap count, most first, so that tap k is taken by a prefix of them;
+    the sum runs in tap order, as contract §12 writes it."""
+    sel = np.arange(units) if sel is None else sel
+    n = np.full(len(sel), taps) if isinstance(taps, int) else taps[sel]
+    order = np.argsort(-n, kind="stable")
+    sel, n = sel[order], n[order]
+    rows = _rows(sel, per)
+    cc = c[rows]
+    d = _expand(major[sel], per)
+    nf = _expand(n.astype(np.float32), per)
+    s0, s1, w = choice(sel)
+    acc = None
+    for k in range(int(n[0])):
+        m = int(np.searchsorted(-n, -k, side="left")) * per      # rows with n > k
+        head = slice(0, m)
+        t = F(2 * k + 1) - nf[head]
+        t /= F(2) * nf[head]
+        ck = np.empty((m, c.shape[1]), dtype=np.float32)
+        for j in range(c.shape[1]):
+            ck[:, j] = cc[head, j] + t * d[head, j]
+        s = _filtered(s0.part(head), None if s1 is None else s1.part(head),
+                      w[head] if isinstance(w, np.ndarray) else w, ck, True)
+        if acc is None:
+            acc = s
+        else:
+            acc[head] += s
+    acc /= np.repeat(nf, 4).reshape(-1, 4)
+    return rows, acc
