@@ -217,7 +217,6 @@ class _Sampling:
         self.packed = packed
         self.fast = packed.clean
         self.lerp = _lerp_fast if packed.clean else _lerp_exact
-        self.slot = slot
         self.uniform = not isinstance(slot, np.ndarray)
         p = packed
         if self.uniform:
@@ -226,16 +225,22 @@ class _Sampling:
             self.offset = int(p.offsets[slot])
             self.scale = p.scales[slot][:, None]
         else:
-            self.sizes = list(p.sizes[slot].T)
-            self.strides = list(p.strides[slot].T)
-            self.offset = p.offsets[slot]
-            self.scale = np.ascontiguousarray(p.scales[slot].T)
+            self.sizes = list(np.take(p.sizes, slot, axis=0).T)
+            self.strides = list(np.take(p.strides, slot, axis=0).T)
+            self.offset = np.take(p.offsets, slot)
+            self.scale = np.ascontiguousarray(np.take(p.scales, slot, axis=0).T)
 
-    def part(self, rows):
-        """The same sampling for fragments `rows` (a slice)."""
+    def part(self, rows: slice):
+        """The same sampling for fragments `rows` (a slice: views, no copies)."""
         if self.uniform:
             return self
-        return _Sampling(self.packed, self.slot[rows])
+        out = object.__new__(_Sampling)
+        out.__dict__.update(self.__dict__)
+        out.sizes = [a[rows] for a in self.sizes]
+        out.strides = [a[rows] for a in self.strides]
+        out.offset = self.offset[rows]
+        out.scale = self.scale[:, rows]
+        return out
 
     def _flat(self, parts) -> np.ndarray:
         """Flat rows from stored positions per axis (offset included), as intp."""
