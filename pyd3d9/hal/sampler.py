@@ -13,15 +13,21 @@ How it is fast (each step gives the bits contract §12 defines):
   every face in one float32 ``(T, 4)`` array, each level padded per axis for the address
   modes, so that one flat index per tap reads the addressed texel (or the border colour)
   of any level: fragments at different mip levels or cube faces need one gather per tap.
-- The LOD is computed once per 2×2 quad when the derivatives repeat per quad (§10 coarse
-  derivatives do; detected with four comparisons), and levels that agree over the whole
-  draw become plain integers.
-- Texel coordinates use int32 and float32 when every coordinate of an axis is in a range
-  where that is provably the same as the contract's float64 / int64 formula, the literal
-  formula otherwise (NaN, ±inf, huge coordinates).
-- Fragments are processed in chunks that keep the intermediate arrays in the cache.
-- For textures without NaN, ±inf or −0 texels the contract's ``lerp`` special cases are
-  dropped (see :func:`_lerp_fast`).
+- The LOD is computed once per 2×2 quad when the derivatives repeat bit for bit per quad
+  (§10 coarse derivatives do, in the pixel stage's quad order; checked, never assumed),
+  and a level that is the same for every fragment of a draw (or of a chunk) becomes a
+  plain integer, so its sizes and strides are scalars.
+- Texel coordinates use int32 and float32 when every coordinate of the chunk is in a range
+  where that is provably the same as the contract's float64 / int64 formula (see
+  :func:`_snap`), the literal formula otherwise (NaN, ±inf, huge coordinates).
+- Rows whose mip weight is 0 take level l0 as it is (§12's lerp) and never read l1;
+  anisotropic taps are ordered so that tap k is a prefix of the fragments.
+- Fragments are processed in chunks of `_CHUNK` rows that keep the intermediate arrays in
+  the cache.
+- For textures without NaN, ±inf or −0 texels (and border colour) the contract's ``lerp``
+  special cases are dropped (see :func:`_lerp_fast`), and LINEAR's horizontal pairs read
+  ``a`` and ``b − a`` from the texels and a table of differences to the next stored texel
+  (the same float32 subtraction the blend would make).
 """
 
 from __future__ import annotations
@@ -225,17 +231,22 @@ class _Sampling:
             self.offset = int(p.offsets[slot])
             self.scale = p.scales[slot][:, None]
         else:
+            self.slot = slot
             self.sizes = list(np.take(p.sizes, slot, axis=0).T)
             self.strides = list(np.take(p.strides, slot, axis=0).T)
             self.offset = np.take(p.offsets, slot)
             self.scale = np.ascontiguousarray(np.take(p.scales, slot, axis=0).T)
 
-    def part(self, rows: slice):
-        """The same sampling for fragments `rows` (a slice: views, no copies)."""
+    def part(self, rows):
+        """The same sampling for fragments `rows` (a slice: views; or an index array)."""
         if self.uniform:
             return self
+        slot = self.slot[rows]
+        if len(slot) and slot.min() == slot.max():      # one level (and face) after all
+            return _Sampling(self.packed, int(slot[0]))
         out = object.__new__(_Sampling)
         out.__dict__.update(self.__dict__)
+        out.slot = slot
         out.sizes = [a[rows] for a in self.sizes]
         out.strides = [a[rows] for a in self.strides]
         out.offset = self.offset[rows]
@@ -315,19 +326,29 @@ class _Sampling:
 
 def _filtered(sites0, sites1, mip_w, c, linear: bool) -> np.ndarray:
     """Samples at level choice `sites0` (blended with `sites1` by weights `mip_w` when
-    given: None, a float32 scalar, or (n, 4) rows) of coordinates `c` ``(n, dims)``, in
+    given: None, a float32 scalar, or (n, 4) rows) of coordinates `c` ``(dims, n)``, in
     chunks of `_CHUNK` fragments."""
-    n = len(c)
+    n = c.shape[1]
     out = np.empty((n, 4), dtype=np.float32)
     for start in range(0, n, _CHUNK):
         rows = slice(start, min(start + _CHUNK, n))
-        t = np.ascontiguousarray(c[rows].T)
+        t = c[:, rows]
         s0 = sites0.part(rows)
         s = s0.linear(t) if linear else s0.point(t)
-        if sites1 is not None:
+        if sites1 is not None and not isinstance(mip_w, np.ndarray):
             s1 = sites1.part(rows)
-            w = mip_w if not isinstance(mip_w, np.ndarray) else mip_w[rows]
-            s = s0.lerp(s, s1.linear(t) if linear else s1.point(t), w)
+            s = s0.lerp(s, s1.linear(t) if linear else s1.point(t), mip_w)
+        elif sites1 is not None:
+            # Rows whose level weight is 0 are s0 (§12's lerp): only the others read l1.
+            w = mip_w[rows]
+            need = np.flatnonzero(w[:, 0])
+            if len(need) == len(w):
+                s1 = sites1.part(rows)
+                s = s0.lerp(s, s1.linear(t) if linear else s1.point(t), w)
+            elif len(need):
+                s1 = sites1.part(rows).part(need)
+                tn = t[:, need]
+                s[need] = s0.lerp(s[need], s1.linear(tn) if linear else s1.point(tn), w[need])
         out[rows] = s
     return out
 
@@ -421,7 +442,7 @@ def _build(key: SamplerKey):
             packed = packed_texels(image, modes, border)
             sites = _Sampling(packed, _base_level(key, image))
             with np.errstate(all="ignore"):
-                return _filtered(sites, None, None, c, linear)
+                return _filtered(sites, None, None, np.ascontiguousarray(c.T), linear)
         # Point sampling with CLAMP everywhere: one snap, one clip and one gather per axis.
         single_level.__name__ = "clamped_point" if point_clamped else "single_level"
         return single_level
@@ -573,14 +594,15 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
     else:
         groups = [(g, np.flatnonzero(kinds == g)) for g in (0, 1, 2)]
     result = np.empty((count, 4), dtype=np.float32)
+    ct = np.ascontiguousarray(c.T)
     for g, sel in groups:
         if sel is not None and len(sel) == 0:
             continue
         if g == 2:
-            rows, out = _anisotropic(choice, sel, units, per, c, taps, major)
+            rows, out = _anisotropic(choice, sel, units, per, ct, taps, major)
         else:
             rows = None if sel is None else _rows(sel, per)
-            out = _filtered(*choice(sel), c if rows is None else c[rows], g == 1)
+            out = _filtered(*choice(sel), ct if rows is None else ct[:, rows], g == 1)
         if rows is None:
             result = out
         else:
@@ -589,7 +611,8 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
 
 
 def _anisotropic(choice, sel, units, per, c, taps, major):
-    """(rows, samples): the anisotropic filter for the rows of units `sel` (None: all).
+    """(rows, samples): the anisotropic filter for the rows of units `sel` (None: all) at
+    coordinates `c` ``(dims, rows)``.
 
     Units are ordered by tap count, most first, so that tap k is taken by a prefix of them;
     the sum runs in tap order, as contract §12 writes it."""
@@ -598,8 +621,8 @@ def _anisotropic(choice, sel, units, per, c, taps, major):
     order = np.argsort(-n, kind="stable")
     sel, n = sel[order], n[order]
     rows = _rows(sel, per)
-    cc = c[rows]
-    d = _expand(major[sel], per)
+    cc = c[:, rows]
+    d = np.ascontiguousarray(_expand(major[sel], per).T)
     nf = _expand(n.astype(np.float32), per)
     s0, s1, w = choice(sel)
     acc = None
@@ -608,9 +631,8 @@ def _anisotropic(choice, sel, units, per, c, taps, major):
         head = slice(0, m)
         t = F(2 * k + 1) - nf[head]
         t /= F(2) * nf[head]
-        ck = np.empty((m, c.shape[1]), dtype=np.float32)
-        for j in range(c.shape[1]):
-            ck[:, j] = cc[head, j] + t * d[head, j]
+        ck = d[:, head] * t
+        ck += cc[:, head]
         s = _filtered(s0.part(head), None if s1 is None else s1.part(head),
                       w[head] if isinstance(w, np.ndarray) else w, ck, True)
         if acc is None:
