@@ -273,55 +273,47 @@ class _Sampling:
         x = _snap(t, self.scale, True)
         i0 = x >> 8
         weights = np.take(LINEAR_WEIGHTS, (x & 255).astype(np.intp), axis=0)
-        # Per axis the two taps' stored positions; a second tap that is the next stored
-        # element is read through a view shifted by the axis stride.
-        taps, shifts = [], []
-        for j in range(p.dims):
+        u0, u1 = p.taps(0, i0[0], self.sizes[0])
+        # Per corner of the axes after u: (row of stored position 0 along u, row shift).
+        # A second tap that is the next stored element along an axis (u1 None) is read
+        # through a view of the table shifted by the axis stride.
+        bases = [(self.offset, 0)]
+        for j in range(1, p.dims):
             first, second = p.taps(j, i0[j], self.sizes[j])
-            shift = 0
-            if second is None:
-                if j == 0 or self.uniform:
-                    shift, second = (self.strides[j] if j else 1), first
-                else:
-                    second = first + 1
-            taps.append((first, second))
-            shifts.append(shift)
+            stride = self.strides[j]
+            near = [(b + first * stride, shift) for b, shift in bases]
+            if second is None and self.uniform:
+                far = [(b, shift + stride) for b, shift in near]
+            else:
+                second = first + 1 if second is None else second
+                far = [(b + second * stride, shift) for b, shift in bases]
+            bases = near + far
+        lerp, wu = self.lerp, weights[0]
         flats = {}
 
-        def flat(corner):
-            parts = [taps[j][k] for j, k in enumerate(corner)]
-            key = tuple(id(a) for a in parts)
-            if key not in flats:
-                flats[key] = self._flat(parts)
-            return flats[key], sum(s for s, k in zip(shifts, corner) if k)
-
-        def texels(corner, table=p.rows):
-            rows, shift = flat(corner)
-            return np.take(table[shift:], rows, axis=0)
-
-        lerp, wu = self.lerp, weights[0]
-        if self.fast and shifts[0] == 1:
-            # Horizontal pairs from the table of differences to the next stored texel
-            # (the same float32 b − a the blend would compute).
-            diffs = p.differences()
-
-            def row(rest):
-                a = texels((0,) + rest)
-                d = texels((0,) + rest, diffs)
+        def row(base, shift):
+            """The horizontal blend of the pair at `base` + u."""
+            if id(base) not in flats:
+                flats[id(base)] = ((base + u0).astype(np.intp, copy=False),
+                                   None if u1 is None else (base + u1).astype(np.intp, copy=False))
+            f0, f1 = flats[id(base)]
+            a = np.take(p.rows[shift:], f0, axis=0)
+            if f1 is None and self.fast:
+                # b − a from the table of differences to the next stored texel (the same
+                # float32 subtraction the blend would make).
+                d = np.take(p.differences()[shift:], f0, axis=0)
                 d *= wu
                 d += a
                 return d
-        else:
-            def row(rest):
-                return lerp(texels((0,) + rest), texels((1,) + rest), wu)
+            if f1 is None:
+                return lerp(a, np.take(p.rows[shift + 1:], f0, axis=0), wu)
+            return lerp(a, np.take(p.rows[shift:], f1, axis=0), wu)
 
-        def plane(k):
-            extra = () if k is None else (k,)
-            return lerp(row((0,) + extra), row((1,) + extra), weights[1])
-
+        r = [row(b, shift) for b, shift in bases]
+        wv = weights[1]
         if p.dims == 2:
-            return plane(None)
-        return lerp(plane(0), plane(1), weights[2])
+            return lerp(r[0], r[1], wv)
+        return lerp(lerp(r[0], r[1], wv), lerp(r[2], r[3], wv), weights[2])
 
 
 def _filtered(sites0, sites1, mip_w, c, linear: bool) -> np.ndarray:
