@@ -37,12 +37,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidCallError
-from .sampler_layout import CLAMP, LINEAR_WEIGHTS, packed_texels
+from .sampler_layout import LINEAR_WEIGHTS, packed_texels
 
 __all__ = ["SamplerKey", "sampler_key", "build_sampler", "log2_256", "cube_faces"]
 
 F = np.float32
-_WRAP, _MIRROR, _CLAMP, _BORDER, _MIRRORONCE = 1, 2, 3, 4, 5
+_WRAP, _CLAMP, _BORDER = 1, 3, 4
 _POINT, _LINEAR, _ANISO = 1, 2, 3
 _MIP_NONE, _MIP_POINT, _MIP_LINEAR = 0, 1, 2
 _R_ZERO, _R_INF = -(1 << 30), 1 << 30
@@ -206,11 +206,6 @@ def _lerp_fast(a: np.ndarray, b: np.ndarray, f) -> np.ndarray:
     out *= f
     out += a
     return out
-
-
-def _weights(x: np.ndarray) -> np.ndarray:
-    """The (n, 4) float32 weights (X & 255) / 256 of snapped coordinates, one row per texel."""
-    return np.take(LINEAR_WEIGHTS, (x & 255).astype(np.intp), axis=0)
 
 
 # --- sampling one level choice ----------------------------------------------------------------

@@ -25,7 +25,7 @@ import weakref
 
 import numpy as np
 
-__all__ = ["PackedTexels", "packed_texels", "LINEAR_WEIGHTS", "CLAMP"]
+__all__ = ["PackedTexels", "packed_texels", "LINEAR_WEIGHTS"]
 
 WRAP, MIRROR, CLAMP, BORDER, MIRRORONCE = 1, 2, 3, 4, 5
 _BORDER_INDEX = -1
