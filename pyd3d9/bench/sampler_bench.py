@@ -11,8 +11,9 @@ receding ground plane instead (u = (x − 320)·s/2, v = 16·s with s = 1/(y + 3
 from about 1 at the top row to 16 at the bottom, ANISOTROPIC 16x.
 
 Each case is timed as the best of `--repeat` calls after one warm-up call (which builds the
-sampler and the texture's packed layout, both cached); with `--check` (the default) a few
-hundred fragments of each case are also sampled with REF and compared bit for bit.
+sampler and the texture's packed layout, both cached), by the wall clock and by this
+process's CPU time; unless `--no-check`, a few hundred fragments of each case are also
+sampled with REF and compared bit for bit.
 """
 
 from __future__ import annotations
@@ -104,15 +105,19 @@ def cases() -> list:
     ]
 
 
-def time_case(fn, image, coords, ddx, ddy, repeat: int) -> float:
-    """Best seconds of `repeat` calls, after one untimed warm-up call."""
+def time_case(fn, image, coords, ddx, ddy, repeat: int) -> tuple:
+    """(wall, CPU) best seconds of `repeat` calls, after one untimed warm-up call.
+
+    The CPU time of this process is given too: on a shared machine the wall clock also
+    counts the time other processes held the CPU."""
     fn(image, coords, ddx, ddy)
-    best = float("inf")
+    wall = cpu = float("inf")
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         fn(image, coords, ddx, ddy)
-        best = min(best, time.perf_counter() - start)
-    return best
+        wall = min(wall, time.perf_counter() - start)
+        cpu = min(cpu, time.process_time() - start_cpu)
+    return wall, cpu
 
 
 def check_case(ss, image, coords, ddx, ddy, count: int = 256) -> None:
@@ -134,13 +139,15 @@ def main(argv=None) -> None:
     parser.add_argument("--no-check", dest="check", action="store_false",
                         help="skip the REF comparison")
     args = parser.parse_args(argv)
-    print(f"{'case':12s} {'samples':>8s} {'ms':>9s} {'M samples/s':>12s}")
+    print(f"{'case':12s} {'samples':>8s} {'wall ms':>9s} {'M/s':>7s} {'CPU ms':>9s} {'M/s CPU':>8s}")
     for name, ss, image, coords, ddx, ddy in cases():
         if args.check:
             check_case(ss, image, coords, ddx, ddy)
-        seconds = time_case(build_sampler(image.kind, ss), image, coords, ddx, ddy, args.repeat)
-        print(f"{name:12s} {len(coords):8d} {seconds * 1e3:9.2f} {len(coords) / seconds / 1e6:12.2f}")
-
+        wall, cpu = time_case(build_sampler(image.kind, ss), image, coords, ddx, ddy,
+                              args.repeat)
+        n = len(coords)
+        print(f"{name:12s} {n:8d} {wall * 1e3:9.2f} {n / wall / 1e6:7.2f} {cpu * 1e3:9.2f} "
+              f"{n / cpu / 1e6:8.2f}")
 
 if __name__ == "__main__":
     main()
