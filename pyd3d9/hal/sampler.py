@@ -32,6 +32,8 @@ How it is fast (each step gives the bits contract §12 defines):
 
 from __future__ import annotations
 
+import functools
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -397,8 +399,24 @@ def build_sampler(kind: str, ss):
     key = sampler_key(kind, ss)
     fn = _BUILT.get(key)
     if fn is None:
-        fn = _build(key)
-        _BUILT[key] = fn
+        fn = _BUILT[key] = _one_nan(_build(key))
+    return fn
+
+
+_QNAN = np.uint32(0x7FC00000).view(np.float32)
+
+
+def _one_nan(sampler):
+    """`sampler` with every NaN of its result made the quiet NaN 0x7FC00000 (contract §12:
+    the sign and payload of a NaN are not part of a sample); it keeps `sampler`'s name,
+    which says which specialised path it is."""
+    @functools.wraps(sampler)
+    def fn(image, coords, ddx=None, ddy=None, bias=None, lod=None):
+        out = sampler(image, coords, ddx, ddy, bias, lod)
+        nan = np.isnan(out)
+        if nan.any():
+            out[nan] = _QNAN
+        return out
     return fn
 
 

@@ -247,7 +247,11 @@ def sample(image, ss, coord, ddx=None, ddy=None, bias=0.0, lod=None):
         else:
             coord = tuple(F(c) for c in coord)
             levels, modes = image.faces[0], states.address[:len(coord)]
-        return _filtered_sample(levels, image.lod, st, coord, ddx, ddy, bias, lod, modes)
+        texel = _filtered_sample(levels, image.lod, st, coord, ddx, ddy, bias, lod, modes)
+    return tuple(_QNAN if c != c else c for c in texel)      # NaN is one value (§12)
+
+
+_QNAN = np.frombuffer(np.uint32(0x7FC00000).tobytes(), np.float32)[0]
 
 
 def _filtered_sample(levels, tex_lod, st, coord, ddx, ddy, bias, lod, modes):

@@ -20,6 +20,8 @@ from pyd3d9.constants import (D3D_SDK_VERSION, D3DCREATE_SOFTWARE_VERTEXPROCESSI
                               D3DISSUE_BEGIN, D3DISSUE_END, D3DLOCK_READONLY, D3DMULTISAMPLE_NONE,
                               D3DPOOL_MANAGED, D3DPOOL_SYSTEMMEM, D3DPT_TRIANGLELIST,
                               D3DQUERYTYPE_EVENT, D3DQUERYTYPE_OCCLUSION, D3DTEXF_NONE)
+from pyd3d9.constants import (D3DTA_DIFFUSE, D3DTOP_SELECTARG1, D3DTSS_ALPHAARG1, D3DTSS_ALPHAOP,
+                              D3DTSS_COLORARG1, D3DTSS_COLOROP)
 from pyd3d9.errors import InvalidCallError
 from pyd3d9.hal.device import HalDevice
 from pyd3d9.memory import TextureMemory
@@ -385,12 +387,23 @@ def test_hal_hooks_run_the_queue(hook):
     assert not dev._queue.packets and _drawn(rt) and rt.pending_draws is None
 
 
+def diffuse_only(snap):
+    """`snap` with stage 0 drawing the diffuse colour (SELECTARG1 of DIFFUSE, colour and
+    alpha), so a bound texture is held by the draw but does not colour it."""
+    tss = snap.tss.copy()
+    tss[0, [D3DTSS_COLOROP, D3DTSS_COLORARG1, D3DTSS_ALPHAOP, D3DTSS_ALPHAARG1]] = \
+        (D3DTOP_SELECTARG1, D3DTA_DIFFUSE, D3DTOP_SELECTARG1, D3DTA_DIFFUSE)
+    tss.flags.writeable = False
+    object.__setattr__(snap, "tss", tss)
+    return snap
+
+
 def test_setting_a_texture_lod_runs_the_queue():
     """A texture a queued draw holds is watched: SetLOD's write of `lod` runs the queue."""
     dev = HalDevice()
     rt = surface(D3DFMT_A8R8G8B8, 8, 8)
     tex = TextureMemory("2d", D3DFMT_A8R8G8B8, [[surface(D3DFMT_A8R8G8B8, 4, 4)]])
-    snap = state(8, 8, {7: 0})
+    snap = diffuse_only(state(8, 8, {7: 0}))
     object.__setattr__(snap, "textures", {0: tex})
     pk = packet(D3DPT_TRIANGLELIST, 1, snap, rt, verts=[(0.0, 0.0, 0.5, 1.0, RED), (8.0, 0.0, 0.5, 1.0, RED),
                                                          (0.0, 8.0, 0.5, 1.0, RED)])
@@ -403,7 +416,7 @@ def test_setting_a_texture_lod_runs_the_queue():
 def test_a_draw_sampling_its_own_target_is_not_deferred():
     dev = HalDevice()
     rt = surface(D3DFMT_A8R8G8B8, 8, 8)
-    snap = state(8, 8, {7: 0})
+    snap = diffuse_only(state(8, 8, {7: 0}))
     object.__setattr__(snap, "textures", {0: TextureMemory("2d", D3DFMT_A8R8G8B8, [[rt]])})
     pk = packet(D3DPT_TRIANGLELIST, 1, snap, rt, verts=[(0.0, 0.0, 0.5, 1.0, RED), (8.0, 0.0, 0.5, 1.0, RED),
                                                          (0.0, 8.0, 0.5, 1.0, RED)], elements=TL_ELEMENTS)
