@@ -1,0 +1,734 @@
+"""Recursive-descent parser: preprocessed tokens to the syntax tree of :mod:`d3dx.hlsl.ast`.
+
+HLSL, like C, needs to know which identifiers name types (`(S)x` is a cast, `(s)` a
+parenthesised name; `S a;` a declaration).  The parser keeps a scoped table of type names: the
+built-in ones, structs and typedefs.  An identifier that is neither a type nor followed by
+something an expression allows, where a declaration must start (`s_output2 i`), is fxc's
+`X3000: unrecognized identifier`.  Names of variables and functions are not resolved here;
+that is the checker's job.
+
+Like fxc, the parser stops at the first syntax error (`X3000: syntax error: unexpected token
+'}'`, or `unexpected end of file` at the end).  Expression precedence and associativity are
+C's; assignment and `?:` group to the right.
+"""
+
+from __future__ import annotations
+
+import re
+
+from . import ast as A
+from .diagnostics import Diagnostics, SourceLocation
+from .lexer import EOF, FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token
+from .preprocessor import PRAGMA
+
+__all__ = ["Parser", "parse", "BUILTIN_TYPE_NAMES", "is_builtin_type_name"]
+
+_NUMERIC = ("bool", "int", "uint", "half", "float", "double", "dword")
+#: Object type names; fxc accepts them in any letter case (`Texture`, `sampler2D`, `SAMPLER`).
+_OBJECT_TYPES = frozenset(("sampler", "sampler1d", "sampler2d", "sampler3d", "samplercube",
+                           "texture", "texture1d", "texture2d", "texture3d", "texturecube",
+                           "pixelshader", "vertexshader"))
+BUILTIN_TYPE_NAMES = frozenset(
+    [s for s in _NUMERIC]
+    + [f"{s}{n}" for s in _NUMERIC for n in range(1, 5)]
+    + [f"{s}{r}x{c}" for s in _NUMERIC for r in range(1, 5) for c in range(1, 5)]
+    + ["vector", "matrix", "string", "void"])
+
+_STORAGE = frozenset(("uniform", "extern", "static", "const", "row_major", "column_major",
+                      "shared", "volatile", "in", "out", "inout", "inline", "precise",
+                      "nointerpolation", "linear", "centroid", "noperspective", "sample",
+                      "groupshared", "snorm", "unorm"))
+_ASSIGN_OPS = ("=", "+=", "-=", "*=", "/=", "%=", "<<=", ">>=", "&=", "|=", "^=")
+_BINARY_LEVELS = [("||",), ("&&",), ("|",), ("^",), ("&",), ("==", "!="),
+                  ("<", ">", "<=", ">="), ("<<", ">>"), ("+", "-"), ("*", "/", "%")]
+_REGISTER = re.compile(r"([A-Za-z]+)(\d*)$")
+
+
+def is_builtin_type_name(text: str) -> bool:
+    """True for `float4`, `half3x3`, `vector`, `sampler2D`, `Texture`, ..."""
+    return text in BUILTIN_TYPE_NAMES or text.lower() in _OBJECT_TYPES
+
+
+class Parser:
+    """One parse of one token list."""
+
+    def __init__(self, tokens: list[Token], diagnostics: Diagnostics,
+                 eof: SourceLocation) -> None:
+        self.toks = tokens
+        self.i = 0
+        self.diag = diagnostics
+        self.eof = Token(EOF, "", eof)
+        self.types: list[set[str]] = [set()]
+        self.expr_stop_gt = 0          # >0 inside `<...>` where `>` closes, not compares
+
+    # ------------------------------------------------------------------ token helpers
+    def peek(self, k: int = 0) -> Token:
+        j = self.i + k
+        return self.toks[j] if j < len(self.toks) else self.eof
+
+    def next(self) -> Token:
+        t = self.peek()
+        self.i += 1
+        return t
+
+    def at(self, text: str, k: int = 0) -> bool:
+        return self.peek(k).is_(text)
+
+    def accept(self, text: str) -> Token | None:
+        if self.at(text):
+            return self.next()
+        return None
+
+    def expect(self, text: str) -> Token:
+        if self.at(text):
+            return self.next()
+        raise self.unexpected()
+
+    def unexpected(self, t: Token | None = None):
+        t = t or self.peek()
+        if t.kind == EOF:
+            return self.diag.error("X3000", "syntax error: unexpected end of file", t.loc)
+        if t.kind in (IDENT, KEYWORD) and not self.is_type(t) and t.kind == IDENT \
+                and self.peek(1).kind == IDENT:
+            return self.diag.error("X3000", f"unrecognized identifier '{t.text}'", t.loc)
+        if t.kind == INT:
+            what = "integer constant"
+        elif t.kind == FLOAT:
+            what = "float constant"
+        elif t.kind == STRING:
+            what = "string constant"
+        else:
+            what = f"token '{t.text}'"
+        return self.diag.error("X3000", f"syntax error: unexpected {what}", t.loc)
+
+    def ident(self) -> Token:
+        t = self.peek()
+        if t.kind == IDENT:
+            return self.next()
+        raise self.unexpected()
+
+    def is_type(self, t: Token) -> bool:
+        if t.kind not in (IDENT, KEYWORD):
+            return False
+        if is_builtin_type_name(t.text) or t.text in ("struct",):
+            return True
+        return any(t.text in s for s in self.types)
+
+    # ------------------------------------------------------------------ program
+    def program(self) -> A.Program:
+        decls = []
+        while self.peek().kind != EOF:
+            t = self.peek()
+            if t.kind == PRAGMA:
+                self.next()
+                decls.append(A.Pragma(t.loc, t.text))
+            elif self.accept(";"):
+                continue
+            elif t.is_("technique"):
+                decls.append(self.technique())
+            else:
+                decls.extend(self.declaration(top=True))
+        return A.Program(tuple(decls))
+
+    def technique(self) -> A.Technique:
+        t = self.next()
+        name = self.next().text if self.peek().kind == IDENT else None
+        annotations = self.annotations()
+        self.expect("{")
+        passes = []
+        while not self.accept("}"):
+            p = self.peek()
+            if not p.is_("pass"):
+                raise self.unexpected()
+            self.next()
+            pname = self.next().text if self.peek().kind == IDENT else None
+            pann = self.annotations()
+            passes.append(A.Pass(p.loc, pname, pann, self.state_block()))
+        return A.Technique(t.loc, name, annotations, tuple(passes))
+
+    def state_block(self) -> tuple:
+        self.expect("{")
+        states = []
+        while not self.accept("}"):
+            t = self.peek()
+            if t.kind not in (IDENT, KEYWORD):
+                raise self.unexpected()
+            self.next()
+            index = None
+            if self.accept("["):
+                index = self.expression()
+                self.expect("]")
+            self.expect("=")
+            states.append(A.StateAssignment(t.loc, t.text, index, self.state_value()))
+            self.expect(";")
+        return tuple(states)
+
+    def state_value(self):
+        t = self.peek()
+        if t.is_("compile"):
+            self.next()
+            profile = self.next()
+            if profile.kind not in (IDENT, KEYWORD):
+                raise self.unexpected(profile)
+            name = self.ident()
+            call = A.Call(name.loc, name.text, self.arguments())
+            return A.Compile(t.loc, profile.text, call)
+        if t.is_("asm"):
+            self.next()
+            self.expect("{")
+            parts, depth = [], 1
+            while True:
+                a = self.next()
+                if a.kind == EOF:
+                    raise self.unexpected(a)
+                if a.is_("{"):
+                    depth += 1
+                elif a.is_("}"):
+                    depth -= 1
+                    if depth == 0:
+                        break
+                parts.append(("\n" if a.bol else " " if a.space else "") + a.text)
+            return A.AsmBlock(t.loc, "".join(parts).strip())
+        if t.is_("<"):
+            self.next()
+            self.expr_stop_gt += 1
+            e = self.unary()
+            self.expr_stop_gt -= 1
+            self.expect(">")
+            return A.StateRef(t.loc, e)
+        if t.is_("{"):
+            return self.init_list()
+        return self.assignment()
+
+    # ------------------------------------------------------------------ declarations
+    def modifiers(self) -> tuple[str, ...]:
+        """Storage and type modifiers; the ones that are not reserved words (`precise`,
+        `linear`, ...) count only when a type or another modifier follows them."""
+        mods = []
+        while True:
+            t = self.peek()
+            if t.text not in _STORAGE or t.kind not in (KEYWORD, IDENT):
+                return tuple(mods)
+            if t.kind == IDENT and not (self.is_type(self.peek(1))
+                                        or self.peek(1).text in _STORAGE):
+                return tuple(mods)
+            mods.append(self.next().text)
+
+    def attributes(self) -> tuple:
+        attrs = []
+        while self.at("["):
+            t = self.next()
+            name = self.peek()
+            if name.kind not in (IDENT, KEYWORD):
+                raise self.unexpected()
+            self.next()
+            args = ()
+            if self.at("("):
+                args = self.arguments()
+            self.expect("]")
+            attrs.append(A.Attribute(t.loc, name.text, args))
+        return tuple(attrs)
+
+    def type_ref(self):
+        """A type as written; `struct {...}` definitions return the StructDecl."""
+        t = self.peek()
+        if t.is_("struct"):
+            return self.struct()
+        if not self.is_type(t):
+            if t.kind == IDENT:
+                raise self.diag.error("X3000", f"unrecognized identifier '{t.text}'", t.loc)
+            raise self.unexpected()
+        self.next()
+        if t.text in ("vector", "matrix") and self.at("<"):
+            self.next()
+            self.expr_stop_gt += 1
+            elem = self.type_ref()
+            sizes = []
+            while self.accept(","):
+                n = self.next()
+                if n.kind != INT:
+                    raise self.unexpected(n)
+                sizes.append(int(n.text.rstrip("uUlL"), 0))
+            self.expr_stop_gt -= 1
+            self.expect(">")
+            return A.TypeRef(t.loc, t.text, (elem, *sizes))
+        return A.TypeRef(t.loc, t.text)
+
+    def struct(self):
+        t = self.expect("struct")
+        name = None
+        if self.peek().kind == IDENT:
+            name = self.next().text
+            self.types[-1].add(name)
+            if not self.at("{"):
+                return A.TypeRef(t.loc, name)
+        self.expect("{")
+        fields = []
+        while not self.accept("}"):
+            mods = self.modifiers()
+            ftype = self.type_ref()
+            while True:
+                n = self.ident()
+                dims = self.dims()
+                sem = None
+                if self.accept(":"):
+                    sem = self.ident_like().text
+                fields.append(A.Field(n.loc, n.text, mods, ftype, dims, sem))
+                if not self.accept(","):
+                    break
+            self.expect(";")
+        return A.StructDecl(t.loc, name, tuple(fields))
+
+    def ident_like(self) -> Token:
+        t = self.peek()
+        if t.kind in (IDENT, KEYWORD):
+            return self.next()
+        raise self.unexpected()
+
+    def dims(self) -> tuple:
+        dims = []
+        while self.accept("["):
+            if self.accept("]"):
+                dims.append(None)
+                continue
+            dims.append(self.expression())
+            self.expect("]")
+        return tuple(dims)
+
+    def declaration(self, top: bool) -> list:
+        """A declaration at file or statement level: variables, a function (top only), a
+        struct, a typedef.  Returns the declarations it made."""
+        start = self.peek()
+        attrs = self.attributes() if top else ()
+        if self.accept("typedef"):
+            mods = self.modifiers()
+            ttype = self.type_ref()
+            out = []
+            while True:
+                n = self.ident()
+                out.append(A.TypedefDecl(start.loc, n.text, mods, ttype, self.dims()))
+                self.types[-1].add(n.text)
+                if not self.accept(","):
+                    break
+            self.expect(";")
+            return out
+        mods = self.modifiers()
+        t = self.peek()
+        if t.kind == IDENT and not self.is_type(t):
+            raise self.diag.error("X3000", f"unrecognized identifier '{t.text}'", t.loc)
+        vtype = self.type_ref()
+        mods += self.modifiers()
+        if isinstance(vtype, A.StructDecl) and self.accept(";"):
+            return [vtype]
+        out = [vtype] if isinstance(vtype, A.StructDecl) else []
+        if isinstance(vtype, A.StructDecl):
+            vtype = A.TypeRef(vtype.loc, vtype.name) if vtype.name else vtype
+        first = True
+        while True:
+            n = self.peek()
+            if n.kind != IDENT:
+                raise self.unexpected()
+            self.next()
+            if top and first and self.at("("):
+                return out + [self.function(start, attrs, mods, vtype, n)]
+            first = False
+            dims = self.dims()
+            sem, reg, ann = self.semantics()
+            init = None
+            if self.accept("="):
+                if self.at("sampler_state"):
+                    s = self.next()
+                    init = A.SamplerState(s.loc, self.state_block())
+                elif self.at("{"):
+                    init = self.init_list()
+                else:
+                    init = self.assignment()
+            elif self.at("{") and isinstance(vtype, A.TypeRef) and \
+                    vtype.name.lower().startswith("sampler"):
+                s = self.peek()
+                init = A.SamplerState(s.loc, self.state_block())
+            out.append(A.VarDecl(start.loc, n.text, mods, vtype, dims, sem, reg, ann, init,
+                                 n.loc))
+            if not self.accept(","):
+                break
+        self.expect(";")
+        return out
+
+    def semantics(self):
+        sem = reg = None
+        ann = ()
+        while self.accept(":"):
+            t = self.peek()
+            if t.is_("register"):
+                reg = self.register()
+            elif t.is_("packoffset"):
+                self.next()
+                self.expect("(")
+                while not self.accept(")"):
+                    self.next()
+            else:
+                sem = self.ident_like().text
+        if self.at("<"):
+            ann = self.annotations()
+        return sem, reg, ann
+
+    def register(self) -> A.Register:
+        t = self.expect("register")
+        self.expect("(")
+        parts = [self.ident_like()]
+        while self.accept(","):
+            parts.append(self.ident_like())
+        self.expect(")")
+        profile = parts[0].text if len(parts) > 1 else None
+        m = _REGISTER.match(parts[-1].text)
+        if m is None:
+            raise self.unexpected(parts[-1])
+        return A.Register(parts[-1].loc, m.group(1).lower(),
+                          int(m.group(2)) if m.group(2) else None, profile)
+
+    def annotations(self) -> tuple:
+        if not self.at("<"):
+            return ()
+        self.next()
+        out = []
+        self.expr_stop_gt += 1
+        while not self.accept(">"):
+            atype = self.type_ref()
+            n = self.ident()
+            self.expect("=")
+            value = self.init_list() if self.at("{") else self.assignment()
+            self.expect(";")
+            out.append(A.Annotation(n.loc, atype, n.text, value))
+        self.expr_stop_gt -= 1
+        return tuple(out)
+
+    def function(self, start, attrs, mods, rtype, name) -> A.FunctionDecl:
+        self.expect("(")
+        params = []
+        if self.at("void") and self.at(")", 1):
+            self.next()
+        while not self.accept(")"):
+            if params:
+                self.expect(",")
+            pmods = self.modifiers()
+            ptype = self.type_ref()
+            pmods += self.modifiers()
+            n = self.ident()
+            dims = self.dims()
+            sem = None
+            while self.accept(":"):
+                if self.at("register"):
+                    self.register()
+                else:
+                    sem = self.ident_like().text
+            default = self.assignment() if self.accept("=") else None
+            params.append(A.Param(n.loc, n.text, pmods, ptype, dims, sem, default))
+        sem = None
+        if self.accept(":"):
+            sem = self.ident_like().text
+        if self.accept(";"):
+            body = None
+        else:
+            body = self.block()
+        return A.FunctionDecl(start.loc, name.text, mods, rtype, tuple(params), sem, body,
+                              attrs, name.loc)
+
+    def init_list(self) -> A.InitList:
+        t = self.expect("{")
+        items = []
+        while not self.accept("}"):
+            items.append(self.init_list() if self.at("{") else self.assignment())
+            if not self.accept(","):
+                self.expect("}")
+                break
+        return A.InitList(t.loc, tuple(items))
+
+    # ------------------------------------------------------------------ statements
+    def block(self) -> A.Block:
+        t = self.expect("{")
+        self.types.append(set())
+        stmts = []
+        while not self.accept("}"):
+            if self.peek().kind == EOF:
+                raise self.unexpected()
+            s = self.statement()
+            if s is not None:
+                stmts.append(s)
+        self.types.pop()
+        return A.Block(t.loc, tuple(stmts))
+
+    def starts_declaration(self) -> bool:
+        t = self.peek()
+        if t.kind == PRAGMA:
+            return False
+        if t.is_("struct") or t.is_("typedef"):
+            return True
+        if t.text in _STORAGE and (t.kind == KEYWORD or self.is_type(self.peek(1))):
+            return True
+        if self.is_type(t):
+            nxt = self.peek(1)
+            return not (nxt.is_("(") or nxt.is_(".") or nxt.is_("["))
+        if t.kind == IDENT and self.peek(1).kind == IDENT:
+            return True                 # an unknown type name: reported as unrecognized
+        return False
+
+    def statement(self):
+        t = self.peek()
+        if t.kind == PRAGMA:
+            self.next()
+            return None
+        attrs = self.attributes() if t.is_("[") else ()
+        t = self.peek()
+        if t.is_("{"):
+            return self.block()
+        if t.is_(";"):
+            self.next()
+            return A.EmptyStmt(t.loc)
+        if t.is_("if"):
+            self.next()
+            self.expect("(")
+            cond = self.expression()
+            self.expect(")")
+            then = self.sub_statement()
+            other = self.sub_statement() if self.accept("else") else None
+            return A.If(t.loc, cond, then, other, attrs)
+        if t.is_("for"):
+            self.next()
+            self.expect("(")
+            self.types.append(set())
+            if self.accept(";"):
+                init = A.EmptyStmt(t.loc)
+            elif self.starts_declaration():
+                init = A.DeclStmt(self.peek().loc, tuple(self.declaration(top=False)))
+            else:
+                e = self.peek()
+                init = A.ExprStmt(e.loc, self.expression())
+                self.expect(";")
+            cond = None if self.at(";") else self.expression()
+            self.expect(";")
+            step = None if self.at(")") else self.expression()
+            self.expect(")")
+            body = self.sub_statement()
+            self.types.pop()
+            return A.For(t.loc, init, cond, step, body, attrs)
+        if t.is_("while"):
+            self.next()
+            self.expect("(")
+            cond = self.expression()
+            self.expect(")")
+            return A.While(t.loc, cond, self.sub_statement(), attrs)
+        if t.is_("do"):
+            self.next()
+            body = self.sub_statement()
+            self.expect("while")
+            self.expect("(")
+            cond = self.expression()
+            self.expect(")")
+            self.expect(";")
+            return A.DoWhile(t.loc, body, cond, attrs)
+        if t.is_("switch"):
+            return self.switch(attrs)
+        if t.is_("break") or t.is_("continue") or t.is_("discard"):
+            self.next()
+            self.expect(";")
+            return {"break": A.Break, "continue": A.Continue, "discard": A.Discard}[t.text](t.loc)
+        if t.is_("return"):
+            self.next()
+            value = None if self.at(";") else self.expression()
+            self.expect(";")
+            return A.Return(t.loc, value)
+        if self.starts_declaration():
+            return A.DeclStmt(t.loc, tuple(self.declaration(top=False)))
+        e = self.expression()
+        self.expect(";")
+        return A.ExprStmt(t.loc, e)
+
+    def sub_statement(self):
+        """The body of if/for/while/do: a statement (an empty one where a pragma stood)."""
+        t = self.peek()
+        s = self.statement()
+        return s if s is not None else A.EmptyStmt(t.loc)
+
+    def switch(self, attrs) -> A.Switch:
+        t = self.next()
+        self.expect("(")
+        value = self.expression()
+        self.expect(")")
+        self.expect("{")
+        cases = []
+        while not self.accept("}"):
+            c = self.peek()
+            if self.accept("case"):
+                v = self.conditional()
+            elif self.accept("default"):
+                v = None
+            else:
+                raise self.unexpected()
+            self.expect(":")
+            stmts = []
+            while not (self.at("case") or self.at("default") or self.at("}")):
+                if self.peek().kind == EOF:
+                    raise self.unexpected()
+                s = self.statement()
+                if s is not None:
+                    stmts.append(s)
+            cases.append(A.Case(c.loc, v, tuple(stmts)))
+        return A.Switch(t.loc, value, tuple(cases), attrs)
+
+    # ------------------------------------------------------------------ expressions
+    def expression(self):
+        first = self.assignment()
+        if not self.at(","):
+            return first
+        items = [first]
+        loc = self.peek().loc
+        while self.accept(","):
+            items.append(self.assignment())
+        return A.Comma(loc, tuple(items))
+
+    def assignment(self):
+        left = self.conditional()
+        t = self.peek()
+        if t.kind == PUNCT and t.text in _ASSIGN_OPS:
+            self.next()
+            return A.Assign(t.loc, t.text, left, self.assignment())
+        return left
+
+    def conditional(self):
+        cond = self.binary(0)
+        t = self.peek()
+        if t.is_("?"):
+            self.next()
+            then = self.assignment()
+            self.expect(":")
+            return A.Conditional(cond.loc, cond, then, self.assignment())
+        return cond
+
+    def binary(self, level: int):
+        if level == len(_BINARY_LEVELS):
+            return self.unary()
+        left = self.binary(level + 1)
+        ops = _BINARY_LEVELS[level]
+        while True:
+            t = self.peek()
+            if t.kind != PUNCT or t.text not in ops:
+                return left
+            if self.expr_stop_gt and t.text == ">":
+                return left
+            self.next()
+            left = A.Binary(t.loc, t.text, left, self.binary(level + 1))
+
+    def unary(self):
+        t = self.peek()
+        if t.kind == PUNCT and t.text in ("-", "+", "!", "~", "++", "--"):
+            self.next()
+            return A.Unary(t.loc, t.text, self.unary())
+        if t.is_("(") and self.is_cast():
+            self.next()
+            target = self.type_ref()
+            dims = self.dims()
+            self.expect(")")
+            return A.Cast(t.loc, target, dims, self.unary())
+        return self.postfix(self.primary())
+
+    def is_cast(self) -> bool:
+        t = self.peek(1)
+        if not self.is_type(t) and not t.is_("const") or t.is_("struct"):
+            return False
+        k = 2
+        if t.text in ("vector", "matrix") and self.peek(2).is_("<"):
+            while not self.peek(k).is_(">"):
+                if self.peek(k).kind == EOF:
+                    return False
+                k += 1
+            k += 1
+        while self.peek(k).is_("["):
+            while not self.peek(k).is_("]"):
+                if self.peek(k).kind == EOF:
+                    return False
+                k += 1
+            k += 1
+        return self.peek(k).is_(")")
+
+    def postfix(self, e):
+        while True:
+            t = self.peek()
+            if t.is_("."):
+                self.next()
+                n = self.ident_like()
+                e = A.Member(n.loc, e, n.text)
+            elif t.is_("["):
+                self.next()
+                idx = self.expression()
+                self.expect("]")
+                e = A.Index(t.loc, e, idx)
+            elif t.is_("++") or t.is_("--"):
+                self.next()
+                e = A.Postfix(t.loc, t.text, e)
+            else:
+                return e
+
+    def arguments(self) -> tuple:
+        self.expect("(")
+        args = []
+        while not self.accept(")"):
+            if args:
+                self.expect(",")
+            args.append(self.assignment())
+        return tuple(args)
+
+    def primary(self):
+        t = self.peek()
+        if t.kind == INT:
+            self.next()
+            text = t.text
+            digits = text.rstrip("uUlL")
+            if digits[:2] in ("0x", "0X"):
+                value = int(digits, 16)
+            elif len(digits) > 1 and digits.startswith("0"):
+                value = int(digits, 8)
+            else:
+                value = int(digits)
+            kind = "uint" if "u" in text[len(digits):].lower() else "int"
+            return A.Literal(t.loc, kind, value)
+        if t.kind == FLOAT:
+            self.next()
+            suffix = t.text[-1].lower()
+            kind = {"h": "half", "f": "float", "l": "double"}.get(suffix, "float")
+            digits = t.text[:-1] if suffix in "hfl" else t.text
+            return A.Literal(t.loc, kind, float(digits))
+        if t.kind == STRING:
+            self.next()
+            text = t.text[1:-1]
+            while self.peek().kind == STRING:
+                text += self.next().text[1:-1]
+            return A.Literal(t.loc, "string", text)
+        if t.is_("true") or t.is_("false"):
+            self.next()
+            return A.Literal(t.loc, "bool", t.text == "true")
+        if t.is_("("):
+            self.next()
+            self.expr_stop_gt, saved = 0, self.expr_stop_gt
+            e = self.expression()
+            self.expr_stop_gt = saved
+            self.expect(")")
+            return e
+        if t.is_("compile"):
+            return self.state_value()
+        if self.is_type(t) and not t.is_("struct"):
+            target = self.type_ref()
+            if not self.at("("):
+                raise self.unexpected()
+            return A.Construct(t.loc, target, self.arguments())
+        if t.kind == IDENT:
+            self.next()
+            if self.at("("):
+                return A.Call(t.loc, t.text, self.arguments())
+            return A.Name(t.loc, t.text)
+        raise self.unexpected()
+
+
+def parse(tokens: list[Token], diagnostics: Diagnostics, eof: SourceLocation) -> A.Program:
+    """The syntax tree of preprocessed `tokens`; `eof` is where `unexpected end of file` is
+    reported.  Raises CompileError (recorded in `diagnostics`) at the first syntax error."""
+    return Parser(tokens, diagnostics, eof).program()
