@@ -65,6 +65,18 @@ class Annotation:
     type: TypeRef
     name: str
     value: Any
+    modifiers: tuple[str, ...] = ()
+    dims: tuple = ()
+
+
+@dataclass(frozen=True)
+class Buffer:
+    """`cbuffer`/`tbuffer` name: its declarations are globals of the program."""
+    loc: Loc
+    kind: str
+    name: str
+    register: Optional[Register]
+    decls: tuple
 
 
 @dataclass(frozen=True)
@@ -367,6 +379,16 @@ class Call:
 
 
 @dataclass(frozen=True)
+class MethodCall:
+    """`tex.Sample(s, uv)`: a texture object's method (`loc` is the method name's)."""
+    loc: Loc
+    base: Any
+    name: str
+    args: tuple
+    type: Any = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
 class Member:
     """`base.name`: a struct field or a swizzle (`loc` is the name's position). The checker
     sets `swizzle` to the component indices (matrix swizzles: (row, col) pairs)."""
@@ -426,4 +448,4 @@ class AsmBlock:
 
 
 EXPRESSIONS = (Literal, Name, Unary, Postfix, Binary, Assign, Conditional, Cast, Construct,
-               Call, Member, Index, Comma, InitList, Compile, StateRef, AsmBlock)
+               Call, MethodCall, Member, Index, Comma, InitList, Compile, StateRef, AsmBlock)

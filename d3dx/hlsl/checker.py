@@ -128,6 +128,14 @@ class Checker:
             return [d]
         if isinstance(d, A.Technique):
             return [self.technique(d)]
+        if isinstance(d, A.Buffer):
+            out = []
+            for x in d.decls:
+                try:
+                    out.extend(self.top(x))
+                except CompileError:
+                    pass
+            return [replace(d, decls=tuple(out))]
         return [d]
 
     # ------------------------------------------------------------------ types
@@ -287,6 +295,9 @@ class Checker:
         loc = d.name_loc or d.loc
         if isinstance(init, A.SamplerState):
             return replace(init, states=tuple(self.state(s) for s in init.states))
+        if isinstance(init, A.InitList) and init.items and all(
+                isinstance(i, A.SamplerState) for i in init.items):
+            return replace(init, items=tuple(self.initializer(d, t, i) for i in init.items))
         if isinstance(init, A.InitList):
             items = self.flat_items(init)
             n = sum(T.components(i.type) or 0 for i in items)
@@ -368,6 +379,9 @@ class Checker:
                 self.returns(s.otherwise)
         if isinstance(s, A.DoWhile):
             return self.returns(s.body)
+        if isinstance(s, A.Switch):
+            return any(c.value is None for c in s.cases) and all(
+                any(self.returns(x) for x in c.stmts) for c in s.cases if c.stmts)
         return False
 
     def technique(self, t: A.Technique) -> A.Technique:
@@ -383,16 +397,17 @@ class Checker:
         if isinstance(v, A.Compile):
             call = self.expr(v.call)
             return replace(s, value=replace(v, call=call, type=call.type))
-        if isinstance(v, A.StateRef):
-            return replace(s, value=replace(v, expr=self.expr(v.expr)))
-        if isinstance(v, A.Name) and self.lookup(v.name) is None:
-            return s
         if isinstance(v, (A.AsmBlock, A.InitList)):
             return s
+        # state values name the effect's constants (LINEAR, Wrap, <ANISOTROPIC>) as often as
+        # variables: a value that does not check is kept as written, without a message
+        mark = len(self.diag.items)
         try:
+            if isinstance(v, A.StateRef):
+                return replace(s, value=replace(v, expr=self.expr(v.expr)))
             return replace(s, value=self.expr(v))
         except CompileError:
-            self.diag.items.pop()
+            del self.diag.items[mark:]
             return s
 
     # ------------------------------------------------------------------ entry point
@@ -719,6 +734,8 @@ class Checker:
         a, b = self.expr(e.then), self.expr(e.otherwise)
         if isinstance(a.type, T.NumericType) and isinstance(b.type, T.NumericType):
             shape = T.elementwise_shape(a.type, b.type)
+            if shape is not None and cond.type.count > 1:     # a per-component choice
+                shape = T.elementwise_shape(cond.type, shape[0])
             if shape is None:
                 raise self.error("X3020", "type mismatch", e.loc)
             s, truncated = shape
@@ -749,7 +766,7 @@ class Checker:
                              e.loc)
         total = 0
         for a in args:
-            n = T.components(a.type)
+            n = T.components(a.type) if isinstance(a.type, T.NumericType) else None
             if n is None:
                 raise self.error("X3017", f"cannot convert from '{a.type}' to '{t}'", a.loc)
             total += n
@@ -867,17 +884,48 @@ class Checker:
                              f"function", e.loc)
         raise self.error("X3004", f"undeclared identifier '{e.name}'", e.loc)
 
+    _METHODS = {"Sample": 0, "SampleBias": 1, "SampleLevel": 1, "SampleGrad": 2}
+    _COORDS = {"texture1d": 1, "texture2d": 2, "texture3d": 3, "texturecube": 3,
+               "texture1darray": 2, "texture2darray": 3, "texturecubearray": 4, "texture": 4}
+
+    def e_MethodCall(self, e: A.MethodCall):
+        """Texture methods: Sample(s, uv), SampleBias(s, uv, bias), SampleLevel(s, uv, lod),
+        SampleGrad(s, uv, ddx, ddy); float4 results, coordinates sized by the texture."""
+        base = self.expr(e.base)
+        args = tuple(self.expr(a) for a in e.args)
+        t = base.type
+        if not isinstance(t, T.ObjectType) or not t.is_texture or e.name not in self._METHODS:
+            raise self.error("X3018", f"invalid subscript '{e.name}'", e.loc)
+        extra = self._METHODS[e.name]
+        n = self._COORDS.get(t.kind, 4)
+        if len(args) != 2 + extra + (1 if e.name == "SampleGrad" else 0) and \
+                len(args) != 3 + extra + (1 if e.name == "SampleGrad" else 0):
+            raise self.error("X3013", f"'{e.name}': no matching {len(args)} parameter "
+                             f"intrinsic method", e.loc)
+        s = args[0]
+        if not (isinstance(s.type, T.ObjectType) and s.type.is_sampler):
+            raise self.error("X3013", f"'{e.name}': no matching {len(args)} parameter "
+                             f"intrinsic method", e.loc)
+        coord = T.vector("float", n) if n > 1 else T.FLOAT
+        out = [s, self.coerce(args[1], coord, args[1].loc)]
+        for a in args[2:]:
+            out.append(self.coerce(a, a.type if not isinstance(a.type, T.NumericType)
+                                   else a.type.with_base("float").with_const(False), a.loc))
+        return replace(e, base=base, args=tuple(out), type=T.vector("float", 4).with_const())
+
     def cost(self, src: T.Type, dst: T.Type) -> int | None:
-        """Ranking of an argument's conversion: 0 exact, 1 base type only, 2 shape change."""
+        """Ranking of an argument's conversion: 0 exact, +1 for a change of base type, +2 for
+        another shape, +4 for a truncation (so int2 -> int beats int2 -> uint, and a
+        broadcast beats a truncation)."""
         how = T.implicit_conversion(src, dst)
         if how is None:
             return None
         if how == "same":
             return 0
-        if isinstance(src, T.NumericType) and isinstance(dst, T.NumericType) and \
-                (src.kind, src.rows, src.cols) == (dst.kind, dst.rows, dst.cols):
-            return 1
-        return 2
+        if not (isinstance(src, T.NumericType) and isinstance(dst, T.NumericType)):
+            return 2
+        shape = (src.kind, src.rows, src.cols) != (dst.kind, dst.rows, dst.cols)
+        return (4 if how == "truncate" else 2 * shape) + (src.base != dst.base)
 
     def pick_user(self, e, args, sym, fall_back: bool):
         n = len(args)
@@ -901,9 +949,8 @@ class Checker:
                     self.coerce(a, p.vtype, a.loc)
             raise self.error("X3013", f"'{e.name}': no matching {n} parameter function",
                              e.loc)
-        best = [r for r in ranked if not any(
-            all(x <= y for x, y in zip(other[0], r[0])) and other[0] != r[0]
-            for other in ranked)]
+        least = min(sum(r[0]) for r in ranked)
+        best = [r for r in ranked if sum(r[0]) == least]
         if len(best) > 1:
             raise self.error("X3067", f"'{e.name}': ambiguous function call", e.loc)
         proto, _, key = best[0][1]
@@ -975,8 +1022,7 @@ class Checker:
         if shape is not None:
             if "V" in specs and shape.kind == "matrix":
                 return None
-            if "M" in specs and (shape.kind != "matrix" or sig.name == "determinant" and
-                                 shape.rows != shape.cols):
+            if "M" in specs and shape.kind == "vector":
                 return None
             base = shape.base
             if "N" not in specs or base == "bool" and sig.name not in ("all", "any"):
@@ -996,7 +1042,8 @@ class Checker:
             if spec == "I":
                 return shape.with_base("int")
             if spec == "MT":
-                return T.matrix(shape.base, shape.cols, shape.rows)
+                return shape if shape.kind == "scalar" else \
+                    T.matrix(shape.base, shape.cols, shape.rows)
             if spec == "void":
                 return T.VOID
             if spec.startswith("sampler"):

@@ -6,7 +6,7 @@ are:"), with template parameters:
     T   any float numeric shape (scalar, vector, matrix); int and bool arguments become float
     N   any numeric shape, base type kept (abs, min, max, clamp, sign)
     V   a scalar or vector, float
-    M   a matrix, float (determinant: square)
+    M   a matrix, float (determinant: square); a scalar counts as a 1x1 matrix
     S   the scalar of the template's base (dot, length, distance)
     B   bool with the template's shape;  I  int with the template's shape
     MT  the transposed template (transpose)
@@ -95,6 +95,7 @@ S length(V)
 T lerp(T, T, T)
 float4 lit(float, float, float)
 T log(T)
+T mad(T, T, T)
 T log10(T)
 T log2(T)
 N max(N, N)

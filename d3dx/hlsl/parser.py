@@ -27,7 +27,13 @@ _NUMERIC = ("bool", "int", "uint", "half", "float", "double", "dword")
 #: Object type names; fxc accepts them in any letter case (`Texture`, `sampler2D`, `SAMPLER`).
 _OBJECT_TYPES = frozenset(("sampler", "sampler1d", "sampler2d", "sampler3d", "samplercube",
                            "texture", "texture1d", "texture2d", "texture3d", "texturecube",
-                           "pixelshader", "vertexshader"))
+                           "pixelshader", "vertexshader",
+                           # the Direct3D 10 names fxc also parses for SM1-3 targets
+                           "samplerstate", "samplercomparisonstate", "texture1darray",
+                           "texture2darray", "texture2dms", "texture2dmsarray",
+                           "texturecubearray", "depthstencilstate", "blendstate",
+                           "rasterizerstate", "geometryshader", "computeshader",
+                           "hullshader", "domainshader"))
 BUILTIN_TYPE_NAMES = frozenset(
     [s for s in _NUMERIC]
     + [f"{s}{n}" for s in _NUMERIC for n in range(1, 5)]
@@ -126,9 +132,28 @@ class Parser:
                 continue
             elif t.is_("technique"):
                 decls.append(self.technique())
+            elif t.kind == IDENT and t.text in ("cbuffer", "tbuffer") and \
+                    self.peek(1).kind == IDENT and (self.at("{", 2) or self.at(":", 2)):
+                decls.append(self.buffer())
             else:
                 decls.extend(self.declaration(top=True))
         return A.Program(tuple(decls))
+
+    def buffer(self) -> A.Buffer:
+        """`cbuffer name : register(b0) { declarations }`: its variables are globals."""
+        t = self.next()
+        name = self.next().text
+        reg = None
+        while self.accept(":"):
+            reg = self.register()
+        self.expect("{")
+        decls = []
+        while not self.accept("}"):
+            if self.peek().kind == EOF:
+                raise self.unexpected()
+            decls.extend(self.declaration(top=False))
+        self.accept(";")
+        return A.Buffer(t.loc, t.text, name, reg, tuple(decls))
 
     def technique(self) -> A.Technique:
         t = self.next()
@@ -155,6 +180,11 @@ class Parser:
                 raise self.unexpected()
             self.next()
             index = None
+            if self.at("("):                 # SetBlendState(a, b, c);
+                states.append(A.StateAssignment(t.loc, t.text, None,
+                                                A.Call(t.loc, t.text, self.arguments())))
+                self.expect(";")
+                continue
             if self.accept("["):
                 index = self.expression()
                 self.expect("]")
@@ -162,6 +192,21 @@ class Parser:
             states.append(A.StateAssignment(t.loc, t.text, index, self.state_value()))
             self.expect(";")
         return tuple(states)
+
+    def state_blocks(self):
+        """`{ states }` after a declarator, or `{ {states}, {states} }` for an array."""
+        t = self.peek()
+        if self.at("{", 1):
+            self.next()
+            blocks = []
+            while not self.accept("}"):
+                b = self.peek()
+                blocks.append(A.SamplerState(b.loc, self.state_block()))
+                if not self.accept(","):
+                    self.expect("}")
+                    break
+            return A.InitList(t.loc, tuple(blocks))
+        return A.SamplerState(t.loc, self.state_block())
 
     def state_value(self):
         t = self.peek()
@@ -343,10 +388,8 @@ class Parser:
                     init = self.init_list()
                 else:
                     init = self.assignment()
-            elif self.at("{") and isinstance(vtype, A.TypeRef) and \
-                    vtype.name.lower().startswith("sampler"):
-                s = self.peek()
-                init = A.SamplerState(s.loc, self.state_block())
+            elif self.at("{"):
+                init = self.state_blocks()
             out.append(A.VarDecl(start.loc, n.text, mods, vtype, dims, sem, reg, ann, init,
                                  n.loc))
             if not self.accept(","):
@@ -393,12 +436,10 @@ class Parser:
         out = []
         self.expr_stop_gt += 1
         while not self.accept(">"):
-            atype = self.type_ref()
-            n = self.ident()
-            self.expect("=")
-            value = self.init_list() if self.at("{") else self.assignment()
-            self.expect(";")
-            out.append(A.Annotation(n.loc, atype, n.text, value))
+            for d in self.declaration(top=False):
+                if isinstance(d, A.VarDecl):
+                    out.append(A.Annotation(d.name_loc, d.type, d.name, d.init, d.modifiers,
+                                            d.dims))
         self.expr_stop_gt -= 1
         return tuple(out)
 
@@ -656,7 +697,10 @@ class Parser:
             if t.is_("."):
                 self.next()
                 n = self.ident_like()
-                e = A.Member(n.loc, e, n.text)
+                if self.at("("):
+                    e = A.MethodCall(n.loc, e, n.text, self.arguments())
+                else:
+                    e = A.Member(n.loc, e, n.text)
             elif t.is_("["):
                 self.next()
                 idx = self.expression()

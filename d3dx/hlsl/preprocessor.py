@@ -35,6 +35,11 @@ D3DXINC_SYSTEM = 1
 
 _MAX_INCLUDE_DEPTH = 64
 
+#: The errors that make D3DXPreprocessShader itself fail: `#error` (no code) and an include
+#: that cannot be opened.  After the others (X1500, X1504, X1516, ...) it returns the text
+#: and the messages, as Microsoft's does; a compile fails on any error.
+FATAL = frozenset(("", "X1507"))
+
 
 @dataclass(frozen=True)
 class _Macro:
@@ -379,25 +384,35 @@ class Preprocessor:
                 out.append(t)
                 i += 1
                 continue
-            args, end = self._collect_args(work, i + 1, t, eof)
+            found = self._collect_args(work, i + 1)
+            if found is None:            # fxc keeps the name and drops the rest of the text
+                self.diag.error("X1515", "unexpected end of file in macro expansion", t.loc)
+                out.append(t)
+                return out
+            args, end = found
             if len(args) != len(m.params) and not (len(m.params) == 0 and args == [[]]):
-                raise self.diag.error("X1516", f"not enough actual parameters for macro "
-                                      f"'{m.name}'", t.loc)
+                # fxc's message for too many arguments too; the name stays, the call goes
+                self.diag.error("X1516", f"not enough actual parameters for macro "
+                                f"'{m.name}'", t.loc)
+                out.append(t)
+                i = end + 1
+                continue
             close = work[end][0]
             amap = {p: [a for a, _ in arg] for p, arg in zip(m.params, args)}
             body = self._substitute(m, amap, close.loc, t.space, eof)
             work[i:end + 1] = [(b, (hide & work[end][1]) | {m.name}) for b in body]
         return out
 
-    def _collect_args(self, work, start, name, eof):
+    def _collect_args(self, work, start):
+        """The arguments of the call whose `(` is at `start` and the index of its `)`;
+        None when the text ends first."""
         args, cur, depth, j = [], [], 0, start
         while True:
             j += 1
             if j >= len(work):
-                raise self.diag.error("X1515", "unexpected end of file in macro expansion",
-                                      name.loc)
+                return None
             t = work[j][0]
-            if t.is_("(") :
+            if t.is_("("):
                 depth += 1
             elif t.is_(")"):
                 if depth == 0:
@@ -586,9 +601,11 @@ def D3DXPreprocessShader(pSrcData, pDefines=None, pInclude=None):
     Python: SrcDataSize is dropped (str or bytes know their length; bytes stop at a NUL);
     pDefines is a list of (Name, Definition) pairs or objects with .Name/.Definition;
     pInclude has Open(IncludeType, pFileName, pParentData) -> bytes or None and Close(pData)
-    (None: files from the current folder). Returns (shader_text, errors): two ID3DXBuffers,
-    errors None when there were no messages. On failure raises HLSLError (E_FAIL) whose
-    message and `errors` attribute hold the messages (`memory(line,col): error X....: ...`).
+    (None: files from the current folder). Returns (shader_text, errors): two ID3DXBuffers
+    holding NUL-terminated text, errors None when there were no messages. An `#error` or an
+    include that cannot be opened raises HLSLError (E_FAIL) whose message and `errors`
+    attribute hold the messages (`memory(line,col): error X....: ...`); other preprocessor
+    errors are only reported in `errors`, as D3DX does.
     """
     from ..buffer import ID3DXBuffer
     if pSrcData is None:
@@ -598,7 +615,7 @@ def D3DXPreprocessShader(pSrcData, pDefines=None, pInclude=None):
     pp = Preprocessor(diag, pDefines, pInclude)
     tokens = pp.run(_as_text(pSrcData), MEMORY)
     messages = diag.text()
-    if diag.errors:
+    if any(d.code in FATAL for d in diag.errors):
         raise HLSLError(f"D3DXPreprocessShader failed:\n{messages}", messages)
     text = tokens_to_text(tokens, MEMORY)
     errors = ID3DXBuffer(messages.encode("latin-1") + b"\0") if messages else None

@@ -172,9 +172,12 @@ STRING = ObjectType("string")
 
 
 def components(t: Type) -> int | None:
-    """The number of numeric components of `t` (None for objects and void)."""
+    """The number of components of `t` as initializers count them: an object (texture,
+    sampler, string) is one; None for void and functions."""
     if isinstance(t, NumericType):
         return t.count
+    if isinstance(t, ObjectType):
+        return 1
     if isinstance(t, ArrayType):
         n = components(t.element)
         return None if n is None else n * t.length
@@ -210,24 +213,38 @@ def implicit_conversion(src: Type, dst: Type) -> str | None:
             if src.count == dst.count:
                 return "ok"
             m = src if src.kind == "matrix" else dst
-            if src.kind == "matrix" and (m.rows == 1 or m.cols == 1) and dst.count <= src.count:
+            if (m.rows == 1 or m.cols == 1) and dst.count <= src.count:
                 return "truncate"
             return None
         return None
     if isinstance(src, NumericType) and src.count == 1 and isinstance(dst, (StructType,
                                                                            ArrayType)):
         return None
-    if isinstance(src, ArrayType) and isinstance(dst, ArrayType):
-        if src.length == dst.length and implicit_conversion(src.element, dst.element) in (
-                "same", "ok"):
-            return "ok"
-        return None
+    if isinstance(src, (StructType, ArrayType)) or isinstance(dst, (StructType, ArrayType)):
+        # aggregates convert component by component when the counts match
+        ns, nd = components(src), components(dst)
+        return "ok" if ns is not None and ns == nd and _same_objects(src, dst) else None
     if isinstance(src, ObjectType) and isinstance(dst, ObjectType):
         if src.is_sampler and dst.is_sampler and "sampler" in (src.kind, dst.kind):
             return "ok"
         if src.is_texture and dst.is_texture and "texture" in (src.kind, dst.kind):
             return "ok"
     return None
+
+
+def _leaves(t: Type) -> list:
+    if isinstance(t, ArrayType):
+        return _leaves(t.element) * t.length
+    if isinstance(t, StructType):
+        return [x for f in t.fields for x in _leaves(f.type)]
+    return [t]
+
+
+def _same_objects(a: Type, b: Type) -> bool:
+    """Objects (textures, samplers) inside aggregates must sit at the same places."""
+    la = [x for x in _leaves(a) if isinstance(x, ObjectType)]
+    lb = [x for x in _leaves(b) if isinstance(x, ObjectType)]
+    return la == lb
 
 
 def explicit_conversion(src: Type, dst: Type) -> bool:
