@@ -8,6 +8,8 @@ submodule named `math` would otherwise shadow the standard library's `math`).
 from .math import *  # noqa: F401,F403
 from .buffer import *  # noqa: F401,F403
 from .texture import *  # noqa: F401,F403
+from .hlsl.preprocessor import D3DXPreprocessShader  # noqa: F401
 from . import buffer as _buffer, math as _math, texture as _texture
 
-__all__ = list(_math.__all__) + list(_buffer.__all__) + list(_texture.__all__)
+__all__ = list(_math.__all__) + list(_buffer.__all__) + list(_texture.__all__) + [
+    "D3DXPreprocessShader"]

@@ -395,8 +395,7 @@ class Checker:
         identifiers (LINEAR, Wrap, ...) are the effect's state values, left untyped."""
         v = s.value
         if isinstance(v, A.Compile):
-            call = self.expr(v.call)
-            return replace(s, value=replace(v, call=call, type=call.type))
+            return replace(s, value=self.expr(v))
         if isinstance(v, (A.AsmBlock, A.InitList)):
             return s
         # state values name the effect's constants (LINEAR, Wrap, <ANISOTROPIC>) as often as

@@ -60,8 +60,8 @@ def _sig(text: str) -> IntrinsicSignature:
 _TABLE = """
 N abs(N)
 T acos(T)
-B all(N)
-B any(N)
+bool all(N)
+bool any(N)
 T asin(T)
 T atan(T)
 T atan2(T, T)
