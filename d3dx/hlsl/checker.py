@@ -145,10 +145,15 @@ class Checker:
             t = self.struct_type(tref)
         else:
             t = self.named_type(tref)
+        majors = [m for m in modifiers if m in ("row_major", "column_major")]
+        if majors and not (isinstance(t, T.NumericType) and t.kind == "matrix"):
+            raise self.error("X3077", "non-matrix types cannot be declared 'row_major' or "
+                             "'column_major'", tref.loc)
+        if len(majors) > 1:
+            raise self.error("X3048", "matrix types cannot be both column_major and row_major",
+                             tref.loc)
         if isinstance(t, T.NumericType) and t.kind == "matrix":
-            major = next((m for m in modifiers if m in ("row_major", "column_major")),
-                         t.majority or self.majority)
-            t = replace(t, majority=major)
+            t = replace(t, majority=majors[0] if majors else t.majority or self.majority)
         for dim in reversed(dims):
             if dim is None:
                 t = T.ArrayType(t, 0)
@@ -263,6 +268,7 @@ class Checker:
             t = T.ArrayType(t.element, n // per)
         const = "const" in d.modifiers
         static = "static" in d.modifiers
+        self.storage_rules(d, scope)
         sym = Symbol("var", d.name, t, d, scope, const, static)
         if init is not None:
             try:
@@ -278,6 +284,21 @@ class Checker:
         sym.decl = typed
         self.declare(sym, d.name_loc or d.loc)
         return typed
+
+    def storage_rules(self, d: A.VarDecl, scope: str) -> None:
+        """Which storage classes a variable may have (fxc's messages); the variable is
+        declared all the same, so that its uses raise nothing more."""
+        loc = d.name_loc or d.loc
+        if scope == "local":
+            for m, code in (("uniform", "X3047"), ("extern", "X3006")):
+                if m in d.modifiers:
+                    self.error(code, f"'{d.name}': local variables cannot be declared '{m}'",
+                               loc)
+            if "const" in d.modifiers and d.init is None:
+                self.error("X3012", f"'{d.name}': missing initial value", loc)
+        elif "static" in d.modifiers and ("uniform" in d.modifiers or "extern" in d.modifiers):
+            self.error("X3007", f"'{d.name}': uniform global variables cannot be declared "
+                       f"'static'", loc)
 
     def init_components(self, init) -> int | None:
         total = 0
@@ -320,9 +341,20 @@ class Checker:
         return out
 
     def function_decl(self, f: A.FunctionDecl) -> A.FunctionDecl:
+        for m in ("uniform", "extern", "shared", "volatile"):
+            if m in f.modifiers:
+                self.error("X3047", f"'{f.name}': functions cannot be declared '{m}'",
+                           f.name_loc or f.loc)
         rtype = self.resolve(f.return_type, f.modifiers)
         params = []
         for p in f.params:
+            out = "out" in p.modifiers or "inout" in p.modifiers
+            if out and "uniform" in p.modifiers:
+                self.error("X3062", f"'{p.name}': (unknown scope entry kind) cannot be "
+                           f"declared 'uniform out'", p.loc)
+            if "out" in p.modifiers and "in" not in p.modifiers and "const" in p.modifiers:
+                self.error("X3046", f"'{p.name}': output parameters cannot be declared "
+                           f"'const'", p.loc)
             pt = self.resolve(p.type, p.modifiers, p.dims)
             default = self.coerce(self.expr(p.default), pt, p.loc) if p.default else None
             params.append(replace(p, vtype=pt, default=default))

@@ -44,6 +44,8 @@ _STORAGE = frozenset(("uniform", "extern", "static", "const", "row_major", "colu
                       "shared", "volatile", "in", "out", "inout", "inline", "precise",
                       "nointerpolation", "linear", "centroid", "noperspective", "sample",
                       "groupshared", "snorm", "unorm"))
+_PARAMETER_ONLY = frozenset(("in", "out", "inout"))
+_VARIABLE_ONLY = frozenset(("static", "extern"))
 _ASSIGN_OPS = ("=", "+=", "-=", "*=", "/=", "%=", "<<=", ">>=", "&=", "|=", "^=")
 _BINARY_LEVELS = [("||",), ("&&",), ("|",), ("^",), ("&",), ("==", "!="),
                   ("<", ">", "<=", ">="), ("<<", ">>"), ("+", "-"), ("*", "/", "%")]
@@ -246,9 +248,11 @@ class Parser:
         return self.assignment()
 
     # ------------------------------------------------------------------ declarations
-    def modifiers(self) -> tuple[str, ...]:
+    def modifiers(self, param: bool = False) -> tuple[str, ...]:
         """Storage and type modifiers; the ones that are not reserved words (`precise`,
-        `linear`, ...) count only when a type or another modifier follows them."""
+        `linear`, ...) count only when a type or another modifier follows them.  fxc's grammar
+        has `in`/`out`/`inout` for parameters only and `static`/`extern` for variables only
+        (a syntax error elsewhere); a repeated modifier is X3048."""
         mods = []
         while True:
             t = self.peek()
@@ -257,6 +261,10 @@ class Parser:
             if t.kind == IDENT and not (self.is_type(self.peek(1))
                                         or self.peek(1).text in _STORAGE):
                 return tuple(mods)
+            if t.text in (_VARIABLE_ONLY if param else _PARAMETER_ONLY):
+                raise self.unexpected(t)
+            if t.text in mods:
+                raise self.diag.error("X3048", "duplicate usages specified", t.loc)
             mods.append(self.next().text)
 
     def attributes(self) -> tuple:
@@ -451,9 +459,9 @@ class Parser:
         while not self.accept(")"):
             if params:
                 self.expect(",")
-            pmods = self.modifiers()
+            pmods = self.modifiers(param=True)
             ptype = self.type_ref()
-            pmods += self.modifiers()
+            pmods += self.modifiers(param=True)
             n = self.ident()
             dims = self.dims()
             sem = None
