@@ -77,6 +77,7 @@ class Checker:
         self.switches = 0
         self.calls: dict[int, set[int]] = {}
         self.functions: dict[int, A.FunctionDecl] = {}
+        self.current_key = None          # the function being checked (its call-graph key)
         self.struct_uid = 0
 
     # ------------------------------------------------------------------ scopes
@@ -98,17 +99,22 @@ class Checker:
     # ------------------------------------------------------------------ program
     def check(self, program: A.Program) -> A.Program:
         """The typed program; raises CompileError (the first error) when any was found."""
-        out = []
-        for d in program.decls:
-            try:
-                out.extend(self.top(d))
-            except CompileError:
-                pass
+        out = self.declarations(program.decls)
         if self.entry is not None and not self.diag.errors:
             self.check_entry()
         if self.diag.errors:
             raise CompileError(self.diag.errors[0])
         return A.Program(tuple(out))
+
+    def declarations(self, decls) -> list:
+        """File-level declarations in order; one that fails is reported and left out."""
+        out = []
+        for d in decls:
+            try:
+                out.extend(self.top(d))
+            except CompileError:
+                pass
+        return out
 
     def top(self, d) -> list:
         if isinstance(d, A.Pragma):
@@ -129,13 +135,7 @@ class Checker:
         if isinstance(d, A.Technique):
             return [self.technique(d)]
         if isinstance(d, A.Buffer):
-            out = []
-            for x in d.decls:
-                try:
-                    out.extend(self.top(x))
-                except CompileError:
-                    pass
-            return [replace(d, decls=tuple(out))]
+            return [replace(d, decls=tuple(self.declarations(d.decls)))]
         return [d]
 
     # ------------------------------------------------------------------ types
@@ -398,8 +398,6 @@ class Checker:
                             f.name_loc or f.loc)
         return replace(f, params=tuple(params), vtype=rtype, body=body)
 
-    current_key = None
-
     def returns(self, s) -> bool:
         """True when every path through `s` ends in a return (or discard)."""
         if isinstance(s, (A.Return, A.Discard)):
@@ -661,7 +659,7 @@ class Checker:
 
     def numeric(self, e, loc):
         if not isinstance(e.type, T.NumericType):
-            raise self.error("X3022", f"scalar, vector, or matrix expected", loc)
+            raise self.error("X3022", "scalar, vector, or matrix expected", loc)
         return e.type
 
     def e_Unary(self, e: A.Unary):
@@ -793,7 +791,7 @@ class Checker:
         t = self.named_type(e.target)
         args = tuple(self.expr(a) for a in e.args)
         if not isinstance(t, T.NumericType):
-            raise self.error("X3037", f"constructors only defined for numeric base types",
+            raise self.error("X3037", "constructors only defined for numeric base types",
                              e.loc)
         total = 0
         for a in args:
@@ -829,7 +827,9 @@ class Checker:
     def e_Member(self, e: A.Member):
         base = self.expr(e.base)
         t = base.type
-        bad = self.error_factory("X3018", f"invalid subscript '{e.name}'", e.loc)
+        def bad():
+            return self.error("X3018", f"invalid subscript '{e.name}'", e.loc)
+
         if isinstance(t, T.StructType):
             f = t.field(e.name)
             if f is None:
@@ -849,9 +849,6 @@ class Checker:
         if t.const:
             rt = rt.with_const()
         return replace(e, base=base, type=rt, swizzle=tuple(comps))
-
-    def error_factory(self, code, message, loc):
-        return lambda: self.error(code, message, loc)
 
     def vector_swizzle(self, name: str, t: T.NumericType):
         for pattern, letters in ((_SWIZZLE_XYZW, "xyzw"), (_SWIZZLE_RGBA, "rgba")):
@@ -1130,9 +1127,7 @@ class Checker:
             rt, warn = T.matrix(base, ta.rows, tb.cols), ta.cols != tb.rows
         if warn:
             self.diag.warning("X3206", f"'mul': {_TRUNCATION}", e.loc)
-        if rt.kind == "vector" and rt.cols == 1 and ta.kind == tb.kind == "vector":
-            rt = T.scalar(base)
-        return replace(e, args=args, type=rt.with_const(False).with_const(), function="mul")
+        return replace(e, args=args, type=rt.with_const(), function="mul")
 
 
 def check(program: A.Program, diagnostics: Diagnostics, profile: str | None = None,

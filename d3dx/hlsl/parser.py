@@ -96,7 +96,7 @@ class Parser:
         t = t or self.peek()
         if t.kind == EOF:
             return self.diag.error("X3000", "syntax error: unexpected end of file", t.loc)
-        if t.kind in (IDENT, KEYWORD) and not self.is_type(t) and t.kind == IDENT \
+        if t is self.peek() and t.kind == IDENT and not self.is_type(t) \
                 and self.peek(1).kind == IDENT:
             return self.diag.error("X3000", f"unrecognized identifier '{t.text}'", t.loc)
         if t.kind == INT:
@@ -424,7 +424,7 @@ class Parser:
         return sem, reg, ann
 
     def register(self) -> A.Register:
-        t = self.expect("register")
+        self.expect("register")
         self.expect("(")
         parts = [self.ident_like()]
         while self.accept(","):

@@ -22,7 +22,7 @@ import os
 from dataclasses import dataclass, replace
 
 from .diagnostics import CompileError, Diagnostics, HLSLError, SourceLocation, MEMORY
-from .lexer import EOF, FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token, tokenize
+from .lexer import FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token, tokenize
 
 __all__ = ["Preprocessor", "FileInclude", "D3DXPreprocessShader", "PRAGMA", "tokens_to_text",
            "D3DXINC_LOCAL", "D3DXINC_SYSTEM"]
@@ -109,7 +109,6 @@ class _Lines:
                 self.lines.append([])
             self.lines[-1].append(t)
         self.eof = eof
-        self.index = 0
 
 
 def _eof_location(text: str, file: str) -> SourceLocation:
@@ -150,17 +149,17 @@ class Preprocessor:
             active = all(c[0] and c[1] == "on" for c in conds)
             if line[0].is_("#"):
                 if pending:
-                    self._expand_into(pending, out, src.eof)
+                    self._expand_into(pending, out)
                     pending = []
                 self._directive(line, conds, active, out, depth, src)
                 continue
             if active:
                 pending.extend(line)
                 if not self._open_call(pending):
-                    self._expand_into(pending, out, src.eof)
+                    self._expand_into(pending, out)
                     pending = []
         if pending:
-            self._expand_into(pending, out, src.eof)
+            self._expand_into(pending, out)
         if conds:
             self.diag.error("X1502", "unexpected end of file", src.eof)
 
@@ -270,7 +269,7 @@ class Preprocessor:
         self.macros[name.text] = macro
 
     def _include(self, line, out, depth) -> None:
-        args = self._expand(line[2:], _end_of_line(line)) if line[2:] and \
+        args = self._expand(line[2:]) if line[2:] and \
             line[2].kind != STRING and not line[2].is_("<") else line[2:]
         if args and args[0].kind == STRING:
             fname, kind, at = args[0].text[1:-1], D3DXINC_LOCAL, args[0].loc
@@ -296,7 +295,7 @@ class Preprocessor:
             self.include.Close(data)
 
     def _line(self, line, src) -> None:
-        args = self._expand(line[2:], _end_of_line(line))
+        args = self._expand(line[2:])
         if not args or args[0].kind != INT:
             raise self.diag.error("X1500", "syntax error : unexpected end of line",
                                   _end_of_line(line))
@@ -331,7 +330,7 @@ class Preprocessor:
             return (args[0].text in self.macros) == (d == "ifdef")
         try:
             resolved = self._resolve_defined(args)
-            toks = self._expand(resolved, _end_of_line(line))
+            toks = self._expand(resolved)
             value = _Expr(toks, self.diag, _end_of_line(line)).evaluate()
             return value != 0
         except CompileError:
@@ -358,13 +357,13 @@ class Preprocessor:
         return out
 
     # ------------------------------------------------------------------ macro expansion
-    def _expand_into(self, toks, out, eof) -> None:
+    def _expand_into(self, toks, out) -> None:
         try:
-            out.extend(self._expand(toks, eof))
+            out.extend(self._expand(toks))
         except CompileError:
             pass
 
-    def _expand(self, toks: list[Token], eof: SourceLocation) -> list[Token]:
+    def _expand(self, toks: list[Token]) -> list[Token]:
         """Prosser's algorithm: each token carries the set of macros it must not expand."""
         work = [(t, frozenset()) for t in toks]
         out: list[Token] = []
@@ -399,7 +398,7 @@ class Preprocessor:
                 continue
             close = work[end][0]
             amap = {p: [a for a, _ in arg] for p, arg in zip(m.params, args)}
-            body = self._substitute(m, amap, close.loc, t.space, eof)
+            body = self._substitute(m, amap, close.loc, t.space)
             work[i:end + 1] = [(b, (hide & work[end][1]) | {m.name}) for b in body]
         return out
 
@@ -425,7 +424,7 @@ class Preprocessor:
                 continue
             cur.append(work[j])
 
-    def _substitute(self, m: _Macro, amap, loc, space, eof=None) -> list[Token]:
+    def _substitute(self, m: _Macro, amap, loc, space) -> list[Token]:
         body = list(m.body)
         res: list[Token] = []
         i = 0
@@ -450,7 +449,7 @@ class Preprocessor:
                 continue
             if b.kind in (IDENT, KEYWORD) and b.text in amap:
                 pasting = i + 1 < len(body) and body[i + 1].is_("##")
-                arg = amap[b.text] if pasting else self._expand(amap[b.text], eof or loc)
+                arg = amap[b.text] if pasting else self._expand(amap[b.text])
                 for k, a in enumerate(arg):
                     res.append(replace(a, loc=loc, bol=False, space=b.space if k == 0 else a.space))
                 i += 1
