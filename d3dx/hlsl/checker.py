@@ -549,6 +549,16 @@ class Checker:
                 raise self.error("X3019", "switch statement conditional expressions must "
                                  "evaluate to a scalar", s.value.loc)
             cases = []
+            seen = {}
+            for c in s.cases:
+                if c.value is None:
+                    continue
+                k = self.constant(c.value)
+                if k is None:
+                    raise self.error("X3020", "non-numeric case expression", c.value.loc)
+                if k in seen:
+                    raise self.error("X3532", f"error, duplicate case {k}", seen[k])
+                seen[k] = c.value.loc
             self.switches += 1
             try:
                 for c in s.cases:
@@ -1032,6 +1042,9 @@ class Checker:
         """(cost, parameter types, return type, truncated) of `sig` for `args`, or None."""
         templ = [a.type for a, (spec, _, _) in zip(args, sig.params)
                  if spec in ("T", "N", "V", "M")]
+        if any(isinstance(a.type, T.NumericType) and a.type.kind == "matrix"
+               for a, (spec, _, _) in zip(args, sig.params) if spec == "V"):
+            return None                 # a one-row matrix is no vector to these functions
         shape = None
         truncated = False
         for t in templ:
@@ -1095,8 +1108,9 @@ class Checker:
                     return None
                 continue
             how = T.implicit_conversion(a.type, pt)
-            if how is None:
-                return None
+            if how is None or how == "truncate" and pt.kind == "scalar" and spec not in (
+                    "T", "N", "V", "M", "S"):
+                return None             # a fixed scalar parameter takes no vector
             if how == "truncate":
                 truncated = True
             c = self.cost(a.type, pt)

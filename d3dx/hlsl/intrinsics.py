@@ -31,10 +31,11 @@ class IntrinsicSignature:
     params: tuple[tuple[str, str | None, bool], ...]   # (type spec, out-name or None, is_out)
 
     def listing(self) -> str:
-        """The line fxc prints for this signature: templates shown as `float`."""
+        """The line fxc prints for this signature: templates shown as `float`, vector ones as
+    `floatM` (fxc's `refract(floatM, floatM, float)`)."""
         def one(p):
             spec, pname, is_out = p
-            shown = {"T": "float", "N": "float", "V": "float", "M": "float", "S": "float",
+            shown = {"T": "float", "N": "float", "V": "floatM", "M": "float", "S": "float",
                      "B": "bool", "I": "int", "MT": "float"}.get(spec, spec)
             return f"out {shown} {pname}" if is_out else shown
         return f"{self.name}({', '.join(one(p) for p in self.params)})"
@@ -106,7 +107,7 @@ V normalize(V)
 T pow(T, T)
 T radians(T)
 V reflect(V, V)
-V refract(V, V, float)
+V refract(V, V, S)
 T round(T)
 T rsqrt(T)
 T saturate(T)
