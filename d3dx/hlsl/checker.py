@@ -270,6 +270,9 @@ class Checker:
         static = "static" in d.modifiers
         self.storage_rules(d, scope)
         sym = Symbol("var", d.name, t, d, scope, const, static)
+        if init is not None and scope == "global" and not static and not self.literal(init):
+            self.error("X3011", f"'{d.name}': initial value must be a literal expression",
+                       d.name_loc or d.loc)
         if init is not None:
             try:
                 init = self.initializer(d, t, init)
@@ -284,6 +287,27 @@ class Checker:
         sym.decl = typed
         self.declare(sym, d.name_loc or d.loc)
         return typed
+
+    def literal(self, e) -> bool:
+        """A uniform's initial value is built from literals only (it goes into the constant
+        table); state blocks and compile expressions are the effect's."""
+        if isinstance(e, (A.Literal, A.SamplerState, A.Compile, A.StateRef, A.AsmBlock)):
+            return True
+        if isinstance(e, A.InitList):
+            return all(self.literal(i) for i in e.items)
+        if isinstance(e, (A.Unary, A.Cast)):
+            return self.literal(e.operand)
+        if isinstance(e, A.Binary):
+            return self.literal(e.left) and self.literal(e.right)
+        if isinstance(e, A.Conditional):
+            return all(self.literal(x) for x in (e.cond, e.then, e.otherwise))
+        if isinstance(e, (A.Construct, A.Call)):
+            return all(self.literal(a) for a in e.args)
+        if isinstance(e, A.Name):              # static constants count as literals
+            sym = self.lookup(e.name)
+            return sym is not None and sym.kind == "var" and sym.static and sym.const \
+                and sym.value is not None
+        return False
 
     def storage_rules(self, d: A.VarDecl, scope: str) -> None:
         """Which storage classes a variable may have (fxc's messages); the variable is
@@ -772,11 +796,22 @@ class Checker:
         self.numeric(cond, e.loc)
         a, b = self.expr(e.then), self.expr(e.otherwise)
         if isinstance(a.type, T.NumericType) and isinstance(b.type, T.NumericType):
-            shape = T.elementwise_shape(a.type, b.type)
-            if shape is not None and cond.type.count > 1:     # a per-component choice
-                shape = T.elementwise_shape(cond.type, shape[0])
-            if shape is None:
-                raise self.error("X3020", "type mismatch", e.loc)
+            ta, tb = a.type, b.type
+            shape = T.elementwise_shape(ta, tb)
+            if shape is None or ta.kind == tb.kind == "matrix" and not (
+                    (ta.rows <= tb.rows and ta.cols <= tb.cols) or
+                    (tb.rows <= ta.rows and tb.cols <= ta.cols)):
+                raise self.error("X3020", "type mismatch between conditional values", e.loc)
+            c, v = cond.type, shape[0]
+            same = (c.kind, c.rows, c.cols) == (v.kind, v.rows, v.cols)
+            if c.count > 1 and v.count > 1 and not same and not (c.count == v.count and all(
+                    x.kind != "matrix" or 1 in (x.rows, x.cols) for x in (c, v))):
+                # a per-component choice needs a condition of the value's size (a scalar
+                # value is broadcast to the condition's shape)
+                raise self.error("X3020", "dimension of conditional does not match value",
+                                 e.loc)
+            if c.count > 1 and v.count == 1:
+                shape = (c.with_base(v.base), shape[1])
             s, truncated = shape
             if truncated:
                 self.diag.warning("X3206", _TRUNCATION, e.loc)
@@ -784,7 +819,7 @@ class Checker:
             a, b = self.convert_operand(a, t), self.convert_operand(b, t)
             return replace(e, cond=cond, then=a, otherwise=b, type=t.with_const())
         if a.type != b.type:
-            raise self.error("X3020", "type mismatch", e.loc)
+            raise self.error("X3020", "type mismatch between conditional values", e.loc)
         return replace(e, cond=cond, then=a, otherwise=b, type=a.type.with_const())
 
     def e_Cast(self, e: A.Cast):
@@ -962,6 +997,8 @@ class Checker:
             return 0
         if not (isinstance(src, T.NumericType) and isinstance(dst, T.NumericType)):
             return 2
+        if src.count == dst.count == 1:      # float, float1, float1x1 rank alike
+            return int(src.base != dst.base)
         shape = (src.kind, src.rows, src.cols) != (dst.kind, dst.rows, dst.cols)
         return (4 if how == "truncate" else 2 * shape) + (src.base != dst.base)
 
