@@ -21,6 +21,8 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, replace
 
+from pyd3d9.errors import InvalidCallError
+
 from .diagnostics import CompileError, Diagnostics, HLSLError, SourceLocation, MEMORY
 from .lexer import FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token, tokenize
 
@@ -93,7 +95,13 @@ def _define_pairs(pDefines):
     """D3DXMACRO list: (Name, Definition) pairs or objects with .Name/.Definition; a None
     name ends the list as the NULL entry does in C."""
     for d in pDefines or ():
-        name, value = (d.Name, d.Definition) if hasattr(d, "Name") else d
+        if hasattr(d, "Name"):
+            name, value = d.Name, d.Definition
+        elif isinstance(d, (tuple, list)) and len(d) == 2:
+            name, value = d
+        else:
+            raise InvalidCallError(f"pDefines: {d!r} is neither a (Name, Definition) pair nor "
+                                   f"a D3DXMACRO")
         if name is None:
             return
         yield _as_text(name), "1" if value is None else _as_text(value)
@@ -608,7 +616,6 @@ def D3DXPreprocessShader(pSrcData, pDefines=None, pInclude=None):
     """
     from ..buffer import ID3DXBuffer
     if pSrcData is None:
-        from pyd3d9.errors import InvalidCallError
         raise InvalidCallError("D3DXPreprocessShader: pSrcData is NULL")
     diag = Diagnostics()
     pp = Preprocessor(diag, pDefines, pInclude)

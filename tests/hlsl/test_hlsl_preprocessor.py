@@ -185,3 +185,11 @@ def test_D3DXPreprocessShader_fails_on_a_missing_include():
     with pytest.raises(HLSLError) as e:
         D3DXPreprocessShader('#include "nope.h"\n', None, _Include({}))
     assert e.value.errors == "memory(1,10): error X1507: failed to open source file: 'nope.h'\n"
+
+
+def test_D3DXPreprocessShader_refuses_bad_arguments_clearly():
+    from pyd3d9.errors import InvalidCallError
+    with pytest.raises(InvalidCallError):
+        D3DXPreprocessShader(None)
+    with pytest.raises(InvalidCallError, match="pDefines"):
+        D3DXPreprocessShader("a", [5])
