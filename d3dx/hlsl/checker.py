@@ -106,15 +106,21 @@ class Checker:
             raise CompileError(self.diag.errors[0])
         return A.Program(tuple(out))
 
-    def declarations(self, decls) -> list:
-        """File-level declarations in order; one that fails is reported and left out."""
+    @staticmethod
+    def survivors(items, check) -> list:
+        """`check(item)` (a list) for each item in order; an item whose check raised is
+        reported already and left out, and checking goes on with the next."""
         out = []
-        for d in decls:
+        for item in items:
             try:
-                out.extend(self.top(d))
+                out.extend(check(item))
             except CompileError:
                 pass
         return out
+
+    def declarations(self, decls) -> list:
+        """File-level declarations in order; one that fails is left out."""
+        return self.survivors(decls, self.top)
 
     def top(self, d) -> list:
         if isinstance(d, A.Pragma):
@@ -515,13 +521,7 @@ class Checker:
         return replace(b, stmts=self.statements(b.stmts))
 
     def statements(self, stmts) -> tuple:
-        out = []
-        for s in stmts:
-            try:
-                out.append(self.stmt(s))
-            except CompileError:
-                pass
-        return tuple(out)
+        return tuple(self.survivors(stmts, lambda s: [self.stmt(s)]))
 
     def stmt(self, s):
         if isinstance(s, A.Block):
