@@ -315,10 +315,31 @@ class Checker:
                 and sym.value is not None
         return False
 
+    def annotations(self, anns) -> None:
+        """Annotation members: each once, with a value made of literals, never static."""
+        seen = set()
+        for a in anns:
+            if "static" in a.modifiers:
+                self.error("X3007", f"'{a.name}': annotation members cannot be declared "
+                           f"'static'", a.loc)
+                self.error("X3012", f"'{a.name}': missing value", a.loc)
+                continue
+            if a.name in seen:
+                self.error("X3003", f"redefinition of '{a.name}'", a.loc)
+            seen.add(a.name)
+            if a.value is None:
+                self.error("X3012", f"'{a.name}': missing value", a.loc)
+            elif not self.literal(a.value):
+                self.error("X3011", f"'{a.name}': value must be a literal expression", a.loc)
+
     def storage_rules(self, d: A.VarDecl, scope: str) -> None:
         """Which storage classes a variable may have (fxc's messages); the variable is
         declared all the same, so that its uses raise nothing more."""
         loc = d.name_loc or d.loc
+        if d.annotations and scope == "local":
+            self.error("X3040", f"'{d.name}': local variables cannot have annotations", loc)
+        elif d.annotations:
+            self.annotations(d.annotations)
         if scope == "local":
             for m, code in (("uniform", "X3047"), ("extern", "X3006")):
                 if m in d.modifiers:
@@ -445,8 +466,10 @@ class Checker:
         return False
 
     def technique(self, t: A.Technique) -> A.Technique:
+        self.annotations(t.annotations)
         passes = []
         for p in t.passes:
+            self.annotations(p.annotations)
             passes.append(replace(p, states=tuple(self.state(s) for s in p.states)))
         return replace(t, passes=tuple(passes))
 

@@ -444,6 +444,8 @@ class Parser:
         out = []
         self.expr_stop_gt += 1
         while not self.accept(">"):
+            if self.at("struct"):                  # no type declarations in annotations
+                raise self.unexpected(self.peek(1))
             for d in self.declaration(top=False):
                 if isinstance(d, A.VarDecl):
                     out.append(A.Annotation(d.name_loc, d.type, d.name, d.init, d.modifiers,

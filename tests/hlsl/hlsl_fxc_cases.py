@@ -221,3 +221,14 @@ CASES = [
     ('float4 b = 1 + 2 * 3; float4 main() : COLOR { return b; }\n',
      'ps_3_0', []),
 ]
+
+#: Effects (D3DXCreateEffectCompiler + CompileEffect, fx_2_0): (source, messages).
+EFFECT_CASES = [
+    ('technique < int a = 0; float a = 1.0; > {}\n', ["memory(1,30): error X3003: redefinition of 'a'"]),
+    ('technique < int a; > {}\n', ["memory(1,17): error X3012: 'a': missing value"]),
+    ('technique < struct s { int a; } var = { 2 }; > {}\n', ["memory(1,20): error X3000: syntax error: unexpected token 's'"]),
+    ('technique < static int a = 5; > {}\n', ["memory(1,24): error X3007: 'a': annotation members cannot be declared 'static'", "memory(1,24): error X3012: 'a': missing value"]),
+    ('technique < int a = 1, b = a; > {}\n', ["memory(1,24): error X3011: 'b': value must be a literal expression"]),
+    ('float4 main() : COLOR { float var < int a = 1; > = 0; return 0; } technique {}\n', ["memory(1,31): error X3040: 'var': local variables cannot have annotations"]),
+    ('float4 g < string name = "x"; float f = 1 + 2; > = 1; technique { pass { } }\n', []),
+]

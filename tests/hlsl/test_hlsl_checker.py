@@ -6,7 +6,7 @@ from d3dx.hlsl import ast as A
 from d3dx.hlsl import types as T
 from d3dx.hlsl.intrinsics import INTRINSICS
 
-from hlsl_fxc_cases import CASES
+from hlsl_fxc_cases import CASES, EFFECT_CASES
 from hlsl_helpers import messages, typed
 
 
@@ -14,6 +14,12 @@ from hlsl_helpers import messages, typed
                          ids=[f"case{i}" for i in range(len(CASES))])
 def test_messages_match_fxc(src, profile, expected):
     assert messages(src, "main", profile) == expected
+
+
+@pytest.mark.parametrize("src, expected", EFFECT_CASES,
+                         ids=[f"effect{i}" for i in range(len(EFFECT_CASES))])
+def test_effect_messages_match_fxc(src, expected):
+    assert messages(src, None, None) == expected
 
 
 def _typed_expr(body, decls=""):

@@ -82,8 +82,7 @@ def test_shaders_marked_fail_are_refused(outcomes):
 
 def test_effects(outcomes):
     assert _share(outcomes, "effect", "success") == (14, 14)
-    ok, total = _share(outcomes, "effect", "failure")
-    assert ok >= 1 and total == 9
+    assert _share(outcomes, "effect", "failure") == (9, 9)
 
 
 def test_preprocessor_blocks(outcomes):
