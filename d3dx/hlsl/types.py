@@ -11,12 +11,14 @@ The conversion rules (measured against fxc 9.29.952, see docs/hlsl-compiler.md):
 - a matrix converts to a matrix no larger in either dimension (X3206 when smaller);
 - a vector and a matrix convert into each other when the component counts match, or when the
   matrix has a single row or column of at least the vector's length;
-- every base type converts to every other base type implicitly.
+- every base type converts to every other base type implicitly;
+- arrays and structs convert component by component when their counts match (objects at the
+  same places); a scalar does not become an aggregate without a cast.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 __all__ = ["Type", "NumericType", "ArrayType", "StructType", "StructField", "ObjectType",
            "VoidType", "FunctionType", "BASES", "scalar", "vector", "matrix", "VOID", "BOOL",
@@ -37,7 +39,6 @@ class Type:
     const: bool = False
 
     def with_const(self, const: bool = True) -> "Type":
-        from dataclasses import replace
         return replace(self, const=const) if self.const != const else self
 
     def __str__(self) -> str:
