@@ -152,6 +152,11 @@ class Checker:
         else:
             t = self.named_type(tref)
         majors = [m for m in modifiers if m in ("row_major", "column_major")]
+        if isinstance(tref, A.TypeRef):         # a typedef's own majority counts too
+            sym = self.lookup(tref.name)
+            if sym is not None and sym.kind == "type" and isinstance(sym.decl, A.TypedefDecl):
+                majors = list(dict.fromkeys(majors + [
+                    m for m in sym.decl.modifiers if m in ("row_major", "column_major")]))
         if majors and not (isinstance(t, T.NumericType) and t.kind == "matrix"):
             raise self.error("X3077", "non-matrix types cannot be declared 'row_major' or "
                              "'column_major'", tref.loc)

@@ -220,6 +220,12 @@ CASES = [
      'ps_3_0', []),
     ('float4 b = 1 + 2 * 3; float4 main() : COLOR { return b; }\n',
      'ps_3_0', []),
+    ('typedef row_major float4x4 mat_t; column_major mat_t m; float4 main() : COLOR { return 0; }\n',
+     'ps_3_0', ['memory(1,48): error X3048: matrix types cannot be both column_major and row_major']),
+    ('typedef row_major float4x4 matrix_t; typedef column_major matrix_t matrix2_t; float4 main() : COLOR { return 0; }\n',
+     'ps_3_0', ['memory(1,59): error X3048: matrix types cannot be both column_major and row_major']),
+    ('typedef row_major float4x4 mat_t; row_major mat_t m; float4 main() : COLOR { return m[0]; }\n',
+     'ps_3_0', []),
 ]
 
 #: Effects (D3DXCreateEffectCompiler + CompileEffect, fx_2_0): (source, messages).

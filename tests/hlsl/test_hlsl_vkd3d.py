@@ -77,7 +77,7 @@ def test_shaders_that_fxc_compiles_pass_the_front_end(outcomes):
 
 def test_shaders_marked_fail_are_refused(outcomes):
     ok, total = _share(outcomes, "compile", "failure")
-    assert total > 300 and ok / total >= 270 / 411, (ok, total)
+    assert total > 300 and ok / total >= 274 / 411, (ok, total)
 
 
 def test_effects(outcomes):
