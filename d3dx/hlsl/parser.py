@@ -368,7 +368,12 @@ class Parser:
         mods = self.modifiers()
         t = self.peek()
         if t.kind == IDENT and not self.is_type(t):
-            raise self.diag.error("X3000", f"unrecognized identifier '{t.text}'", t.loc)
+            err = self.diag.error("X3000", f"unrecognized identifier '{t.text}'", t.loc)
+            n = self.peek(1)
+            if len(self.types) > 1 and n.kind == IDENT:
+                # in a function body fxc names the declared name as well
+                raise self.diag.error("X3000", f"unrecognized identifier '{n.text}'", n.loc)
+            raise err
         vtype = self.type_ref()
         mods += self.modifiers()
         if isinstance(vtype, A.StructDecl) and self.accept(";"):

@@ -226,6 +226,18 @@ CASES = [
      'ps_3_0', ['memory(1,59): error X3048: matrix types cannot be both column_major and row_major']),
     ('typedef row_major float4x4 mat_t; row_major mat_t m; float4 main() : COLOR { return m[0]; }\n',
      'ps_3_0', []),
+    ('float4 main() : COLOR { foo bar; return 1; }\n',
+     'ps_2_0', ["memory(1,25): error X3000: unrecognized identifier 'foo'", "memory(1,29): error X3000: unrecognized identifier 'bar'"]),
+    ('foo bar; float4 main() : COLOR { return 1; }\n',
+     'ps_3_0', ["memory(1,1): error X3000: unrecognized identifier 'foo'"]),
+    ('float4 main() : COLOR { foo bar = 1; return 1; }\n',
+     'ps_3_0', ["memory(1,25): error X3000: unrecognized identifier 'foo'", "memory(1,29): error X3000: unrecognized identifier 'bar'"]),
+    ('float4 main() : COLOR { float x = 1; foo x; return 1; }\n',
+     'ps_3_0', ["memory(1,38): error X3000: unrecognized identifier 'foo'", "memory(1,42): error X3000: unrecognized identifier 'x'"]),
+    ('float4 main(foo bar) : COLOR { return 1; }\n',
+     'ps_3_0', ["memory(1,13): error X3000: unrecognized identifier 'foo'"]),
+    ('float4 main() : COLOR { foo bar, baz; return 1; }\n',
+     'ps_3_0', ["memory(1,25): error X3000: unrecognized identifier 'foo'", "memory(1,29): error X3000: unrecognized identifier 'bar'"]),
 ]
 
 #: Effects (D3DXCreateEffectCompiler + CompileEffect, fx_2_0): (source, messages).
