@@ -157,8 +157,9 @@ class _Machine:
         self.bools.update((k, bool(v)) for k, v in program.bool_defs)
         out_types = _PS_OUTPUTS if program.kind == "ps" else (
             frozenset((OUTPUT,)) if program.version >= (3, 0) else _VS_OUTPUTS)
-        self.output_keys = sorted(k for k in program.writes if k[0] in out_types)
-        self.regs = [{k: list(ZERO4) for k in self.output_keys} for _ in range(self.lanes)]
+        self.out_types = out_types
+        self.regs = [{k: list(ZERO4) for k in program.writes if k[0] in out_types}
+                     for _ in range(self.lanes)]
         self.a0 = [[0, 0, 0, 0] for _ in range(self.lanes)]
         self.p0 = [[False] * 4 for _ in range(self.lanes)]
         self.aL = 0
@@ -220,7 +221,9 @@ class _Machine:
                 reg[c] = value[c]
 
     def outputs(self):
-        return [{k: tuple(regs[k]) for k in self.output_keys} for regs in self.regs]
+        """Per lane, every output register the program writes (relative writes included)."""
+        keys = sorted({k for regs in self.regs for k in regs if k[0] in self.out_types})
+        return [{k: tuple(regs.get(k, ZERO4)) for k in keys} for regs in self.regs]
 
     # -- execution ----------------------------------------------------------------------
 
