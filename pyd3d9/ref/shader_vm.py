@@ -18,6 +18,7 @@ Only SM2+ programs (vs_2_0, vs_2_x, vs_3_0, ps_2_0, ps_2_x, ps_3_0) are interpre
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -105,13 +106,15 @@ class _Plan:
     blocks: dict
 
 
+#: id(program) -> its plan, dropped when the program is collected.
 _plans: dict = {}
 
 
 def _plan(program: Program) -> _Plan:
-    cached = _plans.get(id(program))
-    if cached is not None and cached[0] is program:
-        return cached[1]
+    """The block structure of a program, computed once per program object."""
+    plan = _plans.get(id(program))
+    if plan is not None:
+        return plan
     blocks, stack = {}, []
     for pc, ins in enumerate(program.instructions):
         name = OPCODES[ins.opcode].name
@@ -122,8 +125,8 @@ def _plan(program: Program) -> _Plan:
         elif name in ("endif", "endloop", "endrep"):
             start, other = stack.pop()
             blocks[start] = (other, pc)
-    plan = _Plan(blocks)
-    _plans[id(program)] = (program, plan)
+    plan = _plans[id(program)] = _Plan(blocks)
+    weakref.finalize(program, _plans.pop, id(program), None)
     return plan
 
 
