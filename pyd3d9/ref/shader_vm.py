@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import InvalidCallError
 from ..shader.opcodes import OPCODES
 from ..shader.program import Program
-from ..shader.registers import (ATTROUT, COLOROUT, CONST, CONSTBOOL, CONSTINT, DEPTHOUT, INPUT,
+from ..shader.registers import (ATTROUT, COLOROUT, CONST, CONSTBOOL, DEPTHOUT, INPUT,
                                 LOOP, MISCTYPE, OUTPUT, PREDICATE, RASTOUT, TEMP, TEXCRDOUT,
                                 TEXTURE, register_file)
 from .arith import sat
@@ -53,11 +53,17 @@ class ShaderConstants:
     """The application's constants: ``f`` float 4-vectors, ``i`` int 4-vectors, ``b`` bools.
 
     Index k of each sequence is register c#k / i#k / b#k; registers beyond a sequence read
-    0. A program's def/defi/defb override these for that program.
+    0. A program's def/defi/defb override these for that program. The values are converted
+    once, here (float32 / int / bool), so one object can serve every vertex of a draw.
     """
     f: tuple = ()
     i: tuple = ()
     b: tuple = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "f", tuple(_vec(v) for v in self.f))
+        object.__setattr__(self, "i", tuple(tuple(int(x) for x in v) for v in self.i))
+        object.__setattr__(self, "b", tuple(bool(v) for v in self.b))
 
 
 @dataclass(frozen=True)
@@ -102,8 +108,15 @@ def run_quad(program: Program, inputs, constants: ShaderConstants, sample) -> Qu
 
 @dataclass(frozen=True)
 class _Plan:
-    """Where each block of a program ends: index of if/loop/rep -> (else or None, end)."""
+    """What a program's runs share: where each block ends, its def/defi/defb registers.
+
+    ``blocks`` maps the index of an if/ifc/loop/rep to (index of its else or None, index of
+    its end); ``floats`` / ``ints`` / ``bools`` are the program's own constants by register.
+    """
     blocks: dict
+    floats: dict
+    ints: dict
+    bools: dict
 
 
 #: id(program) -> its plan, dropped when the program is collected.
@@ -125,7 +138,10 @@ def _plan(program: Program) -> _Plan:
         elif name in ("endif", "endloop", "endrep"):
             start, other = stack.pop()
             blocks[start] = (other, pc)
-    plan = _plans[id(program)] = _Plan(blocks)
+    plan = _plans[id(program)] = _Plan(
+        blocks, {k: _vec(v) for k, v in program.float_defs},
+        {k: tuple(int(x) for x in v) for k, v in program.int_defs},
+        {k: bool(v) for k, v in program.bool_defs})
     weakref.finalize(program, _plans.pop, id(program), None)
     return plan
 
@@ -152,12 +168,7 @@ class _Machine:
         files = register_file(program.kind, program.version)
         self.const_count = files[CONST].count
         self.counts = {t: files[t].count for t in files}
-        self.floats = {k: _vec(v) for k, v in enumerate(constants.f)}
-        self.floats.update((k, tuple(F(x) for x in v)) for k, v in program.float_defs)
-        self.ints = {k: tuple(int(x) for x in v) for k, v in enumerate(constants.i)}
-        self.ints.update((k, tuple(int(x) for x in v)) for k, v in program.int_defs)
-        self.bools = {k: bool(v) for k, v in enumerate(constants.b)}
-        self.bools.update((k, bool(v)) for k, v in program.bool_defs)
+        self.constants = constants
         out_types = _PS_OUTPUTS if program.kind == "ps" else (
             frozenset((OUTPUT,)) if program.version >= (3, 0) else _VS_OUTPUTS)
         self.out_types = out_types
@@ -181,7 +192,13 @@ class _Machine:
 
     def _fetch(self, lane, type_, index):
         if type_ == CONST:
-            return self.floats.get(index, ZERO4) if 0 <= index < self.const_count else ZERO4
+            if not 0 <= index < self.const_count:
+                return ZERO4
+            v = self.plan.floats.get(index)
+            if v is not None:
+                return v
+            f = self.constants.f
+            return f[index] if index < len(f) else ZERO4
         if type_ == TEMP:
             reg = self.regs[lane].get((TEMP, index))
             return tuple(reg) if reg is not None else ZERO4
@@ -343,8 +360,18 @@ class _Machine:
             return compare(ins.control, a, b)
         param = ins.srcs[-1]
         if param.type == CONSTBOOL:
-            return self.bools.get(param.index, False)
+            b = self.plan.bools.get(param.index)
+            if b is None:
+                b = param.index < len(self.constants.b) and self.constants.b[param.index]
+            return b
         return self._predicate(lane, param)[0]
+
+    def _integer(self, index):
+        v = self.plan.ints.get(index)
+        if v is None:
+            ints = self.constants.i
+            v = ints[index] if index < len(ints) else (0, 0, 0, 0)
+        return v
 
     def _if(self, ins, pc):
         cond = [self._condition(lane, ins) if self.active[lane] else False
@@ -367,7 +394,7 @@ class _Machine:
         return pc + 1
 
     def _loop(self, ins, pc):
-        counter = self.ints.get(ins.srcs[-1].index, (0, 0, 0, 0))
+        counter = self._integer(ins.srcs[-1].index)
         count = min(max(counter[0], 0), MAX_LOOP_COUNT)
         end = self.plan.blocks[pc][1]
         if count == 0 or not any(self.active):

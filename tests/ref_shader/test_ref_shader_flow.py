@@ -151,3 +151,11 @@ def test_calls_beyond_the_nesting_limit_are_skipped():
     body = ("def c0, 1, 0, 0, 0\nmov r0, c1\ncall l1\nmov o1, r0\nret\n"
             "label l1\nadd r0, r0, c0\ncall l1\nret")
     assert o(vs(body), 1)[0] == 4.0                        # MAX_CALL_DEPTH nested calls
+
+
+def test_program_constants_override_the_applications():
+    body = ("def c1, 7, 8, 9, 10\ndefi i1, 2, 0, 0, 0\ndefb b1, false\nmov r0, c2\n"
+            "rep i1\nadd r0, r0, c1\nendrep\nif b1\nadd r0, r0, c0\nendif\nmov o1, r0")
+    r = vs(body, f=[(1, 1, 1, 1), (100, 100, 100, 100), (0.5, 0.5, 0.5, 0.5)],
+           i=[(0, 0, 0, 0), (50, 0, 0, 0)], b=[1, 1])
+    assert o(r, 1) == (14.5, 16.5, 18.5, 20.5)             # c2 + 2·def c1, b1 FALSE
