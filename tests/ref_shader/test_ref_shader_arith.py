@@ -157,9 +157,8 @@ def test_lit():
     assert run1("lit o1, v0", (0.5, -0.25, 9, 2)) == (1.0, 0.5, 0.0, 1.0)
     clamped = float(F(np.power(0.5, np.float64(F(127.9961)))))
     assert run1("lit o1, v0", (1, 0.5, 0, 200)) == (1.0, 1.0, clamped, 1.0)
-    assert run1("lit o1, v0", (1, 2, 0, -200)) == (1.0, 1.0, float(F(2.0 ** -float(
-        F(127.9961))))
-        , 1.0)
+    low = float(F(2.0 ** -float(F(127.9961))))
+    assert run1("lit o1, v0", (1, 2, 0, -200)) == (1.0, 1.0, low, 1.0)
 
 
 def test_dst():

@@ -159,3 +159,37 @@ def test_missing_sampler_callback_is_a_clear_error():
     with pytest.raises(InvalidCallError, match="needs a sampler callback"):
         quad("texld r0, v0, s0\nmov oC0, r0", lanes(V0), decls="dcl_2d s0\n")
 
+
+
+def test_break_inside_a_divergent_if_keeps_the_else_pixels_running():
+    body = ("def c0, 1, 0, 0, 0\nmov r0, c1\nmov r1, c1\nrep i0\nadd r0, r0, c0\n"
+            "if_ge r0.x, v0.y\nbreak\nelse\nadd r1, r1, c0\nendif\nendrep\n"
+            "mov oC0, r0\nmov oC1, r1")
+    r = quad(body, lanes([(0, 2, 0, 0), (0, 5, 0, 0), (0, 1, 0, 0), (0, 99, 0, 0)]),
+             i=[(6, 0, 0, 0)])
+    assert [pixel(r, k)[0] for k in range(4)] == [2.0, 5.0, 1.0, 6.0]
+    assert [pixel(r, k, (8, 1))[0] for k in range(4)] == [1.0, 4.0, 0.0, 6.0]
+
+
+def test_texld_applies_the_write_mask_and_a_predicate():
+    rec = Recorder()
+    r = quad("mov r0, c0\nsetp_gt p0.x, v0.x, c0.x\n(p0.x) texld r0.yw, v0, s0\nmov oC0, r0",
+             lanes(V0), sample=rec, decls="dcl_2d s0\n", f=[(0.5, 0.5, 0.5, 0.5)])
+    assert pixel(r, 0) == (0.5, 0.5, 0.5, 0.5)                # p0.x FALSE: unchanged
+    assert pixel(r, 1) == (0.5, 3.0, 0.5, 0.5)                # y and w of (1, 3, 0, 0.5)
+
+
+def test_texld_applies_the_sampler_swizzle():
+    r = quad("texld r0, v0, s0.wzyx\nmov oC0, r0", lanes(V0), sample=Recorder(),
+             decls="dcl_2d s0\n")
+    assert pixel(r, 1) == (0.5, 0.0, 3.0, 1.0)                # (1, 3, 0, 0.5) reversed
+
+
+def test_ps_3_0_reads_inputs_relative_to_al():
+    body = ("defi i0, 3, 1, 1, 0\nmov r0, c0\nloop aL, i0\nadd r0, r0, v[aL]\nendloop\n"
+            "mov oC0, r0")
+    ins = [{0: (9, 9, 9, 9), 1: (1, 2, 3, 4), 2: (10, 20, 30, 40), 3: (k, k, k, k)}
+           for k in range(4)]
+    r = quad(body, ins)
+    assert [pixel(r, k) for k in (0, 3)] == [(11.0, 22.0, 33.0, 44.0),
+                                             (14.0, 25.0, 36.0, 47.0)]
