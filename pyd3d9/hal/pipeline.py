@@ -307,9 +307,8 @@ class Pipeline:
         every quad pixel (helpers included)."""
         ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect, dv)
         flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
-        fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect, None)
         xs, ys = scr.xf[res.prims][ts.keep], scr.yf[res.prims][ts.keep]
-        q = triangle_quads(xs, ys, ts.area, fr.owner, fr.pix, rect, dv.allowed)
+        q = triangle_quads(xs, ys, ts.area, ts.bbox, dv.allowed)
         rhw = scr.rhw[rows]
         src = self._source(q.pixel_owner, q.bary, res.table, rows, rhw, flat_tri)
         return ts, rows, ccw_tri, zs, bias, q, rhw, src

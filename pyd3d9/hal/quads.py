@@ -8,8 +8,9 @@ evaluated; the pixels that are not fragments are helper pixels: they are shaded 
 derivatives only and never reach the output merger.
 
 - Triangles (`triangle_quads`): a triangle's quads are the distinct ``(px & ~1, py & ~1)``
-  of its covered pixels, and every pixel of every quad is evaluated from exact int64 edge
-  values (Python integers for huge triangles) at its centre: barycentrics ``l_i = e_i / A``,
+  of its covered pixels (found from the span rasterizer's runs, never pixel by pixel), and
+  every pixel of every quad is evaluated from exact int64 edge values (Python integers for
+  huge triangles) at its centre: barycentrics ``l_i = e_i / A``,
   the coverage test of contract §5 (the same oriented top-left rule as the span
   rasterizer), and the allowed (covered-pixel) rect.  Quads come out by triangle, then
   (qy, qx).
@@ -31,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..backend import SUBPIXEL_SCALE, QuadRecord
-from .raster import LineFragments, _repeat_ranges, point_squares
+from .raster import LineFragments, _repeat_ranges, point_squares, triangle_row_spans
 
 _F32 = np.float32
 #: Pixel offsets of a quad's four pixels, in QuadRecord order.
@@ -63,54 +64,71 @@ class Quads:
         return np.repeat(self.owner, 4)
 
 
-def triangle_quads(xf: np.ndarray, yf: np.ndarray, area: np.ndarray, owner: np.ndarray,
-                   pix: np.ndarray, raster_rect: tuple, allowed: tuple) -> Quads:
-    """The quads of the set-up triangles (snapped vertices ``(T, 3)``, exact areas `area`)
-    holding the covered pixels (`owner`, `pix`: numbered row-major in `raster_rect`, in
-    triangle order, as `raster.rasterize_triangles` gives them).  `allowed` is the
-    covered-pixel rect of contract §5 (helper pixels outside it are never covered)."""
-    width = raster_rect[2] - raster_rect[0]
-    px = pix % width + raster_rect[0]
-    py = pix // width + raster_rect[1]
-    qx0, qy0 = raster_rect[0] & ~1, raster_rect[1] & ~1
-    cols = (raster_rect[2] - qx0 + 1) // 2 + 1
-    rows = (raster_rect[3] - qy0 + 1) // 2 + 1
-    code = (owner * rows + (py - qy0) // 2) * cols + (px - qx0) // 2
-    code = np.unique(code)                      # sorted: by triangle, then qy, then qx
-    q_owner = code // (rows * cols)
-    rest = code % (rows * cols)
-    qy = (rest // cols) * 2 + qy0
-    qx = (rest % cols) * 2 + qx0
-    p_owner = np.repeat(q_owner, 4)
+def _quad_intervals(tri, y, x_lo, x_hi):
+    """The quads holding the covered runs (`raster.triangle_row_spans`) as runs of quads:
+    (triangle, quad y, first quad x, last quad x), in triangle, then (qy, qx) order.  The
+    two pixel rows of a quad row give two runs of quads; they are one run when they
+    overlap or touch, else two (a thin slanted sliver), the left one first."""
+    qy, ql, qh = y >> 1, x_lo >> 1, x_hi >> 1
+    n = tri.shape[0]
+    pair = np.flatnonzero((tri[1:] == tri[:-1]) & (qy[1:] == qy[:-1]))   # rows 2qy, 2qy+1
+    f, s = pair, pair + 1
+    joined = (ql[s] <= qh[f] + 1) & (ql[f] <= qh[s] + 1)
+    m = f[joined]
+    ql[m] = np.minimum(ql[m], ql[m + 1])
+    qh[m] = np.maximum(qh[m], qh[m + 1])
+    swap = f[~joined & (ql[s] < ql[f])]
+    ql[swap], ql[swap + 1] = ql[swap + 1], ql[swap].copy()
+    qh[swap], qh[swap + 1] = qh[swap + 1], qh[swap].copy()
+    keep = np.ones(n, dtype=bool)
+    keep[m + 1] = False
+    return tri[keep], qy[keep], ql[keep], qh[keep]
+
+
+def triangle_quads(xf: np.ndarray, yf: np.ndarray, area: np.ndarray, bbox: np.ndarray,
+                   allowed: tuple) -> Quads:
+    """The quads of the set-up triangles (snapped vertices ``(T, 3)``, exact areas `area`,
+    bboxes clamped to the raster rect) holding their covered pixels.  `allowed` is the
+    covered-pixel rect of contract §5 (helper pixels outside it are never covered).
+
+    Work is per run of quads in a quad row: an edge value is affine along the run, so the
+    quads' edge values are the run's value at its first quad plus a step per quad, then
+    the constant offset of each of the four pixels — exact integers (int64, or Python
+    integers for huge triangles), the same values as evaluating every pixel centre."""
+    huge = area.dtype == object
+    sx, sy = (xf.astype(object), yf.astype(object)) if huge else (xf, yf)
+    tri, y, x_lo, x_hi = _quad_intervals(*triangle_row_spans(sx, sy, area, bbox))
+    counts = x_hi - x_lo + 1
+    run, k = _repeat_ranges(counts)
+    q_owner = tri[run]
+    qy = 2 * y[run]
+    qx = 2 * (x_lo[run] + k)
+    # edge k (e0 = E(v1→v2), e1 = E(v2→v0), e2 = E(v0→v1)) as rows of (3, T) arrays
+    ax, ay = sx[:, [1, 2, 0]].T, sy[:, [1, 2, 0]].T
+    ex, ey = sx[:, [2, 0, 1]].T - ax, sy[:, [2, 0, 1]].T - ay
+    sign = np.where(area > 0, 1, -1)
+    sex, sey = sign * ex, sign * ey               # the clockwise-oriented edges
+    nb = ~(((sey == 0) & (sex > 0)) | (sey < 0))  # 1 unless the edge is top/left
+    t = tri
+    scale = SUBPIXEL_SCALE
+    first = ex[:, t] * (2 * scale * y - ay[:, t]) - ey[:, t] * (2 * scale * x_lo - ax[:, t])
+    step = -2 * scale * ey[:, t]
+    wide = object if huge else np.int64
+    e_quad = (np.repeat(first, counts, axis=1) + np.repeat(step, counts, axis=1) * k.astype(wide))
+    ox, oy = -scale * ey, scale * ex              # per pixel step right / down, per triangle
+    offsets = np.stack([np.zeros_like(ox), ox, oy, ox + oy], axis=2)      # (3, T, 4)
+    e = e_quad[:, :, None] + offsets[:, q_owner]                          # (3, Q, 4)
+    c = sign[q_owner][None, :, None] * e - nb[:, q_owner][:, :, None]
+    inside = np.asarray((c[0] >= 0) & (c[1] >= 0) & (c[2] >= 0), dtype=bool)
     ppx = (qx[:, None] + _DX[None, :]).reshape(-1)
     ppy = (qy[:, None] + _DY[None, :]).reshape(-1)
-    huge = area.dtype == object
-    sx, sy = xf[p_owner], yf[p_owner]
-    if huge:
-        sx, sy = sx.astype(object), sy.astype(object)
-        cx, cy = ppx.astype(object) * SUBPIXEL_SCALE, ppy.astype(object) * SUBPIXEL_SCALE
-    else:
-        cx, cy = ppx * SUBPIXEL_SCALE, ppy * SUBPIXEL_SCALE
-    a = area[p_owner]
-    sign = np.where(a > 0, 1, -1)
-    inside = np.ones(ppx.shape[0], dtype=bool)
-    es = []
-    for k in range(3):                          # e0 = E(v1→v2), e1 = E(v2→v0), e2 = E(v0→v1)
-        i, j = (k + 1) % 3, (k + 2) % 3
-        ax, ay = sx[:, i], sy[:, i]
-        ex, ey = sx[:, j] - ax, sy[:, j] - ay
-        e = ex * (cy - ay) - ey * (cx - ax)
-        es.append(e)
-        sex, sey = sign * ex, sign * ey           # the clockwise-oriented edge
-        top_left = ((sey == 0) & (sex > 0)) | (sey < 0)
-        c = sign * e
-        inside &= np.asarray((c > 0) | ((c == 0) & top_left), dtype=bool)
     in_rect = (ppx >= allowed[0]) & (ppx < allowed[2]) & (ppy >= allowed[1]) & (ppy < allowed[3])
-    af = np.asarray(a, dtype=np.float64)
+    af = np.repeat(np.asarray(area, dtype=np.float64)[q_owner], 4)
     bary = np.empty((3, ppx.shape[0]), dtype=_F32)
-    for c, e in enumerate(es):
-        np.divide(np.asarray(e, dtype=np.float64), af, out=bary[c], casting="same_kind")
-    return Quads(q_owner, qx, qy, ppx, ppy, inside & in_rect, bary)
+    for j in range(3):
+        np.divide(np.asarray(e[j], dtype=np.float64).reshape(-1), af, out=bary[j],
+                  casting="same_kind")
+    return Quads(q_owner, qx, qy, ppx, ppy, inside.reshape(-1) & in_rect, bary)
 
 
 def line_quads(x0: np.ndarray, y0: np.ndarray, x1: np.ndarray, y1: np.ndarray,

@@ -222,6 +222,39 @@ def _triangle_parameters(sx, sy, area, bbox):
     return params
 
 
+def _row_bounds(params):
+    """Every (triangle, row) of the clamped bboxes: triangle, row number j in its bbox, the
+    triangle's parameter columns, the covered span ``[lo, hi]`` (offsets from the bbox's
+    first column; empty when lo > hi) and the unoriented E0, E1 at the row's first sample."""
+    tri, j = _repeat_ranges(np.asarray(params[_ROWS], dtype=np.int64))
+    per_row = np.take(params, tri, axis=1)
+    j = j.astype(params.dtype)
+    lo = np.zeros(tri.shape[0], dtype=params.dtype)
+    hi = per_row[_LAST]
+    starts = []
+    for k in range(3):
+        c0 = per_row[_CORNER + k] + per_row[_RSTEP + k] * j     # c at each row's first sample
+        q = c0 // per_row[_DABS + k]
+        lo = np.maximum(lo, q * per_row[_MLO + k])
+        hi = np.minimum(hi, q + per_row[_HOFF + k])
+        if k < 2:
+            starts.append(per_row[_SIGN] * (c0 + per_row[_NB + k]))   # E at the row start
+    return tri, j, per_row, lo, hi, starts
+
+
+def triangle_row_spans(sx, sy, area, bbox) -> tuple:
+    """The covered run of every row of the triangles ``(T, 3)`` (clamped `bbox`, exact
+    `area`: int64, or object for huge ones) that covers any sample: (triangle, pixel y,
+    first x, last x), int64, in triangle then row order — exactly the samples
+    `rasterize_triangles` gives, as runs."""
+    params = _triangle_parameters(sx, sy, area, bbox)
+    tri, j, per_row, lo, hi, _starts = _row_bounds(params)
+    live = np.flatnonzero(lo <= hi)
+    x0 = per_row[_PX0][live]
+    y = (per_row[_PY0][live] + j[live]).astype(np.int64)
+    return (tri[live], y, (x0 + lo[live]).astype(np.int64), (x0 + hi[live]).astype(np.int64))
+
+
 def _spans(sx, sy, area, bbox, rect, cull=None):
     """Covered samples of triangles as exact per-row spans.
 
@@ -244,19 +277,7 @@ def _spans(sx, sy, area, bbox, rect, cull=None):
     (integers; held exactly in float64 for an int32 draw).
     """
     params = _triangle_parameters(sx, sy, area, bbox)
-    tri, j = _repeat_ranges(np.asarray(params[_ROWS], dtype=np.int64))
-    per_row = np.take(params, tri, axis=1)
-    j = j.astype(params.dtype)
-    lo = np.zeros(tri.shape[0], dtype=params.dtype)
-    hi = per_row[_LAST]
-    starts = []
-    for k in range(3):
-        c0 = per_row[_CORNER + k] + per_row[_RSTEP + k] * j     # c at each row's first sample
-        q = c0 // per_row[_DABS + k]
-        lo = np.maximum(lo, q * per_row[_MLO + k])
-        hi = np.minimum(hi, q + per_row[_HOFF + k])
-        if k < 2:
-            starts.append(per_row[_SIGN] * (c0 + per_row[_NB + k]))   # E at the row start
+    tri, j, per_row, lo, hi, starts = _row_bounds(params)
     width = rect[2] - rect[0]
     y = (per_row[_PY0] + j).astype(np.int64) - rect[1]            # rows and columns in rect
     x0 = per_row[_PX0].astype(np.int64) - rect[0]
