@@ -38,6 +38,9 @@ _F32 = np.float32
 #: Pixel offsets of a quad's four pixels, in QuadRecord order.
 _DX = np.array([0, 1, 0, 1], dtype=np.int64)
 _DY = np.array([0, 0, 1, 1], dtype=np.int64)
+#: Snapped coordinates (and pixel positions × 256) below this give edge values under 2⁵¹:
+#: int64 and float64 hold them alike, so triangles within it are evaluated in float64.
+_F64_EXACT = 1 << 24
 
 
 @dataclass
@@ -109,26 +112,37 @@ def triangle_quads(xf: np.ndarray, yf: np.ndarray, area: np.ndarray, bbox: np.nd
     sign = np.where(area > 0, 1, -1)
     sex, sey = sign * ex, sign * ey               # the clockwise-oriented edges
     nb = ~(((sey == 0) & (sex > 0)) | (sey < 0))  # 1 unless the edge is top/left
-    t = tri
     scale = SUBPIXEL_SCALE
-    first = ex[:, t] * (2 * scale * y - ay[:, t]) - ey[:, t] * (2 * scale * x_lo - ax[:, t])
-    step = -2 * scale * ey[:, t]
-    wide = object if huge else np.int64
-    e_quad = (np.repeat(first, counts, axis=1) + np.repeat(step, counts, axis=1) * k.astype(wide))
+    first = ex[:, tri] * (2 * scale * y - ay[:, tri]) - ey[:, tri] * (2 * scale * x_lo - ax[:, tri])
+    step = -2 * scale * ey[:, tri]
     ox, oy = -scale * ey, scale * ex              # per pixel step right / down, per triangle
     offsets = np.stack([np.zeros_like(ox), ox, oy, ox + oy], axis=2)      # (3, T, 4)
-    e = e_quad[:, :, None] + offsets[:, q_owner]                          # (3, Q, 4)
-    c = sign[q_owner][None, :, None] * e - nb[:, q_owner][:, :, None]
-    inside = np.asarray((c[0] >= 0) & (c[1] >= 0) & (c[2] >= 0), dtype=bool)
+    wide = object if huge else np.int64
+    if not huge and max(int(np.abs(sx).max(initial=0)), int(np.abs(sy).max(initial=0)),
+                        int(np.abs(bbox).max(initial=0)) * scale) < _F64_EXACT:
+        wide = np.float64                         # every edge value below is exact in float64
+    first, step, offsets = first.astype(wide), step.astype(wide), offsets.astype(wide)
+    e_quad = np.repeat(first, counts, axis=1) + np.repeat(step, counts, axis=1) * k.astype(wide)
+    one = sx.shape[0] == 1                        # one triangle: its values broadcast
+    owner_of = slice(None) if one else q_owner
+    e = e_quad[:, :, None] + offsets[:, owner_of]                         # (3, Q, 4)
+    nb_q = nb.astype(wide)[:, owner_of][:, :, None]
+    sign_q = sign[owner_of][None, :, None]
+    inside = np.ones(e.shape[1:], dtype=bool)
+    for j in range(3):
+        inside &= np.asarray(sign_q[0] * e[j] - nb_q[j] >= 0, dtype=bool)
+    in_x = (qx[:, None] + _DX[None, :2] >= allowed[0]) & (qx[:, None] + _DX[None, :2] < allowed[2])
+    in_y = (qy[:, None] + _DX[None, :2] >= allowed[1]) & (qy[:, None] + _DX[None, :2] < allowed[3])
+    inside[:, :2] &= in_x & in_y[:, :1]
+    inside[:, 2:] &= in_x & in_y[:, 1:]
     ppx = (qx[:, None] + _DX[None, :]).reshape(-1)
     ppy = (qy[:, None] + _DY[None, :]).reshape(-1)
-    in_rect = (ppx >= allowed[0]) & (ppx < allowed[2]) & (ppy >= allowed[1]) & (ppy < allowed[3])
-    af = np.repeat(np.asarray(area, dtype=np.float64)[q_owner], 4)
+    af = np.asarray(area, dtype=np.float64)[owner_of][:, None]
     bary = np.empty((3, ppx.shape[0]), dtype=_F32)
     for j in range(3):
-        np.divide(np.asarray(e[j], dtype=np.float64).reshape(-1), af, out=bary[j],
+        np.divide(np.asarray(e[j], dtype=np.float64), af, out=bary[j].reshape(-1, 4),
                   casting="same_kind")
-    return Quads(q_owner, qx, qy, ppx, ppy, inside.reshape(-1) & in_rect, bary)
+    return Quads(q_owner, qx, qy, ppx, ppy, inside.reshape(-1), bary)
 
 
 def line_quads(x0: np.ndarray, y0: np.ndarray, x1: np.ndarray, y1: np.ndarray,
