@@ -326,9 +326,12 @@ class Pipeline:
         `ccw` the facing per owner or None."""
         owner = q.pixel_owner
         position = _positions(None, rect, owner, q.bary, zs, rhw, bias, (q.px, q.py))
-        colours = self.pixel_stage(src, np.arange(owner.shape[0]), position, quads=True)
+        colours = self.pixel_stage(src, slice(None), position, quads=True)
         cov = np.flatnonzero(q.covered)
-        colours = [None if c is None else c[cov] for c in colours]
+        if cov.shape[0] < owner.shape[0]:           # drop the helper pixels
+            colours = [None if c is None else c[cov] for c in colours]
+        else:
+            cov = slice(None)
         owner = owner[cov]
         z, w = depth(None if q.bary is None else q.bary[:, cov], owner)
         return Batch(_pixel_index(q.px[cov], q.py[cov], rect), owner, z, w,
