@@ -207,10 +207,12 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
     fog_cols = columns_of(layout, FOG, 0) if fog == "varying" else ()
     cascade = None
     if stages is not None:
-        cascade = TextureStages(stages, layout, diffuse, spec_cols)
-        cols = cascade.columns + fog_cols        # diffuse, specular, texture coordinates
+        cascade = TextureStages(stages, layout, diffuse, spec_cols, keep_specular=specular)
+        cols = cascade.columns + fog_cols        # colours read, texture coordinates
+        spec_rows = cascade.specular_rows
     else:
         cols = diffuse + spec + fog_cols
+        spec_rows = slice(len(diffuse), len(diffuse) + len(spec))
     draw = {}
 
     def ffp_stage(src: ShadingSource, sel, position, quads: bool = False):
@@ -222,7 +224,7 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
             rgba = c[0:4]
         if specular:
             with np.errstate(all="ignore"):
-                rgba[0:3] = saturate(rgba[0:3] + c[4:7])
+                rgba[0:3] = saturate(rgba[0:3] + c[spec_rows][0:3])
         if fog is None:
             return [rgba.T]
         setup = draw["fog"]

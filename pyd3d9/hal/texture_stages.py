@@ -186,11 +186,22 @@ def _d3dcolor(c) -> np.ndarray:
 class TextureStages:
     """The cascade of one stage sub-key over fragments: `begin(snapshot)` per draw, then
     ``stages(c, quads)`` with `c` the fragments' varyings ``(len(columns), n)`` in the order of
-    `columns` (diffuse, specular, then each sampling stage's texture coordinate)."""
+    `columns` (diffuse and specular when read, then each sampling stage's texture
+    coordinate)."""
 
-    def __init__(self, key: tuple, layout: VaryingLayout, diffuse: tuple, specular: tuple):
+    def __init__(self, key: tuple, layout: VaryingLayout, diffuse: tuple, specular: tuple,
+                 keep_specular: bool = False):
         self.key = key
-        cols = list(diffuse) + list(specular)
+        # only the colours some stage can read are interpolated (`keep_specular`: the pixel
+        # stage adds specular after the cascade); rows of `c`, or None
+        cols = []
+        self.diffuse_rows = self.specular_rows = None
+        if _reads_diffuse(key):
+            self.diffuse_rows = slice(len(cols), len(cols) + len(diffuse))
+            cols += diffuse
+        if keep_specular or _reads_specular(key):
+            self.specular_rows = slice(len(cols), len(cols) + len(specular))
+            cols += specular
         self.coords = {}                     # stage index -> rows of c holding its coordinate
         for st in key:
             if st.sampler is None or not layout.has(TEXCOORD, st.index):
@@ -237,8 +248,9 @@ class TextureStages:
         """CURRENT ``(4, n)`` after the stages; `quads`: the rows come four per 2×2 quad
         (helpers included), so the samplers get the quads' derivatives (contract §10)."""
         n = c.shape[1]
-        diffuse = c[0:4]
-        specular = c[4:8]
+        unread = np.broadcast_to(_ZEROS, (4, n))
+        diffuse = c[self.diffuse_rows] if self.diffuse_rows is not None else unread
+        specular = c[self.specular_rows] if self.specular_rows is not None else unread
         current = diffuse
         temp = np.zeros((4, n), dtype=F)
         tfactor = self.draw["tfactor"]
@@ -273,6 +285,40 @@ class TextureStages:
             else:
                 current = rgba
         return current
+
+
+def _reads_diffuse(key: tuple) -> bool:
+    """Whether the cascade can read the interpolated diffuse: an argument DIFFUSE or the op
+    BLENDDIFFUSEALPHA anywhere, or CURRENT (an argument, BLENDCURRENTALPHA, a bump op's
+    colour, a disabled alpha op) before a stage has written CURRENT, which starts as the
+    diffuse — and is the diffuse the cascade returns when no stage writes CURRENT."""
+    written = False
+    for st in key:
+        reads_current = False
+        for op, args in ((st.colour_op, st.colour_args), (st.alpha_op, st.alpha_args)):
+            if op == D3DTOP_DISABLE:
+                reads_current = True
+                continue
+            if op == D3DTOP_BLENDDIFFUSEALPHA:
+                return True
+            if op in _BUMP or op == D3DTOP_BLENDCURRENTALPHA:
+                reads_current = True
+            for i in _used(op):
+                sel = args[i] & 0xF
+                if sel == D3DTA_DIFFUSE:
+                    return True
+                reads_current |= sel == D3DTA_CURRENT
+        if reads_current and not written:
+            return True
+        written |= not st.to_temp
+    return not written
+
+
+def _reads_specular(key: tuple) -> bool:
+    """Whether an argument of some stage is SPECULAR."""
+    return any(op != D3DTOP_DISABLE and any(args[i] & 0xF == D3DTA_SPECULAR for i in _used(op))
+               for st in key
+               for op, args in ((st.colour_op, st.colour_args), (st.alpha_op, st.alpha_args)))
 
 
 def _source(arg: int, ctx, premodulated: bool) -> np.ndarray:
