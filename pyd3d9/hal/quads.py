@@ -126,15 +126,24 @@ def triangle_quads(xf: np.ndarray, yf: np.ndarray, area: np.ndarray, bbox: np.nd
     one = sx.shape[0] == 1                        # one triangle: its values broadcast
     owner_of = slice(None) if one else q_owner
     e = e_quad[:, :, None] + offsets[:, owner_of]                         # (3, Q, 4)
-    nb_q = nb.astype(wide)[:, owner_of][:, :, None]
-    sign_q = sign[owner_of][None, :, None]
     inside = np.ones(e.shape[1:], dtype=bool)
-    for j in range(3):
-        inside &= np.asarray(sign_q[0] * e[j] - nb_q[j] >= 0, dtype=bool)
-    in_x = (qx[:, None] + _DX[None, :2] >= allowed[0]) & (qx[:, None] + _DX[None, :2] < allowed[2])
-    in_y = (qy[:, None] + _DX[None, :2] >= allowed[1]) & (qy[:, None] + _DX[None, :2] < allowed[3])
-    inside[:, :2] &= in_x & in_y[:, :1]
-    inside[:, 2:] &= in_x & in_y[:, 1:]
+    if one and not huge:                          # sign·e − nb ≥ 0 as one comparison
+        for j in range(3):
+            if sign[0] > 0:
+                inside &= e[j] >= nb[j, 0]
+            else:
+                inside &= e[j] <= -int(nb[j, 0])
+    else:
+        nb_q = nb.astype(wide)[:, owner_of][:, :, None]
+        sign_q = sign[owner_of][:, None]
+        for j in range(3):
+            inside &= np.asarray(sign_q * e[j] - nb_q[j] >= 0, dtype=bool)
+    if qx.shape[0] and not (qx.min() >= allowed[0] and qx.max() + 1 < allowed[2]
+                            and qy.min() >= allowed[1] and qy.max() + 1 < allowed[3]):
+        in_x = (qx[:, None] + _DX[None, :2] >= allowed[0]) & (qx[:, None] + _DX[None, :2] < allowed[2])
+        in_y = (qy[:, None] + _DX[None, :2] >= allowed[1]) & (qy[:, None] + _DX[None, :2] < allowed[3])
+        inside[:, :2] &= in_x & in_y[:, :1]
+        inside[:, 2:] &= in_x & in_y[:, 1:]
     ppx = (qx[:, None] + _DX[None, :]).reshape(-1)
     ppy = (qy[:, None] + _DY[None, :]).reshape(-1)
     af = np.asarray(area, dtype=np.float64)[owner_of][:, None]
