@@ -328,15 +328,19 @@ class Pipeline:
         position = _positions(None, rect, owner, q.bary, zs, rhw, bias, (q.px, q.py))
         colours = self.pixel_stage(src, slice(None), position, quads=True)
         cov = np.flatnonzero(q.covered)
-        if cov.shape[0] < owner.shape[0]:           # drop the helper pixels
-            colours = [None if c is None else c[cov] for c in colours]
-        else:
+        if cov.shape[0] == owner.shape[0]:          # no helper pixels to drop
             cov = slice(None)
         owner = owner[cov]
         z, w = depth(None if q.bary is None else q.bary[:, cov], owner)
+        if isinstance(cov, slice):
+            def shade(sel):
+                return [None if c is None else c[sel] for c in colours]
+        else:                                       # fragment f is quad pixel cov[f]
+            def shade(sel):
+                rows = cov[sel]
+                return [None if c is None else c[rows] for c in colours]
         return Batch(_pixel_index(q.px[cov], q.py[cov], rect), owner, z, w,
-                     ccw[owner] if ccw is not None else None,
-                     lambda sel: [None if c is None else c[sel] for c in colours])
+                     ccw[owner] if ccw is not None else None, shade)
 
     def _edges(self, res, scr, rect, dv):
         ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect, dv)

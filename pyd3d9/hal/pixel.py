@@ -73,6 +73,8 @@ class ShadingSource:
     def values(self, columns: tuple, sel) -> np.ndarray:
         """The table `columns` of fragments `sel`, interpolated (contract §5), or the
         provoking vertex's values for flat columns under FLAT, as ``(len(columns), n)``."""
+        if not columns:                         # e.g. a cascade of constants only
+            return np.empty((0, _count(self.owner, sel)), dtype=_F32)
         if self.flat is None or not self.flat_columns:
             return self._interpolated(columns, sel)
         flat_pos = {c: i for i, c in enumerate(self.flat_columns)}

@@ -81,3 +81,15 @@ def test_disabled_alpha_op_keeps_the_diffuse_alpha():
     cmp = assert_devices_match(_scene("alpha op disabled"), width=8, height=8, depth=None,
                                clear=0x5A3C1E77)
     assert (cmp.hal.rgba[..., 3] == 128).all()
+
+
+def test_cascade_of_constants_reads_no_varying():
+    """TFACTOR alone: no colour and no coordinate is read, the stage still covers the quad."""
+    def scene(d):
+        base_states(d)
+        d.SetRenderState(D3DRS_TEXTUREFACTOR, 0x40306090)
+        for state, value in _stage(D3DTOP_SELECTARG1, D3DTA_TFACTOR, a1=D3DTA_TFACTOR).items():
+            d.SetTextureStageState(0, state, value)
+        draw_quad(d, quad(0, 0, 8, 8, diffuse=DIFFUSE, specular=SPECULAR))
+    cmp = assert_devices_match(scene, width=8, height=8, depth=None, clear=0x5A3C1E77)
+    assert (cmp.hal.rgba.reshape(-1, 4) == [0x30, 0x60, 0x90, 0x40]).all()
