@@ -307,9 +307,8 @@ class Pipeline:
         every quad pixel (helpers included)."""
         ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect, dv)
         flat_tri = flat[res.prim_id[ts.keep]] if flat is not None else None
-        fr = rasterize_triangles(scr.xf[res.prims], scr.yf[res.prims], ts, huge, rect, None)
         xs, ys = scr.xf[res.prims][ts.keep], scr.yf[res.prims][ts.keep]
-        q = triangle_quads(xs, ys, ts.area, fr.owner, fr.pix, rect, dv.allowed)
+        q = triangle_quads(xs, ys, ts.area, ts.bbox, dv.allowed)
         rhw = scr.rhw[rows]
         src = self._source(q.pixel_owner, q.bary, res.table, rows, rhw, flat_tri)
         return ts, rows, ccw_tri, zs, bias, q, rhw, src
@@ -327,14 +326,21 @@ class Pipeline:
         `ccw` the facing per owner or None."""
         owner = q.pixel_owner
         position = _positions(None, rect, owner, q.bary, zs, rhw, bias, (q.px, q.py))
-        colours = self.pixel_stage(src, np.arange(owner.shape[0]), position, quads=True)
+        colours = self.pixel_stage(src, slice(None), position, quads=True)
         cov = np.flatnonzero(q.covered)
-        colours = [None if c is None else c[cov] for c in colours]
+        if cov.shape[0] == owner.shape[0]:          # no helper pixels to drop
+            cov = slice(None)
         owner = owner[cov]
         z, w = depth(None if q.bary is None else q.bary[:, cov], owner)
+        if isinstance(cov, slice):
+            def shade(sel):
+                return [None if c is None else c[sel] for c in colours]
+        else:                                       # fragment f is quad pixel cov[f]
+            def shade(sel):
+                rows = cov[sel]
+                return [None if c is None else c[rows] for c in colours]
         return Batch(_pixel_index(q.px[cov], q.py[cov], rect), owner, z, w,
-                     ccw[owner] if ccw is not None else None,
-                     lambda sel: [None if c is None else c[sel] for c in colours])
+                     ccw[owner] if ccw is not None else None, shade)
 
     def _edges(self, res, scr, rect, dv):
         ts, huge, rows, ccw_tri, zs, bias = self._setup(res, scr, rect, dv)

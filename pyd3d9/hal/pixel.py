@@ -73,6 +73,8 @@ class ShadingSource:
     def values(self, columns: tuple, sel) -> np.ndarray:
         """The table `columns` of fragments `sel`, interpolated (contract §5), or the
         provoking vertex's values for flat columns under FLAT, as ``(len(columns), n)``."""
+        if not columns:                         # e.g. a cascade of constants only
+            return np.empty((0, _count(self.owner, sel)), dtype=_F32)
         if self.flat is None or not self.flat_columns:
             return self._interpolated(columns, sel)
         flat_pos = {c: i for i, c in enumerate(self.flat_columns)}
@@ -207,10 +209,12 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
     fog_cols = columns_of(layout, FOG, 0) if fog == "varying" else ()
     cascade = None
     if stages is not None:
-        cascade = TextureStages(stages, layout, diffuse, spec_cols)
-        cols = cascade.columns + fog_cols        # diffuse, specular, texture coordinates
+        cascade = TextureStages(stages, layout, diffuse, spec_cols, keep_specular=specular)
+        cols = cascade.columns + fog_cols        # colours read, texture coordinates
+        spec_rows = cascade.specular_rows
     else:
         cols = diffuse + spec + fog_cols
+        spec_rows = slice(len(diffuse), len(diffuse) + len(spec))
     draw = {}
 
     def ffp_stage(src: ShadingSource, sel, position, quads: bool = False):
@@ -222,7 +226,7 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
             rgba = c[0:4]
         if specular:
             with np.errstate(all="ignore"):
-                rgba[0:3] = saturate(rgba[0:3] + c[4:7])
+                rgba[0:3] = saturate(rgba[0:3] + c[spec_rows][0:3])
         if fog is None:
             return [rgba.T]
         setup = draw["fog"]
