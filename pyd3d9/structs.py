@@ -535,12 +535,17 @@ def _type_name(x) -> str:
     return "None" if x is None else type(x).__name__
 
 
+_FLOAT32 = np.dtype(np.float32)
+
+
 def as_matrix(x, name: str = "pMatrix") -> np.ndarray:
     """A fresh float32 (4, 4) array from a D3DMATRIX, anything with ``__array__`` (a
     D3DXMATRIX, a numpy array), 16 numbers, or 4 rows of 4.  Raises D3DERR_INVALIDCALL
     naming ``name`` otherwise."""
     if isinstance(x, D3DMATRIX):
         return x.__array__()
+    if type(x) is np.ndarray and x.dtype == _FLOAT32 and x.shape == (4, 4):
+        return x.copy()              # the common case: a float32 4x4 array, copied as is
     if x is None:
         raise InvalidCallError(f"{name} is NULL; a 4x4 matrix is required")
     try:
@@ -579,6 +584,8 @@ def as_index(x) -> int | None:
     """``x`` as a Python int if it is an integer (int, numpy integer, 0-d integer array), else
     None.  bool is not an integer here, and neither is a numpy array of several values: it has
     ``__index__`` but raises TypeError from it, which callers must not let escape."""
+    if type(x) is int:               # the common case, checked first
+        return x
     if isinstance(x, (bool, np.bool_)) or not hasattr(x, "__index__"):
         return None
     try:

@@ -64,12 +64,9 @@ def same_state(a, b, world_differs: bool) -> bool:
     almost every field compares by identity."""
     if a is b:
         return True
-    other = b.__dict__
-    for name, value in a.__dict__.items():
-        theirs = other[name]
-        if value is theirs or (world_differs and name == "world"):
-            continue
-        if not _same_value(value, theirs):
+    mine, other = a.__dict__, b.__dict__
+    for name in [name for name, value in mine.items() if value is not other[name]]:
+        if not (world_differs and name == "world") and not _same_value(mine[name], other[name]):
             return False
     return True
 

@@ -114,7 +114,8 @@ class DeviceDrawMixin(metaclass=ComMeta):
         check_features(where, state, vin.pretransformed, self._draw_cache)
         n = vertex_count(ptype, count)
         try:
-            streams = make_stream_bindings(where, state, vin, start, start + n - 1, 1)
+            streams = make_stream_bindings(where, state, vin, start, start + n - 1, 1,
+                                           cache=self._draw_cache)
         except Nothing:
             return D3D_OK
         self._submit(make_packet(self, ptype, count, vin, streams, start, None, 0, 1))
@@ -133,16 +134,17 @@ class DeviceDrawMixin(metaclass=ComMeta):
         """
         where = "DrawIndexedPrimitive"
         ptype, count = self._draw_preamble(where, PrimitiveType, primCount, "primCount")
-        if not isinstance(BaseVertexIndex, int) or isinstance(BaseVertexIndex, bool):
+        if type(BaseVertexIndex) is not int and (not isinstance(BaseVertexIndex, int)
+                                                 or isinstance(BaseVertexIndex, bool)):
             raise InvalidCallError(f"{where}: BaseVertexIndex must be an integer (an INT)")
         min_index = dword_arg(where, "MinVertexIndex", MinVertexIndex)
         num_vertices = dword_arg(where, "NumVertices", NumVertices)
         start_index = dword_arg(where, "startIndex", startIndex)
         if count == 0 or self._lost:
             return D3D_OK
-        state = self._state
-        vin = vertex_input(where, state, self._draw_cache)
-        check_features(where, state, vin.pretransformed, self._draw_cache)
+        state, cache = self._state, self._draw_cache
+        vin = vertex_input(where, state, cache)
+        check_features(where, state, vin.pretransformed, cache)
         ib = state.indices
         if ib is None:
             return D3D_OK
@@ -150,13 +152,14 @@ class DeviceDrawMixin(metaclass=ComMeta):
             raise InvalidCallError(f"{where}: the index buffer is locked")
         indices, lo, hi = read_indices(where, ib.memory.bits, ib._format, start_index,
                                        vertex_count(ptype, count), min_index, num_vertices,
-                                       self._draw_cache, ib.memory)
+                                       cache, ib.memory)
         freq0 = state.stream_freq[0]
         instances = freq0 & 0x3FFFFFFF if freq0 & _INDEXEDDATA else 1
         first = BaseVertexIndex + lo
         last = BaseVertexIndex + hi
         try:
-            streams = make_stream_bindings(where, state, vin, first, last, instances)
+            streams = make_stream_bindings(where, state, vin, first, last, instances,
+                                           cache=cache)
         except Nothing:
             return D3D_OK
         self._submit(make_packet(self, ptype, count, vin, streams, 0, indices,

@@ -57,6 +57,8 @@ _MAX_RANGE = math.sqrt(3.4028234663852886e38)
 
 def dword_arg(where: str, name: str, value) -> int:
     """An integer argument as a DWORD (bool → 0/1, negative ints wrap as a C cast does)."""
+    if type(value) is int and 0 <= value <= 0xFFFFFFFF:       # the common case, checked first
+        return value
     if isinstance(value, (bool, np.bool_)):
         return int(value)
     if isinstance(value, (int, np.integer)):
@@ -270,7 +272,7 @@ class DeviceStatesMixin(metaclass=ComMeta):
 
     # -- transforms ----------------------------------------------------------------------------
     def _transform_id(self, where: str, State) -> int:
-        state = dword_arg(where, "State", State)
+        state = State if type(State) is int else dword_arg(where, "State", State)
         if state not in TRANSFORM_IDS:
             raise InvalidCallError(f"{where}: State {state} is not a D3DTRANSFORMSTATETYPE (VIEW 2, "
                                    f"PROJECTION 3, TEXTURE0-7 16-23, WORLDMATRIX(0-255) 256-511)")

@@ -19,7 +19,14 @@ one with the state on creation and Reset). Every change of device state goes thr
   FOGENABLE, the declaration, and the stage states COLOROP, TEXCOORDINDEX and
   TEXTURETRANSFORMFLAGS that shape the texture coordinates, contract §14);
 - "autogen": the bound AUTOGENMIPMAP textures, whose sub-levels a draw brings up to date
-  (SetTexture).
+  (SetTexture);
+- "targets": the memories of the bound render targets and depth-stencil surface, kept
+  while the same surface objects are bound (checked by identity at every draw: a surface's
+  memory is fixed when it is created).
+
+Stream bindings (`bindings`): the StreamBinding record of each stream, reused by the next
+draw while the stream's binding tuple (a new one at every SetStreamSource), frequency and
+memory view are the same objects; the draw's checks run against it all the same.
 
 Index reads are cached by content: an index range is re-read only when its bytes differ from
 the cached read (a cheap bytes comparison), so writes through any view stay visible.
@@ -54,24 +61,28 @@ class DrawCache:
         self.parts: dict = {}          # part name -> cached value (snapshot parts: True)
         self._fields: dict = {}        # StateSnapshot field name -> frozen value
         self._snapshot: StateSnapshot | None = None
+        self._rebuild: list = list(SNAPSHOT_BUILDERS)   # snapshot parts the next one rebuilds
         self._indices: dict = {}       # (id(memory), fmt, start, count) -> (bytes, idx, lo, hi)
+        self.bindings: dict = {}       # stream number -> (binding, freq, data, StreamBinding)
 
     def stale(self, names) -> None:
         parts = self.parts
         for name in names:
             if parts.pop(name, None) is not None and name in SNAPSHOT_PARTS:
                 self._snapshot = None
+                self._rebuild.append(name)
 
     def snapshot(self, state) -> StateSnapshot:
         """The frozen state of a draw now: the previous snapshot when nothing in it changed,
-        else a new one sharing the unchanged frozen parts."""
+        else a new one sharing the unchanged frozen parts (only the stale parts are built)."""
         snap = self._snapshot
         if snap is None:
             parts, fields = self.parts, self._fields
-            for name, build in SNAPSHOT_BUILDERS.items():
+            for name in self._rebuild:
                 if name not in parts:
-                    fields.update(build(state))
+                    fields.update(SNAPSHOT_BUILDERS[name](state))
                     parts[name] = True
+            self._rebuild = []
             snap = self._snapshot = frozen_record(StateSnapshot, fields)
         return snap
 

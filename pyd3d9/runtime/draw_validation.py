@@ -156,11 +156,14 @@ def _stream_extent(elements, stream: int) -> int:
 
 
 def make_stream_bindings(where: str, state, vin: VertexInput, first: int, last: int,
-                         instances: int, stream0=None) -> tuple:
+                         instances: int, stream0=None, cache=None) -> tuple:
     """The 16 StreamBindings of a draw touching vertices `first`..`last` (inclusive) in
     `instances` instances. `stream0` = (data, stride) replaces stream 0 for UP calls. Raises
-    Nothing when the position stream is unbound."""
+    Nothing when the position stream is unbound. With the device's draw `cache`, a stream
+    whose binding, frequency and memory are those of the draw before reuses its
+    StreamBinding record (immutable); the checks run all the same."""
     bindings = [None] * MAX_STREAMS
+    reuse = cache.bindings if cache is not None else {}
     for n, extent, holds_position in vin.plan:
         if n == 0 and stream0 is not None:
             data, offset, stride, freq = stream0[0], 0, stream0[1], 1
@@ -193,9 +196,21 @@ def make_stream_bindings(where: str, state, vin: VertexInput, first: int, last: 
             raise InvalidCallError(f"{where}: the draw reads {need} bytes of stream {n}, whose "
                                    f"buffer holds {size} (vertex {top}, offset {offset}, stride "
                                    f"{stride})")
-        bindings[n] = frozen_record(StreamBinding, {"data": data, "offset": offset,
+        if memory is None:
+            record = None
+        else:
+            record = reuse.get(n)
+            if record is not None and not (record[0] is binding and record[1] == freq
+                                           and record[2] is data):
+                record = None
+        if record is None:
+            record = (binding if memory is not None else None, freq, data,
+                      frozen_record(StreamBinding, {"data": data, "offset": offset,
                                                     "stride": stride, "frequency": freq,
-                                                    "memory": memory})
+                                                    "memory": memory}))
+            if memory is not None:
+                reuse[n] = record
+        bindings[n] = record[3]
     return tuple(bindings)
 
 
@@ -234,15 +249,23 @@ def read_indices(where: str, data: np.ndarray, fmt: int, start: int, count: int,
 
 def make_packet(device, ptype: int, count: int, vin: VertexInput, streams, start_vertex: int,
                 indices, base_vertex_index: int, instances: int) -> DrawPacket:
-    """The DrawPacket of a validated draw: the snapshot and the varying layout come from the
-    device's draw cache (rebuilt only after a Set* call changed what they hold)."""
-    rts = tuple(rt.memory if rt is not None else None for rt in device._render_targets)
-    ds = device._depth_stencil
+    """The DrawPacket of a validated draw: the snapshot, the varying layout and the target
+    memories come from the device's draw cache (rebuilt only after a Set* call changed what
+    they hold; the targets' memories while the bound surfaces are the same objects, a
+    surface's memory being fixed at its creation)."""
     cache = device._draw_cache
+    parts = cache.parts
+    surfaces = (tuple(device._render_targets), device._depth_stencil)
+    targets = parts.get("targets")
+    if targets is None or targets[0] != surfaces:
+        ds = surfaces[1]
+        targets = parts["targets"] = (surfaces, tuple([rt.memory if rt is not None else None
+                                                       for rt in surfaces[0]]),
+                                      ds.memory if ds is not None else None)
     state = cache.snapshot(device._state)
-    layouts = cache.parts.get("layout")
+    layouts = parts.get("layout")
     if layouts is None:
-        layouts = cache.parts["layout"] = {}
+        layouts = parts["layout"] = {}
     layout = layouts.get(ptype)
     if layout is None:
         layout = layouts[ptype] = ffp_layout(vin.elements, ptype, state.rs, state.tss,
@@ -252,5 +275,5 @@ def make_packet(device, ptype: int, count: int, vin: VertexInput, streams, start
         "streams": streams, "start_vertex": start_vertex, "indices": indices,
         "base_vertex_index": base_vertex_index, "instance_count": instances,
         "pretransformed": vin.pretransformed, "fvf": vin.fvf, "state": state,
-        "render_targets": rts, "depth_stencil": ds.memory if ds is not None else None,
+        "render_targets": targets[1], "depth_stencil": targets[2],
         "varyings": layout})
