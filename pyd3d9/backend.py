@@ -45,14 +45,13 @@ DECLTYPE_SIZE = {
 
 def vertex_count(primitive_type: int, primitive_count: int) -> int:
     """How many vertices (or indices) `primitive_count` primitives consume (spec §4)."""
-    return {
-        1: primitive_count,          # POINTLIST
-        2: 2 * primitive_count,      # LINELIST
-        3: primitive_count + 1,      # LINESTRIP
-        4: 3 * primitive_count,      # TRIANGLELIST
-        5: primitive_count + 2,      # TRIANGLESTRIP
-        6: primitive_count + 2,      # TRIANGLEFAN
-    }[primitive_type]
+    per, extra = _VERTICES_PER_PRIMITIVE[primitive_type]
+    return per * primitive_count + extra
+
+
+#: D3DPRIMITIVETYPE -> (vertices per primitive, extra vertices): POINTLIST n, LINELIST 2n,
+#: LINESTRIP n + 1, TRIANGLELIST 3n, TRIANGLESTRIP and TRIANGLEFAN n + 2.
+_VERTICES_PER_PRIMITIVE = {1: (1, 0), 2: (2, 0), 3: (1, 1), 4: (3, 0), 5: (1, 2), 6: (1, 2)}
 
 
 class VertexElement(NamedTuple):

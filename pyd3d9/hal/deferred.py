@@ -22,6 +22,9 @@ any draw it cannot queue, before a clear, and at `HalDevice.flush`.
 
 from __future__ import annotations
 
+from itertools import compress
+from operator import is_not
+
 import numpy as np
 
 from ..backend import DrawPacket
@@ -65,7 +68,11 @@ def same_state(a, b, world_differs: bool) -> bool:
     if a is b:
         return True
     mine, other = a.__dict__, b.__dict__
-    for name in [name for name, value in mine.items() if value is not other[name]]:
+    if list(mine) == list(other):        # fields in the same order: find the differing ones in C
+        differing = list(compress(mine, map(is_not, mine.values(), other.values())))
+    else:
+        differing = [name for name, value in mine.items() if value is not other[name]]
+    for name in differing:
         if not (world_differs and name == "world") and not _same_value(mine[name], other[name]):
             return False
     return True
@@ -168,6 +175,8 @@ def _same_input(p: DrawPacket, q: DrawPacket, streams: tuple) -> bool:
             and p.base_vertex_index == q.base_vertex_index
             and p.instance_count == q.instance_count):
         return False
+    if p.streams is q.streams:
+        return True
     for n in streams:
         a, b = p.streams[n], q.streams[n]
         if a is not b and (a is None or b is None or a.data is not b.data or a.offset != b.offset

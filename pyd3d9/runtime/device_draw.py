@@ -85,8 +85,9 @@ class DeviceDrawMixin(metaclass=ComMeta):
                 target.touch()
         if packet.depth_stencil is not None:
             packet.depth_stencil.touch()
-        for query in list(queries):
-            query._count_samples(samples)
+        if queries:
+            for query in list(queries):
+                query._count_samples(samples)
 
     def _bound_autogen_textures(self) -> tuple:
         """The bound textures with hidden sub-levels (kept in the draw cache until SetTexture)."""

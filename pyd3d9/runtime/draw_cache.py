@@ -26,7 +26,8 @@ one with the state on creation and Reset). Every change of device state goes thr
 
 Stream bindings (`bindings`): the StreamBinding record of each stream, reused by the next
 draw while the stream's binding tuple (a new one at every SetStreamSource), frequency and
-memory view are the same objects; the draw's checks run against it all the same.
+memory view are the same objects, and a draw whose records are those of the draw before
+gets the same tuple (`streams`); the draw's checks run against them all the same.
 
 Index reads are cached by content: an index range is re-read only when its bytes differ from
 the cached read (a cheap bytes comparison), so writes through any view stay visible.
@@ -64,6 +65,7 @@ class DrawCache:
         self._rebuild: list = list(SNAPSHOT_BUILDERS)   # snapshot parts the next one rebuilds
         self._indices: dict = {}       # (id(memory), fmt, start, count) -> (bytes, idx, lo, hi)
         self.bindings: dict = {}       # stream number -> (binding, freq, data, StreamBinding)
+        self.streams: tuple = ()       # the StreamBinding tuple of the last draw
 
     def stale(self, names) -> None:
         parts = self.parts

@@ -161,7 +161,8 @@ def make_stream_bindings(where: str, state, vin: VertexInput, first: int, last: 
     `instances` instances. `stream0` = (data, stride) replaces stream 0 for UP calls. Raises
     Nothing when the position stream is unbound. With the device's draw `cache`, a stream
     whose binding, frequency and memory are those of the draw before reuses its
-    StreamBinding record (immutable); the checks run all the same."""
+    StreamBinding record (immutable), and the same records the same tuple; the checks run
+    all the same."""
     bindings = [None] * MAX_STREAMS
     reuse = cache.bindings if cache is not None else {}
     for n, extent, holds_position in vin.plan:
@@ -211,7 +212,12 @@ def make_stream_bindings(where: str, state, vin: VertexInput, first: int, last: 
             if memory is not None:
                 reuse[n] = record
         bindings[n] = record[3]
-    return tuple(bindings)
+    bindings = tuple(bindings)
+    if cache is not None:
+        if bindings == cache.streams:      # the same records: hand on the same tuple
+            return cache.streams
+        cache.streams = bindings
+    return bindings
 
 
 def _index_values(raw: np.ndarray, width: int) -> tuple:
