@@ -136,8 +136,13 @@ class DrawQueue:
                 and same_state(first.state, packet.state, self.world_differs))
 
     def add(self, packet: DrawPacket) -> None:
-        """Queue `packet` (accepted) and watch the vertex buffers it reads."""
-        self.packets.append(packet)
+        """Queue `packet` (accepted) and watch the vertex buffers it reads (already watched
+        when it reads the streams of the packet queued before it)."""
+        packets = self.packets
+        if packets and packet.streams is packets[-1].streams:
+            packets.append(packet)
+            return
+        packets.append(packet)
         hook = self.hook
         for stream in packet.streams:
             if stream is not None:
@@ -227,13 +232,16 @@ def passes(packets: list, deduplicate: bool, world_differs: bool):
     while start < len(packets):
         shape = (tuple(pieces[start].attrs), pieces[start].unit_range)
         end = start + 1
-        while end < len(packets) and (tuple(pieces[end].attrs), pieces[end].unit_range) == shape:
+        while end < len(packets) and (pieces[end] is pieces[end - 1] or
+                                      (tuple(pieces[end].attrs), pieces[end].unit_range) == shape):
             end += 1
         run = pieces[start:end]
         world = None
         if world_differs:
-            counts = [a.n_vertices for a in run]
-            world = np.repeat(np.stack([p.state.world[0] for p in packets[start:end]]),
-                              counts, axis=0)
+            worlds = np.concatenate([p.state.world[:1] for p in packets[start:end]])
+            if all(a is run[0] for a in run):        # one input: every draw as many vertices
+                world = np.repeat(worlds, run[0].n_vertices, axis=0)
+            else:
+                world = np.repeat(worlds, [a.n_vertices for a in run], axis=0)
         yield packets[start], (_combine(run), world)
         start = end

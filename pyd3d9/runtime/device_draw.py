@@ -76,7 +76,8 @@ class DeviceDrawMixin(metaclass=ComMeta):
         generation, `pyd3d9.memory`), so whatever was derived from them (decoded texels,
         generated sub-levels) is derived again; deriving reads `bits`, which first runs any
         deferred draw into them."""
-        for texture in self._bound_autogen_textures():
+        autogen = self._draw_cache.parts.get("autogen")
+        for texture in autogen if autogen is not None else self._bound_autogen_textures():
             texture._refresh_sublevels()
         queries = self._active_queries
         samples = self._backend.draw(packet, defer=not queries)
