@@ -22,6 +22,9 @@ any draw it cannot queue, before a clear, and at `HalDevice.flush`.
 
 from __future__ import annotations
 
+from itertools import compress
+from operator import is_not
+
 import numpy as np
 
 from ..backend import DrawPacket
@@ -64,12 +67,13 @@ def same_state(a, b, world_differs: bool) -> bool:
     almost every field compares by identity."""
     if a is b:
         return True
-    other = b.__dict__
-    for name, value in a.__dict__.items():
-        theirs = other[name]
-        if value is theirs or (world_differs and name == "world"):
-            continue
-        if not _same_value(value, theirs):
+    mine, other = a.__dict__, b.__dict__
+    if list(mine) == list(other):        # fields in the same order: find the differing ones in C
+        differing = list(compress(mine, map(is_not, mine.values(), other.values())))
+    else:
+        differing = [name for name, value in mine.items() if value is not other[name]]
+    for name in differing:
+        if not (world_differs and name == "world") and not _same_value(mine[name], other[name]):
             return False
     return True
 
@@ -132,8 +136,13 @@ class DrawQueue:
                 and same_state(first.state, packet.state, self.world_differs))
 
     def add(self, packet: DrawPacket) -> None:
-        """Queue `packet` (accepted) and watch the vertex buffers it reads."""
-        self.packets.append(packet)
+        """Queue `packet` (accepted) and watch the vertex buffers it reads (already watched
+        when it reads the streams of the packet queued before it)."""
+        packets = self.packets
+        if packets and packet.streams is packets[-1].streams:
+            packets.append(packet)
+            return
+        packets.append(packet)
         hook = self.hook
         for stream in packet.streams:
             if stream is not None:
@@ -171,6 +180,8 @@ def _same_input(p: DrawPacket, q: DrawPacket, streams: tuple) -> bool:
             and p.base_vertex_index == q.base_vertex_index
             and p.instance_count == q.instance_count):
         return False
+    if p.streams is q.streams:
+        return True
     for n in streams:
         a, b = p.streams[n], q.streams[n]
         if a is not b and (a is None or b is None or a.data is not b.data or a.offset != b.offset
@@ -221,13 +232,16 @@ def passes(packets: list, deduplicate: bool, world_differs: bool):
     while start < len(packets):
         shape = (tuple(pieces[start].attrs), pieces[start].unit_range)
         end = start + 1
-        while end < len(packets) and (tuple(pieces[end].attrs), pieces[end].unit_range) == shape:
+        while end < len(packets) and (pieces[end] is pieces[end - 1] or
+                                      (tuple(pieces[end].attrs), pieces[end].unit_range) == shape):
             end += 1
         run = pieces[start:end]
         world = None
         if world_differs:
-            counts = [a.n_vertices for a in run]
-            world = np.repeat(np.stack([p.state.world[0] for p in packets[start:end]]),
-                              counts, axis=0)
+            worlds = np.concatenate([p.state.world[:1] for p in packets[start:end]])
+            if all(a is run[0] for a in run):        # one input: every draw as many vertices
+                world = np.repeat(worlds, run[0].n_vertices, axis=0)
+            else:
+                world = np.repeat(worlds, [a.n_vertices for a in run], axis=0)
         yield packets[start], (_combine(run), world)
         start = end
