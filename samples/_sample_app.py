@@ -15,12 +15,14 @@ import argparse
 import os
 from contextlib import contextmanager
 
+from PIL import Image, ImageDraw, ImageFont
+
 from pyd3d9 import (D3DDEVTYPE_HAL, D3DDEVTYPE_REF, D3DFMT_A8R8G8B8, D3DLOCK_READONLY, D3DPOOL_SYSTEMMEM,
                     FAILED)
 from pyd3d9.formats import save_png
 from pyd3d9.window import NoDisplayError
 
-__all__ = ["parse_args", "save_front_buffer", "startup"]
+__all__ = ["parse_args", "save_front_buffer", "startup", "add_caption_strip"]
 
 
 def parse_args(argv, doc, default_size=(300, 300), frames=None, flags=None):
@@ -84,3 +86,27 @@ def startup(args, prog, title, CreateWindow, InitD3D, Cleanup):
         Cleanup()
         if hWnd is not None:
             hWnd.close()
+
+
+def add_caption_strip(path, panel_width, columns, footer=()):
+    """Appends a black strip below the picture at `path` and rewrites the PNG: for each
+    panel column i (`panel_width` pixels wide) its title and lines, `columns[i]` = (title,
+    lines), then the `footer` lines across the whole width (Pillow's default font)."""
+    image = Image.open(path).convert("RGB")
+    font = ImageFont.load_default()
+    step = 11
+    column_rows = 1 + max((len(lines) for _, lines in columns), default=0)
+    strip = 6 + step * (column_rows + len(footer))
+    out = Image.new("RGB", (image.width, image.height + strip), (0, 0, 0))
+    out.paste(image, (0, 0))
+    draw = ImageDraw.Draw(out)
+    top = image.height + 3
+    for index, (title, lines) in enumerate(columns):
+        x = index * panel_width + 3
+        draw.text((x, top), title, fill=(255, 255, 160), font=font)
+        for k, text in enumerate(lines):
+            draw.text((x, top + step * (k + 1)), text, fill=(220, 220, 220), font=font)
+    for k, text in enumerate(footer):
+        draw.text((3, top + step * (column_rows + k)), text, fill=(220, 220, 220), font=font)
+    out.save(path)
+    return path

@@ -20,7 +20,6 @@ import os
 import sys
 
 import numpy as np
-from PIL import Image, ImageDraw, ImageFont
 
 from d3dx import *
 from pyd3d9 import *
@@ -29,7 +28,7 @@ from pyd3d9.window import CreateWindow
 SAMPLES = os.path.dirname(os.path.abspath(__file__))
 if SAMPLES not in sys.path:
     sys.path.insert(0, SAMPLES)     # the gallery imports this file by path: find _sample_app
-from _sample_app import parse_args, save_front_buffer, startup
+from _sample_app import add_caption_strip, parse_args, save_front_buffer, startup
 
 g_pD3D = None
 g_pd3dDevice = None
@@ -199,25 +198,6 @@ def Render():
     g_pd3dDevice.Present(None, None, None, None)
 
 
-def add_captions(path, panel_width):
-    """Appends a strip below the panels with each panel's title and parameters (Pillow's
-    default font), and rewrites the PNG at `path`."""
-    image = Image.open(path).convert("RGB")
-    font = ImageFont.load_default()
-    line = 11
-    strip = 6 + line * (1 + max(len(lines) for *_, lines in PANELS))
-    out = Image.new("RGB", (image.width, image.height + strip), (0, 0, 0))
-    out.paste(image, (0, 0))
-    draw = ImageDraw.Draw(out)
-    for index, (title, _, _, lines) in enumerate(PANELS):
-        x, y = index * panel_width + 3, image.height + 3
-        draw.text((x, y), title, fill=(255, 255, 160), font=font)
-        for k, text in enumerate(lines):
-            draw.text((x, y + line * (k + 1)), text, fill=(220, 220, 220), font=font)
-    out.save(path)
-    return path
-
-
 def main(argv=None):
     """Render the four panels headless and return [the PNG's path]; with --window, show them
     in a window until it is closed and return []."""
@@ -230,7 +210,7 @@ def main(argv=None):
             Render()
             path = os.path.join(args.out, "lights_course_%s.png" % args.device.lower())
             save_front_buffer(g_pd3dDevice, path, args.width, args.height)
-            return [add_captions(path, g_PanelWidth)]
+            return [add_caption_strip(path, g_PanelWidth, [(title, lines) for title, _, _, lines in PANELS])]
         while hWnd.pump():
             Render()
         return []

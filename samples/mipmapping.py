@@ -28,7 +28,7 @@ import os
 import sys
 
 import numpy as np
-from PIL import Image, ImageDraw, ImageFont
+from PIL import Image
 
 from d3dx import *
 from pyd3d9 import *
@@ -37,7 +37,7 @@ from pyd3d9.window import CreateWindow
 SAMPLES = os.path.dirname(os.path.abspath(__file__))
 if SAMPLES not in sys.path:
     sys.path.insert(0, SAMPLES)     # the gallery imports this file by path: find _sample_app
-from _sample_app import parse_args, save_front_buffer, startup
+from _sample_app import add_caption_strip, parse_args, save_front_buffer, startup
 
 g_pD3D = None
 g_pd3dDevice = None
@@ -250,24 +250,6 @@ def level_report(path):
     return lines
 
 
-def add_captions(path, lines):
-    """Appends a strip below the panels with each column's title and the printed report
-    (Pillow's default font), and rewrites the PNG at `path`."""
-    image = Image.open(path).convert("RGB")
-    font = ImageFont.load_default()
-    step = 11
-    strip = 6 + step * (1 + len(lines))
-    out = Image.new("RGB", (image.width, image.height + strip), (0, 0, 0))
-    out.paste(image, (0, 0))
-    draw = ImageDraw.Draw(out)
-    for column, (title, *_) in enumerate(FILTERS):
-        draw.text((column * g_PanelWidth + 3, image.height + 3), title, fill=(255, 255, 160), font=font)
-    for k, text in enumerate(lines):
-        draw.text((3, image.height + 3 + step * (k + 1)), text, fill=(220, 220, 220), font=font)
-    out.save(path)
-    return path
-
-
 def main(argv=None):
     """Render the panels headless, print the report and return [the PNG's path]; with
     --window, show them in a window until it is closed and return []."""
@@ -284,7 +266,7 @@ def main(argv=None):
             lines = level_report(path)
             for line in lines:
                 print(line)
-            return [add_captions(path, lines)]
+            return [add_caption_strip(path, g_PanelWidth, [(title, ()) for title, *_ in FILTERS], lines)]
         while hWnd.pump():
             Render()
         return []

@@ -115,7 +115,7 @@ class Checker:
             try:
                 out.extend(check(item))
             except CompileError:
-                pass
+                continue            # reported when raised; the item is left out
         return out
 
     def declarations(self, decls) -> list:
@@ -542,7 +542,7 @@ class Checker:
         try:
             visit(root)
         except CompileError:
-            pass
+            return                  # the recursion was reported when raised
 
     # ------------------------------------------------------------------ statements
     def block_body(self, b: A.Block) -> A.Block:

@@ -248,7 +248,7 @@ class Preprocessor:
             else:
                 self.diag.error("X1504", f"invalid preprocessor command '{name.text}'", name.loc)
         except CompileError:
-            pass
+            return                  # reported when raised; the directive line is dropped
 
     def _define(self, line) -> None:
         if len(line) < 3 or line[2].kind not in (IDENT, KEYWORD):
@@ -369,7 +369,7 @@ class Preprocessor:
         try:
             out.extend(self._expand(toks))
         except CompileError:
-            pass
+            return                  # reported when raised; the line's tokens are dropped
 
     def _expand(self, toks: list[Token]) -> list[Token]:
         """Prosser's algorithm: each token carries the set of macros it must not expand."""

@@ -18,6 +18,7 @@ The conversion rules (measured against fxc 9.29.952, see docs/hlsl-compiler.md):
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, field, replace
 
 __all__ = ["Type", "NumericType", "ArrayType", "StructType", "StructField", "ObjectType",
@@ -33,7 +34,7 @@ def rank(base: str) -> int:
     return BASES.index(base)
 
 
-class Type:
+class Type(ABC):
     """Base of all types; `const` is printed, not compared."""
 
     const: bool = False
@@ -44,8 +45,9 @@ class Type:
     def __str__(self) -> str:
         return ("const " if self.const else "") + self.name()
 
+    @abstractmethod
     def name(self) -> str:
-        raise NotImplementedError
+        """The type as fxc spells it in messages (`float3`, `float4x4`, `sampler2D`)."""
 
 
 @dataclass(frozen=True)

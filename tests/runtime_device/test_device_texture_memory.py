@@ -121,8 +121,8 @@ def test_a_static_texture_is_decoded_once_across_many_draws(device, decodes):
     images = {id(sampled(cache, p)) for p in packets}
     assert len(packets) == 25 and len(images) == 1 and len(decodes) == 1
     assert sampled(cache, packets[0]).faces[0][0][0, 0].tolist() == [0, 0, 1, 1]
-    with tex.locked(0, None, D3DLOCK_READONLY):          # reading changes nothing
-        pass
+    tex.LockRect(0, None, D3DLOCK_READONLY)              # reading changes nothing
+    tex.UnlockRect(0)
     fill_viewport(device, 0xFF000000)
     assert sampled(cache, packets[-1]) is sampled(cache, packets[0]) and len(decodes) == 1
     with tex.locked(0, (1, 1, 2, 2)) as lr:              # texel (1, 1): green

@@ -110,8 +110,8 @@ def test_sublevels_rebuild_lazily_after_level_0_changes(dev):
     assert reds(hidden[1]) == RED_1 and hidden[1].generation == 1
     t.memory
     assert hidden[1].generation == 1                 # level 0 unchanged: not rebuilt again
-    with t.locked(0, None, D3DLOCK_READONLY):
-        pass
+    t.LockRect(0, None, D3DLOCK_READONLY)            # a read-only lock writes nothing
+    t.UnlockRect(0)
     t.memory
     assert hidden[1].generation == 1
     with t.locked(0, (0, 0, 2, 2)) as lr:

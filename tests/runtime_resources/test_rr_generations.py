@@ -33,8 +33,8 @@ def test_a_writable_lock_bumps_at_unlock_and_a_readonly_lock_never(dev):
     s.LockRect((1, 1, 2, 2), D3DLOCK_READONLY)
     s.UnlockRect()
     assert gen(s) == 1
-    with s.locked(None, D3DLOCK_NOSYSLOCK):
-        pass
+    s.LockRect(None, D3DLOCK_NOSYSLOCK)             # a writable lock counts as a write
+    s.UnlockRect()
     assert gen(s) == 2
 
 
