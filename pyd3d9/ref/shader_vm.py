@@ -25,6 +25,7 @@ import numpy as np
 
 from ..errors import InvalidCallError
 from ..shader.opcodes import OPCODES
+from ..shader.constants import ShaderConstants
 from ..shader.program import Program
 from ..shader.registers import (ATTROUT, COLOROUT, CONST, CONSTBOOL, DEPTHOUT, INPUT,
                                 LOOP, MISCTYPE, OUTPUT, PREDICATE, RASTOUT, TEMP, TEXCRDOUT,
@@ -32,7 +33,7 @@ from ..shader.registers import (ATTROUT, COLOROUT, CONST, CONSTBOOL, DEPTHOUT, I
 from .arith import sat
 from .shader_ops import F, VECTOR_OPS, ZERO4, compare, dot, source_modifier
 
-__all__ = ["ShaderConstants", "QuadResult", "run_vertex", "run_quad", "MAX_LOOP_COUNT",
+__all__ = ["QuadResult", "run_vertex", "run_quad", "MAX_LOOP_COUNT",
            "MAX_CALL_DEPTH"]
 
 #: The iteration count of rep and loop is clamped to [0, MAX_LOOP_COUNT] (asm reference).
@@ -46,24 +47,6 @@ _SETUP = frozenset(("nop", "dcl", "def", "defi", "defb", "label"))
 _MATRIX = {"m4x4": (4, 4), "m4x3": (4, 3), "m3x4": (3, 4), "m3x3": (3, 3), "m3x2": (3, 2)}
 _VS_OUTPUTS = frozenset((RASTOUT, ATTROUT, TEXCRDOUT))
 _PS_OUTPUTS = frozenset((COLOROUT, DEPTHOUT))
-
-
-@dataclass(frozen=True)
-class ShaderConstants:
-    """The application's constants: ``f`` float 4-vectors, ``i`` int 4-vectors, ``b`` bools.
-
-    Index k of each sequence is register c#k / i#k / b#k; registers beyond a sequence read
-    0. A program's def/defi/defb override these for that program. The values are converted
-    once, here (float32 / int / bool), so one object can serve every vertex of a draw.
-    """
-    f: tuple = ()
-    i: tuple = ()
-    b: tuple = ()
-
-    def __post_init__(self):
-        object.__setattr__(self, "f", tuple(_vec(v) for v in self.f))
-        object.__setattr__(self, "i", tuple(tuple(int(x) for x in v) for v in self.i))
-        object.__setattr__(self, "b", tuple(bool(v) for v in self.b))
 
 
 @dataclass(frozen=True)

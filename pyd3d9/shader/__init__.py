@@ -10,6 +10,7 @@ Broken bytecode raises :class:`ShaderError`, a D3DERR_INVALIDCALL that names the
 offset and the rule. The program layout is described in docs/shader-programs.md.
 """
 
+from .constants import ShaderConstants
 from .decode import decode_program, version_of
 from .failure import ShaderError
 from .program import (Comment, Declaration, DstParam, Instruction, Program, RelativeAddress,
@@ -17,4 +18,4 @@ from .program import (Comment, Declaration, DstParam, Instruction, Program, Rela
 from .registers import Limits
 
 __all__ = ["decode_program", "version_of", "ShaderError", "Program", "Instruction",
-           "DstParam", "SrcParam", "RelativeAddress", "Declaration", "Comment", "Limits"]
+           "DstParam", "SrcParam", "RelativeAddress", "Declaration", "Comment", "Limits", "ShaderConstants"]

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from d3dx import D3DXAssembleShader
-from pyd3d9.ref.shader_vm import ShaderConstants, run_quad, run_vertex
+from pyd3d9.shader import ShaderConstants
+from pyd3d9.ref.shader_vm import run_quad, run_vertex
 from pyd3d9.shader import decode_program
 
 F = np.float32

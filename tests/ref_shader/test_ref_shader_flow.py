@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 
 from pyd3d9.errors import InvalidCallError
-from pyd3d9.ref.shader_vm import ShaderConstants, run_quad, run_vertex
+from pyd3d9.shader import ShaderConstants
+from pyd3d9.ref.shader_vm import run_quad, run_vertex
 from rs_helpers import o, program, vs
 
 C = [(k, 10 * k, 100 * k, -k) for k in range(8)]

@@ -102,7 +102,8 @@ def test_vs_3_0_texldl():
 
 def test_texld_on_ps_2_0_texture_coordinates():
     from rs_helpers import program
-    from pyd3d9.ref.shader_vm import ShaderConstants, run_quad
+    from pyd3d9.shader import ShaderConstants
+    from pyd3d9.ref.shader_vm import run_quad
     rec = Recorder()
     p = program("ps_2_0\ndcl t1.xy\ndcl_2d s0\ntexld r0, t1, s0\nmov oC0, r0")
     r = run_quad(p, [{(3, 1): v} for v in V0], ShaderConstants(), rec)
@@ -132,7 +133,8 @@ def test_predicated_texkill():
 
 def test_ps_3_0_dsx_of_vpos():
     from rs_helpers import program
-    from pyd3d9.ref.shader_vm import ShaderConstants, run_quad
+    from pyd3d9.shader import ShaderConstants
+    from pyd3d9.ref.shader_vm import run_quad
     p = program("ps_3_0\ndcl vPos.xy\ndsx r0.xy, vPos\ndsy r1.xy, vPos\nadd oC0.xy, r0, r1\n"
                 "mov oC0.zw, c0")
     pos = [(10.5, 20.5, 0, 0), (11.5, 20.5, 0, 0), (10.5, 21.5, 0, 0), (11.5, 21.5, 0, 0)]
