@@ -17,7 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["F", "ZERO4", "VECTOR_OPS", "dot", "rcp", "rsq", "exp2", "log2",
+from ..errors import InvalidCallError
+
+__all__ = ["F", "ZERO4", "VECTOR_OPS", "VS11_OPS", "vec4", "dot", "rcp", "rsq", "exp2", "log2",
            "power", "source_modifier", "compare"]
 
 F = np.float32
@@ -26,6 +28,14 @@ _INF = F(np.inf)
 ZERO4 = (_ZERO, _ZERO, _ZERO, _ZERO)
 #: lit's clamp of the specular power, from the D3D9 asm reference.
 _MAXPOWER = F(127.9961)
+
+
+def vec4(values):
+    """A register value from any 4 numbers: a tuple of four float32."""
+    v = tuple(F(x) for x in values)
+    if len(v) != 4:
+        raise InvalidCallError(f"shader register values need 4 components, got {len(v)}")
+    return v
 
 
 def _f64(fn, *xs):
@@ -155,6 +165,13 @@ def _lit(s):
     return (_ONE, y, z, _ONE)
 
 
+def _expp_vs11(s):
+    """vs_1_1 expp: (2**floor(v), v − floor(v), 2**v, 1) of the scalar operand v."""
+    v = s[0]
+    whole = F(np.floor(v))
+    return (exp2(whole), v - whole, exp2(v), _ONE)
+
+
 def _sincos(s):
     return (_f64(np.cos, s[0]), _f64(np.sin, s[0]), _ZERO, _ZERO)
 
@@ -197,3 +214,7 @@ VECTOR_OPS = {
     "dst": lambda a, b: (_ONE, a[1] * b[1], a[2], b[3]),
 }
 
+
+#: vs_1_1's own forms: expp there is the four-part result of the asm reference's vs_1_1
+#: page (logp is the replicated log2 in every version, as that reference gives it).
+VS11_OPS = {**VECTOR_OPS, "expp": _expp_vs11}

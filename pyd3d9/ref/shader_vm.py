@@ -13,7 +13,10 @@ their count is exhausted or no lane is left in them, and an instruction changes 
 active lanes. Derivative instructions read their source in all four lanes as the registers
 stand, active or not, as SIMD hardware does.
 
-Only SM2+ programs (vs_2_0, vs_2_x, vs_3_0, ps_2_0, ps_2_x, ps_3_0) are interpreted.
+Every D3D9 version runs. vs_1_1 runs here with its two differences (``mov a0.x`` floors
+and ``expp`` has its four-part form, contract §16 "SM1"); ps_1_1 … ps_1_4 are register
+combiners rather than this machine and run in :mod:`.shader_ps1x`, which ``run_quad``
+hands them to with the texture-stage inputs they need.
 """
 
 from __future__ import annotations
@@ -27,13 +30,14 @@ from ..errors import InvalidCallError
 from ..shader.opcodes import OPCODES
 from ..shader.constants import ShaderConstants
 from ..shader.program import Program
-from ..shader.registers import (ATTROUT, COLOROUT, CONST, CONSTBOOL, DEPTHOUT, INPUT,
+from ..shader.registers import (ADDR, ATTROUT, COLOROUT, CONST, CONSTBOOL, DEPTHOUT, INPUT,
                                 LOOP, MISCTYPE, OUTPUT, PREDICATE, RASTOUT, TEMP, TEXCRDOUT,
                                 TEXTURE, register_file)
 from .arith import sat
-from .shader_ops import F, VECTOR_OPS, ZERO4, compare, dot, source_modifier
+from .shader_ops import F, VECTOR_OPS, VS11_OPS, ZERO4, compare, dot, source_modifier, vec4
+from .shader_ps1x import StageInputs, run_ps1x
 
-__all__ = ["QuadResult", "run_vertex", "run_quad", "MAX_LOOP_COUNT",
+__all__ = ["QuadResult", "StageInputs", "run_vertex", "run_quad", "MAX_LOOP_COUNT",
            "MAX_CALL_DEPTH"]
 
 #: The iteration count of rep and loop is clamped to [0, MAX_LOOP_COUNT] (asm reference).
@@ -71,7 +75,8 @@ def run_vertex(program: Program, inputs: dict, constants: ShaderConstants,
     return machine.outputs()[0]
 
 
-def run_quad(program: Program, inputs, constants: ShaderConstants, sample) -> QuadResult:
+def run_quad(program: Program, inputs, constants: ShaderConstants, sample,
+             stages=()) -> QuadResult:
     """Run a pixel shader for the four pixels of a 2×2 quad in lockstep.
 
     `inputs` is four dicts (type, index) -> 4 floats, in the order (qx, qy), (qx+1, qy),
@@ -79,11 +84,18 @@ def run_quad(program: Program, inputs, constants: ShaderConstants, sample) -> Qu
     `sample(sampler, coord, ddx, ddy, bias, lod)` returns RGBA for sampler stage
     `sampler`: coord, ddx, ddy are 4-tuples of float32 (texldl passes ddx = ddy = None),
     bias a float32 (0 unless texldb), lod the float32 LOD of texldl or None.
+    `stages` (ps_1_x only; index = texture stage, missing stages take the D3D defaults) is
+    a sequence of :class:`StageInputs`: the bump-environment states and
+    TEXTURETRANSFORMFLAGS that texbem/texbeml/bem and ps_1_1-1_3's tex read.
     """
     if program.kind != "ps":
         raise InvalidCallError(f"run_quad: a {program.profile} program is not a pixel shader")
     if len(inputs) != 4:
         raise InvalidCallError(f"run_quad: a quad has 4 pixels, {len(inputs)} inputs given")
+    if program.version < (2, 0):
+        outputs, killed = run_ps1x(program, [{k: vec4(v) for k, v in lane.items()}
+                                             for lane in inputs], constants, sample, stages)
+        return QuadResult(tuple(outputs), tuple(killed))
     machine = _Machine(program, list(inputs), constants, sample)
     machine.run()
     return QuadResult(tuple(machine.outputs()), tuple(machine.killed))
@@ -122,32 +134,24 @@ def _plan(program: Program) -> _Plan:
             start, other = stack.pop()
             blocks[start] = (other, pc)
     plan = _plans[id(program)] = _Plan(
-        blocks, {k: _vec(v) for k, v in program.float_defs},
+        blocks, {k: vec4(v) for k, v in program.float_defs},
         {k: tuple(int(x) for x in v) for k, v in program.int_defs},
         {k: bool(v) for k, v in program.bool_defs})
     weakref.finalize(program, _plans.pop, id(program), None)
     return plan
 
 
-def _vec(values):
-    v = tuple(F(x) for x in values)
-    if len(v) != 4:
-        raise InvalidCallError(f"shader register values need 4 components, got {len(v)}")
-    return v
-
-
 class _Machine:
     """The register files of 1 (vertex) or 4 (quad) lanes and the control state."""
 
     def __init__(self, program: Program, inputs, constants: ShaderConstants, sample):
-        if program.version < (2, 0):
-            raise InvalidCallError(f"{program.profile}: the REF interpreter runs shader model "
-                                   "2.0 and later programs only")
         self.program = program
+        self.vs11 = program.kind == "vs" and program.version == (1, 1)
+        self.ops = VS11_OPS if self.vs11 else VECTOR_OPS
         self.plan = _plan(program)
         self.lanes = len(inputs)
         self.sample = sample
-        self.inputs = [{key: _vec(v) for key, v in lane.items()} for lane in inputs]
+        self.inputs = [{key: vec4(v) for key, v in lane.items()} for lane in inputs]
         files = register_file(program.kind, program.version)
         self.const_count = files[CONST].count
         self.counts = {t: files[t].count for t in files}
@@ -249,7 +253,11 @@ class _Machine:
         return [lane for lane in range(self.lanes) if self.active[lane]]
 
     def execute(self, name, ins):
-        op = VECTOR_OPS.get(name)
+        if name == "mov" and self.vs11 and ins.dst.type == ADDR:
+            for lane in self.live():
+                self._set_a0(lane, ins, 0.0)
+            return
+        op = self.ops.get(name)
         if op is not None:
             for lane in self.live():
                 self.write(lane, ins, op(*[self.src(lane, s) for s in ins.srcs]))
@@ -261,7 +269,7 @@ class _Machine:
                 self.write(lane, ins, tuple(r) + ZERO4[rows:])
         elif name == "mova":
             for lane in self.live():
-                self._mova(lane, ins)
+                self._set_a0(lane, ins, 0.5)
         elif name == "setp":
             for lane in self.live():
                 a, b = (self.src(lane, s) for s in ins.srcs)
@@ -280,14 +288,15 @@ class _Machine:
             raise InvalidCallError(f"{self.program.profile}: {ins.name} is not interpreted "
                                    "by REF")
 
-    def _mova(self, lane, ins):
+    def _set_a0(self, lane, ins, offset):
+        """a0 = floor(x + offset): 0.5 for mova (round half up), 0 for vs_1_1's mov (floor)."""
         v = self.src(lane, ins.srcs[0])
         mask = [bool(ins.dst.mask >> c & 1) for c in range(4)]
         if ins.predicate is not None:
             mask = [m and p for m, p in zip(mask, self._predicate(lane, ins.predicate))]
         for c in range(4):
             if mask[c]:
-                x = np.floor(np.float64(v[c]) + 0.5)
+                x = np.floor(np.float64(v[c]) + offset)
                 self.a0[lane][c] = int(x) if np.isfinite(x) and abs(x) < _FAR else _FAR
 
     def _texkill(self, ins):
@@ -322,7 +331,7 @@ class _Machine:
                 lane_ddx, lane_ddy = ddx, ddy
                 if ins.name == "texldb":
                     bias = coord[3]
-            rgba = _vec(self.sample(sampler.index, coord, lane_ddx, lane_ddy, bias, lod))
+            rgba = vec4(self.sample(sampler.index, coord, lane_ddx, lane_ddy, bias, lod))
             s = sampler.swizzle
             self.write(lane, ins, (rgba[s[0]], rgba[s[1]], rgba[s[2]], rgba[s[3]]))
 

@@ -50,3 +50,32 @@ def quad(body: str, inputs, f=(), i=(), b=(), sample=None, version="ps_3_0", dec
     p = program(head + decls + body)
     ins = [{(1, k): v for k, v in lane.items()} for lane in inputs]
     return run_quad(p, ins, ShaderConstants(f=f, i=i, b=b), sample)
+
+
+class Sampler:
+    """A sampler callback that records its calls and returns the coordinate as the colour
+    (or `colour(stage, coord)` when given), so that a test sees what an instruction sampled."""
+
+    def __init__(self, colour=None):
+        self.calls = []
+        self.colour = colour
+
+    def __call__(self, stage, coord, ddx, ddy, bias, lod):
+        self.calls.append((stage, coord, ddx, ddy, bias, lod))
+        return coord if self.colour is None else self.colour(stage, coord)
+
+    def coords(self, stage):
+        """Per call on `stage`, the coordinate as a tuple of Python floats."""
+        return [tuple(float(x) for x in c[1]) for c in self.calls if c[0] == stage]
+
+
+def ps1x(text: str, inputs, f=(), stages=(), sample=None):
+    """Run a ps_1_x program on a quad. `inputs` is one dict for all four pixels or four
+    dicts, each mapping (type, index) -> 4 floats ((1, k) v#k, (3, k) coordinate set k)."""
+    lanes = [inputs] * 4 if isinstance(inputs, dict) else list(inputs)
+    return run_quad(program(text), lanes, ShaderConstants(f=f), sample, stages)
+
+
+def r0(result, lane=0):
+    """Pixel `lane`'s colour output (r0) as a tuple of Python floats."""
+    return tuple(float(x) for x in result.outputs[lane][(8, 0)])

@@ -133,9 +133,6 @@ def test_vs_2_0_fixed_outputs():
 
 
 def test_refused_programs_and_calls():
-    ps11 = program("ps_1_1\nmov r0, v0")
-    with pytest.raises(InvalidCallError, match="shader model 2.0 and later"):
-        run_quad(ps11, [{}] * 4, ShaderConstants(), None)
     vs2 = program("vs_2_0\nmov oPos, c0")
     with pytest.raises(InvalidCallError, match="not a pixel shader"):
         run_quad(vs2, [{}] * 4, ShaderConstants(), None)
