@@ -4,7 +4,7 @@ Pixel shaders before 2.0 are not the machine of :mod:`.shader_vm`: they have no 
 control, their registers hold a limited range, a texture register t# means a texture
 coordinate set and a sampled colour at once in ps_1_1-1_3 but only a coordinate in ps_1_4,
 some instructions read texture-stage states, and two instructions may be co-issued. The
-rules are docs/pipeline-contract.md §16 "SM1"; the arithmetic the versions share (mov, add,
+rules are docs/pipeline-contract.md §16.1; the arithmetic the versions share (mov, add,
 sub, mul, mad, lrp, dp3, dp4, cmp, source modifiers) is :mod:`.shader_ops`'.
 
 Interface (``shader_vm.run_quad`` passes a ps_1_x program here; the draw supplies):
@@ -78,7 +78,7 @@ class StageInputs:
 _DEFAULT_STAGE = StageInputs()
 
 
-def clamp(x, limit):
+def _clamp(x, limit):
     """x clamped to [−limit, limit]; NaN gives 0 (the registers of ps_1_x hold no NaN)."""
     if x != x:
         return _ZERO
@@ -89,7 +89,7 @@ def clamp(x, limit):
     return x
 
 
-def reflect(n, e):
+def _reflect(n, e):
     """texm3x3spec's reflection 2·((N·E)/(N·N))·N − E, each step one float32 operation."""
     f = _TWO * (dot(n, e, 3) / dot(n, n, 3))
     return (f * n[0] - e[0], f * n[1] - e[1], f * n[2] - e[2], _ZERO)
@@ -103,7 +103,8 @@ def run_ps1x(program: Program, inputs, constants: ShaderConstants, sample, stage
     for s in stages:
         if not isinstance(s, StageInputs):
             raise InvalidCallError(f"run_ps1x: stages holds StageInputs, got {type(s).__name__}")
-    quad = _Quad(program, inputs, constants, sample, stages)
+    lanes = [{key: vec4(v) for key, v in lane.items()} for lane in inputs]
+    quad = _Quad(program, lanes, constants, sample, stages)
     quad.run()
     return quad.outputs(), quad.killed
 
@@ -120,7 +121,7 @@ class _Quad:
         defs = dict(program.float_defs)
         app = constants.f
         self.consts = tuple(
-            tuple(clamp(F(x), CONSTANT_RANGE)
+            tuple(_clamp(F(x), CONSTANT_RANGE)
                   for x in (defs[k] if k in defs else app[k] if k < len(app) else ZERO4))
             for k in range(8))
         self.regs = [{} for _ in range(4)]
@@ -162,7 +163,7 @@ class _Quad:
             value = tuple(x * scale for x in value)
         if dst.saturate:
             return tuple(sat(x) for x in value)
-        return tuple(clamp(x, MAX_VALUE) for x in value)
+        return tuple(_clamp(x, MAX_VALUE) for x in value)
 
     def store(self, lane, dst, value):
         reg = self.regs[lane].setdefault((dst.type, dst.index), list(ZERO4))
@@ -349,7 +350,7 @@ class _Quad:
                 eye = self.src(lane, ins.srcs[1])
             else:
                 eye = tuple(self.coordinate(lane, m - 2 + k)[3] for k in range(3))
-            coords.append(reflect(vectors[lane], eye))
+            coords.append(_reflect(vectors[lane], eye))
         return self.sampled(ins, m, coords)
 
     def _texdp3(self, ins):

@@ -14,7 +14,7 @@ active lanes. Derivative instructions read their source in all four lanes as the
 stand, active or not, as SIMD hardware does.
 
 Every D3D9 version runs. vs_1_1 runs here with its two differences (``mov a0.x`` floors
-and ``expp`` has its four-part form, contract §16 "SM1"); ps_1_1 … ps_1_4 are register
+and ``expp`` has its four-part form, contract §16.1); ps_1_1 … ps_1_4 are register
 combiners rather than this machine and run in :mod:`.shader_ps1x`, which ``run_quad``
 hands them to with the texture-stage inputs they need.
 """
@@ -93,8 +93,7 @@ def run_quad(program: Program, inputs, constants: ShaderConstants, sample,
     if len(inputs) != 4:
         raise InvalidCallError(f"run_quad: a quad has 4 pixels, {len(inputs)} inputs given")
     if program.version < (2, 0):
-        outputs, killed = run_ps1x(program, [{k: vec4(v) for k, v in lane.items()}
-                                             for lane in inputs], constants, sample, stages)
+        outputs, killed = run_ps1x(program, inputs, constants, sample, stages)
         return QuadResult(tuple(outputs), tuple(killed))
     machine = _Machine(program, list(inputs), constants, sample)
     machine.run()

@@ -280,3 +280,10 @@ def test_texdepth_divides_r5_red_by_green(r5, depth):
     text = "ps_1_4\ntexcrd r5, t0\nphase\ntexdepth r5\nmov r0, r5"
     result = ps1x(text, {T(0): r5})
     assert tuple(map(float, result.outputs[2][(9, 0)])) == (depth, 0.0, 0.0, 0.0)
+
+
+def test_ps_1_4_db_and_da_are_the_dz_and_dw_modifiers():
+    s = Sampler()
+    ps1x("ps_1_4\ntexld r1, t1_db.xyz\ntexld r2, t1_da.xyw", {T(1): (1, 0.5, 2, 4)}, sample=s)
+    assert s.coords(1)[0] == (0.5, 0.25, 2.0, 2.0)
+    assert s.coords(2)[0] == (0.25, 0.125, 4.0, 4.0)
