@@ -31,6 +31,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import (D3DTSS_BUMPENVLOFFSET, D3DTSS_BUMPENVLSCALE, D3DTSS_BUMPENVMAT00,
+                         D3DTSS_BUMPENVMAT01, D3DTSS_BUMPENVMAT10, D3DTSS_BUMPENVMAT11,
+                         D3DTSS_TEXTURETRANSFORMFLAGS, D3DTTFF_PROJECTED)
 from ..errors import InvalidCallError
 from ..shader.constants import ShaderConstants
 from ..shader.program import Program
@@ -46,10 +49,10 @@ MAX_VALUE = F(8.0)
 CONSTANT_RANGE = F(1.0)
 
 _ZERO, _ONE, _HALF, _TWO = F(0.0), F(1.0), F(0.5), F(2.0)
-_PROJECTED = 0x100
 _SKIPPED = frozenset(("nop", "def"))
 _DEPTH_OPS = frozenset(("texdepth", "texm3x2depth"))
-_ARITHMETIC = frozenset(("mov", "add", "sub", "mul", "mad", "lrp", "dp3", "dp4", "cmp"))
+_ARITHMETIC = frozenset(("mov", "add", "sub", "mul", "mad", "lrp", "dp3", "dp4", "cmp", "cnd",
+                         "bem"))
 
 
 @dataclass(frozen=True)
@@ -73,6 +76,17 @@ class StageInputs:
         object.__setattr__(self, "bump_env_lscale", F(self.bump_env_lscale))
         object.__setattr__(self, "bump_env_loffset", F(self.bump_env_loffset))
         object.__setattr__(self, "texture_transform_flags", int(self.texture_transform_flags))
+
+    @classmethod
+    def from_states(cls, row) -> "StageInputs":
+        """From one stage's texture-stage states as stored (``row[D3DTSS_x]`` the DWORD that
+        SetTextureStageState was given; the float states are their IEEE bit patterns)."""
+        def real(state):
+            return np.array([int(row[state]) & 0xFFFFFFFF], np.uint32).view(np.float32)[0]
+        return cls(tuple(real(k) for k in (D3DTSS_BUMPENVMAT00, D3DTSS_BUMPENVMAT01,
+                                           D3DTSS_BUMPENVMAT10, D3DTSS_BUMPENVMAT11)),
+                   real(D3DTSS_BUMPENVLSCALE), real(D3DTSS_BUMPENVLOFFSET),
+                   int(row[D3DTSS_TEXTURETRANSFORMFLAGS]))
 
 
 _DEFAULT_STAGE = StageInputs()
@@ -211,7 +225,7 @@ class _Quad:
                     if type_ == TEMP:
                         reg[3] = _ZERO
             return []
-        if name in _ARITHMETIC or name in ("cnd", "bem"):
+        if name in _ARITHMETIC:
             return [(lane, ins.dst, self.result(ins.dst, self.arithmetic(lane, ins)))
                     for lane in range(4)]
         op = _TEXTURE_OPS.get(name)
@@ -256,7 +270,7 @@ class _Quad:
         """D3DTTFF_PROJECTED with COUNT 2-4: x, y, z divided by component COUNT − 1."""
         flags = self.stage(stage).texture_transform_flags
         count = flags & 0xFF
-        if not flags & _PROJECTED or not 2 <= count <= 4:
+        if not flags & D3DTTFF_PROJECTED or not 2 <= count <= 4:
             return coord
         q = coord[count - 1]
         return (coord[0] / q, coord[1] / q, coord[2] / q, coord[3])

@@ -188,3 +188,19 @@ def test_refusals():
         run_ps1x(p, [{}] * 4, ShaderConstants(), None)
     with pytest.raises(InvalidCallError, match="not a ps_1_x program"):
         run_ps1x(program("ps_2_0\nmov oC0, c0"), [{}] * 4, ShaderConstants(), None)
+
+
+def test_stage_inputs_from_the_stored_texture_stage_states():
+    import numpy as np
+
+    def dword(x):
+        return int(np.array([x], np.float32).view(np.uint32)[0])
+
+    row = [0] * 33
+    row[7], row[8], row[9], row[10] = dword(0.5), dword(-0.25), dword(2.0), dword(-1.0)
+    row[22], row[23], row[24] = dword(0.75), dword(0.125), 0x103
+    st = StageInputs.from_states(row)
+    assert tuple(map(float, st.bump_env_mat)) == (0.5, -0.25, 2.0, -1.0)
+    assert (float(st.bump_env_lscale), float(st.bump_env_loffset)) == (0.75, 0.125)
+    assert st.texture_transform_flags == 0x103
+    assert StageInputs.from_states([0] * 33) == StageInputs()
