@@ -9,8 +9,11 @@ from .math import *  # noqa: F401,F403
 from .buffer import *  # noqa: F401,F403
 from .texture import *  # noqa: F401,F403
 from .shader import *  # noqa: F401,F403
+from .effect import *  # noqa: F401,F403
 from .hlsl.preprocessor import D3DXPreprocessShader  # noqa: F401
-from . import buffer as _buffer, math as _math, shader as _shader, texture as _texture
+from . import buffer as _buffer, effect as _effect, math as _math, shader as _shader, \
+    texture as _texture
 
-__all__ = list(_math.__all__) + list(_buffer.__all__) + list(_texture.__all__) + list(_shader.__all__) + [
+__all__ = list(_math.__all__) + list(_buffer.__all__) + list(_texture.__all__) + list(_shader.__all__) + \
+    list(_effect.__all__) + [
     "D3DXPreprocessShader"]

@@ -1,0 +1,161 @@
+"""D3DXCreateEffect(Ex) and D3DXCreateEffectFromFile(Ex): .fx text to an ID3DXEffect.
+
+The text goes through the HLSL front end (preprocessor with pDefines/pInclude, parser,
+checker: docs/hlsl-compiler.md), then :mod:`.build` makes the effect's model and
+:class:`~.effect.ID3DXEffect` creates its shaders on the device.  A failure raises
+HLSLError (E_FAIL) whose `errors` holds the message buffer as D3DX fills it: the front
+end's messages (`memory(2,11): error X3004: undeclared identifier 'pos'`), or the effect
+compiler's followed by `ID3DXEffectCompiler: There was an error initializing the
+compiler`.  Warnings of a successful build are returned in the errors buffer.
+"""
+
+from __future__ import annotations
+
+import os
+
+from pyd3d9.errors import InvalidCallError
+
+from ..buffer import ID3DXBuffer
+from ..hlsl import front_end
+from ..hlsl.diagnostics import MEMORY, HLSLError
+from ..hlsl.preprocessor import FileInclude, _as_text
+from .build import FINAL_MESSAGE, EffectBuildError, build_effect
+from .effect import ID3DXEffect
+
+__all__ = ["D3DXCreateEffect", "D3DXCreateEffectEx", "D3DXCreateEffectFromFile",
+           "D3DXCreateEffectFromFileEx"]
+
+
+def _compiler(source: str, pDefines, pInclude, Flags):
+    """The callback `build` uses for `compile profile f()` values."""
+    def compile_shader(node, fail):
+        from .. import shader as _shader
+        compile_fn = getattr(_shader, "D3DXCompileShader", None)
+        if compile_fn is None:
+            fail(node.loc, f"'compile {node.profile} {node.call.name}()' needs "
+                           f"D3DXCompileShader, which this d3dx does not have yet")
+        if node.call.args:
+            fail(node.loc, f"'compile {node.profile} {node.call.name}(...)': arguments to a "
+                           f"compiled function are not supported")
+        from pyd3d9.errors import D3DError
+        try:
+            code, _, _ = compile_fn(source, pDefines, pInclude, node.call.name, node.profile,
+                                    Flags & 0xFFFF)
+        except D3DError as err:
+            text = getattr(err, "errors", None)
+            if isinstance(text, ID3DXBuffer):
+                text = text.GetBufferPointer().decode("latin-1").rstrip("\0")
+            raise EffectBuildError([line for line in str(text or err).splitlines() if line])
+        return code.GetBufferPointer() if hasattr(code, "GetBufferPointer") else bytes(code)
+    return compile_shader
+
+
+def _create(where, pDevice, source, pDefines, pInclude, Flags, pPool, file):
+    if pDevice is None:
+        raise InvalidCallError(f"{where}: pDevice is NULL")
+    if source is None:
+        raise InvalidCallError(f"{where}: pSrcData is NULL")
+    text = _as_text(source)
+
+    def model():
+        result = front_end(text, pDefines, pInclude, file=file)
+        if not result.ok:
+            messages = result.diagnostics.text()
+            raise HLSLError(f"{where} failed:\n{messages}", messages)
+        try:
+            return build_effect(result.program, _compiler(text, pDefines, pInclude, Flags)), \
+                result.diagnostics.text()
+        except EffectBuildError as err:
+            messages = "".join(f"{line}\n" for line in err.lines + [FINAL_MESSAGE])
+            raise HLSLError(f"{where} failed:\n{messages}", messages) from None
+
+    built, warnings = model()
+    effect = ID3DXEffect(pDevice, built, pPool, Flags, lambda: model()[0])
+    errors = ID3DXBuffer(warnings.encode("latin-1") + b"\0") if warnings else None
+    return effect, errors
+
+
+def D3DXCreateEffect(pDevice, pSrcData, pDefines, pInclude, Flags, pPool):
+    """Create an effect from .fx source text.
+
+    HRESULT D3DXCreateEffect(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataLen,
+        CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, DWORD Flags,
+        LPD3DXEFFECTPOOL pPool, LPD3DXEFFECT* ppEffect, LPD3DXBUFFER* ppCompilationErrors);
+
+    Python: SrcDataLen is dropped; returns (effect, errors), errors an ID3DXBuffer of the
+    warnings or None. A source that does not compile raises HLSLError (E_FAIL) whose
+    `errors` is the message text.
+    """
+    return _create("D3DXCreateEffect", pDevice, pSrcData, pDefines, pInclude, Flags, pPool,
+                   MEMORY)
+
+
+def D3DXCreateEffectEx(pDevice, pSrcData, pDefines, pInclude, pSkipConstants, Flags, pPool):
+    """Create an effect from .fx source text, leaving some constants to the application.
+
+    HRESULT D3DXCreateEffectEx(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData,
+        UINT SrcDataLen, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude,
+        LPCSTR pSkipConstants, DWORD Flags, LPD3DXEFFECTPOOL pPool, LPD3DXEFFECT* ppEffect,
+        LPD3DXBUFFER* ppCompilationErrors);
+
+    Python: as D3DXCreateEffect; pSkipConstants (names separated by ';') must name
+    parameters of the effect, or D3DERR_INVALIDCALL is raised.
+    """
+    where = "D3DXCreateEffectEx"
+    return _skip(_create(where, pDevice, pSrcData, pDefines, pInclude, Flags, pPool, MEMORY),
+                 pSkipConstants, where)
+
+
+def _read(where: str, pSrcFile) -> bytes:
+    if pSrcFile is None:
+        raise InvalidCallError(f"{where}: pSrcFile is NULL")
+    try:
+        with open(pSrcFile, "rb") as f:
+            return f.read()
+    except OSError as err:
+        raise InvalidCallError(f"{where}: cannot read {pSrcFile!r}: {err.strerror}") from None
+
+
+def D3DXCreateEffectFromFile(pDevice, pSrcFile, pDefines, pInclude, Flags, pPool):
+    """Create an effect from an .fx file.
+
+    HRESULT D3DXCreateEffectFromFile(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile,
+        CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, DWORD Flags,
+        LPD3DXEFFECTPOOL pPool, LPD3DXEFFECT* ppEffect, LPD3DXBUFFER* ppCompilationErrors);
+
+    Python: returns (effect, errors); messages name the file as given; without pInclude,
+    #include reads files from the current folder and then the file's folder (D3DX's
+    order). A file that cannot be read raises D3DERR_INVALIDCALL.
+    """
+    where = "D3DXCreateEffectFromFile"
+    data = _read(where, pSrcFile)
+    include = pInclude if pInclude is not None else FileInclude(os.path.dirname(pSrcFile))
+    return _create(where, pDevice, data, pDefines, include, Flags, pPool, str(pSrcFile))
+
+
+def D3DXCreateEffectFromFileEx(pDevice, pSrcFile, pDefines, pInclude, pSkipConstants, Flags,
+                               pPool):
+    """Create an effect from an .fx file, leaving some constants to the application.
+
+    HRESULT D3DXCreateEffectFromFileEx(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile,
+        CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, LPCSTR pSkipConstants,
+        DWORD Flags, LPD3DXEFFECTPOOL pPool, LPD3DXEFFECT* ppEffect,
+        LPD3DXBUFFER* ppCompilationErrors);
+
+    Python: as D3DXCreateEffectFromFile and D3DXCreateEffectEx.
+    """
+    where = "D3DXCreateEffectFromFileEx"
+    data = _read(where, pSrcFile)
+    include = pInclude if pInclude is not None else FileInclude(os.path.dirname(pSrcFile))
+    return _skip(_create(where, pDevice, data, pDefines, include, Flags, pPool, str(pSrcFile)),
+                 pSkipConstants, where)
+
+
+def _skip(created, pSkipConstants, where):
+    effect, errors = created
+    for name in (pSkipConstants or "").split(";"):
+        if name.strip() and effect.GetParameterByName(None, name.strip()) is None:
+            effect.Release()
+            raise InvalidCallError(f"{where}: pSkipConstants names '{name}', which is not a "
+                                   f"parameter of the effect")
+    return effect, errors
