@@ -36,7 +36,7 @@ __all__ = ["set_number", "get_number", "set_numbers", "get_numbers", "set_vector
            "set_value", "get_value", "check_string", "check_texture", "float_word",
            "as_floats", "as_matrices", "word_of"]
 
-_INV = 1.0 / 255.0
+_INV = np.float32(1.0) / np.float32(255.0)     # INT_FLOAT_MULTI_INVERSE, a float
 _NUMERIC = (D3DXPC_SCALAR, D3DXPC_VECTOR, D3DXPC_MATRIX_ROWS, D3DXPC_MATRIX_COLUMNS)
 
 
@@ -56,6 +56,11 @@ def _fixup_target(p: Parameter) -> bool:
         (p.cls == D3DXPC_MATRIX_ROWS and p.rows != 2 and p.columns == 1))
 
 
+def _unpack_color(n: int) -> list[float]:
+    """D3DX's INT fixup read back: 0xAARRGGBB -> (R, G, B, A) / 255 in float arithmetic."""
+    return [float(np.float32((n >> shift) & 0xFF) * _INV) for shift in (16, 8, 0, 24)]
+
+
 def _single(p: Parameter) -> bool:
     return not p.elements and p.rows == 1 and p.columns == 1 and not p.members
 
@@ -67,9 +72,7 @@ def set_number(p: Parameter | None, word: int, src: int, where: str) -> list:
         return [(0, convert_word(word, src, p.type))]
     if p is not None and src == D3DXPT_INT and not p.elements and _fixup_target(p):
         n = word & 0xFFFFFFFF
-        comps = [((n >> 16) & 0xFF) * _INV, ((n >> 8) & 0xFF) * _INV, (n & 0xFF) * _INV]
-        if p.rows * p.columns > 3:
-            comps.append(((n >> 24) & 0xFF) * _INV)
+        comps = _unpack_color(n)[:4 if p.rows * p.columns > 3 else 3]
         return [(i, float_word(c)) for i, c in enumerate(comps)]
     _refuse(where, p, "is not a single value")
 
@@ -135,9 +138,7 @@ def get_vector(p: Parameter | None, where: str) -> list[float]:
     if p is None or p.elements or p.cls not in (D3DXPC_SCALAR, D3DXPC_VECTOR):
         _refuse(where, p, "is not a single scalar or vector")
     if p.type == D3DXPT_INT and p.bytes == 4:
-        n = p.words()[0]
-        return [((n >> 16) & 0xFF) * _INV, ((n >> 8) & 0xFF) * _INV, (n & 0xFF) * _INV,
-                ((n >> 24) & 0xFF) * _INV]
+        return _unpack_color(p.words()[0])
     out = _read_floats(p, p.words()[:p.columns])
     return out + [0.0] * (4 - len(out))
 

@@ -29,7 +29,8 @@ class StateValueError(Exception):
 
 
 def _channel(f: float) -> int:
-    f = 0.0 if math.isnan(f) else min(max(f, 0.0), 1.0)
+    """clamp(f) * 255.0f truncated, with C's min/max macros (a NaN ends up as 1.0)."""
+    f = 1.0 if math.isnan(f) else min(max(f, 0.0), 1.0)
     return int(np.float32(f) * np.float32(255.0))
 
 

@@ -68,6 +68,7 @@ class Parser:
         self.eof = Token(EOF, "", eof)
         self.types: list[set[str]] = [set()]
         self.expr_stop_gt = 0          # >0 inside `<...>` where `>` closes, not compares
+        self.state_values = 0          # >0 in a state value, where `Texture` is a value name
 
     # ------------------------------------------------------------------ token helpers
     def peek(self, k: int = 0) -> Token:
@@ -245,7 +246,11 @@ class Parser:
             return A.StateRef(t.loc, e)
         if t.is_("{"):
             return self.init_list()
-        return self.assignment()
+        self.state_values += 1
+        try:
+            return self.assignment()
+        finally:
+            self.state_values -= 1
 
     # ------------------------------------------------------------------ declarations
     def modifiers(self, param: bool = False) -> tuple[str, ...]:
@@ -776,6 +781,8 @@ class Parser:
             return self.state_value()
         if self.is_type(t) and not t.is_("struct"):
             target = self.type_ref()
+            if not self.at("(") and self.state_values and not target.args:
+                return A.Name(t.loc, t.text)      # a state value name: ColorArg1 = Texture;
             if not self.at("("):
                 raise self.unexpected()
             return A.Construct(t.loc, target, self.arguments())
