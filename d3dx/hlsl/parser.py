@@ -781,8 +781,8 @@ class Parser:
             return self.state_value()
         if self.is_type(t) and not t.is_("struct"):
             target = self.type_ref()
-            if not self.at("(") and self.state_values and not target.args:
-                return A.Name(t.loc, t.text)      # a state value name: ColorArg1 = Texture;
+            if not self.at("(") and self.state_values and t.text.lower() == "texture":
+                return A.Name(t.loc, t.text)      # the value name of ColorArg1 = Texture;
             if not self.at("("):
                 raise self.unexpected()
             return A.Construct(t.loc, target, self.arguments())
