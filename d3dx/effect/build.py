@@ -16,6 +16,7 @@ before a bad value written earlier).  The message buffer ends with
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -49,11 +50,13 @@ _OBJECT_TYPES = {"texture": D3DXPT_TEXTURE, "texture1d": D3DXPT_TEXTURE1D,
 
 
 class EffectBuildError(Exception):
-    """The effect cannot be built; `lines` are the messages (without the final line)."""
+    """The effect cannot be built; `lines` are the messages (without the final line, which
+    the assembler's messages do not get)."""
 
-    def __init__(self, lines: list[str]) -> None:
+    def __init__(self, lines: list[str], final: bool = True) -> None:
         super().__init__("\n".join(lines))
         self.lines = lines
+        self.final = final          # followed by FINAL_MESSAGE in the message buffer
 
 
 @dataclass(eq=False)
@@ -274,26 +277,48 @@ class _Builder:
         return out
 
     # -- shaders ---------------------------------------------------------------------
-    def shader_code(self, value, kind: str) -> ShaderCode | None:
+    def shader_code(self, value, kind: str, state: S.StateInfo | None = None, loc=None):
+        """The ShaderCode of an `asm { }` or `compile` value (None for anything else).  A
+        shader of the other kind is refused for the state `state` (or a shader variable)."""
         if isinstance(value, A.AsmBlock):
-            from ..shader.assemble import D3DXAssembleShader
-            from pyd3d9.errors import D3DError
-            try:
-                code, _ = D3DXAssembleShader(value.text, None, None, 0)
-            except D3DError as err:
-                self.fail(value.loc, "Invalid assembly shader",
-                          [line for line in str(getattr(err, "errors", "") and
-                                                 err.errors.GetBufferPointer().decode(
-                                                     "latin-1")).splitlines() if line])
-            shader = ShaderCode(kind, code.GetBufferPointer())
+            version = value.text.split(None, 1)[0].lower() if value.text.split() else ""
+            self.check_kind(version, kind, state, loc or value.loc)
+            shader = ShaderCode(kind, self.assemble(value))
         elif isinstance(value, A.Compile):
+            self.check_kind(value.profile.lower(), kind, state, loc or value.loc)
             shader = ShaderCode(kind, self.compile_shader(value, self.fail))
         else:
             return None
-        if (shader.code[2:4] == b"\xfe\xff") != (kind == "vs"):
-            self.fail(value.loc, "Error in type checking")
         self.model.shaders.append(shader)
         return shader
+
+    def check_kind(self, version: str, kind: str, state, loc) -> None:
+        if not version.startswith(kind):
+            if state is None:
+                self.fail(loc, "Error in type checking")
+            self.fail(loc, f"State '{state.name}' was assigned an incompatible type")
+
+    @staticmethod
+    def assemble(value: A.AsmBlock) -> bytes:
+        """The token stream of an asm block.  The assembler's messages are reported as fxc
+        reports them: alone, on the file's lines (counted from the `asm` keyword's line)."""
+        from pyd3d9.errors import D3DError
+        from ..shader.assemble import D3DXAssembleShader
+        try:
+            code, _ = D3DXAssembleShader(value.text, None, None, 0)
+        except D3DError as err:
+            buffer = getattr(err, "errors", None)
+            text = buffer.GetBufferPointer().decode("latin-1").rstrip("\0") if buffer else str(err)
+            lines = []
+            for line in text.splitlines():
+                m = re.match(r"^[^(]*\((\d+),(\d+)\): (.*)$", line)
+                if m:
+                    line = (f"{value.loc.file}({value.loc.line + int(m.group(1)) - 1},"
+                            f"{m.group(2)}): {m.group(3)}")
+                if line.strip():
+                    lines.append(line)
+            raise EffectBuildError(lines, final=False) from None
+        return code.GetBufferPointer()
 
     # -- states ----------------------------------------------------------------------
     def resolve(self, s: A.StateAssignment, sampler: bool = False):
@@ -320,7 +345,8 @@ class _Builder:
         info, index = resolved
         v = s.value
         if info.cls in (S.VERTEXSHADER, S.PIXELSHADER) and isinstance(v, (A.AsmBlock, A.Compile)):
-            shader = self.shader_code(v, "vs" if info.cls == S.VERTEXSHADER else "ps")
+            shader = self.shader_code(v, "vs" if info.cls == S.VERTEXSHADER else "ps", info,
+                                      s.loc)
             return State(info, index, None, s.loc, shader=shader)
         scope = Scope(self.by_name, S.value_names(info))
         reads = frozenset(parameters_read(v, scope))

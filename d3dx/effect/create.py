@@ -66,7 +66,8 @@ def _create(where, pDevice, source, pDefines, pInclude, Flags, pPool, file):
             return build_effect(result.program, _compiler(text, pDefines, pInclude, Flags)), \
                 result.diagnostics.text()
         except EffectBuildError as err:
-            messages = "".join(f"{line}\n" for line in err.lines + [FINAL_MESSAGE])
+            lines = err.lines + ([FINAL_MESSAGE] if err.final else [])
+            messages = "".join(f"{line}\n" for line in lines)
             raise HLSLError(f"{where} failed:\n{messages}", messages) from None
 
     built, warnings = model()

@@ -75,7 +75,7 @@ def state_value(info: S.StateInfo, v):
     if t == S.FLOAT:
         v = _numbers(v, info)
         if len(v.comps) != 1:
-            raise StateValueError("Error in type checking")
+            raise StateValueError(f"State '{info.name}' must be assigned a scalar")
         return v.floats()[0]
     if t == S.COLORVALUE:
         return D3DCOLORVALUE(*_floats(_numbers(v, info), 4))
@@ -94,15 +94,18 @@ def state_value(info: S.StateInfo, v):
         if t == S.INT4:
             return [int(c) for c in v.as_base("int").comps] + [0] * (width - len(v.comps))
         return v.floats() + [0.0] * (width - len(v.comps))
-    if not isinstance(v, Obj):
-        raise StateValueError("Error in type checking")
     if t == S.TEXTURE_T:
-        if v.value is not None and (v.param is None or v.param.type not in TEXTURE_TYPES):
+        if not isinstance(v, Obj) or v.value is not None and (
+                v.param is None or v.param.type not in TEXTURE_TYPES):
             raise StateValueError(f"State '{info.name}' was not assigned a texture type")
         return v.value
+    if t == S.SAMPLER_T and not isinstance(v, Obj):
+        raise StateValueError(f"State '{info.name}' was not assigned a sampler type")
+    if not isinstance(v, Obj):
+        raise StateValueError("Error in type checking")
     if t == S.SAMPLER_T:
         if v.param is None or v.param.type not in SAMPLER_TYPES:
-            raise StateValueError("Error in type checking")
+            raise StateValueError(f"State '{info.name}' was not assigned a sampler type")
         return v.value
     if v.value is not None and (v.param is None or v.param.type not in SHADER_TYPES):
         raise StateValueError("Error in type checking")
