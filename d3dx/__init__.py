@@ -10,7 +10,10 @@ from .buffer import *  # noqa: F401,F403
 from .texture import *  # noqa: F401,F403
 from .shader import *  # noqa: F401,F403
 from .hlsl.preprocessor import D3DXPreprocessShader  # noqa: F401
+from .hlsl.compile import *  # noqa: F401,F403
+from .hlsl import compile as _compile
 from . import buffer as _buffer, math as _math, shader as _shader, texture as _texture
 
 __all__ = list(_math.__all__) + list(_buffer.__all__) + list(_texture.__all__) + list(_shader.__all__) + [
-    "D3DXPreprocessShader"]
+    "D3DXPreprocessShader"] + [n for n in _compile.__all__
+                                if n not in ("compile_function", "CompiledShader")]

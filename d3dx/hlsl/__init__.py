@@ -32,16 +32,19 @@ class FrontEndResult:
 
 
 def front_end(source, pDefines=None, pInclude=None, entry: str | None = None,
-              profile: str | None = None, file: str = MEMORY) -> FrontEndResult:
+              profile: str | None = None, file: str = MEMORY, majority: str | None = None,
+              diagnostics: Diagnostics | None = None) -> FrontEndResult:
     """Preprocess, parse and check `source` (str or bytes).  A stage that records an error
-    stops the run there, as fxc does; the messages are in the result's diagnostics."""
-    diag = Diagnostics()
+    stops the run there, as fxc does; the messages are in the result's diagnostics.
+    `majority` ('row_major' / 'column_major') is the default matrix packing (the
+    D3DXSHADER_PACKMATRIX_* flags); `diagnostics` an existing list to add to."""
+    diag = diagnostics if diagnostics is not None else Diagnostics()
     pp = Preprocessor(diag, pDefines, pInclude)
     try:
         tokens = pp.run(_as_text(source), file)
         if diag.errors:
             return FrontEndResult(None, diag)
         program = parse(tokens, diag, pp.eof)
-        return FrontEndResult(check(program, diag, profile, entry), diag)
+        return FrontEndResult(check(program, diag, profile, entry, majority), diag)
     except CompileError:
         return FrontEndResult(None, diag)

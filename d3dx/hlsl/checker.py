@@ -65,12 +65,12 @@ class Checker:
     effect has neither): with an entry point its signature and call graph are checked too."""
 
     def __init__(self, diagnostics: Diagnostics, profile: str | None = None,
-                 entry: str | None = None) -> None:
+                 entry: str | None = None, majority: str | None = None) -> None:
         self.diag = diagnostics
         self.profile = profile
         self.entry = entry
         self.scopes: list[dict[str, Symbol]] = [{}]
-        self.majority = "column_major"
+        self.majority = majority or "column_major"
         self.function: A.FunctionDecl | None = None
         self.function_type: T.Type | None = None
         self.loops = 0
@@ -1210,6 +1210,7 @@ class Checker:
 
 
 def check(program: A.Program, diagnostics: Diagnostics, profile: str | None = None,
-          entry: str | None = None) -> A.Program:
-    """The typed program (see Checker); raises CompileError when there were errors."""
-    return Checker(diagnostics, profile, entry).check(program)
+          entry: str | None = None, majority: str | None = None) -> A.Program:
+    """The typed program (see Checker); raises CompileError when there were errors.
+    `majority` is the default packing of matrices (column_major unless given)."""
+    return Checker(diagnostics, profile, entry, majority).check(program)

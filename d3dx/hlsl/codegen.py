@@ -1,0 +1,563 @@
+"""Code generation: lowered IR -> placed registers -> assembly text -> token stream + CTAB.
+
+The steps, in order:
+
+1. dead code is removed (:func:`.regalloc.remove_dead_code`);
+2. uniforms get constant registers as fxc gives them: only those read, the larger first
+   (register count, up to the last register read), declaration order among equals; an
+   explicit ``register(cN)`` is kept; samplers get s# in declaration order;
+3. literals are packed into ``def`` registers after the uniforms, four to a register, in the
+   order the code first reads them (fxc's ``def c7, 0.5, 2, 3, 0.25``);
+4. operands are made legal for the profile: at most one constant register and one input
+   register per instruction (others are copied to temps first), ps_2_0's swizzles
+   (identity, replicate, .yzxw, .zxyw, .wzyx; others are rebuilt lane by lane);
+5. temps are allocated (:func:`.regalloc.allocate`); the profile's temp and slot limits are
+   checked with fxc's messages;
+6. the text is assembled by :mod:`d3dx.shader.assemble` (which validates it) and the CTAB
+   comment (:mod:`.ctab`) goes after the version token.
+"""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass
+
+import numpy as np
+
+from pyd3d9.shader import decode_program
+from pyd3d9.shader import opcodes as ops
+
+from . import types as T
+from .ctab import CtabEntry, build_ctab
+from .diagnostics import CompileError, Diagnostics
+from .ir import ConstRef, Ins, Lit, Reg, Src, VReg
+from .lower import Lowered, Profile, registers
+from .regalloc import allocate, read_lanes, read_positions, remove_dead_code
+
+__all__ = ["Generated", "generate"]
+
+_XYZW = "xyzw"
+_PS20_SWIZZLES = ((0, 1, 2, 3), (0, 0, 0, 0), (1, 1, 1, 1), (2, 2, 2, 2), (3, 3, 3, 3),
+                  (1, 2, 0, 3), (2, 0, 1, 3), (3, 2, 1, 0))
+_TEMPS = {(2, 0): 12, (2, 1): 32, (3, 0): 32}
+_VS_OUT = {"POSITION": "oPos", "FOG": "oFog", "PSIZE": "oPts", "COLOR": "oD", "TEXCOORD": "oT"}
+_DCL_USAGE = {"POSITION": "position", "BLENDWEIGHT": "blendweight",
+              "BLENDINDICES": "blendindices", "NORMAL": "normal", "PSIZE": "psize",
+              "TEXCOORD": "texcoord", "TANGENT": "tangent", "BINORMAL": "binormal",
+              "TESSFACTOR": "tessfactor", "POSITIONT": "positiont", "COLOR": "color",
+              "FOG": "fog", "DEPTH": "depth", "SAMPLE": "sample"}
+_SAMPLER_DCL = {"2d": "dcl_2d", "cube": "dcl_cube", "volume": "dcl_volume"}
+
+
+@dataclass
+class Generated:
+    """The result: assembly text (fxc's /Fc listing), tokens (with the CTAB), the constant
+    table entries, and the slot counts."""
+    text: str
+    tokens: list
+    constants: list
+    slots: int
+    temps: int
+
+
+class _Gen:
+    def __init__(self, low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
+                 loc) -> None:
+        self.low = low
+        self.profile = profile
+        self.ps = profile.kind == "ps"
+        self.diag = diag
+        self.flags = flags
+        self.loc = loc
+        self.const_base: dict[str, int] = {}
+        self.const_count: dict[str, int] = {}
+        self.sampler_reg: dict[str, int] = {}
+        self.defs: list[list[float]] = []
+        self.def_base = 0
+        self.input_names: dict = {}
+        self.output_names: dict = {}
+        self.dcls: list[str] = []
+        self.copies: dict = {}
+
+    # ------------------------------------------------------------ constants
+    def place_uniforms(self, code) -> None:
+        used: dict[str, int] = {}
+        samplers: set = set()
+        for ins in code:
+            for s in ins.srcs:
+                b = s.base
+                if isinstance(b, ConstRef):
+                    used[b.name] = max(used.get(b.name, 0), b.offset + 1)
+                elif isinstance(b, Reg) and b.file == "s":
+                    samplers.add(b.usage)
+        uniforms = self.low.uniforms
+        taken: set = set()
+        fixed, free = [], []
+        for name, n in used.items():
+            u = uniforms[name]
+            reg = getattr(u.decl, "register", None)
+            if reg is not None and reg.set == "c" and reg.index is not None:
+                fixed.append((name, reg.index, n))
+            else:
+                free.append((name, n))
+        for name, at, n in fixed:
+            self.const_base[name], self.const_count[name] = at, n
+            taken.update(range(at, at + n))
+        free.sort(key=lambda x: (-x[1], uniforms[x[0]].order))
+        for name, n in free:
+            at = 0
+            while any(r in taken for r in range(at, at + n)):
+                at += 1
+            self.const_base[name], self.const_count[name] = at, n
+            taken.update(range(at, at + n))
+        self.def_base = max(taken) + 1 if taken else 0
+        ordered = sorted(samplers, key=lambda nm: uniforms[nm].order)
+        taken_s = set()
+        for name in ordered:
+            reg = getattr(uniforms[name].decl, "register", None)
+            if reg is not None and reg.set == "s" and reg.index is not None:
+                self.sampler_reg[name] = reg.index
+                taken_s.add(reg.index)
+        for name in ordered:
+            if name not in self.sampler_reg:
+                k = 0
+                while k in taken_s:
+                    k += 1
+                self.sampler_reg[name] = k
+                taken_s.add(k)
+
+    def literal_register(self, values) -> tuple[int, tuple]:
+        """The def register holding `values` (adding them), and each value's lane."""
+        want = list(dict.fromkeys(values))
+        for k, reg in enumerate(self.defs):
+            if all(_has(reg, v) for v in want):
+                return k, tuple(_lane(reg, v) for v in values)
+        if self.defs and len(self.defs[-1]) + sum(not _has(self.defs[-1], v) for v in want) <= 4:
+            reg = self.defs[-1]
+            k = len(self.defs) - 1
+        else:
+            reg = []
+            self.defs.append(reg)
+            k = len(self.defs) - 1
+        for v in want:
+            if not _has(reg, v):
+                reg.append(v)
+        return k, tuple(_lane(reg, v) for v in values)
+
+    def place_literals(self, code) -> None:
+        """Literal sources -> ConstRef('$def', k) with their swizzle; the literals of one
+        instruction share a register when they fit in one (one constant read port)."""
+        for ins in code:
+            lits = [j for j, s in enumerate(ins.srcs) if isinstance(s.base, Lit)]
+            if not lits:
+                continue
+            shared = [ins.srcs[j].base.values[x] for j in lits
+                      if not (ins.op == "sincos" and j > 0) for x in sorted(read_lanes(ins, j))]
+            together = len({np.float32(v).tobytes() for v in shared}) <= 4
+            if together and shared:
+                self.literal_register(shared)
+            for j in lits:
+                s = ins.srcs[j]
+                needed = sorted(read_lanes(ins, j))
+                vals = [s.base.values[x] for x in needed]
+                k, where = self.literal_register(vals)
+                remap = dict(zip(needed, where))
+                sw = tuple(remap.get(x, where[0]) for x in s.swizzle)
+                ins.srcs[j] = Src(ConstRef("$def", k), sw, s.neg, s.abs)
+
+    # ------------------------------------------------------------ legal operands
+    def legalize(self, code) -> list:
+        out = []
+        for ins in code:
+            if ins.op in ("texkill",):
+                out.append(ins)
+                continue
+            self.read_ports(ins, out)
+            if self.ps and (self.profile.version == (2, 0) or self.profile.name == "ps_2_b"):
+                self.ps20_swizzles(ins, out)
+            out.append(ins)
+        return out
+
+    def _key(self, b):
+        if isinstance(b, ConstRef):
+            return ("c", b.name, b.offset)
+        if isinstance(b, Reg) and b.file in ("in", "vPos", "vFace"):
+            return ("v", b)
+        return None
+
+    def read_ports(self, ins, out) -> None:
+        """At most one constant and one input register per instruction: the others are
+        read from a temp copy (one copy per register, reused; sincos's scratch constants
+        do not count)."""
+        seen = {"c": None, "v": None}
+        for j, s in enumerate(ins.srcs):
+            key = self._key(s.base)
+            if key is None or (ins.op == "sincos" and j > 0):
+                continue
+            kind = key[0]
+            if seen[kind] is None:
+                seen[kind] = key
+            elif seen[kind] != key:
+                t = self.copies.get(key)
+                if t is None:
+                    t = self.copies[key] = VReg()
+                    out.append(Ins("mov", t, (0, 1, 2, 3), [Src(s.base)]))
+                ins.srcs[j] = Src(t, s.swizzle, s.neg, s.abs)
+
+    def ps20_swizzles(self, ins, out) -> None:
+        for j, s in enumerate(ins.srcs):
+            if isinstance(s.base, Reg) and s.base.file == "s":
+                continue
+            lanes = read_positions(ins, j)
+            fit = None
+            for cand in _PS20_SWIZZLES:
+                if all(cand[l] == s.swizzle[l] for l in lanes):
+                    fit = cand
+                    break
+            if fit is not None:
+                ins.srcs[j] = Src(s.base, fit, s.neg, s.abs)
+                continue
+            t = VReg()
+            for l in lanes:
+                out.append(Ins("mov", t, (l,), [Src(s.base, (s.swizzle[l],) * 4, s.neg,
+                                                    s.abs)]))
+            ins.srcs[j] = Src(t)
+
+    # ------------------------------------------------------------ io registers
+    def io(self, code) -> None:
+        """Input and output registers and their dcl lines: inputs the code reads, in the
+        entry point's parameter order, declared with the lanes read (pixel shaders)."""
+        low, p = self.low, self.profile
+        read: dict = {}
+        for ins in code:
+            for j, s in enumerate(ins.srcs):
+                if isinstance(s.base, Reg) and s.base.file != "s":
+                    read.setdefault(s.base, set()).update(
+                        range(4) if ins.op.startswith("texld") else read_lanes(ins, j))
+            if ins.op == "texkill" and isinstance(ins.dst, Reg):
+                read.setdefault(ins.dst, set()).update(range(4))
+        for reg in read:
+            if reg in low.invalid_inputs:
+                message, loc = low.invalid_inputs[reg]
+                raise CompileError(self.diag.error("X4502", message, loc))
+        vnext = 0
+        for reg, n in low.inputs:
+            if reg not in read:
+                continue
+            lanes = sorted(read[reg])
+            n = max(lanes) + 1
+            if reg.file == "vPos":
+                self.input_names[reg] = "vPos"
+                self.dcls.append(f"dcl vPos{_mask(range(2))}")
+                continue
+            if reg.file == "vFace":
+                self.input_names[reg] = "vFace"
+                self.dcls.append("dcl vFace")
+                continue
+            if self.ps and p.version < (3, 0):
+                name = f"t{reg.index}" if reg.usage == "TEXCOORD" else f"v{reg.index}"
+                self.input_names[reg] = name
+                self.dcls.append(f"dcl {name}{_mask(lanes)}")
+                continue
+            name = f"v{vnext}"
+            vnext += 1
+            self.input_names[reg] = name
+            usage = _DCL_USAGE.get(reg.usage, reg.usage.lower())
+            idx = str(reg.index) if reg.index else ""
+            mask = _mask(lanes) if self.ps else ""
+            self.dcls.append(f"dcl_{usage}{idx} {name}{mask}")
+        onext = 0
+        for reg, n in low.outputs:
+            if reg in self.output_names:
+                continue
+            if self.ps:
+                self.output_names[reg] = "oDepth" if reg.usage == "DEPTH" else f"oC{reg.index}"
+            elif p.version >= (3, 0):
+                name = f"o{onext}"
+                onext += 1
+                self.output_names[reg] = name
+                usage = _DCL_USAGE.get(reg.usage, reg.usage.lower())
+                idx = str(reg.index) if reg.index else ""
+                mask = "" if reg.usage in ("POSITION",) or n == 4 else _mask(range(n))
+                if reg.usage in ("FOG", "PSIZE"):
+                    mask = ".x"
+                self.dcls.append(f"dcl_{usage}{idx} {name}{mask}")
+            else:
+                base = _VS_OUT[reg.usage]
+                self.output_names[reg] = base + (str(reg.index) if base in ("oD", "oT")
+                                                 else "")
+
+    # ------------------------------------------------------------ printing
+    def name(self, b, alloc) -> str:
+        if isinstance(b, VReg):
+            return f"r{alloc[id(b)]}"
+        if isinstance(b, ConstRef):
+            if b.name == "$def":
+                return f"c{self.def_base + b.offset}"
+            return f"c{self.const_base[b.name] + b.offset}"
+        if b.file == "s":
+            return f"s{self.sampler_reg[b.usage]}"
+        if b.file == "out":
+            return self.output_names[b]
+        return self.input_names[b]
+
+    def source(self, ins, j, alloc) -> str:
+        s = ins.srcs[j]
+        text = self.name(s.base, alloc)
+        if isinstance(s.base, Reg) and s.base.file == "s":
+            return text
+        if ins.op.startswith("texld") or ins.op == "texkill":
+            sw = s.swizzle
+        else:
+            sw = _canonical(s.swizzle, read_positions(ins, j))
+        if s.abs:
+            text += "_abs"
+        text += _swizzle(sw)
+        return ("-" if s.neg else "") + text
+
+    def line(self, ins, alloc) -> str:
+        op = ins.op
+        if op == "texld" and ins.extra == 1:
+            op = "texldp"
+        elif op == "texld" and ins.extra == 2:
+            op = "texldb"
+        if ins.sat:
+            op += "_sat"
+        if op == "texkill":
+            return f"texkill {self.name(ins.dst, alloc)}"
+        d = self.name(ins.dst, alloc)
+        if not (isinstance(ins.dst, Reg) and ins.dst.file == "out" and self.ps):
+            d += _mask(ins.mask) if len(ins.mask) < 4 else ""
+        srcs = [self.source(ins, j, alloc) for j in range(len(ins.srcs))]
+        return f"{op} {', '.join([d] + srcs)}"
+
+
+def _has(reg, v) -> bool:
+    return any(_same_float(x, v) for x in reg)
+
+
+def _lane(reg, v) -> int:
+    return next(k for k, x in enumerate(reg) if _same_float(x, v))
+
+
+def _same_float(a, b) -> bool:
+    return np.float32(a).tobytes() == np.float32(b).tobytes()
+
+
+def _canonical(sw, lanes) -> tuple:
+    """The swizzle with the lanes the instruction does not read filled so that it prints
+    shortest: identity or replicate when the read lanes allow it."""
+    read = [sw[l] for l in lanes]
+    if len(set(read)) == 1:
+        return (read[0],) * 4
+    if all(sw[l] == l for l in lanes):
+        return (0, 1, 2, 3)
+    out = list(sw)
+    last = sw[lanes[-1]]
+    for l in range(4):
+        if l not in lanes:
+            out[l] = last if l > lanes[-1] else out[l]
+    return tuple(out)
+
+
+def _swizzle(sw) -> str:
+    if tuple(sw) == (0, 1, 2, 3):
+        return ""
+    if len(set(sw)) == 1:
+        return "." + _XYZW[sw[0]]
+    return "." + "".join(_XYZW[k] for k in sw)
+
+
+def _mask(lanes) -> str:
+    lanes = list(lanes)
+    if lanes == [0, 1, 2, 3]:
+        return ""
+    return "." + "".join(_XYZW[k] for k in lanes)
+
+
+def _fmt(v: float) -> str:
+    f = float(np.float32(v))
+    if f == int(f) and abs(f) < 1e9:
+        return str(int(f)) if not (f == 0 and np.signbit(f)) else "-0"
+    text = "%.9g" % f
+    if "e" in text:
+        mant, exp = text.split("e")
+        text = f"{mant}e{exp[0]}{int(exp[1:]):03d}"
+    return text
+
+
+def fuse_mad(code) -> list:
+    """`mul t, a, b` + `add d, t, c` -> `mad d, a, b, c` when t is read only there (the
+    mul is then dead and removed)."""
+    defs, uses = {}, {}
+    for ins in code:
+        if isinstance(ins.dst, VReg) and ins.op != "texkill":
+            defs.setdefault(id(ins.dst), []).append(ins)
+        for s in ins.srcs:
+            if isinstance(s.base, VReg):
+                uses[id(s.base)] = uses.get(id(s.base), 0) + 1
+        if ins.op == "texkill":
+            uses[id(ins.dst)] = uses.get(id(ins.dst), 0) + 1
+    for ins in code:
+        if ins.op != "add" or ins.sat:
+            continue
+        for j in (0, 1):
+            s = ins.srcs[j]
+            if not isinstance(s.base, VReg) or uses.get(id(s.base)) != 1 or s.abs:
+                continue
+            d = defs.get(id(s.base), [])
+            if len(d) != 1 or d[0].op != "mul" or d[0].sat:
+                continue
+            m = d[0]
+            if not all(s.swizzle[l] in m.mask for l in ins.mask):
+                continue
+            a, b = m.srcs
+            sw_a, sw_b = list(a.swizzle), list(b.swizzle)
+            for l in ins.mask:
+                sw_a[l] = a.swizzle[s.swizzle[l]]
+                sw_b[l] = b.swizzle[s.swizzle[l]]
+            ins.op = "mad"
+            ins.srcs = [Src(a.base, tuple(sw_a), a.neg != s.neg, a.abs),
+                        Src(b.base, tuple(sw_b), b.neg, b.abs), ins.srcs[1 - j]]
+            uses[id(s.base)] = 0
+            break
+    return code
+
+
+def write_outputs_directly(code) -> list:
+    """Vertex shaders: a value computed only for `mov oX, value` is computed into oX
+    (fxc's `dp4 oPos.x, v0, c0`)."""
+    uses, writers = {}, {}
+    for ins in code:
+        for s in ins.srcs:
+            if isinstance(s.base, VReg):
+                uses[id(s.base)] = uses.get(id(s.base), 0) + 1
+        if isinstance(ins.dst, VReg):
+            writers.setdefault(id(ins.dst), []).append(ins)
+            if ins.op == "texkill":
+                uses[id(ins.dst)] = uses.get(id(ins.dst), 0) + 1
+    out = []
+    moved = set()
+    for ins in code:
+        if ins.op == "mov" and isinstance(ins.dst, Reg) and not ins.sat:
+            s = ins.srcs[0]
+            ws = writers.get(id(s.base), []) if isinstance(s.base, VReg) else []
+            if ws and uses[id(s.base)] == 1 and not s.neg and not s.abs and \
+                    all(s.swizzle[l] == l for l in ins.mask) and \
+                    sorted(l for w in ws for l in w.mask) == sorted(ins.mask) and \
+                    not any(w.op.startswith("tex") for w in ws):
+                for w in ws:
+                    w.dst = ins.dst
+                moved.add(id(ins))
+    return [ins for ins in code if id(ins) not in moved]
+
+
+def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
+             entry_loc=None) -> Generated:
+    g = _Gen(low, profile, diag, flags, entry_loc)
+    code = remove_dead_code(fuse_mad(remove_dead_code(low.code)))
+    g.place_uniforms(code)
+    g.place_literals(code)
+    code = remove_dead_code(g.legalize(code))
+    if not g.ps:
+        code = write_outputs_directly(code)
+    alloc, temps = allocate(code)
+    limit = _TEMPS.get(profile.version, 12)
+    if temps > limit:
+        diag.error("X4509", f"Compiled shader code uses too many temporary "
+                   f"registers ({temps}). Max. allowed by the target ({profile.name}) is "
+                   f"{limit}.", entry_loc)
+        raise CompileError(diag.errors[-1])
+    g.io(code)
+    lines = [profile.asm_version]
+    for k, reg in enumerate(g.defs):
+        vals = list(reg) + [0.0] * (4 - len(reg))
+        lines.append(f"def c{g.def_base + k}, " + ", ".join(_fmt(v) for v in vals))
+    lines.extend(g.dcls)
+    for name in sorted(g.sampler_reg, key=lambda n: g.sampler_reg[n]):
+        lines.append(f"{_SAMPLER_DCL[low.samplers.get(name, '2d')]} s{g.sampler_reg[name]}")
+    body = [g.line(ins, alloc) for ins in code]
+    lines.extend(body)
+    text = "\n".join(lines) + "\n"
+    constants = _ctab_entries(g, low)
+    from d3dx.shader.assemble import _assemble
+    from pyd3d9.errors import D3DError
+    try:
+        buf, _ = _assemble(text, "", None, None, None, 2, "D3DXCompileShader")
+    except D3DError as e:
+        raise AssertionError(f"the generated assembly does not assemble:\n{text}\n{e}") from None
+    tokens = list(struct.unpack(f"<{len(buf.GetBufferPointer()) // 4}I",
+                                bytes(buf.GetBufferPointer())))
+    ctab = build_ctab(constants, profile.name, flags)
+    comment = [0xFFFE | (len(ctab) // 4) << 16] + list(struct.unpack(f"<{len(ctab) // 4}I",
+                                                                      ctab))
+    tokens = tokens[:1] + comment + tokens[1:]
+    program = _validate(tokens, profile, diag, entry_loc)
+    return Generated(text, tokens, constants, program.slots if program is not None else
+                     len(body), temps)
+
+
+def _validate(tokens, profile, diag, loc):
+    from pyd3d9.shader import ShaderError
+    try:
+        return decode_program(tokens, profile.kind, "D3DXCompileShader")
+    except ShaderError as e:
+        rule = e.rule
+        if "slot" in rule:
+            diag.error("X5608", f"Compiled shader code uses too many instruction slots. "
+                       f"Max. allowed by the target ({profile.name}): {rule}", loc)
+        else:
+            diag.error("X5000", rule, loc)
+        raise CompileError(diag.errors[-1]) from None
+
+
+def _ctab_entries(g: _Gen, low: Lowered) -> list:
+    out = []
+    for name, base in g.const_base.items():
+        u = low.uniforms[name]
+        count = g.const_count[name]
+        out.append(CtabEntry(name, u.type, "c", base, count, _default(u, count)))
+    for name, reg in g.sampler_reg.items():
+        u = low.uniforms[name]
+        out.append(CtabEntry(name, u.type, "s", reg, 1))
+    return out
+
+
+def _default(u, count) -> bytes | None:
+    """A uniform's initial value as `count` float4 registers (fxc writes them)."""
+    from . import ast as A
+    init = getattr(u.decl, "init", None)
+    if init is None or isinstance(init, A.SamplerState):
+        return None
+    values = _literal_values(init)
+    if values is None:
+        return None
+    regs = np.zeros((registers(u.type), 4), np.float32)
+    from .lower import _layout
+    comps = _layout(u.type, u.name)
+    if len(values) == 1:
+        values = values * len(comps)
+    for (ref, lane, _), v in zip(comps, values):
+        if lane >= 0:
+            regs[ref.offset, lane] = v
+    return regs[:count].tobytes()
+
+
+def _literal_values(e):
+    from . import ast as A
+    if isinstance(e, A.Literal):
+        return [float(e.value)] if e.kind != "bool" else [1.0 if e.value else 0.0]
+    if isinstance(e, A.Cast):
+        return _literal_values(e.operand)
+    if isinstance(e, A.Unary) and e.op in ("-", "+"):
+        v = _literal_values(e.operand)
+        return None if v is None else [(-x if e.op == "-" else x) for x in v]
+    if isinstance(e, (A.InitList, A.Construct)):
+        out = []
+        for x in (e.items if isinstance(e, A.InitList) else e.args):
+            v = _literal_values(x)
+            if v is None:
+                return None
+            out.extend(v)
+        return out
+    return None
