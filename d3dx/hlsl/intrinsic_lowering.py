@@ -362,8 +362,7 @@ def _transpose(lw, e, a):
 
 
 def _determinant(lw, e, a):
-    t = e.args[0].type
-    n = t.rows if t.kind == "matrix" else 1
+    n = math.isqrt(len(a))                  # a square matrix (a scalar is 1x1)
     if n == 1:
         return [a[0]]
     if n == 2:
@@ -415,7 +414,9 @@ def _texture(lw, e, prefix, form, ttype):
     """tex2D and its forms -> texld / texldp / texldb / texldl / texldd."""
     s = lw.expr(e.args[0])
     sampler = s[0][0]
-    lw.samplers[sampler.name] = ttype
+    if lw.samplers.setdefault(sampler.name, ttype) != ttype:
+        raise lw.error("X4121", f"'{sampler.name}': sampler is used "
+                       f"as a {lw.samplers[sampler.name]} and a {ttype} texture", e.loc)
     coords = [lw.expr(a) for a in e.args[1:]]
     uv = coords[0]
     size = {"tex1D": 1, "tex2D": 2, "tex3D": 3, "texCUBE": 3}[prefix]

@@ -235,6 +235,11 @@ class Lowerer:
         if width is None:
             width = max(len(a) for a in args)
         args = [a * width if len(a) == 1 else a[:width] for a in args]
+        if width > 4:                   # a matrix: one instruction per four components
+            out = []
+            for k in range(0, width, 4):
+                out.extend(self.op(name, [a[k:k + 4] for a in args], min(4, width - k), sat))
+            return out
         if all(_is_lit(c) for a in args for c in a):
             fold = _FOLD1.get(name) or _FOLD2.get(name) or _FOLD3.get(name)
             if fold is not None:
@@ -286,21 +291,29 @@ class Lowerer:
     def rcp(self, a):
         return self.op("rcp", [a])
 
-    def dot(self, a, b):
-        n = min(len(a), len(b))
-        a, b = a[:n], b[:n]
-        if n == 1:
-            return self.mul(a, b)
+    def folded_dot(self, a, b):
+        """dot(a, b) without an instruction when fxc folds it: all literal, or one side a
+        literal vector with at most one non-zero component; else None."""
         if all(_is_lit(c) for c in a + b):
             return [_f(sum(F32(x) * F32(y) for x, y in zip(a, b)))]
         if all(_is_lit(c) for c in a) or all(_is_lit(c) for c in b):
             lits, vals = (a, b) if all(_is_lit(c) for c in a) else (b, a)
             terms = [(v, w) for v, w in zip(vals, lits) if w != 0.0]
-            if len(terms) <= 1:     # fxc folds a product with a one-hot literal vector
-                if not terms:
-                    return [0.0]
-                return self.mul([terms[0][0]], [terms[0][1]]) if terms[0][1] != -1.0 \
-                    else self.neg([terms[0][0]])
+            if not terms:
+                return [0.0]
+            if len(terms) == 1:
+                v, w = terms[0]
+                return self.neg([v]) if w == -1.0 else self.mul([v], [w])
+        return None
+
+    def dot(self, a, b):
+        n = min(len(a), len(b))
+        a, b = a[:n], b[:n]
+        if n == 1:
+            return self.mul(a, b)
+        folded = self.folded_dot(a, b)
+        if folded is not None:
+            return folded
         if n == 2 and not self.ps:
             t = self.mul(a, b)
             return self.add([t[0]], [t[1]])
@@ -313,16 +326,15 @@ class Lowerer:
         out = []
         for k, (a, b) in enumerate(pairs):
             n = min(len(a), len(b))
-            if n in (3, 4) or (n == 2 and self.ps):
-                if not all(_is_lit(c) for c in a[:n]) and not all(_is_lit(c) for c in b[:n]):
-                    d = d or VReg()
-                    if n == 2:
-                        srcs = [self.src(a[:n], n), self.src(b[:n], n), self.src([0.0], 1)]
-                    else:
-                        srcs = [self.src(a[:n], n), self.src(b[:n], n)]
-                    self.code.append(Ins({2: "dp2add", 3: "dp3", 4: "dp4"}[n], d, (k,), srcs))
-                    out.append((d, k, False))
-                    continue
+            a, b = a[:n], b[:n]
+            if (n in (3, 4) or (n == 2 and self.ps)) and self.folded_dot(a, b) is None:
+                d = d or VReg()
+                srcs = [self.src(a, n), self.src(b, n)]
+                if n == 2:
+                    srcs.append(self.src([0.0], 1))
+                self.code.append(Ins({2: "dp2add", 3: "dp3", 4: "dp4"}[n], d, (k,), srcs))
+                out.append((d, k, False))
+                continue
             out.extend(self.dot(a, b))
         return out
 
@@ -392,11 +404,18 @@ class Lowerer:
         return self.sub(a, self.op("frc", [a]))
 
     def trunc(self, a):
+        """Round toward zero as fxc does for a float -> int conversion: floor, plus one
+        for a negative value with a fraction."""
         if all(_is_lit(c) for c in a):
             return [_f(math.trunc(c)) if math.isfinite(c) else c for c in a]
-        fl = self.floor(a)
-        ce = self.neg(self.floor(self.neg(a)))
-        return self.select(self.compare("<", a, [0.0]), ce, fl)
+        f = self.op("frc", [a])
+        fl = self.sub(a, f)
+        if self.ps:
+            has_fraction = self.op("cmp", [self.neg(f), [0.0], [1.0]])
+            adj = self.op("cmp", [a, [0.0], has_fraction])
+        else:
+            adj = self.mul(self.op("slt", [[0.0], f]), self.op("slt", [a, [0.0]]))
+        return self.add(fl, adj)
 
     def convert(self, comps, src: T.Type, dst: T.Type):
         """Components of a value of type src as type dst (numeric base conversions)."""
@@ -990,19 +1009,23 @@ class _Entry:
             usage, index = semantic(sem)
             if isinstance(leaf, T.NumericType) and leaf.kind == "matrix":
                 for r in range(leaf.rows):
-                    reg = self.input_reg(usage, index + r, leaf.cols, loc)
+                    reg = self.input_reg(usage, index + r, leaf.cols, loc, sem)
                     comps.extend((reg, k, False) for k in range(leaf.cols))
                 continue
             n = leaf.count if isinstance(leaf, T.NumericType) else 1
-            reg = self.input_reg(usage, index, n, loc)
+            reg = self.input_reg(usage, index, n, loc, sem)
             lanes = range(n)
             if reg.file == "vFace":
                 lanes = [0] * n
             comps.extend((reg, k, False) for k in lanes)
         return comps
 
-    def input_reg(self, usage, index, n, loc) -> Reg:
+    def input_reg(self, usage, index, n, loc, written="") -> Reg:
+        """The register of an input; `written` is the semantic as the source spells it
+        (fxc's messages quote it).  ps_3_0 reads POSITION from vPos, as fxc compiles it."""
         lw = self.lw
+        if lw.ps and lw.profile.version >= (3, 0) and usage == "POSITION":
+            usage = "VPOS"
         if lw.ps and usage in ("VPOS", "VFACE"):
             if lw.profile.version < (3, 0):
                 raise lw.error("X4502", f"invalid input semantic '{usage}': Legal indices are "
@@ -1013,7 +1036,7 @@ class _Entry:
             reg = Reg("in", usage, index)
             if lw.ps and lw.profile.version < (3, 0) and usage not in ("TEXCOORD", "COLOR"):
                 self.invalid[reg] = (f"invalid {lw.profile.name} input semantic "
-                                     f"'{usage}{index}'", loc)
+                                     f"'{written}'", loc)
         self.inputs[reg] = max(self.inputs.get(reg, 0), n)
         return reg
 
@@ -1027,6 +1050,8 @@ class _Entry:
             if sem is None:
                 raise lw.error("X3503", "function return value missing semantics", loc)
             usage, index = semantic(sem)
+            if not lw.ps and lw.profile.version < (3, 0) and usage in ("FOG", "PSIZE") and n > 1:
+                raise lw.error("X4540", f"{usage} must be a scalar", loc)
             rows = leaf.rows if isinstance(leaf, T.NumericType) and leaf.kind == "matrix" else 1
             cols = n // rows
             for r in range(rows):
