@@ -229,11 +229,13 @@ class _Gen:
         entry point's parameter order, declared with the lanes read (pixel shaders)."""
         low, p = self.low, self.profile
         read: dict = {}
+        width = dict(low.inputs)
         for ins in code:
             for j, s in enumerate(ins.srcs):
                 if isinstance(s.base, Reg) and s.base.file != "s":
                     read.setdefault(s.base, set()).update(
-                        range(4) if ins.op.startswith("texld") else read_lanes(ins, j))
+                        range(width.get(s.base, 4)) if ins.op.startswith("texld")
+                        else read_lanes(ins, j))
             if ins.op == "texkill" and isinstance(ins.dst, Reg):
                 read.setdefault(ins.dst, set()).update(range(4))
         for reg in read:
