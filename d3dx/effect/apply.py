@@ -29,8 +29,27 @@ from .build import ShaderCode, State
 from .evaluate import EvalError, Scope, evaluate
 from .parameters import next_version
 from .values import state_value
+from ..shader.constant_table import D3DXRS_SAMPLER
 
 __all__ = ["PassApplier"]
+
+D3DVERTEXTEXTURESAMPLER0 = 257
+# shader constants set from a shader's constant table count as shader-constant states (for
+# Begin's D3DXFX_DONOTSAVESHADERSTATE)
+_CONSTANT_INFO = next(s for s in S.STATES if s.cls == S.SHADERCONST)
+
+
+class _ConstantSink:
+    """What ID3DXConstantTable writes to: its Set*ShaderConstant* calls go to the effect's
+    target (device or state manager), failures collected as the pass's others are."""
+
+    def __init__(self, target, failures: list, call) -> None:
+        self._target, self._failures, self._call = target, failures, call
+
+    def __getattr__(self, name: str):
+        if not name.startswith(("SetVertexShaderConstant", "SetPixelShaderConstant")):
+            raise AttributeError(name)
+        return lambda *args: self._call(self._target, self._failures, name, *args)
 
 
 def _bits(f: float) -> int:
@@ -41,8 +60,9 @@ class PassApplier:
     """Applies states for one effect: keeps its light and material copies and the names
     its state values may use."""
 
-    def __init__(self, parameters: dict) -> None:
+    def __init__(self, parameters: dict, inputs: dict) -> None:
         self.parameters = parameters
+        self.inputs = inputs            # id(shader object) -> (constant table, [(constant, param)])
         self.lights: dict[int, D3DLIGHT9] = {}
         self.material = D3DMATERIAL9()
         self.lights_changed: set[int] = set()
@@ -127,6 +147,9 @@ class PassApplier:
             if update_all or dirty:
                 name = "SetVertexShader" if cls == S.VERTEXSHADER else "SetPixelShader"
                 self._call(target, failures, name, value)
+            if value is not None and id(value) in self.inputs:
+                self._shader_inputs(target, pass_, self.inputs[id(value)],
+                                    cls == S.VERTEXSHADER, update_all or dirty, failures, skip)
         elif cls == S.TRANSFORM:
             self._call(target, failures, "SetTransform", info.op + state.index, value)
         elif cls == S.LIGHTENABLE:
@@ -147,6 +170,25 @@ class PassApplier:
             width = 1 if kind == "B" else 4
             self._call(target, failures, f"Set{stage.title()}ShaderConstant{kind}",
                        state.index, value, len(value) // width)
+
+    def _shader_inputs(self, target, pass_, inputs, vertex: bool, update_all: bool,
+                       failures: list, skip) -> None:
+        """The shader's constants from the parameters of the same names (those that changed,
+        or all), through its constant table; its samplers' states at their registers (a
+        vertex shader's from D3DVERTEXTEXTURESAMPLER0)."""
+        table, pairs = inputs
+        sink = _ConstantSink(target, failures, self._call)
+        for constant, p in pairs:
+            if constant.regset == D3DXRS_SAMPLER:
+                leaves = p.members if p.elements else [p]
+                base = constant.index + (D3DVERTEXTEXTURESAMPLER0 if vertex else 0)
+                for k, leaf in enumerate(leaves[:max(constant.count, 1)]):
+                    for inner in leaf.words()[0] or []:
+                        self._apply(target, pass_, inner, base + k, update_all, failures, skip)
+            elif (update_all or p.store.version > pass_.version) and \
+                    (skip is None or not skip(_CONSTANT_INFO)):
+                data = struct.pack(f"<{p.size}I", *[w & 0xFFFFFFFF for w in p.words()])
+                table.SetValue(sink, constant, data, len(data))
 
     @staticmethod
     def _dword(info: S.StateInfo, value) -> int:

@@ -13,40 +13,40 @@ from __future__ import annotations
 
 import os
 
-from pyd3d9.errors import InvalidCallError
+from pyd3d9.errors import D3DError, InvalidCallError
 
 from ..buffer import ID3DXBuffer
 from ..hlsl import front_end
+from ..hlsl.compile import D3DXCompileShader
 from ..hlsl.diagnostics import MEMORY, HLSLError
 from ..hlsl.preprocessor import FileInclude, _as_text
 from .build import FINAL_MESSAGE, EffectBuildError, build_effect
 from .effect import ID3DXEffect
+
+# the D3DXSHADER_ flags a compile inside an effect takes (the D3DXFX_ ones are the effect's)
+_SHADER_FLAGS = 0xFFFF & ~0x800
 
 __all__ = ["D3DXCreateEffect", "D3DXCreateEffectEx", "D3DXCreateEffectFromFile",
            "D3DXCreateEffectFromFileEx"]
 
 
 def _compiler(source: str, pDefines, pInclude, Flags):
-    """The callback `build` uses for `compile profile f()` values."""
+    """The callback `build` uses for `compile profile f()` values: D3DXCompileShader of the
+    effect's own source with its defines and include handler."""
     def compile_shader(node, fail):
-        from .. import shader as _shader
-        compile_fn = getattr(_shader, "D3DXCompileShader", None)
-        if compile_fn is None:
-            fail(node.loc, f"'compile {node.profile} {node.call.name}()' needs "
-                           f"D3DXCompileShader, which this d3dx does not have yet")
         if node.call.args:
             fail(node.loc, f"'compile {node.profile} {node.call.name}(...)': arguments to a "
                            f"compiled function are not supported")
-        from pyd3d9.errors import D3DError
         try:
-            code, _, _ = compile_fn(source, pDefines, pInclude, node.call.name, node.profile,
-                                    Flags & 0xFFFF)
+            code, _, _ = D3DXCompileShader(source, pDefines, pInclude, node.call.name,
+                                           node.profile, Flags & _SHADER_FLAGS)
         except D3DError as err:
             text = getattr(err, "errors", None)
             if isinstance(text, ID3DXBuffer):
                 text = text.GetBufferPointer().decode("latin-1").rstrip("\0")
-            raise EffectBuildError([line for line in str(text or err).splitlines() if line])
-        return code.GetBufferPointer() if hasattr(code, "GetBufferPointer") else bytes(code)
+            raise EffectBuildError([line for line in str(text or err).splitlines() if line],
+                                   final=False) from None
+        return code.GetBufferPointer()
     return compile_shader
 
 

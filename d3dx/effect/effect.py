@@ -30,7 +30,8 @@ from pyd3d9.errors import D3D_OK, D3DError, FailError, InvalidCallError
 
 from d3dx.math import D3DXMATRIX, D3DXVECTOR4
 
-from ..shader.constant_table import D3DXPC_OBJECT, D3DXPT_BOOL, D3DXPT_FLOAT, D3DXPT_INT, D3DXPT_STRING
+from ..shader.constant_table import (D3DXGetShaderConstantTable, D3DXPC_OBJECT, D3DXPT_BOOL,
+                                     D3DXPT_FLOAT, D3DXPT_INT, D3DXPT_STRING)
 from . import access as X
 from . import states as S
 from .apply import PassApplier
@@ -148,7 +149,25 @@ class ID3DXEffect(IUnknown):
                 for a in ps.annotations:
                     self._register(a)
         self._by_name = {p.name: p for p in self._params}
-        self._applier = PassApplier(self._by_name)
+        self._applier = PassApplier(self._by_name, self._shader_inputs(model))
+
+    def _shader_inputs(self, model: EffectModel) -> dict:
+        """For each created shader with a constant table: the table and its constants paired
+        with the effect's parameters of the same names."""
+        inputs = {}
+        for code in model.shaders:
+            try:
+                table = D3DXGetShaderConstantTable(code.code)
+            except D3DError:
+                continue                   # assembled code has no constant table
+            pairs = []
+            for k in range(table.GetDesc().Constants):
+                constant = table.GetConstant(None, k)
+                p = self._by_name.get(constant.name)
+                if p is not None:
+                    pairs.append((constant, p))
+            inputs[id(code.created)] = (table, pairs)
+        return inputs
 
     def _register(self, p: Parameter) -> None:
         self._handles.add(id(p))
