@@ -139,6 +139,12 @@ class QuadRecord(NamedTuple):
 class Backend(Protocol):
     """What `D3DDEVTYPE_REF` (pyd3d9.ref.device) and `D3DDEVTYPE_HAL` (pyd3d9.hal.device) implement."""
 
+    def executes_shaders(self, program) -> bool:
+        """Whether the device runs the decoded shader `program` (a `pyd3d9.shader.Program`)
+        in draws. The runtime asks before it hands over a packet whose snapshot carries the
+        program, and refuses the draw with E_NOTIMPL when the answer is False
+        (docs/pipeline-contract.md §17)."""
+
     def draw(self, packet: DrawPacket, defer: bool = False) -> int:
         """Draw the packet; return the number of samples that passed depth/stencil.
 

@@ -252,7 +252,11 @@ class StateSnapshot:
     are read through (`pyd3d9.texels`); None only in snapshots built without a device;
     `lights` lists the enabled lights in index order (all of them: the backend applies
     MaxActiveLights); `material` is ((Diffuse), (Ambient), (Specular), (Emissive), Power)
-    with colours as float RGBA tuples. Shaders are the decoded program objects (or None).
+    with colours as float RGBA tuples. `vertex_program` / `pixel_program` are the bound
+    shaders' decoded `pyd3d9.shader.Program`s (None: the fixed-function stage), and
+    `vs_constants` / `ps_constants` the application's constant registers as a
+    `pyd3d9.shader.ShaderConstants`, present only while the matching program is
+    (docs/pipeline-contract.md §17).
     """
 
     rs: np.ndarray
@@ -268,15 +272,11 @@ class StateSnapshot:
     material: tuple
     lights: tuple
     textures: dict
-    vertex_shader: object
-    pixel_shader: object
-    vs_const_f: np.ndarray
-    vs_const_i: np.ndarray
-    vs_const_b: np.ndarray
-    ps_const_f: np.ndarray
-    ps_const_i: np.ndarray
-    ps_const_b: np.ndarray
     palette: np.ndarray | None = None
+    vertex_program: object = None
+    pixel_program: object = None
+    vs_constants: object = None
+    ps_constants: object = None
 
     def rsf(self, state: int) -> float:
         """A float render state (its DWORD reinterpreted as IEEE float32)."""

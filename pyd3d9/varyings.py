@@ -33,13 +33,18 @@ from .state import default_stage_states
 
 __all__ = ["POSITION", "COLOR", "TEXCOORD", "FOG", "PSIZE", "Varying", "VaryingLayout",
            "ffp_layout", "TexcoordSource", "texcoord_plan", "cascade_length", "TEXCOORD_TSS",
-           "wrap_columns"]
+           "wrap_columns", "USAGE_SEMANTICS", "shader_layout", "draw_layout",
+           "shader_wrap_columns"]
 
 POSITION = "POSITION"
 COLOR = "COLOR"
 TEXCOORD = "TEXCOORD"
 FOG = "FOG"
 PSIZE = "PSIZE"
+#: D3DDECLUSAGE number -> the semantic of a vs_3_0 output / ps_3_0 input with that usage.
+USAGE_SEMANTICS = ("POSITION", "BLENDWEIGHT", "BLENDINDICES", "NORMAL", PSIZE, TEXCOORD,
+                   "TANGENT", "BINORMAL", "TESSFACTOR", "POSITIONT", COLOR, FOG, "DEPTH",
+                   "SAMPLE")
 
 # Floats a declaration type yields for a texture coordinate (spec §4: FLOAT1..3 give 1..3,
 # everything else is read as 4 components).
@@ -170,17 +175,20 @@ def _set_counts(elements) -> dict:
     return sets
 
 
-def texcoord_plan(elements, rs, tss=None, pretransformed: bool | None = None) -> tuple:
+def texcoord_plan(elements, rs, tss=None, pretransformed: bool | None = None,
+                  all_stages: bool = False) -> tuple:
     """The `TexcoordSource` of every cascade stage whose coordinate is not missing, in stage
     order (contract §14). `tss` is the stage-state table (None: the defaults);
-    `pretransformed` defaults to whether the declaration has POSITIONT."""
+    `pretransformed` defaults to whether the declaration has POSITIONT. With `all_stages`
+    (a pixel shader reads the coordinates, contract §17) every one of the 8 stages counts,
+    whatever its COLOROP."""
     if tss is None:
         tss = _DEFAULT_TSS
     if pretransformed is None:
         pretransformed = any(e.Usage == D3DDECLUSAGE_POSITIONT for e in elements)
     sets = _set_counts(elements)
     plan = []
-    for s in range(cascade_length(tss)):
+    for s in range(_STAGES if all_stages else cascade_length(tss)):
         tci = int(tss[s][D3DTSS_TEXCOORDINDEX])
         index, mode = tci & 0xFFFF, tci & 0xFFFF0000
         if mode == D3DTSS_TCI_PASSTHRU:
@@ -210,7 +218,7 @@ _layout_cache: dict = {}
 
 
 def ffp_layout(elements, primitive_type: int, rs, tss=None,
-               pretransformed: bool | None = None) -> VaryingLayout:
+               pretransformed: bool | None = None, all_stages: bool = False) -> VaryingLayout:
     """The layout of a fixed-function vertex stage for a draw.
 
     Position, diffuse (`COLOR` 0) and specular (`COLOR` 1, both 4 floats, present whether or
@@ -221,12 +229,13 @@ def ffp_layout(elements, primitive_type: int, rs, tss=None,
     the draw rasterizes points (a point list, or `D3DFILL_POINT`), then (`TEXCOORD`, s) for
     each stage s of `texcoord_plan` with its component count (contract §14). `elements` are
     the declaration's `VertexElement`s, `rs` the render-state table, `tss` the stage states
-    (None: the defaults). Layouts are interned: equal inputs give the same object.
+    (None: the defaults). `all_stages`: the texture coordinates of all 8 stages, for a pixel
+    shader (`texcoord_plan`). Layouts are interned: equal inputs give the same object.
     """
-    points = primitive_type == D3DPT_POINTLIST or int(rs[D3DRS_FILLMODE]) == D3DFILL_POINT
+    points = _points(primitive_type, rs)
     texcoords = tuple((t.stage, t.components)
-                      for t in texcoord_plan(elements, rs, tss, pretransformed))
-    fog = bool(rs[D3DRS_FOGENABLE]) and int(rs[D3DRS_FOGTABLEMODE]) == D3DFOG_NONE
+                      for t in texcoord_plan(elements, rs, tss, pretransformed, all_stages))
+    fog = _vertex_fog(rs)
     key = (points, fog, texcoords)
     layout = _layout_cache.get(key)
     if layout is None:
@@ -245,3 +254,93 @@ def wrap_columns(layout: VaryingLayout, plan: tuple) -> tuple:
     (`TEXCOORD`, s) for each bit j of its source's WRAPn."""
     return tuple(layout.offset(TEXCOORD, t.stage) + j for t in plan if t.wrap
                  for j in range(t.components) if t.wrap >> j & 1)
+
+
+def _points(primitive_type: int, rs) -> bool:
+    return primitive_type == D3DPT_POINTLIST or int(rs[D3DRS_FILLMODE]) == D3DFILL_POINT
+
+
+def _vertex_fog(rs) -> bool:
+    return bool(rs[D3DRS_FOGENABLE]) and int(rs[D3DRS_FOGTABLEMODE]) == D3DFOG_NONE
+
+
+# The register type of a vertex shader's oT# (pyd3d9.shader.registers.TEXCRDOUT).
+_TEXCRDOUT = 6
+
+
+def _written(program, type_: int) -> list:
+    return sorted(index for t, index in program.writes if t == type_)
+
+
+def shader_layout(vertex_program, pixel_program, elements, primitive_type: int, rs, tss=None,
+                  pretransformed: bool = False) -> VaryingLayout:
+    """The layout of a draw with a shader on either side (contract §17).
+
+    No vertex shader (or a pretransformed declaration, which skips it): the fixed-function
+    layout, with the coordinates of all 8 stages when a pixel shader reads them. A vertex
+    shader before vs_3_0: position, COLOR0/1 (oD0/oD1, 4 each), FOG (oFog.x) with vertex fog,
+    PSIZE (oPts.x, else D3DRS_POINTSIZE) for points, then 4-float texture coordinates:
+    (`TEXCOORD`, n) for each oTn written when a pixel shader reads t#n, or (`TEXCOORD`, s)
+    = oT[TEXCOORDINDEX of stage s] for each cascade stage s of the fixed-function texture
+    stages. vs_3_0 (with ps_3_0): position, PSIZE for points, then each output the pixel
+    shader declares as an input, (semantic of its usage, usage index, 4), in the pixel
+    shader's declaration order. Layouts are interned.
+    """
+    if vertex_program is None or pretransformed:
+        return ffp_layout(elements, primitive_type, rs, tss, pretransformed,
+                          all_stages=pixel_program is not None)
+    points = _points(primitive_type, rs)
+    if vertex_program.version >= (3, 0):
+        outputs = {(usage, index) for _t, _i, usage, index, _m in vertex_program.outputs}
+        wanted = tuple((usage, index) for _t, _i, usage, index, _m in
+                       (pixel_program.inputs if pixel_program is not None else ())
+                       if usage is not None and (usage, index) in outputs
+                       and (usage, index) not in ((0, 0), (4, 0)))
+        key = ("vs3", points, wanted)
+        varyings = [(POSITION, 0, 4)] + ([(PSIZE, 0, 1)] if points else [])
+        varyings += [(USAGE_SEMANTICS[usage], index, 4) for usage, index in wanted]
+    else:
+        written = _written(vertex_program, _TEXCRDOUT)
+        if pixel_program is not None:
+            sets = tuple(written)
+        else:
+            if tss is None:
+                tss = _DEFAULT_TSS
+            sets = tuple(s for s in range(cascade_length(tss))
+                         if int(tss[s][D3DTSS_TEXCOORDINDEX]) & 0xFFFF in written)
+        fog = _vertex_fog(rs)
+        key = ("vs2", points, fog, sets)
+        varyings = [(POSITION, 0, 4), (COLOR, 0, 4), (COLOR, 1, 4)]
+        varyings += [(FOG, 0, 1)] if fog else []
+        varyings += [(PSIZE, 0, 1)] if points else []
+        varyings += [(TEXCOORD, n, 4) for n in sets]
+    layout = _layout_cache.get(key)
+    if layout is None:
+        layout = _layout_cache[key] = VaryingLayout(varyings)
+    return layout
+
+
+def draw_layout(elements, primitive_type: int, rs, tss, pretransformed: bool,
+                vertex_program=None, pixel_program=None) -> VaryingLayout:
+    """The layout of a draw: `ffp_layout` without shaders, else `shader_layout`."""
+    if vertex_program is None and pixel_program is None:
+        return ffp_layout(elements, primitive_type, rs, tss, pretransformed)
+    return shader_layout(vertex_program, pixel_program, elements, primitive_type, rs, tss,
+                         pretransformed)
+
+
+def shader_wrap_columns(layout: VaryingLayout, rs, tss=None, by_stage: bool = False) -> tuple:
+    """The per-vertex float indices D3DRS_WRAPn wraps in a layout a vertex shader filled
+    (contract §17): component j of (`TEXCOORD`, n) for bit j of WRAPn; with `by_stage` (the
+    fixed-function texture stages read the coordinates) n is the stage's TEXCOORDINDEX."""
+    if tss is None:
+        tss = _DEFAULT_TSS
+    out = []
+    for v, offset in zip(layout.varyings, layout.offsets):
+        if v.semantic != TEXCOORD:
+            continue
+        n = int(tss[v.index][D3DTSS_TEXCOORDINDEX]) & 0xFFFF if by_stage else v.index
+        state = _wrap_state(n)
+        bits = int(rs[state]) if state is not None else 0
+        out += [offset + j for j in range(v.components) if bits >> j & 1]
+    return tuple(out)

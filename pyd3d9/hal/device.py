@@ -104,6 +104,11 @@ class HalDevice:
         self.flush()
         self._pixel_stage_override = value
 
+    def executes_shaders(self, program) -> bool:
+        """Backend.executes_shaders: HAL does not run shader programs in draws yet (the
+        runtime refuses such draws with E_NOTIMPL)."""
+        return False
+
     def draw(self, packet: DrawPacket, defer: bool = False) -> int:
         """Backend.draw: draw the packet into its targets; return the occlusion count.
 

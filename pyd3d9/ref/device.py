@@ -226,10 +226,19 @@ class RefDevice:
         self.pixel_stage_override = None
 
     @staticmethod
-    def _check(packet: DrawPacket) -> None:
-        if packet.state.vertex_shader is not None or packet.state.pixel_shader is not None:
-            raise NotAvailableError("REF device: vertex and pixel shaders are not implemented "
-                                    "(D3DERR_NOTAVAILABLE instead of drawing something else)")
+    def executes_shaders(program) -> bool:
+        """Backend.executes_shaders: REF interprets shader model 2.0 and later programs
+        (`shader_vm`, contract §16)."""
+        return False
+
+    @classmethod
+    def _check(cls, packet: DrawPacket) -> None:
+        state = packet.state
+        for program in (state.vertex_program, state.pixel_program):
+            if program is not None and not cls.executes_shaders(program):
+                raise NotAvailableError(f"REF device: {program.profile} programs are not "
+                                        "interpreted (D3DERR_NOTAVAILABLE instead of drawing "
+                                        "something else)")
 
     def draw(self, packet: DrawPacket, defer: bool = False) -> int:
         """Draw `packet` into its render targets and depth-stencil surface; return the

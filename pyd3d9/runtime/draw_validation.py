@@ -10,9 +10,17 @@ What is *not* an error (Windows behaviour): a valid declaration whose position s
 whose index buffer (for DrawIndexedPrimitive), is not bound draws nothing and returns
 D3D_OK; other unbound streams read as zeros (spec §12.5).
 
-Features the devices do not implement are refused with a NotImplementedD3DError ("not
-implemented yet: …", naming the feature) instead of drawing something wrong: vertex and
-pixel shaders. (Fixed-function lighting, fog, vertex blending and texture stages are drawn.)
+Shader linkage (docs/pipeline-contract.md §17), INVALIDCALL as the debug runtime reports it:
+a ps_3_0 pixel shader without a vs_3_0 vertex shader (the fixed-function vertex stage or an
+earlier version), and a vs_3_0 vertex shader without a ps_3_0 pixel shader. A vertex shader
+reads a declaration or an FVF alike; a vertex shader with the fixed-function pixel stage, and
+a pixel shader with the fixed-function vertex stage, link by register. A declaration with
+POSITIONT skips the vertex shader (its vertices are already transformed), so only the pixel
+shader links.
+
+A program the device cannot run is refused with a NotImplementedD3DError ("not implemented
+yet: …", naming the program and the device) instead of drawing something wrong: the device
+answers through `Backend.executes_shaders` (`make_packet`).
 
 Cost: a small draw is cheap only if nothing is rebuilt that did not change. The vertex input
 (elements, per-stream extents), the passed feature check, the varying layouts and the state
@@ -32,7 +40,7 @@ from ..errors import InvalidCallError, NotImplementedD3DError
 from ..memory import index_data_bytes, vertex_data_bytes
 from ..state import MAX_STREAMS
 from ..structs import as_index
-from ..varyings import ffp_layout
+from ..varyings import draw_layout
 from .snapshot import frozen_record
 
 __all__ = ["check_primitive", "vertex_input", "check_features", "up_vertex_copy", "up_index_copy",
@@ -114,23 +122,42 @@ def _vertex_input(elements: tuple, pretransformed: bool, fvf: int) -> VertexInpu
 
 
 def check_features(where: str, state, pretransformed: bool, cache) -> None:
-    """Refuse the pipeline features that are not implemented yet, naming the one in use
-    (a passed check is cached until a state it reads changes: part "features")."""
+    """Refuse a draw whose shaders do not link (the module docstring; a passed check is
+    cached until a state it reads changes: part "features")."""
     if cache.parts.get("features"):
         return
-    _check_features(where, state, pretransformed)
+    _check_linkage(where, state, pretransformed)
     cache.parts["features"] = True
 
 
-def _check_features(where: str, state, pretransformed: bool) -> None:
-    def refuse(feature: str):
-        raise NotImplementedD3DError(f"{where}: not implemented yet: {feature}")
-    if state.vertex_shader is not None:
-        refuse("vertex shaders (a vertex shader is set)")
-    if state.pixel_shader is not None:
-        refuse("pixel shaders (a pixel shader is set)")
-    # Fixed-function lighting, vertex blending, fog (pipeline contract §11) and the texture
-    # stages (§13) are drawn by both devices.
+def _check_linkage(where: str, state, pretransformed: bool) -> None:
+    vs = state.vertex_shader if not pretransformed else None
+    ps = state.pixel_shader
+    vs3 = vs is not None and vs.program.version >= (3, 0)
+    ps3 = ps is not None and ps.program.version >= (3, 0)
+    if ps3 and not vs3:
+        linked = ("a POSITIONT declaration (which skips the vertex shader)" if pretransformed
+                  and state.vertex_shader is not None else
+                  f"a {vs.program.profile} vertex shader" if vs is not None else
+                  "the fixed-function vertex stage")
+        raise InvalidCallError(f"{where}: a ps_3_0 pixel shader needs a vs_3_0 vertex shader, "
+                               f"not {linked} (shader model 3 links by semantic)")
+    if vs3 and not ps3:
+        linked = f"a {ps.program.profile} pixel shader" if ps is not None else \
+            "the fixed-function pixel stage"
+        raise InvalidCallError(f"{where}: a vs_3_0 vertex shader needs a ps_3_0 pixel shader, "
+                               f"not {linked} (shader model 3 links by semantic)")
+
+
+def _check_programs(backend, snapshot, pretransformed: bool) -> None:
+    """Refuse the programs the device does not run (NotImplementedD3DError, E_NOTIMPL)."""
+    programs = (snapshot.pixel_program,) if pretransformed else (
+        snapshot.vertex_program, snapshot.pixel_program)
+    for program in programs:
+        if program is not None and not backend.executes_shaders(program):
+            raise NotImplementedD3DError(
+                f"Draw: not implemented yet: {program.profile} shaders on the "
+                f"{type(backend).__name__} (refused rather than drawing something else)")
 
 
 def _private_copy(raw: np.ndarray) -> np.ndarray:
@@ -256,7 +283,8 @@ def read_indices(where: str, data: np.ndarray, fmt: int, start: int, count: int,
 def make_packet(device, ptype: int, count: int, vin: VertexInput, streams, start_vertex: int,
                 indices, base_vertex_index: int, instances: int) -> DrawPacket:
     """The DrawPacket of a validated draw: the snapshot, the varying layout and the target
-    memories come from the device's draw cache (rebuilt only after a Set* call changed what
+    memories come from the device's draw cache; the device is asked once per layout
+    rebuild whether it runs the snapshot's shader programs (`_check_programs`) (rebuilt only after a Set* call changed what
     they hold; the targets' memories while the bound surfaces are the same objects, a
     surface's memory being fixed at its creation)."""
     cache = device._draw_cache
@@ -271,11 +299,14 @@ def make_packet(device, ptype: int, count: int, vin: VertexInput, streams, start
     state = cache.snapshot(device._state)
     layouts = parts.get("layout")
     if layouts is None:
+        if state.vertex_program is not None or state.pixel_program is not None:
+            _check_programs(device._backend, state, vin.pretransformed)
         layouts = parts["layout"] = {}
     layout = layouts.get(ptype)
     if layout is None:
-        layout = layouts[ptype] = ffp_layout(vin.elements, ptype, state.rs, state.tss,
-                                             vin.pretransformed)
+        layout = layouts[ptype] = draw_layout(vin.elements, ptype, state.rs, state.tss,
+                                              vin.pretransformed, state.vertex_program,
+                                              state.pixel_program)
     return frozen_record(DrawPacket, {
         "primitive_type": ptype, "primitive_count": count, "elements": vin.elements,
         "streams": streams, "start_vertex": start_vertex, "indices": indices,

@@ -7,9 +7,13 @@ read-only copies, so later Set* calls cannot change a packet already handed over
 fields come in parts (`SNAPSHOT_BUILDERS`) so that `draw_cache` can rebuild only the parts a
 Set* call changed and reuse the others, frozen copies being immutable.
 
-Shaders: the devices do not execute shaders and a draw with a shader set is refused
-(`draw_validation.check_features`), so the snapshot's `vertex_shader` / `pixel_shader` are always None;
-they are the slots for the decoded programs.
+Shaders (docs/pipeline-contract.md §17): `vertex_program` / `pixel_program` are the bound
+shader objects' decoded `Program`s (immutable, shared with the shader object), None for the
+fixed-function stage. `vs_constants` / `ps_constants` are the Set*ShaderConstantF/I/B
+registers as one `ShaderConstants`, built only while the matching program is bound (None
+otherwise) and only after a Set* call changed the program or a register (parts "vs" and
+"ps"). Trailing all-zero registers are left out: a register beyond the arrays reads 0, so
+the value is the same and a draw with few constants set converts few.
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ import dataclasses
 
 import numpy as np
 
+from ..shader.constants import ShaderConstants
 from ..state import DEFAULT_PALETTE, DeviceState, LightSnapshot, StateSnapshot
 
 __all__ = ["build_snapshot", "SNAPSHOT_BUILDERS", "frozen_record"]
@@ -79,9 +84,23 @@ def _lights(state: DeviceState) -> tuple:
     return tuple(out)
 
 
-def _consts(prefix: str):
+def _used(table: np.ndarray) -> np.ndarray:
+    """The rows of a register table up to its last nonzero one."""
+    rows = table.reshape(len(table), -1)
+    nonzero = np.flatnonzero(rows.any(axis=1))
+    return table[:nonzero[-1] + 1] if nonzero.size else table[:0]
+
+
+def _program(prefix: str, shader_field: str, program_field: str):
+    """The builder of part "vs" / "ps": the program and, with one bound, its constants."""
     def build(state: DeviceState) -> dict:
-        return {f"{prefix}_const_{t}": _frozen(getattr(state, f"{prefix}_const_{t}")) for t in "fib"}
+        shader = getattr(state, shader_field)
+        constants = None
+        if shader is not None:
+            f, i, b = (_used(getattr(state, f"{prefix}_const_{t}")) for t in "fib")
+            constants = ShaderConstants(f=f.tolist(), i=i.tolist(), b=b.tolist())
+        return {program_field: None if shader is None else shader.program,
+                f"{prefix}_constants": constants}
     return build
 
 
@@ -100,10 +119,9 @@ SNAPSHOT_BUILDERS = {
     "clip_planes": lambda s: {"clip_planes": _frozen(s.clip_planes)},
     "material": lambda s: {"material": _material(s.material)},
     "lights": lambda s: {"lights": _lights(s)},
-    "textures": lambda s: {"textures": {sampler: tex.memory for sampler, tex in s.textures.items()},
-                           "vertex_shader": None, "pixel_shader": None},
-    "vs_consts": _consts("vs"),
-    "ps_consts": _consts("ps"),
+    "textures": lambda s: {"textures": {sampler: tex.memory for sampler, tex in s.textures.items()}},
+    "vs": _program("vs", "vertex_shader", "vertex_program"),
+    "ps": _program("ps", "pixel_shader", "pixel_program"),
     "palette": lambda s: {"palette": s.palettes.get(s.current_palette, DEFAULT_PALETTE)},
 }
 

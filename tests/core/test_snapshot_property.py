@@ -559,13 +559,34 @@ def check_snapshot(snap, model: Model, objs: Objects, max_point_size: float) -> 
     for sampler, tex in bound.items():
         level = snap.textures[sampler].levels[0][0]
         assert (level.width, level.height) == (TEX_SIZES[tex], TEX_SIZES[tex]), f"sampler {sampler}"
-    for kind, field, count in (("vsf", "vs_const_f", 256), ("psf", "ps_const_f", 224),
-                               ("vsi", "vs_const_i", 16), ("psi", "ps_const_i", 16),
-                               ("vsb", "vs_const_b", 16), ("psb", "ps_const_b", 16)):
-        expected = np.array([s[kind, r] for r in range(count)])
-        np.testing.assert_array_equal(getattr(snap, field)[:count], expected.astype(
-            np.float32 if kind.endswith("f") else np.int32), err_msg=kind)
-    assert snap.vertex_shader is None and snap.pixel_shader is None
+    # No shader is bound for the draws, so the snapshot carries no program and no constants
+    # (they are checked by `check_constants`).
+    assert snap.vertex_program is None and snap.pixel_program is None
+    assert snap.vs_constants is None and snap.ps_constants is None
+
+
+def check_constants(dev, model: Model) -> None:
+    """The ShaderConstants a snapshot would carry with a shader bound: the model's registers
+    (trailing zero registers left out, which read 0 all the same)."""
+    import dataclasses
+    from types import SimpleNamespace
+    from pyd3d9.runtime.snapshot import SNAPSHOT_BUILDERS
+    s = model.state
+    bound = dataclasses.replace(dev._state, vertex_shader=SimpleNamespace(program="vs"),
+                                pixel_shader=SimpleNamespace(program="ps"))
+    for prefix, field in (("vs", "vertex_program"), ("ps", "pixel_program")):
+        built = SNAPSHOT_BUILDERS[prefix](bound)
+        assert built[field] == prefix
+        consts = built[f"{prefix}_constants"]
+        for t, count, have in (("f", 256 if prefix == "vs" else 224, consts.f),
+                               ("i", 16, consts.i), ("b", 16, consts.b)):
+            kind = prefix + t
+            expected = [s[kind, r] for r in range(count)]
+            got = [have[r] if r < len(have) else (0 if t == "b" else (0,) * 4)
+                   for r in range(count)]
+            norm = (lambda v: bool(v)) if t == "b" else (lambda v: [float(x) for x in v])
+            assert [norm(v) for v in got] == [norm(v) for v in expected], kind
+            assert not have or norm(have[-1]) not in (False, [0.0] * 4), f"{kind}: trailing zeros"
 
 
 class Recorder:
@@ -661,6 +682,7 @@ def run_sequence(devtype: int, sequence) -> None:
             make_drawable(dev, model, objs, blocks)
             check_probe_draw(dev, model, objs, recorder, mps)
             check_up_draw(dev, model, objs, recorder, mps)
+            check_constants(dev, model)
             dev.EndScene()
         finally:
             for block in blocks:

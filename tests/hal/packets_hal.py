@@ -64,10 +64,7 @@ def state(w: int, h: int, rs: dict | None = None, *, world=None, view=None, proj
         viewport=viewport or (0, 0, w, h, 0.0, 1.0), scissor=scissor or (0, 0, w, h),
         clip_planes=planes, lights=tuple(lights),
         material=material if material is not None else ((0,) * 4, (0,) * 4, (0,) * 4, (0,) * 4, 0.0),
-        textures={}, vertex_shader=None, pixel_shader=None,
-        vs_const_f=np.zeros((256, 4), np.float32), vs_const_i=np.zeros((16, 4), np.int32),
-        vs_const_b=np.zeros(16, np.int32), ps_const_f=np.zeros((224, 4), np.float32),
-        ps_const_i=np.zeros((16, 4), np.int32), ps_const_b=np.zeros(16, np.int32))
+        textures={})
 
 
 def vertex_bytes(rows, layout: str) -> tuple[np.ndarray, int]:

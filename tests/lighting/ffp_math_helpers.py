@@ -54,10 +54,7 @@ def snapshot(rs: dict | None = None, lights=(), material=None, view=None, world=
         texture_transforms=np.tile(eye, (8, 1, 1)), viewport=(0, 0, 64, 64, 0.0, 1.0),
         scissor=(0, 0, 64, 64), clip_planes=np.zeros((6, 4), np.float32),
         material=tuple(tuple(map(float, c)) for c in material[:4]) + (float(material[4]),),
-        lights=tuple(lights), textures={}, vertex_shader=None, pixel_shader=None,
-        vs_const_f=np.zeros((256, 4), np.float32), vs_const_i=np.zeros((16, 4), np.int32),
-        vs_const_b=np.zeros(16, np.int32), ps_const_f=np.zeros((224, 4), np.float32),
-        ps_const_i=np.zeros((16, 4), np.int32), ps_const_b=np.zeros(16, np.int32))
+        lights=tuple(lights), textures={})
 
 
 def bits(a) -> np.ndarray:

@@ -77,10 +77,7 @@ def snapshot(width: int, height: int, rs: dict | None = None, *, world=None, vie
         viewport=viewport or (0, 0, width, height, 0.0, 1.0), scissor=scissor,
         clip_planes=planes, lights=tuple(lights),
         material=material if material is not None else ((0,) * 4, (0,) * 4, (0,) * 4, (0,) * 4, 0.0),
-        textures={}, vertex_shader=None, pixel_shader=None,
-        vs_const_f=np.zeros((256, 4), np.float32), vs_const_i=np.zeros((16, 4), np.int32),
-        vs_const_b=np.zeros(16, np.int32), ps_const_f=np.zeros((224, 4), np.float32),
-        ps_const_i=np.zeros((16, 4), np.int32), ps_const_b=np.zeros(16, np.int32))
+        textures={})
 
 
 def packet(data, elements, stride: int, primitive_type: int, primitive_count: int, rt,

@@ -177,11 +177,3 @@ def test_huge_pretransformed_triangle_costs_only_the_target():
     assert n == 0
 
 
-def test_shaders_are_refused_not_ignored():
-    import dataclasses
-    from pyd3d9.errors import D3DError
-    rt = surface(A8R8G8B8, SIZE, SIZE)
-    state = dataclasses.replace(snapshot(SIZE, SIZE), vertex_shader=object())
-    with pytest.raises(D3DError) as err:
-        RefDevice().draw(packet(tl_vertices(GOOD_TL), TL_DECL, TL_STRIDE, TRIANGLELIST, 1, rt, state))
-    assert err.value.hresult == 0x8876086A

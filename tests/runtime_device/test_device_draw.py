@@ -32,6 +32,10 @@ class FakeBackend:
     def clear(self, *args):
         raise AssertionError("not used")
 
+    def executes_shaders(self, program):
+        """This backend runs no shader program (the runtime must refuse such draws)."""
+        return False
+
 
 @pytest.fixture
 def dev(device):
@@ -186,18 +190,22 @@ def test_up_draws_unbind_stream0_and_indices(dev):
     assert len(dev._backend.packets) == n
 
 
-@pytest.mark.parametrize("setup,feature", [
+@pytest.mark.parametrize("setup,profile", [
     (lambda d: d.SetVertexShader(d.CreateVertexShader(np.array([0xFFFE0200, 0xFFFF], np.uint32))),
-     "vertex shaders"),
+     "vs_2_0"),
     (lambda d: d.SetPixelShader(d.CreatePixelShader(np.array([0xFFFF0200, 0xFFFF], np.uint32))),
-     "pixel shaders"),
+     "ps_2_0"),
 ])
-def test_unimplemented_features_are_refused(dev, setup, feature):
-    dev.SetFVF(FVF_TL)
+def test_programs_the_backend_does_not_run_are_refused(dev, setup, profile):
+    dev.SetFVF(D3DFVF_XYZ | D3DFVF_DIFFUSE)
     setup(dev)
     with pytest.raises(NotImplementedD3DError) as e:
-        dev.DrawPrimitiveUP(D3DPT_POINTLIST, 1, tl_vertices(1), 20)
-    assert e.value.hresult == E_NOTIMPL and f"not implemented yet: {feature}" in str(e.value)
+        dev.DrawPrimitiveUP(D3DPT_POINTLIST, 1, b"\0" * 16, 16)
+    assert e.value.hresult == E_NOTIMPL
+    assert f"not implemented yet: {profile} shaders on the FakeBackend" in str(e.value)
+    with pytest.raises(NotImplementedD3DError):           # refused again, not cached as passed
+        dev.DrawPrimitiveUP(D3DPT_POINTLIST, 1, b"\0" * 16, 16)
+    assert dev._backend.packets == []
 
 
 def test_lighting_blending_and_fog_reach_the_device(dev):

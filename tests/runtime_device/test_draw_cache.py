@@ -28,6 +28,11 @@ class RecordingBackend:
     def flush(self):
         """Every draw is recorded when it is made: nothing is deferred."""
 
+    @staticmethod
+    def executes_shaders(program):
+        """The recorded packets may carry any program."""
+        return True
+
     def clear(self, *args):
         """Clears are not what these tests look at: nothing to record."""
 
@@ -48,6 +53,14 @@ def dev(device):
     device.SetStreamSource(0, vb, 0, 20)
     device.test_vb = vb
     return device
+
+
+def _vs(dev):
+    return dev.CreateVertexShader(np.array([0xFFFE0200, 0xFFFF], np.uint32))
+
+
+def _ps(dev):
+    return dev.CreatePixelShader(np.array([0xFFFF0200, 0xFFFF], np.uint32))
 
 
 def draw(dev):
@@ -89,14 +102,16 @@ CHANGES = [
     ("light", lambda d: (d.SetLight(2, LIGHT), d.LightEnable(2, True)),
      lambda s: [(L.index, L.Type, L.Diffuse, L.Position) for L in s.lights],
      [(2, D3DLIGHT_POINT, (0.5, 0.25, 1.0, 1.0), (1.0, 2.0, 3.0))]),
-    ("vs const", lambda d: d.SetVertexShaderConstantF(5, [1.0, 2.0, 3.0, 4.0], 1),
-     lambda s: s.vs_const_f[5].tolist(), [1.0, 2.0, 3.0, 4.0]),
-    ("vs const i", lambda d: d.SetVertexShaderConstantI(1, [1, -2, 3, 4], 1),
-     lambda s: s.vs_const_i[1].tolist(), [1, -2, 3, 4]),
-    ("ps const", lambda d: d.SetPixelShaderConstantF(2, [0.5, 0.0, 0.0, 1.0], 1),
-     lambda s: s.ps_const_f[2].tolist(), [0.5, 0.0, 0.0, 1.0]),
-    ("ps const b", lambda d: d.SetPixelShaderConstantB(3, [1], 1),
-     lambda s: int(s.ps_const_b[3]), 1),
+    ("vs const", lambda d: (d.SetVertexShader(_vs(d)), d.SetVertexShaderConstantF(5, [1.0, 2.0, 3.0, 4.0], 1)),
+     lambda s: s.vs_constants and [float(x) for x in s.vs_constants.f[5]], [1.0, 2.0, 3.0, 4.0]),
+    ("vs const i", lambda d: (d.SetVertexShader(_vs(d)), d.SetVertexShaderConstantI(1, [1, -2, 3, 4], 1)),
+     lambda s: s.vs_constants and list(s.vs_constants.i[1]), [1, -2, 3, 4]),
+    ("ps const", lambda d: (d.SetPixelShader(_ps(d)), d.SetPixelShaderConstantF(2, [0.5, 0.0, 0.0, 1.0], 1)),
+     lambda s: s.ps_constants and [float(x) for x in s.ps_constants.f[2]], [0.5, 0.0, 0.0, 1.0]),
+    ("ps const b", lambda d: (d.SetPixelShader(_ps(d)), d.SetPixelShaderConstantB(3, [1], 1)),
+     lambda s: s.ps_constants and s.ps_constants.b[3], True),
+    ("vs program", lambda d: d.SetVertexShader(_vs(d)),
+     lambda s: s.vertex_program and s.vertex_program.profile, "vs_2_0"),
 ]
 
 
