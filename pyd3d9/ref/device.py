@@ -32,15 +32,18 @@ from ..constants import (D3DDEVTYPE_REF, D3DFILL_POINT, D3DPT_LINELIST, D3DPT_LI
                          D3DRS_SPECULARENABLE, D3DSHADE_FLAT)
 from ..errors import NotAvailableError
 from ..memory import SurfaceMemory
-from ..varyings import PSIZE, wrap_columns
+from ..varyings import PSIZE, shader_wrap_columns, wrap_columns
 from .clip import Clipper, PretransformedClipper, user_planes_to_clip
+from .fog import fog_setup
 from .input_assembler import VertexFetcher, primitives, vertex_index
 from .output_merger import OutputMerger, clear
 from .pixel import OverrideStage, PixelStage
+from .pixel_shader import PixelShaderStage
 from .raster import Rasterizer, ViewportTransform
 from .texture_stages import texture_stages
 from .texcoord import wrap_primitive
 from .vertex import VertexStage
+from .vertex_shader import VertexShaderStage
 
 F32 = np.float32
 _ZERO = F32(0.0)
@@ -71,8 +74,16 @@ class _Draw:
         layout = packet.varyings
         self.pretransformed = packet.pretransformed
         self.fetcher = VertexFetcher(packet)
-        self.vertex_stage = VertexStage(state, packet.pretransformed, layout, packet.elements)
-        self.wrap = wrap_columns(layout, self.vertex_stage.texcoord.plan)
+        vs = state.vertex_program is not None and not packet.pretransformed
+        ps = state.pixel_program is not None
+        fog = fog_setup(state, packet.pretransformed)
+        if vs:
+            self.vertex_stage = VertexShaderStage(state, layout, by_stage=not ps)
+            self.wrap = shader_wrap_columns(layout, rs, state.tss, by_stage=not ps)
+        else:
+            self.vertex_stage = VertexStage(state, packet.pretransformed, layout, packet.elements,
+                                            all_stages=ps)
+            self.wrap = wrap_columns(layout, self.vertex_stage.texcoord.plan)
         self.flat = int(rs[D3DRS_SHADEMODE]) == D3DSHADE_FLAT
         fill_mode = int(rs[D3DRS_FILLMODE])
         if (packet.primitive_type == D3DPT_POINTLIST or fill_mode == D3DFILL_POINT) and not layout.has(PSIZE):
@@ -83,16 +94,23 @@ class _Draw:
         if clipping and packet.pretransformed:
             self.clipper = PretransformedClipper()
         elif clipping:
-            planes = user_planes_to_clip(state.view, state.projection,
-                                         state.clip_planes, int(rs[D3DRS_CLIPPLANEENABLE]))
+            enable = int(rs[D3DRS_CLIPPLANEENABLE])
+            if vs:                       # clip-space planes with a vertex shader (spec §6)
+                planes = [tuple(F32(x) for x in state.clip_planes[i])
+                          for i in range(len(state.clip_planes)) if enable >> i & 1]
+            else:
+                planes = user_planes_to_clip(state.view, state.projection, state.clip_planes,
+                                             enable)
             self.clipper = Clipper.transformed(state.viewport, planes)
         self.viewport = ViewportTransform(state.viewport)
         targets = tuple(packet.render_targets or ())[:NUM_RENDER_TARGETS]
         self.om = OutputMerger(state, targets, packet.depth_stencil)
         if pixel_stage_override is not None:
             self.pixel = OverrideStage(layout, pixel_stage_override, NUM_RENDER_TARGETS)
+        elif ps:
+            self.pixel = PixelShaderStage(state, layout, fog, NUM_RENDER_TARGETS)
         else:
-            self.pixel = PixelStage(layout, bool(rs[D3DRS_SPECULARENABLE]), self.vertex_stage.fog,
+            self.pixel = PixelStage(layout, bool(rs[D3DRS_SPECULARENABLE]), fog,
                                     texture_stages(state, layout))
         rt0 = targets[0] if targets else None
         rect = self._rect(state, rt0, packet.depth_stencil, self.om.uses_depth_surface)
@@ -120,12 +138,13 @@ class _Draw:
     # ---- quad sinks ------------------------------------------------------------------
 
     def _shade(self, qx, qy, mask, values, depths, ccw):
-        """Pixel stage on the quad, then the output merger for its covered pixels only
-        (helper pixels are never written, contract §10)."""
-        outputs = self.pixel.shade(values, mask, depths)
+        """Pixel stage on the quad, then the output merger for the pixels it gives a result:
+        covered pixels only (helper pixels are never written, contract §10), less those a
+        pixel shader's texkill discarded."""
+        outputs, depths = self.pixel.shade(values, mask, depths, ccw)
         fragment = self.om.fragment
         for i in range(4):
-            if mask[i]:
+            if outputs[i] is not None:
                 fragment(qx + (i & 1), qy + (i >> 1), depths[i], values[i][3], outputs[i], ccw)
 
     def _record(self, qx, qy, mask, values, depths, ccw):
@@ -229,7 +248,7 @@ class RefDevice:
     def executes_shaders(program) -> bool:
         """Backend.executes_shaders: REF interprets shader model 2.0 and later programs
         (`shader_vm`, contract §16)."""
-        return False
+        return program.version >= (2, 0)
 
     @classmethod
     def _check(cls, packet: DrawPacket) -> None:

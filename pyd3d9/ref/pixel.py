@@ -1,11 +1,13 @@
 """The pixel stage, one 2×2 quad at a time (spec §7 steps 2–3; pipeline contract §7, §10).
 
-`shade(values, mask, depths)` takes a quad from the rasterizer (four value lists in the
-draw's varying layout, in QuadRecord order, which pixels are fragments, and their depths as
-the output merger tests them) and returns, for
-each of the four pixels, a tuple of colours by render-target slot (colour 0 for RT0, …; a
-slot the stage gives no colour to is None or absent), or None for a pixel it does not
-shade. The output merger writes each colour to its own target (contract §8).
+`shade(values, mask, depths, ccw)` takes a quad from the rasterizer (four value lists in the
+draw's varying layout, in QuadRecord order, which pixels are fragments, their depths as the
+output merger tests them, and whether the primitive is counter-clockwise) and returns
+(colours, depths): for each of the four pixels a tuple of colours by render-target slot
+(colour 0 for RT0, …; a slot the stage gives no colour to is None or absent), or None for a
+pixel that is not written, and the depths the output merger tests (a pixel shader's oDepth
+replaces them: `pixel_shader.py`). The output merger writes each colour to its own target
+(contract §8).
 
 The fixed-function stage reads its varyings by (semantic, index) from the layout: the
 colour is CURRENT after the texture stages (`texture_stages.py`, contract §13), or the
@@ -18,7 +20,8 @@ merger tests); `rgb = sat(f·rgb + (1 − f)·FOGCOLOR)`, alpha unchanged. It
 produces colour 0 only (contract §8: the FFP writes render target 0 only). Helper pixels, which
 only supply derivatives (§10), get no colour; the texture stages read their coordinates.
 
-`OverrideStage` puts a caller's callable in the stage's place (`RefDevice.pixel_stage_override`).
+`OverrideStage` puts a caller's callable in the stage's place (`RefDevice.pixel_stage_override`);
+`PixelFog` is the fog blend, shared with pixel shaders before ps_3_0.
 """
 
 from __future__ import annotations
@@ -40,6 +43,43 @@ def derivatives(values: list) -> tuple:
     return [b - a for a, b in zip(v0, v1)], [c - a for a, c in zip(v0, v2)]
 
 
+class PixelFog:
+    """Contract §11.4's fog blend at one pixel, for the fixed-function stage and for pixel
+    shaders before ps_3_0 (contract §17): the factor is `sat` of the interpolated `FOG`
+    varying, or for table fog `table_factor` of the pixel's w or depth."""
+
+    def __init__(self, layout: VaryingLayout, fog: FogSetup):
+        self.fog = fog
+        self.table = fog.kind == FOG_TABLE
+        self.table_w = self.table and fog.table_uses_w
+        self.offset = None
+        if not self.table:
+            if not layout.has(FOG):
+                raise ValueError(f"{fog.kind} fog needs FOG in the varying layout "
+                                 f"(pyd3d9.varyings.ffp_layout)")
+            self.offset = layout.offset(FOG)
+
+    @staticmethod
+    def of(layout: VaryingLayout, fog: FogSetup | None):
+        """The draw's PixelFog, or None when nothing is fogged."""
+        return PixelFog(layout, fog) if fog is not None and fog.kind != FOG_NONE else None
+
+    def __call__(self, rgba, v, depth) -> tuple:
+        """`rgba` fogged at the pixel whose varyings are `v` and whose depth (after bias and
+        `sat`, what the output merger tests) is `depth`."""
+        fog = self.fog
+        if self.table:
+            if self.table_w:
+                f = fog.table_factor(v[3])
+            else:
+                if depth is None:
+                    raise ValueError("z-based table fog needs the pixel's depth")
+                f = fog.table_factor(depth)
+        else:
+            f = sat(v[self.offset])
+        return fog.apply(rgba, f)
+
+
 class PixelStage:
     """The fixed-function pixel stage of contract §7 for one draw."""
 
@@ -50,19 +90,12 @@ class PixelStage:
         self.stages = stages
         self.diffuse = layout.offset(COLOR, 0)
         self.specular = layout.offset(COLOR, 1) if specular_enable else None
-        self.fog = fog if fog is not None and fog.kind != FOG_NONE else None
-        self.table = self.fog is not None and fog.kind == FOG_TABLE
-        self.table_w = self.table and fog.table_uses_w
-        self.fog_offset = None
-        if self.fog is not None and not self.table:
-            if not layout.has(FOG):
-                raise ValueError(f"{fog.kind} fog needs FOG in the varying layout "
-                                 f"(pyd3d9.varyings.ffp_layout)")
-            self.fog_offset = layout.offset(FOG)
+        self.fog = PixelFog.of(layout, fog)
 
-    def shade(self, values, mask, depths=None) -> list:
-        """One colour tuple per fragment of the quad, None for a helper pixel; `depths`
-        (the output merger's depths, None for helpers) is read by z-based table fog."""
+    def shade(self, values, mask, depths=None, ccw=False) -> tuple:
+        """(colours, depths): one colour tuple per fragment of the quad, None for a helper
+        pixel, and the depths unchanged; `depths` (the output merger's depths, None for
+        helpers) is read by z-based table fog."""
         if depths is None:
             depths = (None,) * len(values)
         if self.stages is not None:
@@ -71,7 +104,7 @@ class PixelStage:
             d = self.diffuse
             bases = [(v[d], v[d + 1], v[d + 2], v[d + 3]) for v in values]
         return [self._colour(v, c, z) if m else None
-                for v, c, m, z in zip(values, bases, mask, depths)]
+                for v, c, m, z in zip(values, bases, mask, depths)], depths
 
     def _colour(self, v, base, depth) -> tuple:
         r, g, b, a = base
@@ -80,18 +113,8 @@ class PixelStage:
             r = sat(r + v[s])
             g = sat(g + v[s + 1])
             b = sat(b + v[s + 2])
-        fog = self.fog
-        if fog is not None:
-            if self.table:
-                if self.table_w:
-                    f = fog.table_factor(v[3])
-                else:
-                    if depth is None:
-                        raise ValueError("z-based table fog needs the pixel's depth")
-                    f = fog.table_factor(depth)
-            else:
-                f = sat(v[self.fog_offset])
-            return (fog.apply((r, g, b, a), f),)
+        if self.fog is not None:
+            return (self.fog((r, g, b, a), v, depth),)
         return ((r, g, b, a),)
 
 
@@ -111,7 +134,8 @@ class OverrideStage:
         self.stage = stage
         self.max_targets = max_targets
 
-    def shade(self, values, mask, depths=None) -> list:
+    def shade(self, values, mask, depths=None, ccw=False) -> tuple:
+        """(colours, depths) as `PixelStage.shade`, the colours from the callable."""
         n = len(values)
         ddx, ddy = derivatives(values)
         out = self.stage(self.layout, np.array(values, dtype=F32),
@@ -121,4 +145,4 @@ class OverrideStage:
                              f"has {self.max_targets} render-target slots (NumSimultaneousRTs)")
         slots = [None if c is None else np.asarray(c, dtype=F32).reshape(n, 4) for c in out]
         return [tuple(None if c is None else tuple(c[i]) for c in slots) if m else None
-                for i, m in enumerate(mask)]
+                for i, m in enumerate(mask)], depths

@@ -70,10 +70,12 @@ class VertexStage:
 
     `elements` are the draw's `VertexElement`s: they say whether the format declares a
     normal, colours and blend indices (and their type), which lighting and blending need.
+    `all_stages`: a pixel shader reads the texture coordinates, so all 8 stages get theirs
+    (contract §17, `varyings.texcoord_plan`).
     """
 
     def __init__(self, state: StateSnapshot, pretransformed: bool, layout: VaryingLayout,
-                 elements=()):
+                 elements=(), all_stages: bool = False):
         self.pretransformed = pretransformed
         self.layout = layout
         for v in layout:
@@ -89,7 +91,7 @@ class VertexStage:
                              f"the draw's fog is {self.fog.kind!r} (pyd3d9.varyings.ffp_layout)")
         self.lighting = bool(rs[D3DRS_LIGHTING]) and not pretransformed
         self.has_normal = (D3DDECLUSAGE_NORMAL, 0) in declared
-        plan = texcoord_plan(elements, rs, state.tss, pretransformed)
+        plan = texcoord_plan(elements, rs, state.tss, pretransformed, all_stages)
         if tuple((TEXCOORD, t.stage, t.components) for t in plan) != tuple(
                 v for v in layout if v.semantic == TEXCOORD):
             raise ValueError(f"the varying layout's texture coordinates do not match the draw's "

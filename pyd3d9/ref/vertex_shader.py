@@ -1,0 +1,108 @@
+"""The vertex stage when a vertex shader is bound: `shader_vm.run_vertex` per vertex (contract §17).
+
+`VertexShaderStage(snapshot, layout)` has the shape of the fixed-function `VertexStage`:
+`process(el)` takes one decoded vertex ({(Usage, UsageIndex): 4 float32} from the input
+assembler) and returns its values in the draw's varying layout. The program's v# registers
+are read from the declaration by their dcl usage; the outputs go into the layout by the
+linkage rules of contract §17: before vs_3_0 by register (oPos, oD0/oD1 `sat`-ed, oFog.x,
+oPts.x, oT#), in vs_3_0 by the usage of each `dcl_<usage> o#`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..caps import device_caps
+from ..constants import (D3DDEVTYPE_REF, D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX,
+                         D3DRS_POINTSIZE_MIN, D3DTSS_TEXCOORDINDEX)
+from ..shader.registers import ATTROUT, INPUT, RASTOUT, TEXCRDOUT
+from ..state import StateSnapshot, sampler_slot
+from ..varyings import (COLOR, FOG, POSITION, PSIZE, TEXCOORD, USAGE_SEMANTICS,
+                        VaryingLayout)
+from .arith import sat
+from .shader_vm import run_vertex
+from .shader_sampling import ShaderSampler
+
+F32 = np.float32
+_ZERO4 = (F32(0), F32(0), F32(0), F32(0))
+_WHITE = (F32(1), F32(1), F32(1), F32(1))
+MAX_POINT_SIZE = F32(device_caps(D3DDEVTYPE_REF).MaxPointSize)
+#: D3DVERTEXTEXTURESAMPLER0: vs_3_0's s# is this sampler number + #.
+_VERTEX_SAMPLER0 = 257
+
+
+class VertexShaderStage:
+    """Per-draw setup of a vertex shader stage, and `process(el) -> list`."""
+
+    def __init__(self, state: StateSnapshot, layout: VaryingLayout, by_stage: bool):
+        """`by_stage`: the fixed-function texture stages read the coordinates, so
+        (`TEXCOORD`, s) is oT[TEXCOORDINDEX(s)] (contract §17); else (`TEXCOORD`, n) is oTn."""
+        program = state.vertex_program
+        self.program = program
+        self.constants = state.vs_constants
+        self.layout = layout
+        self.sm3 = program.version >= (3, 0)
+        self.inputs = tuple(((INPUT, index), (usage, usage_index))
+                            for type_, index, usage, usage_index, _mask in program.inputs
+                            if type_ == INPUT and usage is not None)
+        self.point_size = F32(state.rsf(D3DRS_POINTSIZE))
+        self.point_min = F32(state.rsf(D3DRS_POINTSIZE_MIN))
+        self.point_max = min(F32(state.rsf(D3DRS_POINTSIZE_MAX)), MAX_POINT_SIZE)
+        self.sample = None
+        if self.sm3 and program.samplers:
+            slots = {k: (_VERTEX_SAMPLER0 + k, sampler_slot(_VERTEX_SAMPLER0 + k))
+                     for k, _type in program.samplers}
+            self.sample = ShaderSampler(state, slots)
+        # Where each varying comes from: a register key, and for PSIZE / COLOR0 the rule.
+        self.sources = []
+        outputs = {(usage, index): (type_, reg) for type_, reg, usage, index, _m in program.outputs}
+        for v in layout:
+            if self.sm3:
+                usage = 0 if v.semantic == POSITION else USAGE_SEMANTICS.index(v.semantic)
+                key = outputs.get((usage, v.index))
+            elif v.semantic == POSITION:
+                key = (RASTOUT, 0)
+            elif v.semantic == COLOR:
+                key = (ATTROUT, v.index)
+            elif v.semantic == FOG:
+                key = (RASTOUT, 1)
+            elif v.semantic == PSIZE:
+                key = (RASTOUT, 2)
+            else:
+                n = v.index
+                if by_stage:
+                    n = int(state.tss[v.index][D3DTSS_TEXCOORDINDEX]) & 0xFFFF
+                key = (TEXCRDOUT, n)
+            self.sources.append((v, key))
+
+    def process(self, el: dict) -> list:
+        """Run the program on one vertex; its outputs in layout order (module docstring)."""
+        inputs = {reg: el[usage] for reg, usage in self.inputs if usage in el}
+        out = run_vertex(self.program, inputs, self.constants, self.sample)
+        values = []
+        for v, key in self.sources:
+            reg = out.get(key)
+            if v.semantic == PSIZE:
+                values.append(self._point_size(reg))
+            elif v.semantic == FOG and not self.sm3:
+                values.append(reg[0] if reg is not None else F32(0))
+            elif v.semantic == COLOR and not self.sm3:
+                if reg is None:
+                    values.extend(_WHITE if v.index == 0 else _ZERO4)
+                else:
+                    values.extend(sat(c) for c in reg)
+            else:
+                values.extend((reg if reg is not None else _ZERO4)[:v.components])
+        return values
+
+    def _point_size(self, reg):
+        """oPts.x (vs_3_0: the PSIZE output's x) or D3DRS_POINTSIZE, then contract §6's
+        clamp; a NaN size stays NaN (nothing is drawn)."""
+        size = reg[0] if reg is not None else self.point_size
+        if size != size:
+            return size
+        if size > self.point_max:
+            size = self.point_max
+        if size < self.point_min:
+            size = self.point_min
+        return size
