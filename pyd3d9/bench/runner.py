@@ -12,7 +12,9 @@ no cache and is slow, so it draws only its timed frames (default 1). The µs/dra
 divide a frame by the scene's `draws` (Draw* calls per frame): for `draws2k` that is the
 fixed cost of one small draw call, validation and state snapshot included. "HAL Mvtx lit/s"
 is the scene's `lit_vertices` (vertices a frame runs through fixed-function lighting) per
-second of HAL frame time, for the lit scenes only (`lit3`).
+second of HAL frame time, for the lit scenes only (`lit3`). A scene whose draws HAL refuses
+as not implemented yet (`phong_ps` until HAL runs shaders) is timed on REF only; its HAL
+columns show "-".
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import time
 from dataclasses import dataclass
 
 from ..constants import D3DDEVTYPE_HAL, D3DDEVTYPE_REF, D3DFMT_A8R8G8B8, D3DFMT_D24S8
+from ..errors import NotImplementedD3DError
 from ..testing.compare import Comparison, compare_results
 from ..testing.harness import HeadlessDevice, RenderResult
 from ..testing.images import save_rgba_png
@@ -42,10 +45,12 @@ class DeviceRun:
 
 @dataclass(frozen=True)
 class SceneReport:
-    """A table row: both devices' runs, their comparison (None without REF), and files."""
+    """A table row: both devices' runs, their comparison (None without one of them), and
+    files. `hal` is None when HAL refused the scene's draws as not implemented yet (a scene
+    with shaders before HAL runs them)."""
 
     scene: BenchScene
-    hal: DeviceRun
+    hal: DeviceRun | None
     ref: DeviceRun | None
     comparison: Comparison | None
     files: tuple
@@ -53,14 +58,14 @@ class SceneReport:
     @property
     def ratio(self) -> float | None:
         """How many times faster HAL is than REF."""
-        if self.ref is None or self.hal.ms_per_frame == 0:
+        if self.ref is None or self.hal is None or self.hal.ms_per_frame == 0:
             return None
         return self.ref.ms_per_frame / self.hal.ms_per_frame
 
     @property
-    def hal_us_per_draw(self) -> float:
+    def hal_us_per_draw(self) -> float | None:
         """HAL's time per Draw* call: the frame time over the scene's `draws`."""
-        return 1000.0 * self.hal.ms_per_frame / self.scene.draws
+        return 1000.0 * self.hal.ms_per_frame / self.scene.draws if self.hal is not None else None
 
     @property
     def ref_us_per_draw(self) -> float | None:
@@ -68,20 +73,20 @@ class SceneReport:
 
     @property
     def hal_pixels_per_s(self) -> float | None:
-        if not self.hal.samples or self.hal.ms_per_frame == 0:
+        if self.hal is None or not self.hal.samples or self.hal.ms_per_frame == 0:
             return None
         return self.hal.samples / (self.hal.ms_per_frame / 1000.0)
 
     @property
     def hal_triangles_per_s(self) -> float | None:
-        if self.hal.ms_per_frame == 0:
+        if self.hal is None or self.hal.ms_per_frame == 0:
             return None
         return self.scene.triangles / (self.hal.ms_per_frame / 1000.0)
 
     @property
     def hal_vertices_lit_per_s(self) -> float | None:
         """HAL's fixed-function lighting throughput; None for scenes drawn unlit."""
-        if not self.scene.lit_vertices or self.hal.ms_per_frame == 0:
+        if not self.scene.lit_vertices or self.hal is None or self.hal.ms_per_frame == 0:
             return None
         return self.scene.lit_vertices / (self.hal.ms_per_frame / 1000.0)
 
@@ -113,16 +118,20 @@ def run_scene(name: str, width: int, height: int, frames: int, ref_frames: int,
               out_dir: str | None, with_ref: bool = True) -> SceneReport:
     """Run one named scene on HAL (and REF); write its images into `out_dir` if given."""
     scene = SCENES[name](width, height)
-    hal = run_device(scene, D3DDEVTYPE_HAL, frames, warmup=True)
+    try:
+        hal = run_device(scene, D3DDEVTYPE_HAL, frames, warmup=True)
+    except NotImplementedD3DError:
+        hal = None
     ref = run_device(scene, D3DDEVTYPE_REF, ref_frames, warmup=False) if with_ref else None
-    comparison = compare_results(ref.result, hal.result) if ref is not None else None
+    comparison = compare_results(ref.result, hal.result) if ref and hal else None
     files: tuple = ()
     if out_dir is not None:
         if comparison is not None:
             files = comparison.save(out_dir, name)
         else:
             os.makedirs(out_dir, exist_ok=True)
-            files = (save_rgba_png(os.path.join(out_dir, f"{name}-hal.png"), hal.result.rgba),)
+            files = tuple(save_rgba_png(os.path.join(out_dir, f"{name}-{device}.png"), run.result.rgba)
+                          for device, run in (("hal", hal), ("ref", ref)) if run is not None)
     return SceneReport(scene, hal, ref, comparison, files)
 
 
@@ -144,7 +153,7 @@ def table_row(report: SceneReport) -> tuple[str, ...]:
     return (report.scene.name,
             str(report.scene.draws),
             _fmt(report.ref.ms_per_frame if report.ref else None, ".1f"),
-            _fmt(report.hal.ms_per_frame, ".2f"),
+            _fmt(report.hal.ms_per_frame if report.hal else None, ".2f"),
             _fmt(report.ref_us_per_draw, ".0f"),
             _fmt(report.hal_us_per_draw, ".0f"),
             _fmt(report.ratio, ".0f") + ("x" if report.ratio is not None else ""),

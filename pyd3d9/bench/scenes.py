@@ -28,6 +28,12 @@ BeginScene, the state and draw calls, and EndScene.
 - `aniso16`: the same texture on a floor receding from the camera (XYZ|TEX1 through
   world/view/projection), MINFILTER ANISOTROPIC with MAXANISOTROPY 16, MAG and MIP LINEAR: the
   cost of anisotropic filtering where the footprint is long and thin.
+- `phong_ps`: a quad filling the target, drawn by a vs_2_0 (world·view·projection in c0-c3,
+  the normal and the vector to the eye passed on in t0, t1) and a ps_2_0 per-pixel Phong
+  (Blinn half-vector; normal, view and half vectors renormalised per pixel, ambient +
+  diffuse·N·L + specular·pow(N·H, 32), one directional light), both in assembly: the cost of
+  a pixel shader on every pixel. Its corner normals lean outwards, so the highlight and the
+  shading vary over the target.
 
 `draws` is how many Draw* calls a frame makes, so that the table can give the time per draw;
 `lit_vertices` is how many vertices a frame lights (0 when LIGHTING is off), for the
@@ -539,4 +545,82 @@ class Aniso16(Trilinear):
         return Prepared(draw, [vb, texture])
 
 
-SCENES = {cls.name: cls for cls in (Sphere, Soup100k, Blend8, Depth50, Draws2k, Lit3, Trilinear, Aniso16)}
+PHONG_VS = """
+vs_2_0
+dcl_position v0
+dcl_normal v1
+m4x4 oPos, v0, c0           // c0-c3: transposed world*view*projection
+mov oT0.xyz, v1             // the normal (world = identity)
+sub oT1.xyz, c4, v0         // the vector to the eye (c4: the eye position)
+"""
+
+PHONG_PS = """
+ps_2_0
+def c5, 0, 0, 0, 0
+dcl t0.xyz
+dcl t1.xyz
+nrm r0.xyz, t0              // N
+nrm r1.xyz, t1              // V
+add r2.xyz, r1, c0
+nrm r3.xyz, r2              // H = normalize(L + V); c0: the direction to the light
+dp3 r4.x, r0, c0
+max r4.x, r4.x, c5.x        // N.L, clamped at 0
+dp3 r4.y, r0, r3
+max r4.y, r4.y, c5.x        // N.H, clamped at 0
+pow r4.z, r4.y, c2.w        // the highlight: (N.H)^power, c2.w the power
+mad r5, c1, r4.x, c3        // ambient (c3) + diffuse colour (c1) * N.L
+mad r5, c2, r4.z, r5        // + specular colour (c2) * highlight
+mov r5.w, c1.w
+mov oC0, r5
+"""
+
+
+class PhongPs(BenchScene):
+    name = "phong_ps"
+    description = "target-filling quad, vs_2_0 + ps_2_0 per-pixel Blinn-Phong (asm), one light"
+    triangles = 2
+    eye = (0.0, 0.0, -3.0)
+    light = (-0.4, 0.5, -0.77)          # towards the light, normalised in __init__
+    diffuse, specular, ambient, power = (0.8, 0.45, 0.2, 1.0), (1.0, 1.0, 0.9, 0.0), \
+        (0.08, 0.06, 0.12, 0.0), 32.0
+
+    def __init__(self, width: int, height: int):
+        super().__init__(width, height)
+        aspect = width / height
+        half = (1.25 * aspect, 1.25)        # beyond the target's edges at z = 0
+        self.vertices = np.zeros(4, dtype=fvf_dtype(XYZ_NORMAL))
+        for n, (sx, sy) in enumerate([(-1, 1), (1, 1), (-1, -1), (1, -1)]):
+            normal = np.array([0.6 * sx, 0.6 * sy, -1.0])
+            self.vertices[n] = ((sx * half[0], sy * half[1], 0.0), normal / np.linalg.norm(normal))
+        view = look_at_lh(self.eye, (0.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+        projection = perspective_fov_lh(math.pi / 4, aspect, 0.5, 10.0)
+        self.wvp_t = np.ascontiguousarray((view.astype(np.float64) @ projection).T, np.float32)
+        light = np.array(self.light)
+        self.light_dir = tuple(float(c) for c in light / np.linalg.norm(light)) + (0.0,)
+
+    def prepare(self, device) -> Prepared:
+        from d3dx import D3DXAssembleShader
+        vb = _vertex_buffer(device, self.vertices, XYZ_NORMAL)
+        vs = device.CreateVertexShader(D3DXAssembleShader(PHONG_VS, None, None, 0)[0])
+        ps = device.CreatePixelShader(D3DXAssembleShader(PHONG_PS, None, None, 0)[0])
+        specular = self.specular[:3] + (self.power,)
+
+        def draw(dev):
+            dev.SetRenderState(D3DRS_ZENABLE, D3DZB_FALSE)
+            dev.SetVertexShader(vs)
+            dev.SetPixelShader(ps)
+            dev.SetVertexShaderConstantF(0, self.wvp_t.ravel(), 4)
+            dev.SetVertexShaderConstantF(4, list(self.eye) + [1.0], 1)
+            dev.SetPixelShaderConstantF(0, [self.light_dir, self.diffuse, specular, self.ambient], 4)
+            dev.SetFVF(XYZ_NORMAL)
+            dev.SetStreamSource(0, vb, 0, self.vertices.dtype.itemsize)
+            try:
+                dev.DrawPrimitive(D3DPT_TRIANGLESTRIP, 0, 2)
+            finally:
+                dev.SetVertexShader(None)
+                dev.SetPixelShader(None)
+        return Prepared(draw, [vb, vs, ps])
+
+
+SCENES = {cls.name: cls for cls in (Sphere, Soup100k, Blend8, Depth50, Draws2k, Lit3, Trilinear,
+                                    Aniso16, PhongPs)}

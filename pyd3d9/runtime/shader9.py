@@ -11,9 +11,9 @@ token's offset otherwise. Words after the end token are not part of the function
 
 The shader object keeps the immutable :class:`~pyd3d9.shader.Program` as ``program`` (what
 a state snapshot hands to a device), with ``tokens`` (np.uint32, version to end token) and
-``version`` ((major, minor)). GetFunction returns those tokens as bytes. The devices do not
-execute shaders yet (a draw with a shader set is refused, see
-`draw_validation.check_features`).
+``version`` ((major, minor)). GetFunction returns those tokens as bytes. How a draw links
+the bound programs and which device runs them: docs/pipeline-contract.md §17
+(`draw_validation`).
 """
 
 from __future__ import annotations

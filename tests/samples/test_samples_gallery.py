@@ -26,7 +26,7 @@ def test_gallery_finds_the_samples_but_not_itself():
     assert [n for n in names if n.startswith("tut")] == ["tut01_createdevice", "tut02_vertices",
                                                          "tut03_matrices", "tut04_lights",
                                                          "tut05_textures"]
-    assert "lights_course" in names and "mipmapping" in names
+    assert "lights_course" in names and "mipmapping" in names and "shader_asm" in names
     assert "gallery" not in names
 
 

@@ -20,7 +20,8 @@ from pyd3d9.cli import main
 
 #: draws2k's 2000 draws take about a minute on REF + HAL even at 32×24 (their per-draw cost
 #: is what it measures); `test_draws2k_issues_its_draws` checks what it submits instead.
-QUICK_SCENES = [name for name in SCENES if name != "draws2k"]
+#: phong_ps has its own test (`test_phong_ps_row`): HAL may not run its shaders yet.
+QUICK_SCENES = [name for name in SCENES if name not in ("draws2k", "phong_ps")]
 
 
 def test_bench_prints_the_table_and_writes_images(tmp_path, capsys):
@@ -104,3 +105,25 @@ def test_lit3_submits_a_lit_fogged_sphere():
     assert packet.state.rsf(D3DRS_FOGSTART) == np.float32(2.2) and packet.state.rsf(D3DRS_FOGEND) == np.float32(3.6)
     assert [light.Type for light in packet.state.lights] == [D3DLIGHT_DIRECTIONAL, D3DLIGHT_POINT, D3DLIGHT_SPOT]
     assert packet.state.material[4] == 24.0
+
+
+def test_phong_ps_row(tmp_path, capsys):
+    """phong_ps is timed on REF; on HAL too once HAL runs its shaders, else its HAL columns
+    are "-" and only the REF picture is written."""
+    from pyd3d9.hal.device import HalDevice
+    from pyd3d9.shader import decode_program
+    from d3dx import D3DXAssembleShader
+    from pyd3d9.bench.scenes import PHONG_PS
+    program = decode_program(np.frombuffer(D3DXAssembleShader(PHONG_PS, None, None, 0)[0].GetBufferPointer(),
+                                           "<u4"),
+                             "ps", "test")
+    hal_runs = HalDevice().executes_shaders(program)
+    assert main(["bench", "--size", "8x6", "--frames", "1", "--out", str(tmp_path),
+                 "--scenes", "phong_ps"]) == 0
+    out = capsys.readouterr().out
+    row = re.search(r"^phong_ps +1 +([\d.]+) +(\S+) +", out, re.M)
+    assert row and float(row.group(1)) > 0, out
+    assert (row.group(2) != "-") == hal_runs
+    written = sorted(p.name for p in tmp_path.glob("phong_ps-*.png"))
+    assert written == (["phong_ps-diff.png", "phong_ps-hal.png", "phong_ps-ref.png"] if hal_runs
+                       else ["phong_ps-ref.png"])

@@ -1,0 +1,120 @@
+"""samples/shader_asm.py: a vs_2_0 + ps_2_0 pair in assembly drawing a lit, textured
+cylinder. Pixels are checked against D3D9's rules computed here in float64 by casting each
+pixel's ray into the scene: the checker texel (where the bilinear footprint stays inside one
+square) times the Gouraud-interpolated `ambient + colour·max(N·L, 0)` of the facet's two
+ring vertices. On HAL the sample falls back to REF until HAL runs shaders."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pyd3d9.cli.gallery import DEFAULT_SAMPLES, load_sample
+from pyd3d9.constants import D3DDEVTYPE_REF
+from pyd3d9.testing import read_render_target
+
+SIZE = 40
+
+
+def unit(v):
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.linalg.norm(v)
+
+
+def camera_ray(eye, at, fovy, px, py):
+    """World-space direction through pixel (px, py)'s centre (integer coordinates)."""
+    forward = unit(np.subtract(at, eye))
+    right = unit(np.cross((0.0, 1.0, 0.0), forward))
+    up = np.cross(forward, right)
+    t = math.tan(fovy / 2)
+    return forward + right * (2.0 * px / SIZE - 1.0) * t + up * (1.0 - 2.0 * py / SIZE) * t
+
+
+def facet_hit(n, px, py):
+    """(segment i, s across it, y) of the nearest strip quad pixel (px, py) sees, or None."""
+    eye = np.array([0.0, 3.0, -5.0])
+    ray = camera_ray(eye, (0, 0, 0), math.pi / 4, px, py)
+    best = None
+    for i in range(n - 1):
+        a0, a1 = 2 * math.pi * i / (n - 1), 2 * math.pi * (i + 1) / (n - 1)
+        p0 = np.array([math.sin(a0), 0.0, math.cos(a0)])
+        edge = np.array([math.sin(a1), 0.0, math.cos(a1)]) - p0
+        normal = np.cross(edge, (0.0, 1.0, 0.0))
+        denom = ray @ normal
+        if abs(denom) < 1e-12:
+            continue
+        t = ((p0 - eye) @ normal) / denom
+        hit = eye + t * ray
+        s = ((hit - p0) @ edge) / (edge @ edge)
+        if t > 0 and 0 <= s <= 1 and -1 <= hit[1] <= 1 and (best is None or t < best[0]):
+            best = (t, i, s, hit[1])
+    return None if best is None else best[1:]
+
+
+def expected_pixel(module, px, py):
+    hit = facet_hit(module.SEGMENTS, px, py)
+    if hit is None:
+        return None
+    i, s, y = hit
+    n = module.SEGMENTS
+    texels = module.checker_texels()
+    size = texels.shape[0]
+    u, v = 2.0 * (i + s) / (n - 1), (1.0 - y) / 2.0
+    # Bilinear reads texels around (u·size − 0.5, v·size − 0.5): one colour when that point
+    # is a texel or more inside an 8-texel square.
+    tu, tv = (u * size - 0.5) % size, (v * size - 0.5) % size
+    if not (1.0 < tu % 8 < 6.0 and 1.0 < tv % 8 < 6.0) or not 0.02 < s < 0.98:
+        return None
+    word = int(texels[int(v * size) % size, int(u * size) % size])
+    texel = np.array([(word >> 16) & 255, (word >> 8) & 255, word & 255]) / 255.0
+    light = unit(module.LIGHT_DIRECTION)
+    lit = []
+    for k in (i, i + 1):
+        a = 2 * math.pi * k / (n - 1)
+        nl = max(math.sin(a) * light[0] + math.cos(a) * light[2], 0.0)
+        lit.append(np.array(module.AMBIENT[:3]) + np.array(module.LIGHT_COLOUR[:3]) * nl)
+    colour = (1 - s) * lit[0] + s * lit[1]
+    return np.clip(texel * colour, 0, 1) * 255.0
+
+
+@pytest.fixture(scope="module")
+def ref_image():
+    module = load_sample(DEFAULT_SAMPLES / "shader_asm.py")
+    assert module.InitD3D(None, D3DDEVTYPE_REF, SIZE, SIZE) == 0
+    try:
+        assert module.InitGeometry() == 0
+        module.Render(0, 1.0)                 # time 0: the world matrix is the identity
+        image = read_render_target(module.g_pd3dDevice).rgba
+    finally:
+        module.Cleanup()
+    return module, image
+
+
+def test_shader_asm_pixels_follow_the_shaders(ref_image):
+    module, image = ref_image
+    assert tuple(image[0, 0]) == (0, 0, 64, 255)                 # the clear colour
+    checked = 0
+    for py in range(2, SIZE - 2):
+        for px in range(2, SIZE - 2):
+            expected = expected_pixel(module, px, py)
+            if expected is None:
+                continue
+            got = image[py, px, :3].astype(np.float64)
+            assert np.all(np.abs(got - expected) <= 1.0), (px, py, got, expected)
+            checked += 1
+    assert checked > 40
+
+
+def test_shader_asm_on_hal_falls_back_to_ref_until_hal_runs_shaders(tmp_path, capsys):
+    module = load_sample(DEFAULT_SAMPLES / "shader_asm.py")
+    paths = module.main(["--out", str(tmp_path), "--size", "72x24", "--frames", "1"])
+    out = capsys.readouterr().out
+    names = sorted(p.rsplit("/", 1)[-1] for p in paths)
+    if "does not run shaders yet" in out:
+        assert "rendering on REF at no more than 64x64" in out
+        assert names == ["shader_asm_ref_t1000.png"]
+    else:
+        assert names == ["shader_asm_hal_t1000.png"]
+    from PIL import Image
+    sizes = {Image.open(p).size for p in paths}
+    assert sizes == ({(64, 24)} if "does not run" in out else {(72, 24)})
