@@ -155,3 +155,36 @@ def test_colour_inputs_of_ps_2_0_are_the_saturated_oD():
         shaders(dev, keep, vs, ps)
         draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
     assert (render(scene)[0] == argb(1.0, 0.0, 0.5, 1.0)).all()
+
+
+def test_table_fog_blends_after_a_ps_2_0():
+    """FOGTABLEMODE LINEAR, FOGSTART 0, FOGEND 1: at depth 0.25 f = (1 − 0.25) / 1 = 0.75, so
+    white becomes 0.75·white + 0.25·blue = (0.75, 0.75, 1)."""
+    from pyd3d9.constants import (D3DFOG_LINEAR, D3DRS_FOGCOLOR, D3DRS_FOGENABLE, D3DRS_FOGEND,
+                                  D3DRS_FOGSTART, D3DRS_FOGTABLEMODE)
+
+    def scene(dev, keep):
+        shaders(dev, keep, VS_POS, "ps_2_0\ndef c0, 1, 1, 1, 1\nmov oC0, c0\n")
+        dev.SetRenderState(D3DRS_FOGENABLE, 1)
+        dev.SetRenderState(D3DRS_FOGCOLOR, 0xFF0000FF)
+        dev.SetRenderState(D3DRS_FOGTABLEMODE, D3DFOG_LINEAR)
+        dev.SetRenderState(D3DRS_FOGSTART, np.float32(0.0).view(np.uint32).item())
+        dev.SetRenderState(D3DRS_FOGEND, np.float32(1.0).view(np.uint32).item())
+        draw_strip(dev, clip_quad(z=0.25), XYZ_DIFFUSE)
+    assert (render(scene)[0] == argb(0.75, 0.75, 1.0, 1.0)).all()
+
+
+def test_vs_3_0_texldl_reads_the_vertex_texture_sampler():
+    """texldl from D3DVERTEXTEXTURESAMPLER0 (257) at lod 0: the 2×2 texture's texel (0, 0),
+    passed to the pixel shader as a colour."""
+    vs = ("vs_3_0\ndef c0, 0.25, 0.25, 0, 0\ndcl_position v0\ndcl_2d s0\ndcl_position o0\n"
+          "dcl_color o1\nmov o0, v0\ntexldl o1, c0, s0\n")
+    ps = "ps_3_0\ndcl_color v0\nmov oC0, v0\n"
+    texels = [[0xFF336699, 0xFFFFFFFF], [0xFFFFFFFF, 0xFFFFFFFF]]
+
+    def scene(dev, keep):
+        shaders(dev, keep, vs, ps)
+        dev.SetTexture(257, _texture(dev, keep, texels))
+        draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
+        dev.SetTexture(257, None)
+    assert (render(scene)[0] == 0xFF336699).all()

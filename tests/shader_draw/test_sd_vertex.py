@@ -175,3 +175,43 @@ def test_flat_shading_applies_to_colours_only():
     texcoord_ps = "ps_2_0\ndcl t0\nmov oC0, t0\n"
     t_flat, t_smooth = picture(texcoord_ps, D3DSHADE_FLAT), picture(texcoord_ps, D3DSHADE_GOURAUD)
     assert (t_flat == t_smooth).all() and len(np.unique(t_flat)) > 8
+
+
+def test_wrap_applies_to_shader_texture_coordinates_as_to_fixed_function_ones():
+    """D3DRS_WRAP0 on u going 0.8 → 1.6 (wrapped: the short way, 0.8 → 0.6): a vs_2_0
+    passing the coordinate to the fixed-function stages (stage 0, TEXCOORDINDEX 0) and to a
+    ps_2_0's t0 draws what the fixed-function vertex stage draws with the same coordinates,
+    and not the unwrapped picture."""
+    from pyd3d9.constants import D3DRS_WRAP0, D3DWRAPCOORD_0
+    uv = [(0.8, 0.0), (1.6, 0.0), (0.8, 1.0), (1.6, 1.0)]
+    data = clip_quad(D3DFVF_XYZ | D3DFVF_TEX1, uv=uv)
+    vs = "vs_2_0\ndcl_position v0\ndcl_texcoord v1\nmov oPos, v0\nmov oT0, v1\n"
+    coordinate = "ps_2_0\ndcl t0\nfrc r0, t0\nmov oC0, r0\n"
+
+    def picture(vs_source, ps_source, wrap):
+        def scene(dev, keep):
+            from pyd3d9.constants import (D3DTA_TEXTURE, D3DTOP_SELECTARG1, D3DTSS_COLORARG1,
+                                          D3DTSS_COLOROP)
+            shaders(dev, keep, vs_source, ps_source)
+            dev.SetRenderState(D3DRS_WRAP0, D3DWRAPCOORD_0 if wrap else 0)
+            dev.SetTexture(0, _ramp(dev, keep))
+            dev.SetTextureStageState(0, D3DTSS_COLOROP, D3DTOP_SELECTARG1)
+            dev.SetTextureStageState(0, D3DTSS_COLORARG1, D3DTA_TEXTURE)
+            draw_strip(dev, data, D3DFVF_XYZ | D3DFVF_TEX1)
+        return render(scene)[0]
+    ffp = picture(None, None, True)
+    assert (picture(vs, None, True) == ffp).all()
+    assert not (picture(vs, None, False) == ffp).all()
+    assert (picture(vs, coordinate, True) == picture(None, coordinate, True)).all()
+    assert not (picture(vs, coordinate, True) == picture(vs, coordinate, False)).all()
+
+
+def _ramp(dev, keep):
+    """An 8×1 texture of 8 grey levels: where a coordinate lands shows in the picture."""
+    from pyd3d9.constants import D3DFMT_A8R8G8B8, D3DPOOL_MANAGED
+    tex = dev.CreateTexture(8, 1, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED)
+    keep.append(tex)
+    words = np.array([[0xFF000000 | (32 * k) * 0x010101 for k in range(8)]], "<u4")
+    with tex.locked(0) as lr:
+        lr.pBits[:1, :32] = words.view(np.uint8).reshape(1, 32)
+    return tex
