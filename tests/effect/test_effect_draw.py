@@ -7,7 +7,7 @@ computed by hand; REF and HAL must also agree exactly (and draw something).
 
 import numpy as np
 
-from d3dx import D3DXCreateEffect, D3DXVECTOR4
+from d3dx import D3DXCreateEffect, D3DXGetShaderConstantTable, D3DXVECTOR4
 from pyd3d9 import *  # noqa: F403
 from pyd3d9.testing import assert_devices_match, draw_up, render_on, vertices
 
@@ -166,3 +166,101 @@ def test_asm_shader_state_and_its_release(dev):
     assert dev.GetVertexShader() is None                  # End restored NULL
     assert vs.Release() == 1                              # the effect holds the shader
     assert fx.Release() == 0
+
+
+LAMBERT_FX = r"""
+float4x4 mvp;
+float4 ldir;
+float4 lcolor, acolor;
+float4 v_obj_color;
+struct s_input  { float4 pos : POSITION; float3 nor : NORMAL; };
+struct s_output { float4 pos : POSITION; float3 nor : TEXCOORD0; };
+s_output vs_simple( s_input i )
+{
+    s_output o;
+    o.pos = mul( i.pos, mvp );
+    o.nor = i.nor;
+    return o;
+}
+float4 ps_lambert( s_output i ) : COLOR
+{
+    float3 N = normalize( i.nor );
+    float3 L = normalize( ldir.xyz );
+    float3 diffuse = max( 0, dot( -L, N ) ) * lcolor.rgb;
+    return float4( (acolor.rgb + diffuse) * v_obj_color.rgb, 1 );
+}
+technique lambert
+{
+    pass p0
+    {
+        CullMode = None;
+        VertexShader = compile vs_2_0 vs_simple();
+        PixelShader = compile ps_2_0 ps_lambert();
+    }
+}
+"""
+
+DECL = [D3DVERTEXELEMENT9(0, 0, D3DDECLTYPE_FLOAT3, D3DDECLMETHOD_DEFAULT, D3DDECLUSAGE_POSITION, 0),
+        D3DVERTEXELEMENT9(0, 12, D3DDECLTYPE_FLOAT3, D3DDECLMETHOD_DEFAULT, D3DDECLUSAGE_NORMAL, 0),
+        D3DDECL_END()]
+
+
+def lambert_scene(dev):
+    fx, _ = D3DXCreateEffect(dev, LAMBERT_FX, None, None, 0, None)
+    decl = dev.CreateVertexDeclaration(DECL)
+    dev.SetVertexDeclaration(decl)
+    fx.SetMatrix("mvp", np.eye(4, dtype=np.float32))
+    fx.SetVector("ldir", D3DXVECTOR4(0, 0, 1, 0))
+    fx.SetVector("lcolor", D3DXVECTOR4(0.5, 0.5, 0.5, 1))
+    fx.SetVector("acolor", D3DXVECTOR4(0.25, 0.25, 0.25, 1))
+    fx.SetVector("v_obj_color", D3DXVECTOR4(1, 0.5, 0, 1))
+    left = np.array([[-1, -1, 0.5, 0, 0, -1], [-1, 1, 0.5, 0, 0, -1], [0, -1, 0.5, 0, 0, -1]],
+                    np.float32)
+    right = np.array([[1, 1, 0.5, 0, 0, -1], [1, -1, 0.5, 0, 0, -1], [0, 1, 0.5, 0, 0, -1]],
+                     np.float32)
+    index = np.array([0, 1, 2], np.uint16)
+    for p in range(fx.Begin(0)):
+        fx.BeginPass(p)
+        dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, 3, 1, index, D3DFMT_INDEX16, left, 24)
+        fx.SetVector("v_obj_color", D3DXVECTOR4(0, 1, 1, 1))
+        fx.CommitChanges()
+        dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, 3, 1, index, D3DFMT_INDEX16, right, 24)
+        fx.EndPass()
+    fx.End()
+    decl.Release()
+    fx.Release()
+
+
+def test_compiled_shader_effect_pixels_on_ref():
+    """The course's Lambert rule through an effect (REF runs shaders; HAL does not yet):
+    N = (0, 0, -1) against the light's direction (0, 0, 1): max(0, -L.N) = 1, so the colour
+    is (0.25 + 0.5) * v_obj_color: (1, 0.5, 0) -> 0.75, 0.375, 0 -> 191, 96, 0 (x255 +0.5,
+    truncated); after SetVector + CommitChanges (0, 1, 1) -> 0, 191, 191."""
+    img = render_on(D3DDEVTYPE_REF, lambert_scene, width=8, height=8, depth=None)
+    assert img.pixel(1, 4) == 0xFFBF6000
+    assert img.pixel(6, 4) == 0xFF00BFBF
+    assert img.pixel(3, 1) == 0xFF000000                  # between the triangles: the clear
+
+
+def test_compiled_shader_constants_come_from_the_parameters(dev):
+    fx, _ = D3DXCreateEffect(dev, LAMBERT_FX, None, None, 0, None)
+    m = np.arange(16, dtype=np.float32).reshape(4, 4)
+    fx.SetMatrix("mvp", m)
+    fx.SetVector("lcolor", D3DXVECTOR4(0.5, 0.25, 1, 1))
+    fx.Begin(0)
+    fx.BeginPass(0)
+    vs_table = D3DXGetShaderConstantTable(
+        fx.GetPassDesc(fx.GetPass(fx.GetTechnique(0), 0)).pVertexShaderFunction)
+    reg = vs_table.GetConstantDesc("mvp")[0].RegisterIndex
+    # mul(pos, mvp) with a column_major mvp: register k holds column k of the matrix
+    assert np.array_equal(np.array(dev.GetVertexShaderConstantF(reg, 4)).reshape(4, 4), m.T)
+    ps_table = D3DXGetShaderConstantTable(
+        fx.GetPassDesc(fx.GetPass(fx.GetTechnique(0), 0)).pPixelShaderFunction)
+    reg = ps_table.GetConstantDesc("lcolor")[0].RegisterIndex
+    assert list(dev.GetPixelShaderConstantF(reg, 1)) == [0.5, 0.25, 1, 1]
+    fx.SetVector("lcolor", D3DXVECTOR4(1, 1, 0, 0))
+    fx.CommitChanges()
+    assert list(dev.GetPixelShaderConstantF(reg, 1)) == [1, 1, 0, 0]
+    fx.EndPass()
+    fx.End()
+    fx.Release()
