@@ -1,0 +1,240 @@
+"""Effects: the course's Lambert + Phong effect (Appendix C) lighting a sphere.
+
+The .fx file (effect_phong.fx, the course's listing with its two bugs corrected) is loaded
+and compiled at start-up with D3DXCreateEffectFromFile; before rendering the program looks
+up the technique (GetTechniqueByName), validates it (ValidateTechnique) and takes a handle
+to each variable (GetParameterByName).  Each frame runs the course's RenderScene loop line
+for line (§6: SetTechnique, Begin, BeginPass per pass, the objects with their parameters
+applied by CommitChanges, EndPass, End) and draws the sphere with DrawIndexedPrimitiveUP
+from the position + normal vertices of §3's declaration.
+
+HAL does not run shaders yet: headless on HAL the sample says so and renders with the REF
+device instead, at no more than 48×48 (REF interprets the programs one vertex and one 2×2
+quad at a time); the files are named after the device that drew them.
+
+    python samples/effect_phong.py [--out gallery] [--device HAL|REF] [--size 300x300] [--frames 1] [--window]
+"""
+
+import os
+import sys
+import time
+
+import numpy as np
+
+from d3dx import *
+from pyd3d9 import *
+from pyd3d9.window import CreateWindow
+
+SAMPLES = os.path.dirname(os.path.abspath(__file__))
+if SAMPLES not in sys.path:
+    sys.path.insert(0, SAMPLES)     # the gallery imports this file by path: find _sample_app
+from _sample_app import parse_args, save_front_buffer, startup
+
+EFFECT_FILE = os.path.join(SAMPLES, "effect_phong.fx")
+
+g_pD3D = None
+g_pd3dDevice = None
+g_pEffect = None
+g_pDecl = None
+g_hTechnique = None
+g_handles = {}
+
+# §3: struct s_vertex_norm { float x, y, z; float nx, ny, nz; };
+s_vertex_norm = np.dtype([("position", "<f4", 3), ("normal", "<f4", 3)])
+decl = [
+    D3DVERTEXELEMENT9(0, 0, D3DDECLTYPE_FLOAT3, D3DDECLMETHOD_DEFAULT, D3DDECLUSAGE_POSITION, 0),
+    D3DVERTEXELEMENT9(0, 12, D3DDECLTYPE_FLOAT3, D3DDECLMETHOD_DEFAULT, D3DDECLUSAGE_NORMAL, 0),
+    D3DDECL_END(),
+]
+RINGS, SEGMENTS = 16, 24
+LIGHT_DIRECTION = (0.5, -0.6, 0.62)    # the direction the light travels (ldir)
+LIGHT_COLOUR = (1.0, 1.0, 0.95, 1.0)
+AMBIENT = (0.15, 0.15, 0.2, 1.0)
+MATERIAL = (0.9, 0.3, 0.2, 1.0)
+SPECULAR_LEVEL, SPECULAR_POWER = 0.6, 24.0
+EYE = (0.0, 0.0, -3.0)
+REF_FALLBACK_SIZE = 48
+HEADLESS_SPAN_MS = 2000
+g_vertices = None
+g_indices = None
+
+
+def InitD3D(hWnd, DeviceType, Width, Height):
+    """Initializes Direct3D: checks the caps, fills D3DPRESENT_PARAMETERS, creates the device."""
+    global g_pD3D, g_pd3dDevice
+    g_pD3D = Direct3DCreate9(D3D_SDK_VERSION)
+    if g_pD3D is None:
+        return E_FAIL
+    caps = g_pD3D.GetDeviceCaps(D3DADAPTER_DEFAULT, DeviceType)
+    if caps.PixelShaderVersion < D3DPS_VERSION(2, 0):
+        return E_FAIL
+    d3dpp = D3DPRESENT_PARAMETERS()
+    d3dpp.Windowed = TRUE
+    d3dpp.SwapEffect = D3DSWAPEFFECT_DISCARD
+    d3dpp.BackBufferFormat = D3DFMT_UNKNOWN
+    d3dpp.BackBufferWidth, d3dpp.BackBufferHeight = Width, Height
+    d3dpp.EnableAutoDepthStencil = TRUE
+    d3dpp.AutoDepthStencilFormat = D3DFMT_D16
+    try:
+        g_pd3dDevice = g_pD3D.CreateDevice(D3DADAPTER_DEFAULT, DeviceType, hWnd,
+                                           D3DCREATE_SOFTWARE_VERTEXPROCESSING, d3dpp)
+    except D3DError:
+        return E_FAIL
+    return S_OK
+
+
+def sphere():
+    """A unit sphere of RINGS × SEGMENTS quads: positions, outward normals, 16-bit indices,
+    each triangle clockwise seen from outside (D3D's front face with CullMode = CCW)."""
+    theta = np.linspace(0.0, np.pi, RINGS + 1)
+    phi = np.linspace(0.0, 2 * np.pi, SEGMENTS + 1)
+    t, p = np.meshgrid(theta, phi, indexing="ij")
+    points = np.stack([np.sin(t) * np.cos(p), np.cos(t), np.sin(t) * np.sin(p)], axis=-1)
+    vertices = np.zeros(points.shape[0] * points.shape[1], dtype=s_vertex_norm)
+    vertices["position"] = points.reshape(-1, 3)
+    vertices["normal"] = points.reshape(-1, 3)
+    indices = []
+    for i in range(RINGS):
+        for j in range(SEGMENTS):
+            a, b = i * (SEGMENTS + 1) + j, i * (SEGMENTS + 1) + j + 1
+            c, d = a + SEGMENTS + 1, b + SEGMENTS + 1
+            for tri in ((a, b, c), (b, d, c)):
+                pa, pb, pc = (points.reshape(-1, 3)[k] for k in tri)
+                normal = np.cross(pb - pa, pc - pa)
+                if np.linalg.norm(normal) < 1e-9:
+                    continue                      # the poles' degenerate triangles
+                indices.append(tri if np.dot(normal, pa + pb + pc) > 0 else tri[::-1])
+    return vertices, np.array(indices, dtype=np.uint16).reshape(-1)
+
+
+def InitEffect():
+    """Loads and compiles the effect; finds the technique, validates it, takes the handles."""
+    global g_pEffect, g_pDecl, g_hTechnique, g_vertices, g_indices
+    try:
+        g_pEffect, _ = D3DXCreateEffectFromFile(g_pd3dDevice, EFFECT_FILE, None, None, 0, None)
+        g_hTechnique = g_pEffect.GetTechniqueByName("phong")
+        if g_pEffect.ValidateTechnique(g_hTechnique) != D3D_OK:
+            return E_FAIL
+        for name in ("world", "iview", "mvp", "ldir", "lcolor", "acolor", "slevel", "spower",
+                     "v_obj_color"):
+            g_handles[name] = g_pEffect.GetParameterByName(None, name)
+        g_pDecl = g_pd3dDevice.CreateVertexDeclaration(decl)
+    except D3DError as err:
+        print("effect_phong: %s" % getattr(err, "errors", err), file=sys.stderr)
+        return E_FAIL
+    g_vertices, g_indices = sphere()
+    return S_OK
+
+
+def Cleanup():
+    """Releases all previously initialized objects."""
+    global g_pEffect, g_pDecl, g_pd3dDevice, g_pD3D
+    for obj in (g_pEffect, g_pDecl, g_pd3dDevice, g_pD3D):
+        if obj is not None:
+            obj.Release()
+    g_pEffect = g_pDecl = g_pd3dDevice = g_pD3D = None
+
+
+def RenderObjects(iTime, aspect):
+    """The sphere: the vertex declaration, the shader variables, CommitChanges, the draw."""
+    matWorld = D3DXMatrixRotationY(iTime / 1000.0)
+    matView = D3DXMatrixLookAtLH(D3DXVECTOR3(*EYE), D3DXVECTOR3(0.0, 0.0, 0.0),
+                                 D3DXVECTOR3(0.0, 1.0, 0.0))
+    matProj = D3DXMatrixPerspectiveFovLH(D3DX_PI / 4, aspect, 1.0, 100.0)
+    matIView, _ = D3DXMatrixInverse(matView)
+    g_pd3dDevice.SetVertexDeclaration(g_pDecl)
+    g_pEffect.SetMatrix(g_handles["world"], matWorld)
+    g_pEffect.SetMatrix(g_handles["iview"], matIView)
+    g_pEffect.SetMatrix(g_handles["mvp"], matWorld * matView * matProj)
+    g_pEffect.SetVector(g_handles["ldir"], D3DXVECTOR4(*LIGHT_DIRECTION, 0.0))
+    g_pEffect.SetVector(g_handles["lcolor"], D3DXVECTOR4(*LIGHT_COLOUR))
+    g_pEffect.SetVector(g_handles["acolor"], D3DXVECTOR4(*AMBIENT))
+    g_pEffect.SetVector(g_handles["v_obj_color"], D3DXVECTOR4(*MATERIAL))
+    g_pEffect.SetFloat(g_handles["slevel"], SPECULAR_LEVEL)
+    g_pEffect.SetFloat(g_handles["spower"], SPECULAR_POWER)
+    g_pEffect.CommitChanges()
+    g_pd3dDevice.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, len(g_vertices),
+                                        len(g_indices) // 3, g_indices, D3DFMT_INDEX16,
+                                        g_vertices, s_vertex_norm.itemsize)
+
+
+def RenderScene(pDev, hTec, iTime, aspect):
+    """The course's loop (§6), line for line."""
+    g_pEffect.SetTechnique(hTec)
+    passes = 0
+    try:
+        passes = g_pEffect.Begin(0)
+    except D3DError:
+        return
+    for i in range(passes):
+        try:
+            g_pEffect.BeginPass(i)
+        except D3DError:
+            break
+        RenderObjects(iTime, aspect)
+        g_pEffect.EndPass()
+    g_pEffect.End()
+
+
+def Render(iTime, aspect):
+    """Draws the scene."""
+    g_pd3dDevice.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, D3DCOLOR_XRGB(0, 0, 40), 1.0, 0)
+    if SUCCEEDED(g_pd3dDevice.BeginScene()):
+        try:
+            RenderScene(g_pd3dDevice, g_hTechnique, iTime, aspect)
+        finally:
+            g_pd3dDevice.EndScene()
+    g_pd3dDevice.Present(None, None, None, None)
+
+
+def timeGetTime():
+    """winmm's millisecond clock."""
+    return int(time.monotonic() * 1000)
+
+
+def headless_times(frames):
+    """The middles of `frames` equal slices of HEADLESS_SPAN_MS."""
+    return [(2 * frame + 1) * HEADLESS_SPAN_MS // (2 * frames) for frame in range(frames)]
+
+
+def main(argv=None):
+    """Run the sample headless and return the paths of the PNGs written; with --window, run
+    it in a window until that is closed and return []."""
+    args = parse_args(argv, __doc__, frames=1)
+    with startup(args, "effect_phong", "Effects: Lambert + Phong", CreateWindow, InitD3D,
+                 Cleanup) as hWnd:
+        if FAILED(InitEffect()):
+            raise SystemExit("effect_phong: could not create the effect")
+        if hWnd is not None:
+            while hWnd.pump():
+                Render(timeGetTime(), args.width / args.height)
+            return []
+        try:
+            return frames(args, args.device, args.width, args.height)
+        except NotImplementedD3DError:      # the first draw: this device runs no shaders yet
+            pass
+    print(f"effect_phong: the {args.device} device does not run shaders yet; rendering on REF "
+          f"at no more than {REF_FALLBACK_SIZE}x{REF_FALLBACK_SIZE}", flush=True)
+    width, height = min(args.width, REF_FALLBACK_SIZE), min(args.height, REF_FALLBACK_SIZE)
+    ref = parse_args(["--out", args.out, "--device", "REF", "--size", f"{width}x{height}",
+                      "--frames", str(args.frames)], __doc__, frames=1)
+    with startup(ref, "effect_phong", "Effects: Lambert + Phong", CreateWindow, InitD3D,
+                 Cleanup):
+        if FAILED(InitEffect()):
+            raise SystemExit("effect_phong: could not create the effect")
+        return frames(ref, "REF", width, height)
+
+
+def frames(args, device, width, height):
+    """Render the headless frames and write them as PNGs."""
+    written = []
+    for iTime in headless_times(args.frames):
+        Render(iTime, width / height)
+        path = os.path.join(args.out, "effect_phong_%s_t%04d.png" % (device.lower(), iTime))
+        written.append(save_front_buffer(g_pd3dDevice, path, width, height))
+    return written
+
+
+if __name__ == "__main__":
+    for written in main():
+        print(written)
