@@ -2,7 +2,7 @@
 
 :mod:`.states` (the effect states and their value names), :mod:`.parameters` (parameters
 in D3DX's layout), :mod:`.evaluate` (state values computed from parameters), :mod:`.build`
-(checked .fx syntax tree -> effect model), :mod:`.values` and :mod:`.access` (conversions
+(checked .fx syntax tree -> effect model), :mod:`.entry` (compile arguments), :mod:`.values` and :mod:`.access` (conversions
 of state values and of Set*/Get*), :mod:`.apply` (passes reaching the device),
 :mod:`.effect` (the COM object), :mod:`.pool`, :mod:`.state_manager`, :mod:`.create`.
 """

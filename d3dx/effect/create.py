@@ -22,6 +22,8 @@ from ..hlsl.diagnostics import MEMORY, HLSLError
 from ..hlsl.preprocessor import FileInclude, _as_text
 from .build import FINAL_MESSAGE, EffectBuildError, build_effect
 from .effect import ID3DXEffect
+from .entry import bound_entry
+from .evaluate import EvalError
 
 # the D3DXSHADER_ flags a compile inside an effect takes (the D3DXFX_ ones are the effect's)
 _SHADER_FLAGS = 0xFFFF & ~0x800
@@ -31,20 +33,28 @@ __all__ = ["D3DXCreateEffect", "D3DXCreateEffectEx", "D3DXCreateEffectFromFile",
 
 
 def _compiler(source: str, pDefines, pInclude, Flags):
-    """The callback `build` uses for `compile profile f()` values: D3DXCompileShader of the
-    effect's own source with its defines and include handler."""
+    """The callback `build` uses for `compile profile f(args)` values: D3DXCompileShader of
+    the effect's own source with its defines and include handler (with arguments, of an
+    entry that binds them: :mod:`.entry`)."""
+    entries = []
+
     def compile_shader(node, fail):
+        text, name = source, node.call.name
         if node.call.args:
-            fail(node.loc, f"'compile {node.profile} {node.call.name}(...)': arguments to a "
-                           f"compiled function are not supported")
+            try:
+                extra, name = bound_entry(node, len(entries))
+            except EvalError as err:
+                fail(err.loc or node.loc, str(err))
+            entries.append(name)
+            text = source + extra
         try:
-            code, _, _ = D3DXCompileShader(source, pDefines, pInclude, node.call.name,
-                                           node.profile, Flags & _SHADER_FLAGS)
+            code, _, _ = D3DXCompileShader(text, pDefines, pInclude, name, node.profile,
+                                           Flags & _SHADER_FLAGS)
         except D3DError as err:
-            text = getattr(err, "errors", None)
-            if isinstance(text, ID3DXBuffer):
-                text = text.GetBufferPointer().decode("latin-1").rstrip("\0")
-            raise EffectBuildError([line for line in str(text or err).splitlines() if line],
+            messages = getattr(err, "errors", None)
+            if isinstance(messages, ID3DXBuffer):
+                messages = messages.GetBufferPointer().decode("latin-1").rstrip("\0")
+            raise EffectBuildError([line for line in str(messages or err).splitlines() if line],
                                    final=False) from None
         return code.GetBufferPointer()
     return compile_shader

@@ -96,6 +96,16 @@ class _ParameterBlock:
         self.writes: list[tuple[Parameter, list]] = []
 
 
+def _nth(items: list, index: int):
+    """items[index], or None (D3DX's NULL) out of range."""
+    return items[index] if 0 <= index < len(items) else None
+
+
+def _named(items: list, name):
+    """The first item called `name`, or None."""
+    return next((x for x in items if x.name == name), None)
+
+
 def _shader_skip(info: S.StateInfo) -> bool:
     return info.cls in (S.VERTEXSHADER, S.PIXELSHADER, S.SHADERCONST)
 
@@ -426,7 +436,7 @@ class ID3DXEffect(IUnknown):
 
         Python: None where D3DX returns NULL.
         """
-        return self._techniques[Index] if 0 <= Index < len(self._techniques) else None
+        return _nth(self._techniques, Index)
 
     def GetTechniqueByName(self, pName):
         """A technique by name.
@@ -435,7 +445,7 @@ class ID3DXEffect(IUnknown):
 
         Python: None where D3DX returns NULL.
         """
-        return next((t for t in self._techniques if t.name == pName), None)
+        return _named(self._techniques, pName)
 
     def GetPass(self, hTechnique, Index):
         """The Index-th pass of a technique.
@@ -445,7 +455,7 @@ class ID3DXEffect(IUnknown):
         Python: None where D3DX returns NULL.
         """
         t = self._technique_of(hTechnique)
-        return t.passes[Index] if t is not None and 0 <= Index < len(t.passes) else None
+        return _nth(t.passes, Index) if t is not None else None
 
     def GetPassByName(self, hTechnique, pName):
         """A pass of a technique by name.
@@ -455,7 +465,7 @@ class ID3DXEffect(IUnknown):
         Python: None where D3DX returns NULL.
         """
         t = self._technique_of(hTechnique)
-        return next((p for p in t.passes if p.name == pName), None) if t else None
+        return _named(t.passes, pName) if t is not None else None
 
     def GetFunction(self, Index):
         """The Index-th function of the effect.
@@ -464,7 +474,7 @@ class ID3DXEffect(IUnknown):
 
         Python: None where D3DX returns NULL.
         """
-        return self._functions[Index] if 0 <= Index < len(self._functions) else None
+        return _nth(self._functions, Index)
 
     def GetFunctionByName(self, pName):
         """A function of the effect by name.
@@ -473,7 +483,7 @@ class ID3DXEffect(IUnknown):
 
         Python: None where D3DX returns NULL.
         """
-        return next((f for f in self._functions if f.name == pName), None)
+        return _named(self._functions, pName)
 
     def _annotations_of(self, hObject) -> list | None:
         t = self._technique_of(hObject) if not isinstance(hObject, Parameter) else None
@@ -495,7 +505,7 @@ class ID3DXEffect(IUnknown):
         Python: None where D3DX returns NULL.
         """
         anns = self._annotations_of(hObject)
-        return anns[Index] if anns is not None and 0 <= Index < len(anns) else None
+        return _nth(anns, Index) if anns is not None else None
 
     def GetAnnotationByName(self, hObject, pName):
         """An annotation of a parameter, technique or pass by name.

@@ -90,3 +90,4 @@ def test_bad_arguments(dev):
     effect, _ = D3DXCreateEffectEx(dev, "float a; technique T { pass P { } }", None, None, "a",
                                    0, None)
     effect.Release()
+

@@ -264,3 +264,68 @@ def test_compiled_shader_constants_come_from_the_parameters(dev):
     fx.EndPass()
     fx.End()
     fx.Release()
+
+
+BOUND_FX = r"""
+float4 tint = {1, 1, 1, 1};
+float4 vs(float4 p : POSITION, uniform float scale) : POSITION
+{
+    return float4(p.xy * scale, p.zw);
+}
+float4 ps(uniform float3 c, uniform bool half_it) : COLOR
+{
+    return float4(half_it ? c * 0.5 : c, 1) * tint;
+}
+technique T
+{
+    pass P
+    {
+        CullMode = None;
+        VertexShader = compile vs_2_0 vs(0.5);
+        PixelShader = compile ps_2_0 ps(float3(1, 0.5, 0), false);
+    }
+}
+"""
+
+
+def bound_scene(dev):
+    fx, _ = D3DXCreateEffect(dev, BOUND_FX, None, None, 0, None)
+    decl = dev.CreateVertexDeclaration([
+        D3DVERTEXELEMENT9(0, 0, D3DDECLTYPE_FLOAT3, D3DDECLMETHOD_DEFAULT, D3DDECLUSAGE_POSITION, 0),
+        D3DDECL_END()])
+    dev.SetVertexDeclaration(decl)
+    quad = np.array([[-1, -1, 0.5], [-1, 1, 0.5], [1, -1, 0.5], [1, 1, 0.5]], np.float32)
+    fx.Begin(0)
+    fx.BeginPass(0)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, quad, 12)
+    fx.EndPass()
+    fx.End()
+    decl.Release()
+    fx.Release()
+
+
+def test_compile_arguments_bind_the_uniform_parameters():
+    """vs(0.5) halves the full-target quad to the middle 4x4 pixels; ps((1, 0.5, 0), false)
+    gives (1, 0.5, 0): 0.5 -> 128."""
+    img = render_on(D3DDEVTYPE_REF, bound_scene, width=8, height=8, depth=None)
+    inside = [img.pixel(x, y) for y in range(2, 6) for x in range(2, 6)]
+    assert inside == [0xFFFF8000] * 16
+    assert img.pixel(1, 1) == 0xFF000000 and img.pixel(6, 6) == 0xFF000000
+
+
+def test_a_compile_argument_may_read_a_parameter(dev):
+    """`compile ps_2_0 ps(k)` with a global k (fxc accepts it): the shader reads k."""
+    src = ("float k = 0.25;\nfloat4 ps(uniform float a) : COLOR { return a; }\n"
+           "technique T { pass P { PixelShader = compile ps_2_0 ps(k * 2); } }\n")
+    fx, _ = D3DXCreateEffect(dev, src, None, None, 0, None)
+    code = fx.GetPassDesc(fx.GetPass(fx.GetTechnique(0), 0)).pPixelShaderFunction
+    table = D3DXGetShaderConstantTable(code)
+    assert table.GetConstantDesc("k")[0].Name == "k"
+    fx.SetFloat("k", 0.75)
+    fx.Begin(0)
+    fx.BeginPass(0)
+    reg = table.GetConstantDesc("k")[0].RegisterIndex
+    assert dev.GetPixelShaderConstantF(reg, 1)[0] == 0.75
+    fx.EndPass()
+    fx.End()
+    fx.Release()
