@@ -181,7 +181,6 @@ class ID3DXEffect(IUnknown):
 
     def _register(self, p: Parameter) -> None:
         self._handles.add(id(p))
-        p.effect = self
         for m in p.members:
             self._register(m)
         for a in p.annotations:

@@ -22,10 +22,10 @@ import struct
 from dataclasses import dataclass, field
 
 from ..shader.constant_table import (D3DXPC_MATRIX_COLUMNS, D3DXPC_MATRIX_ROWS, D3DXPC_OBJECT,
-                                     D3DXPC_SCALAR, D3DXPC_STRUCT, D3DXPC_VECTOR, D3DXPT_BOOL,
-                                     D3DXPT_FLOAT, D3DXPT_INT, D3DXPT_SAMPLER, D3DXPT_SAMPLER1D,
+                                     D3DXPC_SCALAR, D3DXPC_VECTOR, D3DXPT_BOOL, D3DXPT_FLOAT,
+                                     D3DXPT_INT, D3DXPT_SAMPLER, D3DXPT_SAMPLER1D,
                                      D3DXPT_SAMPLER2D, D3DXPT_SAMPLER3D, D3DXPT_SAMPLERCUBE,
-                                     D3DXPT_STRING, D3DXPT_TEXTURE, D3DXPT_VOID)
+                                     D3DXPT_TEXTURE)
 
 __all__ = ["Parameter", "Store", "D3DXPARAMETER_DESC", "D3DXPT_TEXTURE1D", "D3DXPT_TEXTURE2D",
            "D3DXPT_TEXTURE3D", "D3DXPT_TEXTURECUBE", "D3DXPT_PIXELSHADER", "D3DXPT_VERTEXSHADER",
@@ -158,7 +158,6 @@ class Parameter:
     offset: int = 0
     top: "Parameter | None" = None
     struct_members: int = 0
-    effect: object = None
 
     # -- shape ---------------------------------------------------------------------
     @property

@@ -13,7 +13,6 @@ import math
 import numpy as np
 
 from pyd3d9.cli.gallery import DEFAULT_SAMPLES, load_sample
-from pyd3d9.constants import D3DDEVTYPE_REF
 
 SIZE = 24
 
