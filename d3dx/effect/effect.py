@@ -1008,7 +1008,7 @@ class ID3DXEffect(IUnknown):
         return self._techniques[start] if start < len(self._techniques) else None
 
     def IsParameterUsed(self, hParameter, hTechnique):
-        """Whether a technique's passes read a parameter.
+        """Whether a technique's passes read a parameter (in a state, a sampler or a shader).
 
         BOOL IsParameterUsed(D3DXHANDLE hParameter, D3DXHANDLE hTechnique);
 
@@ -1024,6 +1024,11 @@ class ID3DXEffect(IUnknown):
             for s in states:
                 if top in s.reads:
                     return True
+                if s.info.cls in (S.VERTEXSHADER, S.PIXELSHADER):
+                    shader = self._applier.value(s)
+                    table_pairs = self._applier.inputs.get(id(shader), (None, []))[1]
+                    if any(q is top for _, q in table_pairs):
+                        return True
                 if s.info.cls == S.SETSAMPLER:
                     try:
                         inner = self._applier.value(s)

@@ -329,3 +329,11 @@ def test_a_compile_argument_may_read_a_parameter(dev):
     fx.EndPass()
     fx.End()
     fx.Release()
+
+
+def test_parameters_used_by_compiled_shaders(dev):
+    fx, _ = D3DXCreateEffect(dev, LAMBERT_FX + "float unused;", None, None, 0, None)
+    t = fx.GetTechnique(0)
+    assert [fx.IsParameterUsed(n, t) for n in ("mvp", "ldir", "v_obj_color", "unused")] == \
+        [True, True, True, False]
+    fx.Release()
