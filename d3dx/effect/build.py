@@ -301,7 +301,8 @@ class _Builder:
     @staticmethod
     def assemble(value: A.AsmBlock) -> bytes:
         """The token stream of an asm block.  The assembler's messages are reported as fxc
-        reports them: alone, on the file's lines (counted from the `asm` keyword's line)."""
+        reports them: alone, at the file's lines and columns (the block's text keeps them,
+        counted from the `asm` keyword's line)."""
         from pyd3d9.errors import D3DError
         from ..shader.assemble import D3DXAssembleShader
         try:

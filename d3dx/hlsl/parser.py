@@ -222,9 +222,11 @@ class Parser:
             call = A.Call(name.loc, name.text, self.arguments())
             return A.Compile(t.loc, profile.text, call)
         if t.is_("asm"):
+            # the text keeps the tokens on their lines and columns, counted from the `asm`
+            # keyword's line, so that the assembler's messages map back onto the file
             self.next()
             self.expect("{")
-            parts, depth = [], 1
+            parts, depth, line, col = [], 1, t.loc.line, 1
             while True:
                 a = self.next()
                 if a.kind == EOF:
@@ -235,8 +237,13 @@ class Parser:
                     depth -= 1
                     if depth == 0:
                         break
-                parts.append(("\n" if a.bol else " " if a.space else "") + a.text)
-            return A.AsmBlock(t.loc, "".join(parts).strip())
+                if a.loc.line != line or a.loc.column < col:
+                    parts.append("\n" * max(1, a.loc.line - line))
+                    line, col = a.loc.line, 1
+                parts.append(" " * max(a.loc.column - col, 1 if a.space and parts else 0))
+                parts.append(a.text)
+                col = max(a.loc.column, col) + len(a.text)
+            return A.AsmBlock(t.loc, "".join(parts))
         if t.is_("<"):
             self.next()
             self.expr_stop_gt += 1

@@ -1,9 +1,6 @@
 """D3DXCreateEffect's messages for effects it refuses: the effect compiler's texts, codes and
 positions as Microsoft's d3dx9_43 gives them (measured with fxc_oracle's compile_fx, the
 `Z:\\...\\x.fx` file name replaced by `memory`, the name of text compiled from memory).
-
-Known difference: an assembler message inside `asm { }` counts its column from the
-instruction's first character (fxc from the source line's), see docs/effects.md.
 """
 
 import pytest
@@ -48,9 +45,9 @@ CASES = [
     ("technique T { pass P {\n PixelShader = asm { vs_2_0\n mov oPos, v0 };\n } }\n",
      "memory(2,2): ID3DXEffectCompiler: State 'PIXELSHADER' was assigned an incompatible "
      "type\n" + FINAL),
-    # the assembler's own message, alone (column: see the module docstring)
+    # the assembler's own message, alone, at the file's line and column
     ("technique T { pass P {\n VertexShader = asm { vs_2_0\n mov oPos, q0 };\n } }\n",
-     "memory(3,11): error X2005: invalid register 'q0'\n"),
+     "memory(3,12): error X2005: invalid register 'q0'\n"),
 ]
 
 
