@@ -65,12 +65,12 @@ class Checker:
     effect has neither): with an entry point its signature and call graph are checked too."""
 
     def __init__(self, diagnostics: Diagnostics, profile: str | None = None,
-                 entry: str | None = None) -> None:
+                 entry: str | None = None, majority: str | None = None) -> None:
         self.diag = diagnostics
         self.profile = profile
         self.entry = entry
         self.scopes: list[dict[str, Symbol]] = [{}]
-        self.majority = "column_major"
+        self.majority = majority or "column_major"
         self.function: A.FunctionDecl | None = None
         self.function_type: T.Type | None = None
         self.loops = 0
@@ -885,7 +885,14 @@ class Checker:
         raise self.error("X3000", "syntax error: unexpected token '{'", e.loc)
 
     def e_Compile(self, e: A.Compile):
-        call = self.expr(e.call)
+        # `compile vs_2_0 f(args)` passes args to f's uniform parameters only; its varying
+        # parameters come from the pipeline, so the call is not checked as a call
+        sym = self.lookup(e.call.name)
+        if sym is not None and sym.kind == "func" and sym.overloads:
+            defined = [o for o in sym.overloads if o[1]] or sym.overloads
+            call = replace(e.call, function=defined[0][0])
+        else:
+            call = self.expr(e.call)
         return replace(e, call=call, type=T.ObjectType("vertexshader" if e.profile.startswith(
             "vs") else "pixelshader"))
 
@@ -1210,6 +1217,7 @@ class Checker:
 
 
 def check(program: A.Program, diagnostics: Diagnostics, profile: str | None = None,
-          entry: str | None = None) -> A.Program:
-    """The typed program (see Checker); raises CompileError when there were errors."""
-    return Checker(diagnostics, profile, entry).check(program)
+          entry: str | None = None, majority: str | None = None) -> A.Program:
+    """The typed program (see Checker); raises CompileError when there were errors.
+    `majority` is the default packing of matrices (column_major unless given)."""
+    return Checker(diagnostics, profile, entry, majority).check(program)

@@ -68,6 +68,7 @@ class Parser:
         self.eof = Token(EOF, "", eof)
         self.types: list[set[str]] = [set()]
         self.expr_stop_gt = 0          # >0 inside `<...>` where `>` closes, not compares
+        self.state_values = 0          # >0 in a state value, where `Texture` is a value name
 
     # ------------------------------------------------------------------ token helpers
     def peek(self, k: int = 0) -> Token:
@@ -221,9 +222,11 @@ class Parser:
             call = A.Call(name.loc, name.text, self.arguments())
             return A.Compile(t.loc, profile.text, call)
         if t.is_("asm"):
+            # the text keeps the tokens on their lines and columns, counted from the `asm`
+            # keyword's line, so that the assembler's messages map back onto the file
             self.next()
             self.expect("{")
-            parts, depth = [], 1
+            parts, depth, line, col = [], 1, t.loc.line, 1
             while True:
                 a = self.next()
                 if a.kind == EOF:
@@ -234,8 +237,13 @@ class Parser:
                     depth -= 1
                     if depth == 0:
                         break
-                parts.append(("\n" if a.bol else " " if a.space else "") + a.text)
-            return A.AsmBlock(t.loc, "".join(parts).strip())
+                if a.loc.line != line or a.loc.column < col:
+                    parts.append("\n" * max(1, a.loc.line - line))
+                    line, col = a.loc.line, 1
+                parts.append(" " * max(a.loc.column - col, 1 if a.space and parts else 0))
+                parts.append(a.text)
+                col = max(a.loc.column, col) + len(a.text)
+            return A.AsmBlock(t.loc, "".join(parts))
         if t.is_("<"):
             self.next()
             self.expr_stop_gt += 1
@@ -245,7 +253,11 @@ class Parser:
             return A.StateRef(t.loc, e)
         if t.is_("{"):
             return self.init_list()
-        return self.assignment()
+        self.state_values += 1
+        try:
+            return self.assignment()
+        finally:
+            self.state_values -= 1
 
     # ------------------------------------------------------------------ declarations
     def modifiers(self, param: bool = False) -> tuple[str, ...]:
@@ -776,6 +788,8 @@ class Parser:
             return self.state_value()
         if self.is_type(t) and not t.is_("struct"):
             target = self.type_ref()
+            if not self.at("(") and self.state_values and t.text.lower() == "texture":
+                return A.Name(t.loc, t.text)      # the value name of ColorArg1 = Texture;
             if not self.at("("):
                 raise self.unexpected()
             return A.Construct(t.loc, target, self.arguments())
