@@ -124,8 +124,14 @@ class _Path:
         self.continued = 0.0
 
 
+def _path_key(c):
+    return ("lit", c) if _is_lit(c) else (id(c[0]), c[1], c[2])
+
+
 def _same(a, b) -> bool:
-    return a is b or (_is_lit(a) and _is_lit(b) and a == b)
+    if _is_lit(a) or _is_lit(b):
+        return _is_lit(a) and _is_lit(b) and a == b
+    return a[0] is b[0] and a[1] == b[1] and a[2] == b[2]
 
 
 _UNROLL = "unable to unroll loop, loop does not appear to terminate in a timely manner (1024 " \
@@ -158,6 +164,9 @@ class Lowerer:
         self.inputs: dict = {}
         self.samplers: dict[str, str] = {}
         self.alive = 1.0            # the current path's condition (1.0: always)
+        self.overlay: dict = {}     # variable -> {component: (path, value on that path)}
+        self.parents: dict = {}     # path -> the path it branched from
+        self.returns = 0            # return statements lowered so far
         self.loops: list[_Path] = []
         self.frames: list[_Frame] = []
         for d in self._decls(program.decls):
@@ -279,6 +288,11 @@ class Lowerer:
         return self.add(a, self.neg(b))
 
     def mul(self, a, b):
+        n = max(len(a), len(b))
+        strict = self.flags & 0x2000        # D3DXSHADER_IEEE_STRICTNESS keeps x * 0
+        if not strict and (all(_is_lit(c) and c == 0.0 for c in a) or
+                           all(_is_lit(c) and c == 0.0 for c in b)):
+            return [0.0] * n
         if all(_is_lit(c) and c == 1.0 for c in b) and len(b) <= len(a):
             return list(a)
         if all(_is_lit(c) and c == 1.0 for c in a) and len(a) <= len(b):
@@ -462,7 +476,7 @@ class Lowerer:
     def read_var(self, decl, loc) -> list:
         key = id(decl)
         if key in self.env:
-            return self.env[key]
+            return self.on_path(key)
         if key in self.globals:
             d = self.globals[key]
             if "static" in d.modifiers:
@@ -538,12 +552,49 @@ class Lowerer:
         return int(k[0])
 
     def assign(self, key, idx, comps) -> None:
+        """Assign on the current path: elsewhere the variable keeps its value (a select);
+        on this path and the paths inside it the new value is also known as is (the
+        overlay), so that a loop counter stays a literal after a conditional break."""
         cur = self.env[key]
-        if not (_is_lit(self.alive) and self.alive == 1.0):
-            old = [cur[i] for i in idx]
-            comps = self.select([self.alive], comps, old)
-        for i, c in zip(idx, comps):
+        overlay = self.overlay.setdefault(key, {})
+        always = _is_lit(self.alive) and self.alive == 1.0
+        if not always:
+            new = list(comps)
+            comps = self.select([self.alive], comps, [cur[i] for i in idx])
+        for k, (i, c) in enumerate(zip(idx, comps)):
             cur[i] = c
+            if always:
+                overlay.pop(i, None)
+            else:
+                overlay[i] = (self.alive, new[k])
+
+    def on_path(self, key) -> list:
+        """A variable's components as seen on the current path."""
+        comps = self.env[key]
+        overlay = self.overlay.get(key)
+        if not overlay:
+            return comps
+        out = list(comps)
+        for i, (path, c) in overlay.items():
+            if self.inside(self.alive, path):
+                out[i] = c
+        return out
+
+    def inside(self, q, p) -> bool:
+        """Is path q path p or one of the paths its branches made?"""
+        while True:
+            if _same(q, p):
+                return True
+            q = self.parents.get(_path_key(q))
+            if q is None:
+                return False
+
+    def narrow(self, start, c):
+        """The path `start and c`, remembered as a branch of start."""
+        path = self.logical_and(start, c)
+        if not _same(path, start):
+            self.parents.setdefault(_path_key(path), start)
+        return path
 
     # ------------------------------------------------------------------ expressions
     def expr(self, e) -> list:
@@ -627,7 +678,7 @@ class Lowerer:
         v = self.expr(e.value)
         key, idx = self.target(e.target)
         if e.op != "=":
-            cur = [self.env[key][i] for i in idx]
+            cur = [self.on_path(key)[i] for i in idx]
             v = self.binary(e.op[:-1], cur, v, e.target.type, e.value.type, e.target.type, e.loc)
             v = self.convert(v, e.target.type.with_base(e.target.type.base) if isinstance(
                 e.target.type, T.NumericType) else e.target.type, e.target.type)
@@ -731,6 +782,7 @@ class Lowerer:
         saved = {id(p): self.env.get(id(p)) for p in f.params}
         for p, a in zip(f.params, args):
             self.env[id(p)] = list(a)
+            self.overlay.pop(id(p), None)
         frame = _Frame()
         self.frames.append(frame)
         saved_alive, saved_loops = self.alive, self.loops
@@ -778,6 +830,7 @@ class Lowerer:
         for d in s.decls:
             if isinstance(d, A.VarDecl):
                 self.env[id(d)] = self.initial(d)
+                self.overlay.pop(id(d), None)
 
     def s_Return(self, s):
         frame = self.frames[-1]
@@ -786,6 +839,7 @@ class Lowerer:
             old = frame.ret if frame.ret is not None else [0.0] * len(v)
             frame.ret = self.select([self.alive], v, old)
         self.alive = 0.0
+        self.returns += 1
 
     def s_Discard(self, s):
         self.kill(self.alive)
@@ -823,8 +877,8 @@ class Lowerer:
     def s_If(self, s):
         c = self.to_bool(self.expr(s.cond), s.cond.type.base)[0]
         start = self.alive
-        then_in = self.logical_and(start, c)
-        else_in = self.logical_and(start, self.logical_not(c))
+        then_in = self.narrow(start, c)
+        else_in = self.narrow(start, self.logical_not(c))
         self.alive = then_in
         if not self.dead():
             self.stmt(s.then)
@@ -869,8 +923,12 @@ class Lowerer:
                 if cond is not None and not self.loop_test(cond, loc):
                     break
                 path.continued = 0.0
+                start, broken, returns = self.alive, path.broken, self.returns
                 self.stmt(body)
-                self.alive = self.logical_or(self.alive, path.continued)
+                if path.broken is broken and self.returns == returns:
+                    self.alive = start      # every path finished the body or continued
+                else:
+                    self.alive = self.logical_or(self.alive, path.continued)
                 if self.dead():
                     break
                 if step is not None:
@@ -907,7 +965,7 @@ class Lowerer:
         try:
             for c in s.cases:
                 hit = hits.get(id(c), none)
-                self.alive = self.logical_or(fall, self.logical_and(start, hit))
+                self.alive = self.logical_or(fall, self.narrow(start, hit))
                 self.block(c.stmts)
                 fall = self.alive
         finally:

@@ -61,7 +61,9 @@ def constants(program, table, uniforms: dict) -> ShaderConstants:
     CTAB says they are, plus the program's own defs."""
     regs = np.zeros((256, 4), np.float64)
     for name, value in uniforms.items():
-        c = table[name]
+        c = table.get(name)
+        if c is None:                       # not read by the program: not in the CTAB
+            continue
         t = c.type
         v = np.asarray(value, np.float64)
         if t.cls == 3:                          # MATRIX_COLUMNS: register j = column j
