@@ -4,9 +4,9 @@ Layout (offsets from the start of the table, after the `CTAB` FourCC), measured 
 9.29.952.3111 output: the 28-byte D3DXSHADER_CONSTANTTABLE header; one 20-byte
 D3DXSHADER_CONSTANTINFO per constant, sorted by name; then per constant in that order its
 name (NUL-terminated) and, when no earlier constant has the same type, its
-D3DXSHADER_TYPEINFO (16 bytes, aligned to 4 with 0xAB filler; struct members follow as
-(Name, TypeInfo) pairs), then its default value; the target profile string; the creator
-string.  The header's Flags are the compile flags with D3DXSHADER_NO_PRESHADER (0x100).
+D3DXSHADER_TYPEINFO (16 bytes, aligned to 4 with 0xAB filler; a struct's members come first, each
+its name and type, then the (Name, TypeInfo) pairs), then its default value; the target
+profile string; the creator string; 0xAB filler to a whole DWORD.  The header's Flags are the compile flags with D3DXSHADER_NO_PRESHADER (0x100).
 :mod:`d3dx.shader.constant_table` reads it back.
 """
 
@@ -60,15 +60,20 @@ class _Writer:
         while len(self.data) % 4:
             self.data += b"\xab"
 
-    def type(self, t: T.Type) -> int:
+    def type(self, t: T.Type, shared: bool = True) -> int:
+        """Write t's TYPEINFO (a constant's type is shared with an earlier constant of the
+        same type; a struct member's is always written anew, as fxc does)."""
         key = _type_key(t)
-        if key in self.types:
+        if shared and key in self.types:
             return self.types[key]
         members = []
-        if isinstance(t, T.StructType):
-            for f in t.fields:                      # member names and types first
-                members.append((self.string(f.name), f.type))
-            members = [(n, self.type(ft)) for n, ft in members]
+        inner = t
+        while isinstance(inner, T.ArrayType):
+            inner = inner.element
+        if isinstance(inner, T.StructType):
+            for f in inner.fields:                  # each member's name, then its type
+                name = self.string(f.name)
+                members.append((name, self.type(f.type, shared=False)))
         self.align()
         cls, typ, rows, cols, elements = _describe(t)
         member_at = 0
@@ -79,7 +84,8 @@ class _Writer:
         at = self.offset
         self.data += struct.pack("<HHHHHHI", cls, typ, rows, cols, elements, len(members),
                                  member_at)
-        self.types[key] = at
+        if shared:
+            self.types[key] = at
         return at
 
 
@@ -90,7 +96,7 @@ def _type_key(t):
     if isinstance(t, T.ArrayType):
         return ("a", _type_key(t.element), t.length)
     if isinstance(t, T.StructType):
-        return ("s", t.uid, t.tag)
+        return ("s", t.uid, t.tag, tuple(f.name for f in t.fields))
     return ("o", getattr(t, "kind", str(t)))
 
 
@@ -138,7 +144,7 @@ def build_ctab(entries: list, target: str, flags: int) -> bytes:
         out += struct.pack("<IHHHHII", name, regset, index, count, 0, ti, default)
     out += w.data
     while len(out) % 4:
-        out += b"\0"
+        out += b"\xab"
     return b"CTAB" + bytes(out)
 
 
