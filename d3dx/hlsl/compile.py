@@ -11,7 +11,7 @@ import os
 import struct
 from dataclasses import dataclass
 
-from pyd3d9.errors import FailError, InvalidCallError
+from pyd3d9.errors import FailError, InvalidCallError, NotImplementedD3DError
 
 from ..buffer import ID3DXBuffer
 from . import ast as A
@@ -45,12 +45,14 @@ class CompiledShader:
     generated: Generated
 
 
+class _BadTarget(CompileError):
+    """An unknown profile: D3DX fails with D3DERR_INVALIDCALL, not E_FAIL."""
+
+
 def _profile(name, diag):
     p = profile_info(name) if isinstance(name, str) else None
     if p is None:
-        diag.error("X3539", f"invalid target '{name}'" if isinstance(name, str) else
-                   "invalid target", None)
-        raise CompileError(diag.errors[-1])
+        raise _BadTarget(diag.error("X3506", f"unrecognized compiler target '{name}'", None))
     return p
 
 
@@ -85,9 +87,11 @@ def _compile(text, file, pDefines, pInclude, pFunctionName, pProfile, Flags, whe
             raise CompileError(diag.errors[0])
         low = lower(result.program, pFunctionName, p, diag, Flags)
         gen = generate(low, p, diag, Flags)
-    except CompileError:
+    except CompileError as e:
         text = diag.text()
-        error = FailError(f"{where}: the shader does not compile:\n{text}")
+        kind = InvalidCallError if isinstance(e, _BadTarget) else \
+            NotImplementedD3DError if any(d.code == "X4532" for d in diag.errors) else FailError
+        error = kind(f"{where}: the shader does not compile:\n{text}")
         error.errors = ID3DXBuffer(text.encode("latin-1") + b"\0")
         raise error from None
     code = ID3DXBuffer(struct.pack(f"<{len(gen.tokens)}I", *gen.tokens))
@@ -117,7 +121,9 @@ def D3DXCompileShader(pSrcData, pDefines, pInclude, pFunctionName, pProfile, Fla
     D3DXAssembleShader. Returns ``(shader, errors, constants)``: the token stream
     (ID3DXBuffer), the warnings (ID3DXBuffer) or None, and the ID3DXConstantTable. Failure
     raises FailError (E_FAIL) with the messages in its text and its ``errors`` attribute
-    (an ID3DXBuffer), as D3DX fills ppErrorMsgs.
+    (an ID3DXBuffer), as D3DX fills ppErrorMsgs; as D3DX does, an unknown pProfile is
+    InvalidCallError (D3DERR_INVALIDCALL, X3506) and an operation the profile lacks
+    (X4532) NotImplementedD3DError (E_NOTIMPL).
     """
     where = "D3DXCompileShader"
     if pSrcData is None:

@@ -50,9 +50,11 @@ def _is_out(e, k) -> bool:
 
 
 def _need(lw, e, ok: bool) -> None:
+    """X4532 (at the statement, as fxc reports it) unless the profile has the instruction."""
     if not ok:
-        raise lw.error("X4532", f"cannot map expression to {lw.profile.name} instruction set",
-                       e.loc)
+        kind = "pixel" if lw.ps else "vertex"
+        raise lw.error("X4532", f"cannot map expression to {kind} shader instruction set",
+                       lw.stmt_loc or e.loc)
 
 
 # ---------------------------------------------------------------- elementwise
@@ -435,9 +437,7 @@ def _texture(lw, e, prefix, form, ttype):
     else:
         op, extra = "texldd", 0
         _need(lw, e, lw.ps and lw.profile.version >= (2, 1))
-    if not lw.ps and op != "texldl":
-        raise lw.error("X4532", f"cannot map expression to {lw.profile.name} instruction set",
-                       e.loc)
+    _need(lw, e, lw.ps or op == "texldl")
     srcs = [Src(lw.materialize(uv)), Src(Reg("s", sampler.name))]
     for g in coords[1:]:
         srcs.append(Src(lw.materialize(g)))

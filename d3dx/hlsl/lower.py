@@ -135,7 +135,7 @@ def _same(a, b) -> bool:
 
 
 _UNROLL = "unable to unroll loop, loop does not appear to terminate in a timely manner (1024 " \
-    "iterations)"
+    "iterations), use the [unroll(n)] attribute to force an exact higher number"
 
 
 class _Frame:
@@ -167,6 +167,7 @@ class Lowerer:
         self.overlay: dict = {}     # variable -> {component: (path, value on that path)}
         self.parents: dict = {}     # path -> the path it branched from
         self.returns = 0            # return statements lowered so far
+        self.stmt_loc = None
         self.loops: list[_Path] = []
         self.frames: list[_Frame] = []
         for d in self._decls(program.decls):
@@ -812,6 +813,8 @@ class Lowerer:
             self.stmt(s)
 
     def stmt(self, s) -> None:
+        if not isinstance(s, A.Block):
+            self.stmt_loc = s.loc       # where fxc reports what the profile cannot do
         m = getattr(self, "s_" + type(s).__name__, None)
         if m is None:
             raise self.error("X3000", "unsupported statement", s.loc)
@@ -897,7 +900,9 @@ class Lowerer:
             self.s_DeclStmt(s.init)
         elif isinstance(s.init, A.ExprStmt):
             self.expr(s.init.expr)
-        self.run_loop(s.cond, s.body, s.step, None, s.loc)
+        where = s.init.loc if not isinstance(s.init, A.EmptyStmt) and s.init is not None \
+            else s.loc                  # fxc names the loop's first statement
+        self.run_loop(s.cond, s.body, s.step, None, where)
 
     def s_While(self, s):
         self.run_loop(s.cond, s.body, None, None, s.loc)

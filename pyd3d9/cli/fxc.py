@@ -39,6 +39,9 @@ def parse(argv: list[str]) -> dict:
                 continue
             key = next((v for v in sorted(_VALUED, key=len, reverse=True)
                         if name.startswith(v)), None)
+            if key is None and a[0] == "/" and opts["file"] is None and "/" in a[1:]:
+                opts["file"] = a                # an absolute path, not an option
+                continue
             if key is None:
                 raise UsageError(f"unknown option {a}")
             value = name[len(key):]

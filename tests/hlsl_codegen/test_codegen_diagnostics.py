@@ -1,0 +1,109 @@
+"""D3DXCompileShader's failures: HRESULT, message text, code, line and column as fxc
+9.29.952.3111 reports them for the same sources (measured), and the fxc command line."""
+
+import io
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from d3dx import D3DXCompileShader
+from pyd3d9.cli import fxc
+from pyd3d9.errors import FailError, InvalidCallError, NotImplementedD3DError
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "hlsl"))
+from test_hlsl_course import APPENDIX_C  # noqa: E402  (the listing as the course prints it)
+
+from cg_helpers import run_ps  # noqa: E402
+
+
+def errors_of(src, profile="ps_2_0", entry="main", kind=FailError):
+    with pytest.raises(kind) as info:
+        D3DXCompileShader(src, None, None, entry, profile, 0)
+    return info.value.errors.GetBufferPointer().rstrip(b"\0").decode().splitlines()
+
+
+def test_uncorrected_appendix_c_fails_as_fxc_reports():
+    assert errors_of(APPENDIX_C, entry="ps_phong") == [
+        "memory(37,18): error X3000: unrecognized identifier 's_output2'"]
+
+
+def test_corrected_appendix_c_gives_the_course_colour():
+    fixed = APPENDIX_C.replace("s_output2 i", "s_output i").replace(
+        "float4 color;", "float4 v_obj_color;")
+    n, e, l = np.array([0.0, 0.6, 0.8]), np.array([0.0, 0.0, -1.0]), np.array([0.0, -0.6, -0.8])
+    out = run_ps(fixed, "ps_2_0", {"TEXCOORD0": n, "TEXCOORD1": e},
+                 {"ldir": np.append(l, 0), "lcolor": [1, 1, 1, 1], "acolor": [0.1, 0.1, 0.1, 1],
+                  "v_obj_color": [0.5, 0.25, 1, 1], "slevel": 0.5, "spower": 2},
+                 entry="ps_phong")
+    # by hand: N.-L = 1 (full diffuse); R = L - 2(N.L)N = (0, 0.6, 0.8); V.R = -0.8 -> 0
+    assert np.allclose(out["COLOR0"], [1.1 * 0.5, 1.1 * 0.25, 1.1, 1.0], rtol=1e-6)
+
+
+def test_input_semantic_the_profile_lacks():
+    src = "float4 main(float4 pos : sv_position) : sv_target\n{\n    return pos;\n}\n"
+    # fxc: memory(1,26) -- at the semantic; this compiler names the parameter (column 20)
+    assert errors_of(src) == [
+        "memory(1,20): error X4502: invalid ps_2_0 input semantic 'sv_position'"]
+    D3DXCompileShader(src, None, None, "main", "ps_3_0", 0)      # vPos in ps_3_0, as fxc
+
+
+def test_fog_output_must_be_a_scalar_before_vs_3_0():
+    src = ("void main(float4 pos : position, out float2 fog : fog, out float4 out_pos : "
+           "sv_position)\n{\n    fog = 0.5;\n    out_pos = pos;\n}\n")
+    assert errors_of(src, "vs_2_0") == ["memory(1,45): error X4540: FOG must be a scalar"]
+    D3DXCompileShader(src, None, None, "main", "vs_3_0", 0)
+
+
+def test_loop_that_cannot_unroll():
+    src = ("float n;\nfloat4 main(float4 t : TEXCOORD0) : COLOR\n{\n    float4 r = 0;\n"
+           "    for (int i = 0; i < n; i++)\n        r += t;\n    return r;\n}\n")
+    (line,) = errors_of(src)
+    # fxc: the same code, place and text (its iteration count is its own: 283)
+    assert line.startswith("memory(5,10): error X3511: unable to unroll loop, loop does not "
+                           "appear to terminate in a timely manner (")
+    assert line.endswith("iterations), use the [unroll(n)] attribute to force an exact "
+                         "higher number")
+
+
+def test_instruction_the_profile_lacks_is_e_notimpl():
+    src = "float4 main(float4 t : TEXCOORD0) : COLOR\n{\n    return ddx(t);\n}\n"
+    assert errors_of(src, kind=NotImplementedD3DError) == [
+        "memory(3,5): error X4532: cannot map expression to pixel shader instruction set"]
+    D3DXCompileShader(src, None, None, "main", "ps_2_a", 0)
+
+
+def test_unknown_target_and_entry_point():
+    src = "float4 main() : COLOR { return 0; }"
+    assert errors_of(src, "ps_9_9", kind=InvalidCallError) == [
+        "error X3506: unrecognized compiler target 'ps_9_9'"]
+    assert errors_of(src, entry="nomain") == ["error X3501: 'nomain': entrypoint not found"]
+
+
+def test_warnings_come_back_with_the_code():
+    src = "float4 main(float4 t : TEXCOORD0) : COLOR { float3 x = t; return x.xxxx; }"
+    code, warnings, _ = D3DXCompileShader(src, None, None, "main", "ps_2_0", 0)
+    assert code.GetBufferSize() > 0
+    assert warnings.GetBufferPointer().rstrip(b"\0").decode() == (
+        "memory(1,52): warning X3206: implicit truncation of vector type\n")
+
+
+def test_fxc_command_line(tmp_path):
+    src = tmp_path / "s.hlsl"
+    src.write_text("float4 c;\nfloat4 main(float2 t : TEXCOORD0) : COLOR { return c * t.x; }\n")
+    out, err = io.StringIO(), io.StringIO()
+    argv = ["/T", "ps_2_0", "/E", "main", "/Fo", str(tmp_path / "o.bin"), "/Fc",
+            str(tmp_path / "o.asm"), "/D", "X=1", "/Zpr", str(src)]
+    assert fxc.main(argv, out, err) == 0
+    code, _, _ = D3DXCompileShader(src.read_text(), None, None, "main", "ps_2_0", 0x8)
+    assert (tmp_path / "o.bin").read_bytes() == code.GetBufferPointer()
+    listing = (tmp_path / "o.asm").read_text()
+    assert "    ps_2_0\n" in listing and "//   c            c0       1\n" in listing
+    bad = tmp_path / "bad.hlsl"
+    bad.write_text("float4 main() : COLOR { return pos; }\n")
+    out, err = io.StringIO(), io.StringIO()
+    assert fxc.main(["/T", "ps_2_0", str(bad)], out, err) == 1
+    assert err.getvalue() == (f"{bad}(1,32): error X3004: undeclared identifier 'pos'\n"
+                              "compilation failed; no code produced\n")
+    assert fxc.main(["/E", "main", str(bad)], out, io.StringIO()) == 1     # no /T
