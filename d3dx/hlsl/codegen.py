@@ -154,13 +154,15 @@ class _Gen:
             shared = [ins.srcs[j].base.values[x] for j in lits
                       if not (ins.op == "sincos" and j > 0) for x in sorted(read_lanes(ins, j))]
             together = len({np.float32(v).tobytes() for v in shared}) <= 4
-            if together and shared:
-                self.literal_register(shared)
+            home = self.literal_register(shared)[0] if together and shared else None
             for j in lits:
                 s = ins.srcs[j]
                 needed = sorted(read_lanes(ins, j))
                 vals = [s.base.values[x] for x in needed]
-                k, where = self.literal_register(vals)
+                if home is not None and not (ins.op == "sincos" and j > 0):
+                    k, where = home, tuple(_lane(self.defs[home], v) for v in vals)
+                else:
+                    k, where = self.literal_register(vals)
                 remap = dict(zip(needed, where))
                 sw = tuple(remap.get(x, where[0]) for x in s.swizzle)
                 ins.srcs[j] = Src(ConstRef("$def", k), sw, s.neg, s.abs)

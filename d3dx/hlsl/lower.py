@@ -167,6 +167,8 @@ class Lowerer:
         self.overlay: dict = {}     # variable -> {component: (path, value on that path)}
         self.parents: dict = {}     # path -> the path it branched from
         self.returns = 0            # return statements lowered so far
+        self.signs: dict = {}       # a comparison's 0/1 component -> (t, t < 0 or t >= 0)
+        self.seen: dict = {}        # operation and sources -> the VReg that holds it
         self.stmt_loc = None
         self.loops: list[_Path] = []
         self.frames: list[_Frame] = []
@@ -191,12 +193,21 @@ class Lowerer:
         return self.diag.error(code, message, loc)
 
     # ------------------------------------------------------------------ emission
-    def emit(self, op, srcs, width, sat=False, extra=None, lanes=None) -> list:
-        """Emit `op` on source component lists into a new register; its components."""
-        d = VReg()
-        mask = tuple(range(width)) if lanes is None else lanes
-        self.code.append(Ins(op, d, mask, [self.src(s, width) for s in srcs], sat, extra))
-        return [(d, k, False) for k in range(width)]
+    def emit(self, op, srcs, width, sat=False, extra=None) -> list:
+        """Emit `op` on source component lists into a new register; its components.  The
+        same operation on the same sources is emitted once (values never change)."""
+        srcs = [self.src(s, width) for s in srcs]
+        return self.once(op, srcs, tuple(range(width)), sat, extra)
+
+    def once(self, op, srcs, mask, sat=False, extra=None) -> list:
+        key = (op, tuple((s.base if not isinstance(s.base, VReg) else id(s.base),
+                          tuple(s.swizzle[k] for k in mask), s.neg, s.abs) for s in srcs),
+               mask, sat, extra)
+        d = self.seen.get(key)
+        if d is None:
+            d = self.seen[key] = VReg()
+            self.code.append(Ins(op, d, mask, srcs, sat, extra))
+        return [(d, k, False) for k in range(len(mask))]
 
     def src(self, comps, width) -> Src:
         """A source reading `comps` (broadcast when one) into lanes 0..width-1."""
@@ -264,10 +275,16 @@ class Lowerer:
                         v = min(max(v, 0.0), 1.0)
                     out.append(_f(v))
                 return out
-        if name in SCALAR_OPS:
-            d = VReg()
-            for k in range(width):
-                self.code.append(Ins(name, d, (k,), [self.src([a[k]], 1) for a in args], sat))
+        if name in SCALAR_OPS:          # one instruction per component, into one register
+            per_lane = [[self.src([a[k]], 1) for a in args] for k in range(width)]
+            key = (name, tuple(tuple((s.base if not isinstance(s.base, VReg) else id(s.base),
+                                      s.swizzle[0], s.neg) for s in lane) for lane in per_lane),
+                   sat)
+            d = self.seen.get(key)
+            if d is None:
+                d = self.seen[key] = VReg()
+                for k, srcs in enumerate(per_lane):
+                    self.code.append(Ins(name, d, (k,), srcs, sat))
             return [(d, k, False) for k in range(width)]
         if name == "mov" and not sat:
             return list(args[0])
@@ -366,6 +383,11 @@ class Lowerer:
         if all(x == y for x, y in zip(a, b)):
             return a
         if self.ps:
+            signs = [self.signs.get(_path_key(c)) for c in self.bcast(cond, n)]
+            if all(x is not None for x in signs) and len({below for _, below in signs}) == 1:
+                # cond is a comparison's `t < 0` or `t >= 0`: one cmp on t selects
+                t = [x for x, _ in signs]
+                return self.op("cmp", [t, b, a] if signs[0][1] else [t, a, b], n)
             return self.op("cmp", [self.neg(cond), b, a], n)
         return self.mad(cond, self.sub(a, b), b)
 
@@ -381,7 +403,11 @@ class Lowerer:
         return self.mul([a], [b])[0]
 
     def logical_not(self, a):
-        return self.add([1.0], self.neg([a]))[0]
+        out = self.add([1.0], self.neg([a]))[0]
+        sign = None if _is_lit(a) else self.signs.get(_path_key(a))
+        if sign is not None and not _is_lit(out):
+            self.signs[_path_key(out)] = (sign[0], not sign[1])
+        return out
 
     # comparisons give 0/1 per component
     def compare(self, op, a, b):
@@ -401,14 +427,14 @@ class Lowerer:
             eq = self.mul(self.op("sge", [a, b]), self.op("sge", [b, a]))
             return eq if op == "==" else self.sub([1.0], eq)
         t = self.sub(a, b)
-        if op == "<":
-            return self.op("cmp", [t, [0.0], [1.0]])
-        if op == ">=":
-            return self.op("cmp", [t, [1.0], [0.0]])
-        sq = self.mul(t, t)
-        if op == "==":
-            return self.op("cmp", [self.neg(sq), [1.0], [0.0]])
-        return self.op("cmp", [self.neg(sq), [0.0], [1.0]])
+        if op in ("==", "!="):
+            t = self.neg(self.mul(t, t))            # -(a-b)^2 >= 0 exactly when a == b
+        below = op in ("<", "!=")                   # the result is t < 0 (else t >= 0)
+        out = self.op("cmp", [t, [0.0] if below else [1.0], [1.0] if below else [0.0]])
+        for c, x in zip(out, t):
+            if not _is_lit(c):
+                self.signs[_path_key(c)] = (x, below)
+        return out
 
     def to_bool(self, comps, base):
         if base == "bool":
@@ -620,7 +646,7 @@ class Lowerer:
         if e.op == "+":
             return v
         if e.op == "!":
-            return self.sub([1.0], self.to_bool(v, t.base))
+            return [self.logical_not(c) for c in self.to_bool(v, t.base)]
         if e.op in ("++", "--"):
             nv = self.add(v, [1.0 if e.op == "++" else -1.0])
             key, idx = self.target(e.operand)
