@@ -321,6 +321,13 @@ class _Gen:
 
     def line(self, ins, alloc) -> str:
         op = ins.op
+        if op == "rep":
+            return "rep i0"
+        if op == "endrep":
+            return "endrep"
+        if op == "break":
+            srcs = [self.source(ins, j, alloc) for j in range(len(ins.srcs))]
+            return f"break_{ins.extra} {', '.join(srcs)}" if srcs else "break"
         if op == "texld" and ins.extra == 1:
             op = "texldp"
         elif op == "texld" and ins.extra == 2:
@@ -402,6 +409,7 @@ def fuse_mad(code) -> list:
                 uses[id(s.base)] = uses.get(id(s.base), 0) + 1
         if ins.op == "texkill":
             uses[id(ins.dst)] = uses.get(id(ins.dst), 0) + 1
+    where = {id(ins): k for k, ins in enumerate(code)}
     for ins in code:
         if ins.op != "add" or ins.sat:
             continue
@@ -415,6 +423,8 @@ def fuse_mad(code) -> list:
             m = d[0]
             if not all(s.swizzle[l] in m.mask for l in ins.mask):
                 continue
+            if any(code[k].keep for k in range(where[id(m)] + 1, where[id(ins)])):
+                continue                # a loop register may change in between
             a, b = m.srcs
             sw_a, sw_b = list(a.swizzle), list(b.swizzle)
             for l in ins.mask:
@@ -477,6 +487,8 @@ def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
     for k, reg in enumerate(g.defs):
         vals = list(reg) + [0.0] * (4 - len(reg))
         lines.append(f"def c{g.def_base + k}, " + ", ".join(_fmt(v) for v in vals))
+    if any(ins.op == "rep" for ins in code):
+        lines.append("defi i0, 255, 0, 0, 0")      # a rep loop's count: the SM3 maximum
     lines.extend(g.dcls)
     for name in sorted(g.sampler_reg, key=lambda n: g.sampler_reg[n]):
         lines.append(f"{_SAMPLER_DCL[low.samplers.get(name, '2d')]} s{g.sampler_reg[name]}")

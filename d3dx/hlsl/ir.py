@@ -17,7 +17,7 @@ writes the lanes of its mask.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 __all__ = ["VReg", "Reg", "ConstRef", "Lit", "Src", "Ins"]
 
@@ -73,9 +73,10 @@ class Src:
 
 @dataclass
 class Ins:
-    """One instruction: `op` the mnemonic without modifiers ('add', 'texld', 'sincos' ...),
-    `dst` a VReg or Reg (None for texkill), `mask` its lanes, `extra` what the op needs
-    besides operands (texture type of dcl, comparison of setp)."""
+    """One instruction: `op` the mnemonic without modifiers ('add', 'texld', 'rep' ...),
+    `dst` a VReg or Reg (the register texkill tests; None for flow control), `mask` its
+    lanes, `extra` what the op needs besides operands (texld's flavour, break's comparison),
+    `keep` set on flow control and on writes of a loop's home registers."""
     op: str
     dst: object
     mask: tuple
@@ -83,4 +84,4 @@ class Ins:
     sat: bool = False
     extra: object = None
     pp: bool = False
-    comment: str = field(default="", compare=False)
+    keep: bool = False          # flow control and loop registers: never dead code

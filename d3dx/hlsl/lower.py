@@ -124,6 +124,49 @@ class _Path:
         self.continued = 0.0
 
 
+class _Dynamic(Exception):
+    """The loop being unrolled has a run-time condition: lower it as a rep loop."""
+
+
+def _assigned(node) -> list:
+    """Keys of the variables a statement may assign (targets of assignments, ++/--, out
+    arguments, declarations are local to it and left out)."""
+    keys: list = []
+
+    def root(e):
+        while isinstance(e, (A.Member, A.Index)) or (isinstance(e, A.Cast) and e.implicit):
+            e = e.base if not isinstance(e, A.Cast) else e.operand
+        return id(e.decl) if isinstance(e, A.Name) and e.decl is not None else None
+
+    def visit(x):
+        if isinstance(x, A.Assign) or (isinstance(x, (A.Unary, A.Postfix)) and
+                                       x.op in ("++", "--")):
+            k = root(x.target if isinstance(x, A.Assign) else x.operand)
+            if k is not None and k not in keys:
+                keys.append(k)
+        if isinstance(x, A.Call) and isinstance(x.function, A.FunctionDecl):
+            for a, p in zip(x.args, x.function.params):
+                if "out" in p.modifiers or "inout" in p.modifiers:
+                    k = root(a)
+                    if k is not None and k not in keys:
+                        keys.append(k)
+        if isinstance(x, A.Call) and x.function in ("sincos", "modf", "frexp"):
+            for a in x.args[1:]:
+                k = root(a)
+                if k is not None and k not in keys:
+                    keys.append(k)
+        if isinstance(x, (tuple, list)):
+            for y in x:
+                visit(y)
+        elif hasattr(x, "__dataclass_fields__"):
+            for name in x.__dataclass_fields__:
+                if name not in ("type", "decl", "function", "loc", "vtype"):
+                    visit(getattr(x, name))
+
+    visit(node)
+    return keys
+
+
 def _path_key(c):
     return ("lit", c) if _is_lit(c) else (id(c[0]), c[1], c[2])
 
@@ -169,6 +212,7 @@ class Lowerer:
         self.returns = 0            # return statements lowered so far
         self.signs: dict = {}       # a comparison's 0/1 component -> (t, t < 0 or t >= 0)
         self.seen: dict = {}        # operation and sources -> the VReg that holds it
+        self.may_loop = False       # may the loop being unrolled run at run time instead?
         self.stmt_loc = None
         self.loops: list[_Path] = []
         self.frames: list[_Frame] = []
@@ -862,6 +906,9 @@ class Lowerer:
                 self.overlay.pop(id(d), None)
 
     def s_Return(self, s):
+        if any(getattr(p, "homes", None) is not None for p in self.loops):
+            raise self.error("X3511", "return in a loop that runs at run time is not "
+                             "supported", s.loc)
         frame = self.frames[-1]
         if s.value is not None:
             v = self.expr(s.value)
@@ -928,28 +975,47 @@ class Lowerer:
             self.expr(s.init.expr)
         where = s.init.loc if not isinstance(s.init, A.EmptyStmt) and s.init is not None \
             else s.loc                  # fxc names the loop's first statement
-        self.run_loop(s.cond, s.body, s.step, None, where)
+        self.run_loop(s.cond, s.body, s.step, None, where, s)
 
     def s_While(self, s):
-        self.run_loop(s.cond, s.body, None, None, s.loc)
+        self.run_loop(s.cond, s.body, None, None, s.loc, s)
 
     def s_DoWhile(self, s):
-        self.run_loop(None, s.body, None, s.cond, s.loc)
+        self.run_loop(None, s.body, None, s.cond, s.loc, s)
 
     def loop_test(self, cond, loc) -> bool:
         c = self.to_bool(self.expr(cond), cond.type.base)[0]
         if not _is_lit(c):
+            if self.may_loop:
+                raise _Dynamic()
             raise self.error("X3511", _UNROLL, loc)
         return c != 0.0
 
-    def run_loop(self, cond, body, step, do_cond, loc):
+    def run_loop(self, cond, body, step, do_cond, loc, stmt=None):
         """Unroll a loop: paths that leave by break rejoin after it, continue rejoins the
-        next iteration, return keeps a path off."""
+        next iteration, return keeps a path off.  A loop whose condition is known only at
+        run time is unrolled nowhere: in SM3 (without [unroll]) it becomes a `rep` loop
+        (:meth:`dynamic_loop`), elsewhere it is X3511."""
+        attributes = {a.name for a in getattr(stmt, "attributes", ())}
+        saved = self.snapshot()
+        outer = self.may_loop
+        self.may_loop = self.profile.version >= (3, 0) and "unroll" not in attributes
+        try:
+            self.unrolled_loop(cond, body, step, do_cond, loc)
+        except _Dynamic:
+            self.restore(saved)
+            self.dynamic_loop(cond, body, step, do_cond, stmt)
+        finally:
+            self.may_loop = outer
+
+    def unrolled_loop(self, cond, body, step, do_cond, loc):
         path = _Path("loop")
         self.loops.append(path)
         try:
             for n in range(_MAX_UNROLL + 1):
                 if n == _MAX_UNROLL:
+                    if self.may_loop:
+                        raise _Dynamic()
                     raise self.error("X3511", _UNROLL, loc)
                 if cond is not None and not self.loop_test(cond, loc):
                     break
@@ -970,9 +1036,100 @@ class Lowerer:
             self.loops.pop()
         self.alive = self.logical_or(self.alive, path.broken)
 
+    def snapshot(self):
+        """What unrolling a loop changes, to start over when it must run dynamically."""
+        return (len(self.code), {k: list(v) for k, v in self.env.items()},
+                {k: dict(v) for k, v in self.overlay.items()}, dict(self.seen), self.alive,
+                self.returns, [f.ret for f in self.frames],
+                [(p.broken, p.continued) for p in self.loops], len(self.diag.items))
+
+    def restore(self, saved) -> None:
+        n, env, overlay, seen, alive, returns, rets, paths, ndiag = saved
+        del self.code[n:]
+        self.env, self.overlay, self.seen, self.alive, self.returns = env, overlay, seen, \
+            alive, returns
+        for f, r in zip(self.frames, rets):
+            f.ret = r
+        for p, (b, c) in zip(self.loops, paths):
+            p.broken, p.continued = b, c
+        del self.diag.items[ndiag:]
+
+    def dynamic_loop(self, cond, body, step, do_cond, stmt):
+        """A `rep` loop of SM3 (255 iterations at most, the `defi` count): the variables
+        the loop assigns live in home registers (copied in before, written back at the end
+        of each iteration and before each break); the condition breaks out with break_eq;
+        ifs in the body stay flattened and continue is a path switched off until the next
+        iteration."""
+        start = self.alive
+        homes = {}
+        for key in _assigned(stmt):
+            comps = self.on_path(key) if key in self.env else None
+            if comps is None:
+                continue
+            home = self.make_home(comps)
+            self.env[key] = list(home)
+            self.overlay.pop(key, None)
+            homes[key] = home
+        seen = dict(self.seen)
+        path = _Path("loop")
+        path.homes = homes
+        self.loops.append(path)
+        self.code.append(Ins("rep", None, (), [], keep=True))
+        try:
+            if cond is not None:
+                self.break_unless(cond)
+            self.stmt(body)
+            self.alive = start
+            if step is not None:
+                self.expr(step)
+            if do_cond is not None:
+                self.break_unless(do_cond)
+            self.write_back(homes)
+        finally:
+            self.loops.pop()
+        self.code.append(Ins("endrep", None, (), [], keep=True))
+        self.seen = seen
+        for key, home in homes.items():
+            self.env[key] = list(home)
+        self.alive = start
+
+    def make_home(self, comps) -> list:
+        """Fresh temps (four lanes each) holding `comps`, written on every iteration."""
+        out = []
+        for k in range(0, len(comps), 4):
+            part = comps[k:k + 4]
+            d = VReg()
+            self.code.append(Ins("mov", d, tuple(range(len(part))), [self.src(part, len(part))],
+                                 keep=True))
+            out.extend((d, j, False) for j in range(len(part)))
+        return out
+
+    def write_back(self, homes) -> None:
+        for key, home in homes.items():
+            cur = self.env[key]
+            for k in range(0, len(home), 4):
+                lanes = [j for j in range(k, min(k + 4, len(home))) if not _same(cur[j], home[j])]
+                if not lanes:
+                    continue
+                d = home[k][0]
+                comps = [cur[j] for j in range(k, min(k + 4, len(home)))]
+                src = self.src(comps, len(comps))
+                self.code.append(Ins("mov", d, tuple(j - k for j in lanes), [src], keep=True))
+
+    def break_unless(self, cond) -> None:
+        c = self.logical_and(self.alive, self.to_bool(self.expr(cond), cond.type.base)[0])
+        self.code.append(Ins("break", None, (), [self.src([c], 1), self.src([0.0], 1)],
+                             extra="eq", keep=True))
+
     def s_Break(self, s):
         path = self.loops[-1]
-        path.broken = self.logical_or(path.broken, self.alive)
+        homes = getattr(path, "homes", None)
+        if homes is not None:                   # a rep loop: write back, then leave
+            self.write_back(homes)
+            self.code.append(Ins("break", None, (), [self.src([self.alive], 1),
+                                                     self.src([0.0], 1)], extra="ne", keep=True))
+        else:
+            path.broken = self.logical_or(path.broken, self.alive)
         self.alive = 0.0
 
     def s_Continue(self, s):

@@ -1,7 +1,9 @@
 """Temp register allocation: dead code removal, then virtual registers -> r#.
 
-The lowered code is straight-line (loops unrolled, branches flattened), so a value's life is
-one interval, from its first write to its last read.  Intervals are given registers first
+The lowered code is straight-line (loops unrolled, branches flattened) except SM3's rep
+loops, so a value's life is one interval, from its first write to its last read or write;
+a value made before a loop and read in it lives to the loop's end (the next iteration reads
+it again).  Intervals are given registers first
 come, first served, lowest number first (fxc's r0, r1 ... reuse pattern); a value written by
 a single instruction may take the register of a value that instruction reads last, as in
 ``mad r0, r0, c5, r1``.
@@ -29,7 +31,7 @@ def read_positions(ins: Ins, k: int, mask=None) -> tuple:
         return tuple(range(_WHOLE[ins.op]))
     if ins.op == "sincos" and k > 0:            # SM2's scratch constants
         return (0, 1, 2, 3)
-    if ins.op in ("rcp", "rsq", "exp", "log", "pow", "sincos"):
+    if ins.op in ("rcp", "rsq", "exp", "log", "pow", "sincos", "break"):
         return (0,)
     return tuple(sorted(mask))
 
@@ -46,6 +48,14 @@ def remove_dead_code(code: list) -> list:
     needed: dict[int, set] = {}
     kept = []
     for ins in reversed(code):
+        if ins.keep:                    # flow control, a loop's home registers
+            if isinstance(ins.dst, VReg):
+                needed.setdefault(id(ins.dst), set())
+            for k, s in enumerate(ins.srcs):
+                if isinstance(s.base, VReg):
+                    needed.setdefault(id(s.base), set()).update(read_lanes(ins, k))
+            kept.append(ins)
+            continue
         if ins.op == "texkill":
             needed.setdefault(id(ins.dst), set()).update(ins.mask)
             kept.append(ins)
@@ -82,6 +92,19 @@ def allocate(code: list) -> tuple[dict, int]:
             else:
                 first.setdefault(key, i)
                 writes[key] = writes.get(key, 0) + 1
+    for key, at in list(last.items()):          # a value written on every iteration
+        if writes.get(key, 0) > 1:
+            last[key] = max(at, max(i for i, ins in enumerate(code) if ins.dst is not None
+                                    and id(ins.dst) == key))
+    stack = []
+    for i, ins in enumerate(code):              # values a loop reads live through it
+        if ins.op == "rep":
+            stack.append(i)
+        elif ins.op == "endrep":
+            start = stack.pop()
+            for key in list(last):
+                if first.get(key, start) < start and last[key] >= start:
+                    last[key] = max(last[key], i)
     ends: dict[int, list] = {}
     for key, e in last.items():
         ends.setdefault(e, []).append(key)

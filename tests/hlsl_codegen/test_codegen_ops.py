@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from cg_helpers import run_ps, run_vs
+from cg_helpers import compile_hlsl, run_ps, run_vs
+from pyd3d9.errors import FailError
 
 A = np.array([0.75, -1.5, 2.25, 0.5])
 B = np.array([1.25, 0.5, -0.75, 2.0])
@@ -228,3 +229,48 @@ def test_unrolled_loop_with_runtime_break_and_continue(profile, tex):
     want = {-0.7: [10, 35], 0.0: [10, 38], 0.7: [5, 10]}[tex]
     got = run_ps(LOOP_WITH_EXITS, profile, {"TEXCOORD0": [tex, 0, 0, 0]})["COLOR0"]
     assert list(got) == want + [0.0, 0.0]
+
+
+DYNAMIC = """
+float n;
+float4 main(float4 t : TEXCOORD0) : COLOR
+{
+    float4 r = 0;
+    float k = 0;
+    for (int i = 0; i < n; i++)
+    {
+        k += 1;
+        if (k > 5) break;
+        if (t.x < k) continue;
+        r += t;
+    }
+    return float4(r.xy, k, 0);
+}
+"""
+
+
+@pytest.mark.parametrize("n,tx", [(0, 1.0), (1, 1.0), (3, 2.5), (9, 1.5), (9, 10.0)])
+def test_sm3_loop_with_runtime_count_runs_as_rep(n, tx):
+    # by hand: k counts iterations up to min(n, 6); r adds t while t.x >= k (k <= 5)
+    k = min(n, 6)
+    adds = sum(1 for j in range(1, min(n, 5) + 1) if tx >= j)
+    got = run_ps(DYNAMIC, "ps_3_0", {"TEXCOORD0": [tx, 2, 0, 0]}, {"n": n})["COLOR0"]
+    assert list(got) == [adds * tx, adds * 2.0, float(k), 0.0]
+    program, _, _ = compile_hlsl(DYNAMIC, "ps_3_0")
+    names = [i.name for i in program.instructions]
+    assert "rep" in names and "endrep" in names
+
+
+def test_runtime_loop_in_vs_3_0():
+    src = ("float n; float4 main(float4 p : POSITION) : POSITION { float4 r = p; "
+           "for (int i = 0; i < n; i++) r = r * 2; return r; }")
+    got = run_vs(src, "vs_3_0", {"POSITION": [1, 2, 3, 4]}, {"n": 3})["POSITION"]
+    assert list(got) == [8.0, 16.0, 24.0, 32.0]
+
+
+def test_unroll_attribute_keeps_the_loop_static():
+    src = ("float n; float4 main(float4 t : TEXCOORD0) : COLOR { float4 r = 0; "
+           "[unroll] for (int i = 0; i < n; i++) r += t; return r; }")
+    with pytest.raises(FailError) as info:
+        compile_hlsl(src, "ps_3_0")
+    assert b"error X3511" in info.value.errors.GetBufferPointer()
