@@ -239,6 +239,14 @@ def _sincos(lw, e, a, _s, _c):
     return []
 
 
+def _modf(lw, e, a, _ip):
+    """modf(x, out ip): ip = trunc(x), the result x - ip (both with x's sign)."""
+    ip = lw.trunc(a)
+    key, idx = lw.target(e.args[1])
+    lw.assign(key, idx, ip)
+    return lw.sub(a, ip)
+
+
 def _atan_poly(lw, x):
     """atan(x) for |x| <= 1: a minimax polynomial (max error 1e-5 rad)."""
     x2 = lw.mul(x, x)
@@ -453,7 +461,7 @@ _TABLE = {
     "log10": _log10, "pow": _pow, "lerp": _lerp, "mad": _mad, "step": _step,
     "smoothstep": _smoothstep, "sign": _sign, "radians": _radians, "degrees": _degrees,
     "fmod": _fmod, "all": _all, "any": _any, "sin": _sin, "cos": _cos, "tan": _tan,
-    "sincos": _sincos, "atan": _atan, "atan2": _atan2, "asin": _asin, "acos": _acos,
+    "sincos": _sincos, "modf": _modf, "atan": _atan, "atan2": _atan2, "asin": _asin, "acos": _acos,
     "dot": _dot, "length": _length, "distance": _distance, "normalize": _normalize,
     "cross": _cross, "reflect": _reflect, "refract": _refract, "faceforward": _faceforward,
     "lit": _lit, "dst": _dst, "mul": _mul, "transpose": _transpose,

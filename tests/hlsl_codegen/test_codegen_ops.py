@@ -274,3 +274,11 @@ def test_unroll_attribute_keeps_the_loop_static():
     with pytest.raises(FailError) as info:
         compile_hlsl(src, "ps_3_0")
     assert b"error X3511" in info.value.errors.GetBufferPointer()
+
+
+@pytest.mark.parametrize("profile", ["ps_2_0", "ps_3_0"])
+def test_modf_splits_toward_zero(profile):
+    src = ("float4 a; float4 main() : COLOR { float4 ip; float4 f = modf(a, ip); "
+           "return f * 10 + ip; }")
+    got = run_ps(src, profile, {}, {"a": [2.5, -1.25, 0.75, -3]})["COLOR0"]
+    assert list(got) == [0.5 * 10 + 2, -0.25 * 10 - 1, 0.75 * 10, -3.0]
