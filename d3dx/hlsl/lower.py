@@ -1141,6 +1141,9 @@ class Lowerer:
         """Cases run in order; a case is entered by its match or by falling through the one
         before; break leaves the switch."""
         v = self.expr(s.value)
+        if not all(_is_lit(c) for c in v):     # fxc switches on a uint it cannot prove >= 0
+            raise self.error("X3548", f"in {self.profile.name} uints can only be used with "
+                             "known-positive values, use int if possible", s.value.loc)
         path = _Path("switch")
         self.loops.append(path)
         start = self.alive

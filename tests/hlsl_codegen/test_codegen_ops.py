@@ -124,8 +124,6 @@ FLOW = [
      "else r[i] = -1; } return r;", np.array([1.0, -1, 1, -1])),
     ("float4 r = 0; for (int i = 0; i < 4; i++) { if (a[i] < 0) break; r += a[i]; } return r;",
      np.full(4, 0.75)),
-    ("int k = (int)c.y * 2 + 1; float4 r; switch (k) { case 0: r = a; break; case 1: r = b; "
-     "break; default: r = c; } return r;", B),
     ("float4 r = 0; switch (2) { case 1: r += 1; case 2: r += 2; case 3: r += 3; break; "
      "case 4: r += 4; } return r;", np.full(4, 5.0)),
     ("float4 v[3] = { a, b, c }; return v[1] + v[2];", B + C),
@@ -282,3 +280,14 @@ def test_modf_splits_toward_zero(profile):
            "return f * 10 + ip; }")
     got = run_ps(src, profile, {}, {"a": [2.5, -1.25, 0.75, -3]})["COLOR0"]
     assert list(got) == [0.5 * 10 + 2, -0.25 * 10 - 1, 0.75 * 10, -3.0]
+
+
+def test_switch_on_a_runtime_value_is_refused_as_fxc_does():
+    src = ("int v;\nfloat4 main() : COLOR\n{\n    float4 c = 1;\n    switch (v)\n    {\n"
+           "    case 2: c += 0.1f; break;\n    }\n    return c;\n}\n")
+    with pytest.raises(FailError) as info:
+        compile_hlsl(src, "ps_3_0")
+    # fxc 9.29.952.3111: the same message at the same place
+    assert info.value.errors.GetBufferPointer().rstrip(b"\0") == (
+        b"memory(5,13): error X3548: in ps_3_0 uints can only be used with known-positive "
+        b"values, use int if possible\n")
