@@ -274,20 +274,14 @@ class Lowerer:
             key = ("lit",) if _is_lit(c) else (c[0], c[2])
             groups.setdefault(key, []).append(k)
         for key, lanes in groups.items():
-            sw = [0, 0, 0, 0]
             if key == ("lit",):
-                vals = [comps[k] for k in lanes]
-                for k in lanes:
-                    sw[k] = k
                 full = [0.0] * 4
                 for k in lanes:
                     full[k] = comps[k]
-                src = Src(Lit(tuple(full)), tuple(sw))
-                del vals
+                src = Src(Lit(tuple(full)))
             else:
                 c0 = comps[lanes[0]]
-                for k in range(4):
-                    sw[k] = comps[lanes[0]][1]
+                sw = [c0[1]] * 4
                 for k in lanes:
                     sw[k] = comps[k][1]
                 src = Src(c0[0], tuple(sw), c0[2])
@@ -520,12 +514,15 @@ class Lowerer:
         return self.trunc(comps)
 
     def convert_aggregate(self, comps, src, dst):
-        sl, dl = _leaf_types(src), _leaf_types(dst)
-        if len(sl) == 1 and isinstance(sl[0], T.NumericType) and len(dl) > 1:
-            comps = comps * len(dl)
-            sl = sl * len(dl)
+        return self.convert_leaves(comps, _leaf_types(src), _leaf_types(dst))
+
+    def convert_leaves(self, comps, src_leaves, dst_leaves):
+        """Components converted one by one from their leaf types to the target's (a single
+        source component is broadcast); objects are copied."""
+        if len(src_leaves) == 1 and len(dst_leaves) > 1:
+            comps, src_leaves = comps * len(dst_leaves), src_leaves * len(dst_leaves)
         out = []
-        for c, s, d in zip(comps, sl, dl):
+        for c, s, d in zip(comps, src_leaves, dst_leaves):
             if isinstance(s, T.NumericType) and isinstance(d, T.NumericType):
                 out.extend(self.convert([c], T.scalar(s.base), T.scalar(d.base)))
             else:
@@ -566,20 +563,8 @@ class Lowerer:
             comps = []
             for item in d.init.items:
                 comps.extend(self.expr(item))
-            leaves = _leaf_types(d.vtype)
-            if len(comps) == 1 and n > 1:
-                comps = comps * n
-            srcs = [_leaf_types(i.type) for i in d.init.items]
-            src_leaves = [x for s in srcs for x in s]
-            if len(src_leaves) == 1 and n > 1:
-                src_leaves = src_leaves * n
-            out = []
-            for c, s, t in zip(comps, src_leaves, leaves):
-                if isinstance(s, T.NumericType) and isinstance(t, T.NumericType):
-                    out.extend(self.convert([c], T.scalar(s.base), T.scalar(t.base)))
-                else:
-                    out.append(c)
-            return out
+            src_leaves = [x for i in d.init.items for x in _leaf_types(i.type)]
+            return self.convert_leaves(comps, src_leaves, _leaf_types(d.vtype))
         return list(self.expr(d.init))
 
     # ------------------------------------------------------------------ l-values
@@ -708,8 +693,6 @@ class Lowerer:
     def binary(self, op, a, b, ta, tb, rt, loc):
         ta_base = ta.base if isinstance(ta, T.NumericType) else "float"
         if op in ("+", "-", "*", "/", "%"):
-            if rt.kind == "scalar" or len(a) == len(b) or min(len(a), len(b)) == 1:
-                pass
             n = rt.count
             a = self.bcast(a, n) if len(a) != 1 else a
             b = self.bcast(b, n) if len(b) != 1 else b
