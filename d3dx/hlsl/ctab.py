@@ -109,8 +109,9 @@ def _describe(t):
     if isinstance(t, T.StructType):
         n = sum(T.components(f.type) or 0 for f in t.fields)
         return _CLASS_STRUCT, 0, 1, n, elements
-    if isinstance(t, T.ObjectType):
-        return _CLASS_OBJECT, _TYPES.get(t.kind, 10), 1, 1, elements
+    if isinstance(t, T.ObjectType):         # a typed texture (Texture2D) holds float4s
+        cols = 4 if t.kind in ("texture1d", "texture2d", "texture3d", "texturecube") else 1
+        return _CLASS_OBJECT, _TYPES.get(t.kind, 10), 1, cols, elements
     base = _TYPES[t.base]
     if t.kind == "scalar":
         return _CLASS_SCALAR, base, 1, 1, elements

@@ -13,7 +13,7 @@ from . import ast as A
 from . import types as T
 from .ir import Ins, Reg, Src, VReg
 
-__all__ = ["lower_intrinsic"]
+__all__ = ["lower_intrinsic", "lower_method", "sample"]
 
 _TWO_PI = 6.28318548
 _PI = 3.14159274
@@ -422,36 +422,62 @@ def _fwidth(lw, e, a):
 
 def _texture(lw, e, prefix, form, ttype):
     """tex2D and its forms -> texld / texldp / texldb / texldl / texldd."""
-    s = lw.expr(e.args[0])
-    sampler = s[0][0]
-    if lw.samplers.setdefault(sampler.name, ttype) != ttype:
-        raise lw.error("X4121", f"'{sampler.name}': sampler is used "
-                       f"as a {lw.samplers[sampler.name]} and a {ttype} texture", e.loc)
+    sampler = lw.expr(e.args[0])[0][0].name
     coords = [lw.expr(a) for a in e.args[1:]]
-    uv = coords[0]
     size = {"tex1D": 1, "tex2D": 2, "tex3D": 3, "texCUBE": 3}[prefix]
     if form == "" and len(coords) == 3:
         form = "grad"
     if form == "":
-        op, extra = "texld", 0
-        uv = uv[:size]
-    elif form == "proj":
-        op, extra = "texld", 1
-    elif form == "bias":
-        op, extra = "texld", 2
-    elif form == "lod":
-        op, extra = "texldl", 0
+        coords[0] = coords[0][:size]
+    return sample(lw, e, sampler, ttype, form, coords)
+
+
+def sample(lw, e, sampler: str, ttype: str, form: str, coords) -> list:
+    """One texture read of sampler s# `sampler`: form '' (texld), 'proj' (texldp), 'bias'
+    (texldb), 'lod' (texldl) or 'grad' (texldd); coords the coordinate (w holding the
+    bias, lod or projection) and the gradients."""
+    if lw.samplers.setdefault(sampler, ttype) != ttype:
+        raise lw.error("X4121", f"'{sampler}': sampler is used as a {lw.samplers[sampler]} "
+                       f"and a {ttype} texture", e.loc)
+    op, extra = {"": ("texld", 0), "proj": ("texld", 1), "bias": ("texld", 2),
+                 "lod": ("texldl", 0), "grad": ("texldd", 0)}[form]
+    if op == "texldl":
         _need(lw, e, lw.profile.version >= (3, 0))
-    else:
-        op, extra = "texldd", 0
+    elif op == "texldd":
         _need(lw, e, lw.ps and lw.profile.version >= (2, 1))
     _need(lw, e, lw.ps or op == "texldl")
-    srcs = [Src(lw.materialize(uv)), Src(Reg("s", sampler.name))]
+    srcs = [Src(lw.materialize(coords[0])), Src(Reg("s", sampler))]
     for g in coords[1:]:
         srcs.append(Src(lw.materialize(g)))
     d = VReg()
     lw.code.append(Ins(op, d, (0, 1, 2, 3), srcs, extra=extra))
     return [(d, k, False) for k in range(4)]
+
+
+_METHODS = {"Sample": "", "SampleBias": "bias", "SampleLevel": "lod", "SampleGrad": "grad"}
+_TEXTURE_TYPES = {"texture1d": "2d", "texture2d": "2d", "texture": "2d", "texture3d": "volume",
+                  "texturecube": "cube"}
+
+
+def lower_method(lw, e) -> list:
+    """`t.Sample(s, uv)` and its forms: fxc reads them through one sampler register named
+    `s+t` (the sampler's name, then the texture's), of the texture's type."""
+    tex = lw.expr(e.base)[0][0].name
+    smp_decl = e.args[0].decl if isinstance(e.args[0], A.Name) else None
+    smp = lw.expr(e.args[0])[0][0].name
+    name = f"{smp}+{tex}"
+    if name not in lw.uniforms:
+        sampler_use = lw.uniforms[smp]
+        lw.uniforms[name] = type(sampler_use)(name, e.base.type, smp_decl or sampler_use.decl,
+                                              sampler_use.order, sampler=True)
+    form = _METHODS[e.name]
+    uv = lw.expr(e.args[1])
+    rest = [lw.expr(a) for a in e.args[2:]]
+    if form in ("bias", "lod"):                 # the bias or level goes in w
+        uv = uv + [0.0] * (3 - len(uv)) + [rest[0][0]]
+        rest = rest[1:]
+    coords = [uv] + (rest[:2] if form == "grad" else [])
+    return sample(lw, e, name, _TEXTURE_TYPES.get(e.base.type.kind, "2d"), form, coords)
 
 
 _TABLE = {

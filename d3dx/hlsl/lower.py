@@ -799,8 +799,8 @@ class Lowerer:
         return out
 
     def e_MethodCall(self, e):
-        raise self.error("X3000", f"'{e.name}': texture methods are not available in "
-                         f"{self.profile.name}", e.loc)
+        from .intrinsic_lowering import lower_method
+        return lower_method(self, e)
 
     def e_Call(self, e):
         if isinstance(e.function, A.FunctionDecl):

@@ -140,3 +140,15 @@ def test_vertex_inputs_in_parameter_order(profile):
     # fxc: dcl_position v0, dcl_normal v1, dcl_texcoord3 v2; u c0
     assert [(i[1], i[2], i[3]) for i in program.inputs] == [(0, 0, 0), (1, 3, 0), (2, 5, 3)]
     assert (table["u"].index, table["u"].count) == (0, 1)
+
+
+def test_texture_method_reads_through_a_combined_sampler():
+    src = ("sampler s;\nTexture2D t;\nfloat4 main() : sv_target\n"
+           "{\n    return t.Sample(s, float2(0.5, 0.5));\n}\n")
+    program, table, _ = compile_hlsl(src, "ps_3_0")
+    # fxc: one constant 's+t' at s0, class OBJECT, type TEXTURE2D, 1 row, 4 columns
+    c = table["s+t"]
+    assert (c.regset, c.index, c.count) == (3, 0, 1)
+    assert (c.type.cls, c.type.type, c.type.rows, c.type.columns) == (4, 7, 1, 4)
+    assert list(table) == ["s+t"]
+    assert program.samplers == ((0, 2),)                    # dcl_2d s0

@@ -291,3 +291,19 @@ def test_switch_on_a_runtime_value_is_refused_as_fxc_does():
     assert info.value.errors.GetBufferPointer().rstrip(b"\0") == (
         b"memory(5,13): error X3548: in ps_3_0 uints can only be used with known-positive "
         b"values, use int if possible\n")
+
+
+def test_texture_methods_pass_bias_and_level():
+    seen = []
+
+    def sample(stage, coord, ddx, ddy, bias, lod):
+        seen.append((stage, tuple(float(v) for v in coord), float(bias),
+                     None if lod is None else float(lod)))
+        return (0.25, 0.5, 0.75, 1.0)
+
+    src = ("sampler s;\nTexture2D t;\nfloat4 main(float2 uv : TEXCOORD0) : COLOR\n"
+           "{ return t.Sample(s, uv) + t.SampleBias(s, uv, 1.5) + t.SampleLevel(s, uv, 2); }")
+    got = run_ps(src, "ps_3_0", {"TEXCOORD0": [0.25, 0.75]}, sample=sample)["COLOR0"]
+    assert list(got) == [0.75, 1.5, 2.25, 3.0]
+    assert seen[0][:1] == (0,) and seen[0][1][:2] == (0.25, 0.75)
+    assert (seen[4][2], seen[8][3]) == (1.5, 2.0)       # one call per pixel of the quad
