@@ -24,14 +24,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pyd3d9.shader import decode_program
-from pyd3d9.shader import opcodes as ops
+from pyd3d9.errors import D3DError
+from pyd3d9.shader import ShaderError, decode_program
 
-from . import types as T
+from ..shader.assemble import _assemble
+from . import ast as A
+
 from .ctab import CtabEntry, build_ctab
 from .diagnostics import CompileError, Diagnostics
 from .ir import ConstRef, Ins, Lit, Reg, Src, VReg
-from .lower import Lowered, Profile, registers
+from .lower import Lowered, Profile, uniform_layout, registers
 from .regalloc import allocate, read_lanes, read_positions, remove_dead_code
 
 __all__ = ["Generated", "generate"]
@@ -450,7 +452,6 @@ def write_outputs_directly(code) -> list:
             writers.setdefault(id(ins.dst), []).append(ins)
             if ins.op == "texkill":
                 uses[id(ins.dst)] = uses.get(id(ins.dst), 0) + 1
-    out = []
     moved = set()
     for ins in code:
         if ins.op == "mov" and isinstance(ins.dst, Reg) and not ins.sat:
@@ -496,12 +497,11 @@ def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
     lines.extend(body)
     text = "\n".join(lines) + "\n"
     constants = _ctab_entries(g, low)
-    from d3dx.shader.assemble import _assemble
-    from pyd3d9.errors import D3DError
     try:
         buf, _ = _assemble(text, "", None, None, None, 2, "D3DXCompileShader")
-    except D3DError as e:
-        raise AssertionError(f"the generated assembly does not assemble:\n{text}\n{e}") from None
+    except D3DError as e:         # a rule the generator missed: reported, not raised deep
+        raise CompileError(diag.error("X5000", f"internal error: the generated code does not "
+                                      f"assemble ({e})", entry_loc)) from None
     tokens = list(struct.unpack(f"<{len(buf.GetBufferPointer()) // 4}I",
                                 bytes(buf.GetBufferPointer())))
     ctab = build_ctab(constants, profile.name, flags)
@@ -514,7 +514,6 @@ def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
 
 
 def _validate(tokens, profile, diag, loc):
-    from pyd3d9.shader import ShaderError
     try:
         return decode_program(tokens, profile.kind, "D3DXCompileShader")
     except ShaderError as e:
@@ -541,7 +540,6 @@ def _ctab_entries(g: _Gen, low: Lowered) -> list:
 
 def _default(u, count) -> bytes | None:
     """A uniform's initial value as `count` float4 registers (fxc writes them)."""
-    from . import ast as A
     init = getattr(u.decl, "init", None)
     if init is None or isinstance(init, A.SamplerState):
         return None
@@ -549,8 +547,7 @@ def _default(u, count) -> bytes | None:
     if values is None:
         return None
     regs = np.zeros((registers(u.type), 4), np.float32)
-    from .lower import _layout
-    comps = _layout(u.type, u.name)
+    comps = uniform_layout(u.type, u.name)
     if len(values) == 1:
         values = values * len(comps)
     for (ref, lane, _), v in zip(comps, values):
@@ -560,7 +557,6 @@ def _default(u, count) -> bytes | None:
 
 
 def _literal_values(e):
-    from . import ast as A
     if isinstance(e, A.Literal):
         return [float(e.value)] if e.kind != "bool" else [1.0 if e.value else 0.0]
     if isinstance(e, A.Cast):

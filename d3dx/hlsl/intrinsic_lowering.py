@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from . import ast as A
-from . import types as T
 from .ir import Ins, Reg, Src, VReg
 
 __all__ = ["lower_intrinsic", "lower_method", "sample"]
@@ -214,7 +215,6 @@ def _sincos_each(lw, a):
 
 
 def _f32(x):
-    import numpy as np
     return np.float32(x)
 
 

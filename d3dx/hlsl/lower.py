@@ -30,9 +30,11 @@ import numpy as np
 from . import ast as A
 from . import types as T
 from .diagnostics import CompileError, Diagnostics
+from .intrinsic_lowering import lower_intrinsic, lower_method
 from .ir import ConstRef, Ins, Lit, Reg, Src, VReg
 
-__all__ = ["Lowered", "lower", "Profile", "profile_info", "UniformUse"]
+__all__ = ["Lowered", "lower", "Profile", "profile_info", "UniformUse", "uniform_layout",
+           "registers"]
 
 F32 = np.float32
 _MAX_UNROLL = 1024
@@ -539,7 +541,7 @@ class Lowerer:
                                                      isinstance(_leaf_types(t)[0], T.ObjectType))
             use = self.uniforms[name] = UniformUse(name, t, d, self.order.get(id(d), 0),
                                                    sampler=sampler)
-        return _layout(t, name)
+        return uniform_layout(t, name)
 
     def read_var(self, decl, loc) -> list:
         key = id(decl)
@@ -656,7 +658,8 @@ class Lowerer:
     def expr(self, e) -> list:
         m = getattr(self, "e_" + type(e).__name__, None)
         if m is None:
-            raise self.error("X3000", f"unsupported expression", e.loc)
+            raise self.error("X3000", f"{type(e).__name__} is not a value in "
+                             f"{self.profile.name}", e.loc)
         return m(e)
 
     def e_Literal(self, e):
@@ -799,13 +802,11 @@ class Lowerer:
         return out
 
     def e_MethodCall(self, e):
-        from .intrinsic_lowering import lower_method
         return lower_method(self, e)
 
     def e_Call(self, e):
         if isinstance(e.function, A.FunctionDecl):
             return self.call(e)
-        from .intrinsic_lowering import lower_intrinsic
         return lower_intrinsic(self, e)
 
     # ------------------------------------------------------------------ calls
@@ -1175,17 +1176,17 @@ def registers(t) -> int:
     return 1
 
 
-def _layout(t, name, base=0) -> list:
+def uniform_layout(t, name, base=0) -> list:
     """The components of uniform `name` of type t at register offset `base`."""
     if isinstance(t, T.ArrayType):
         out, step = [], registers(t.element)
         for k in range(t.length):
-            out.extend(_layout(t.element, name, base + k * step))
+            out.extend(uniform_layout(t.element, name, base + k * step))
         return out
     if isinstance(t, T.StructType):
         out = []
         for f in t.fields:
-            out.extend(_layout(f.type, name, base))
+            out.extend(uniform_layout(f.type, name, base))
             base += registers(f.type)
         return out
     if isinstance(t, T.ObjectType):

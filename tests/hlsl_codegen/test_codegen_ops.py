@@ -1,7 +1,6 @@
 """Each operator and intrinsic, compiled for the four main profiles and run on REF's
 interpreter, against float64 formulas on the same inputs."""
 
-import math
 
 import numpy as np
 import pytest
