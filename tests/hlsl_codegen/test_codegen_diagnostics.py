@@ -107,3 +107,21 @@ def test_fxc_command_line(tmp_path):
     assert err.getvalue() == (f"{bad}(1,32): error X3004: undeclared identifier 'pos'\n"
                               "compilation failed; no code produced\n")
     assert fxc.main(["/E", "main", str(bad)], out, io.StringIO()) == 1     # no /T
+
+
+def test_compile_function_compiles_one_function_of_a_checked_program():
+    from d3dx.hlsl import front_end
+    from d3dx.hlsl.compile import compile_function
+    from d3dx.hlsl.diagnostics import CompileError, Diagnostics
+    src = ("float4 k;\nfloat4 ps(float2 t : TEXCOORD0) : COLOR { return k * t.x; }\n"
+           "float4 vs(float4 p : POSITION) : POSITION { return p; }\n")
+    result = front_end(src)                 # checked as an effect is: no entry point
+    assert result.ok
+    shader = compile_function(result.program, "ps", "ps_2_0")
+    code, _, _ = D3DXCompileShader(src, None, None, "ps", "ps_2_0", 0)
+    assert shader.code == code.GetBufferPointer()
+    assert "ps_2_0" in shader.listing and shader.messages == ""
+    diag = Diagnostics()
+    with pytest.raises(CompileError):
+        compile_function(result.program, "nope", "vs_2_0", diag=diag)
+    assert diag.text() == "error X3501: 'nope': entrypoint not found\n"
