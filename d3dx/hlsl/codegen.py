@@ -12,7 +12,8 @@ The steps, in order:
    register per instruction (others are copied to temps first), ps_2_0's swizzles
    (identity, replicate, .yzxw, .zxyw, .wzyx; others are rebuilt lane by lane);
 5. temps are allocated (:func:`.regalloc.allocate`); the profile's temp and slot limits are
-   checked with fxc's messages;
+   checked with fxc's message (instruction slots are not: D3DX compiles a shader that is
+   too long, the runtime's validator refuses it);
 6. the text is assembled by :mod:`d3dx.shader.assemble` (which validates it) and the CTAB
    comment (:mod:`.ctab`) goes after the version token.
 """
@@ -53,11 +54,12 @@ _SAMPLER_DCL = {"2d": "dcl_2d", "cube": "dcl_cube", "volume": "dcl_volume"}
 
 @dataclass
 class Generated:
-    """The result: assembly text (fxc's /Fc listing), tokens (with the CTAB), the constant
-    table entries, and the slot counts."""
+    """The result: assembly text, tokens (with the CTAB), the constant table entries and
+    the CTAB comment's payload (FourCC first), the instruction slots and temps used."""
     text: str
     tokens: list
     constants: list
+    ctab: bytes
     slots: int
     temps: int
 
@@ -509,21 +511,21 @@ def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
                                                                       ctab))
     tokens = tokens[:1] + comment + tokens[1:]
     program = _validate(tokens, profile, diag, entry_loc)
-    return Generated(text, tokens, constants, program.slots if program is not None else
-                     len(body), temps)
+    return Generated(text, tokens, constants, ctab, program.slots if program is not None
+                     else len(body), temps)
 
 
 def _validate(tokens, profile, diag, loc):
+    """The decoded program, None when only the instruction-slot limit is broken: D3DX
+    compiles such a shader (fxc 9.29 gives a ps_2_0 of 201 slots) and CreatePixelShader
+    refuses it; any other rule broken is the generator's error (X5000)."""
     try:
         return decode_program(tokens, profile.kind, "D3DXCompileShader")
     except ShaderError as e:
-        rule = e.rule
-        if "slot" in rule:
-            diag.error("X5608", f"Compiled shader code uses too many instruction slots. "
-                       f"Max. allowed by the target ({profile.name}): {rule}", loc)
-        else:
-            diag.error("X5000", rule, loc)
-        raise CompileError(diag.errors[-1]) from None
+        if "slot" in e.rule:
+            return None
+        raise CompileError(diag.error("X5000", f"internal error: the generated code breaks "
+                                      f"a rule: {e.rule}", loc)) from None
 
 
 def _ctab_entries(g: _Gen, low: Lowered) -> list:

@@ -14,7 +14,9 @@ from dataclasses import dataclass
 from pyd3d9.errors import FailError, InvalidCallError, NotImplementedD3DError
 
 from ..buffer import ID3DXBuffer
+from ..shader.constant_table import ID3DXConstantTable
 from . import ast as A
+from . import front_end
 from .codegen import Generated, generate
 from .diagnostics import MEMORY, CompileError, Diagnostics
 from .lower import lower, profile_info
@@ -73,8 +75,6 @@ def compile_function(program: A.Program, entry: str, profile: str, flags: int = 
 
 
 def _compile(text, file, pDefines, pInclude, pFunctionName, pProfile, Flags, where):
-    from . import front_end
-    from d3dx.shader.constant_table import D3DXGetShaderConstantTable
     diag = Diagnostics()
     try:
         if pFunctionName is None:
@@ -97,7 +97,7 @@ def _compile(text, file, pDefines, pInclude, pFunctionName, pProfile, Flags, whe
     code = ID3DXBuffer(struct.pack(f"<{len(gen.tokens)}I", *gen.tokens))
     messages = diag.text()
     errors = ID3DXBuffer(messages.encode("latin-1") + b"\0") if messages else None
-    return code, errors, D3DXGetShaderConstantTable(code.GetBufferPointer())
+    return code, errors, ID3DXConstantTable(gen.ctab[4:], p.kind)
 
 
 def _majority(flags: int) -> str | None:

@@ -125,3 +125,15 @@ def test_compile_function_compiles_one_function_of_a_checked_program():
     with pytest.raises(CompileError):
         compile_function(result.program, "nope", "vs_2_0", diag=diag)
     assert diag.text() == "error X3501: 'nope': entrypoint not found\n"
+
+
+def test_too_long_for_the_profile_compiles_and_the_runtime_refuses_it():
+    # fxc 9.29 compiles this ps_2_0 ("approximately 101 instruction slots used"); d3d9's
+    # validator allows 64 arithmetic slots
+    src = ("float4 u;\nfloat4 main(float4 t : TEXCOORD0) : COLOR\n{\n    float4 x = t;\n"
+           "    [unroll] for (int i = 0; i < 100; i++) x = x * u + t;\n    return x;\n}\n")
+    code, _, _ = D3DXCompileShader(src, None, None, "main", "ps_2_0", 0)
+    from pyd3d9.shader import ShaderError, decode_program
+    with pytest.raises(ShaderError) as info:
+        decode_program(np.frombuffer(code.GetBufferPointer(), "<u4"), "ps", "test")
+    assert "64 arithmetic instruction slots" in info.value.rule
