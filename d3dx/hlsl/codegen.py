@@ -338,6 +338,8 @@ class _Gen:
             op = "texldb"
         if ins.sat:
             op += "_sat"
+        if self.ps and self.flags & 0x20 and op != "texkill":    # PARTIALPRECISION
+            op += "_pp"
         if op == "texkill":
             return f"texkill {self.name(ins.dst, alloc)}"
         d = self.name(ins.dst, alloc)

@@ -152,3 +152,11 @@ def test_texture_method_reads_through_a_combined_sampler():
     assert (c.type.cls, c.type.type, c.type.rows, c.type.columns) == (4, 7, 1, 4)
     assert list(table) == ["s+t"]
     assert program.samplers == ((0, 2),)                    # dcl_2d s0
+
+
+def test_partial_precision_flag_marks_pixel_shader_results():
+    program, _, _ = compile_hlsl(BASIC, "ps_2_0", flags=0x20)
+    code = [i for i in program.instructions if i.name not in ("dcl", "def")]
+    assert code and all(i.dst.partial_precision for i in code)
+    program, _, _ = compile_hlsl(BASIC, "ps_2_0")
+    assert not any(i.dst.partial_precision for i in program.instructions if i.dst is not None)
