@@ -27,6 +27,7 @@ import numpy as np
 
 from pyd3d9.errors import D3DError
 from pyd3d9.shader import ShaderError, decode_program
+from pyd3d9.shader import opcodes as ops
 
 from ..shader.assemble import _assemble
 from . import ast as A
@@ -480,6 +481,13 @@ def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
     code = remove_dead_code(g.legalize(code))
     if not g.ps:
         code = write_outputs_directly(code)
+    for ins in code:
+        op = ops.BY_NAME.get(ins.op)
+        if op is not None and not ops.available(op, profile.kind, profile.version):
+            kind = "pixel" if g.ps else "vertex"
+            raise CompileError(diag.error("X4532", f"cannot map expression to {kind} shader "
+                                          f"instruction set ('{ins.op}' is not in "
+                                          f"{profile.name})", entry_loc))
     alloc, temps = allocate(code)
     limit = _TEMPS.get(profile.version, 12)
     if temps > limit:

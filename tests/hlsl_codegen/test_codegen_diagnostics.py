@@ -137,3 +137,14 @@ def test_too_long_for_the_profile_compiles_and_the_runtime_refuses_it():
     with pytest.raises(ShaderError) as info:
         decode_program(np.frombuffer(code.GetBufferPointer(), "<u4"), "ps", "test")
     assert "64 arithmetic instruction slots" in info.value.rule
+
+
+def test_vs_1_1_compiles_what_its_instructions_express():
+    src = "float4x4 m; float4 main(float4 p : POSITION) : POSITION { return mul(p, m); }"
+    from cg_helpers import compile_hlsl
+    program, table, _ = compile_hlsl(src, "vs_1_1")
+    assert program.version == (1, 1) and table["m"].index == 0
+    src = "float4 m; float4 main(float4 p : POSITION) : POSITION { return abs(p) * m; }"
+    assert errors_of(src, "vs_1_1", kind=NotImplementedD3DError) == [
+        "error X4532: cannot map expression to vertex shader instruction set ('abs' is not in "
+        "vs_1_1)"]
