@@ -93,17 +93,23 @@ CASES = [
 ]
 
 
+def run_body(kind, profile, body):
+    """A float4 function body `body` on uniforms a, b, c: as a pixel shader's main, or
+    called by a vertex shader that writes it to TEXCOORD0; the float4 it gives."""
+    src = f"float4 a, b, c;\nfloat4 f() {{ {body} }}\n"
+    uniforms = {"a": A, "b": B, "c": C}
+    if kind == "ps":
+        return run_ps(src + "float4 main() : COLOR { return f(); }", profile, {},
+                      uniforms)["COLOR0"]
+    src += ("void main(float4 p : POSITION, out float4 o : POSITION, out float4 t : TEXCOORD0)"
+            " { o = p; t = f(); }")
+    return run_vs(src, profile, {"POSITION": [0, 0, 0, 1]}, uniforms)["TEXCOORD0"]
+
+
 @pytest.mark.parametrize("kind,profile", PROFILES)
 @pytest.mark.parametrize("expr,want,tol", CASES, ids=[c[0] for c in CASES])
 def test_expression(kind, profile, expr, want, tol):
-    uniforms = {"a": A, "b": B, "c": C}
-    if kind == "ps":
-        src = f"float4 a, b, c;\nfloat4 main() : COLOR {{ return {expr}; }}"
-        got = run_ps(src, profile, {}, uniforms)["COLOR0"]
-    else:
-        src = (f"float4 a, b, c;\nvoid main(float4 p : POSITION, out float4 o : POSITION, "
-               f"out float4 t : TEXCOORD0) {{ o = p; t = {expr}; }}")
-        got = run_vs(src, profile, {"POSITION": [0, 0, 0, 1]}, uniforms)["TEXCOORD0"]
+    got = run_body(kind, profile, f"return {expr};")
     np.testing.assert_allclose(got, want, rtol=tol, atol=tol)
 
 
@@ -134,15 +140,7 @@ FLOW = [
 @pytest.mark.parametrize("kind,profile", PROFILES)
 @pytest.mark.parametrize("body,want", FLOW, ids=[f[0][:40] for f in FLOW])
 def test_flow(kind, profile, body, want):
-    uniforms = {"a": A, "b": B, "c": C}
-    if kind == "ps":
-        src = f"float4 a, b, c;\nfloat4 main() : COLOR {{ {body} }}"
-        got = run_ps(src, profile, {}, uniforms)["COLOR0"]
-    else:
-        src = (f"float4 a, b, c;\nfloat4 f() {{ {body} }}\nvoid main(float4 p : POSITION, "
-               f"out float4 o : POSITION, out float4 t : TEXCOORD0) {{ o = p; t = f(); }}")
-        got = run_vs(src, profile, {"POSITION": [0, 0, 0, 1]}, uniforms)["TEXCOORD0"]
-    np.testing.assert_allclose(got, want, rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(run_body(kind, profile, body), want, rtol=1e-6, atol=1e-6)
 
 
 FUNCS = """
