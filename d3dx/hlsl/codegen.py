@@ -12,7 +12,8 @@ The steps, in order:
    register per instruction (others are copied to temps first), ps_2_0's swizzles
    (identity, replicate, .yzxw, .zxyw, .wzyx; others are rebuilt lane by lane);
 5. temps are allocated (:func:`.regalloc.allocate`); the profile's temp and slot limits are
-   checked with fxc's messages;
+   checked with fxc's message (instruction slots are not: D3DX compiles a shader that is
+   too long, the runtime's validator refuses it);
 6. the text is assembled by :mod:`d3dx.shader.assemble` (which validates it) and the CTAB
    comment (:mod:`.ctab`) goes after the version token.
 """
@@ -24,14 +25,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pyd3d9.shader import decode_program
+from pyd3d9.errors import D3DError
+from pyd3d9.shader import ShaderError, decode_program
 from pyd3d9.shader import opcodes as ops
 
-from . import types as T
+from ..shader.assemble import _assemble
+from . import ast as A
+
 from .ctab import CtabEntry, build_ctab
 from .diagnostics import CompileError, Diagnostics
 from .ir import ConstRef, Ins, Lit, Reg, Src, VReg
-from .lower import Lowered, Profile, registers
+from .lower import Lowered, Profile, uniform_layout, registers
 from .regalloc import allocate, read_lanes, read_positions, remove_dead_code
 
 __all__ = ["Generated", "generate"]
@@ -51,11 +55,12 @@ _SAMPLER_DCL = {"2d": "dcl_2d", "cube": "dcl_cube", "volume": "dcl_volume"}
 
 @dataclass
 class Generated:
-    """The result: assembly text (fxc's /Fc listing), tokens (with the CTAB), the constant
-    table entries, and the slot counts."""
+    """The result: assembly text, tokens (with the CTAB), the constant table entries and
+    the CTAB comment's payload (FourCC first), the instruction slots and temps used."""
     text: str
     tokens: list
     constants: list
+    ctab: bytes
     slots: int
     temps: int
 
@@ -154,13 +159,15 @@ class _Gen:
             shared = [ins.srcs[j].base.values[x] for j in lits
                       if not (ins.op == "sincos" and j > 0) for x in sorted(read_lanes(ins, j))]
             together = len({np.float32(v).tobytes() for v in shared}) <= 4
-            if together and shared:
-                self.literal_register(shared)
+            home = self.literal_register(shared)[0] if together and shared else None
             for j in lits:
                 s = ins.srcs[j]
                 needed = sorted(read_lanes(ins, j))
                 vals = [s.base.values[x] for x in needed]
-                k, where = self.literal_register(vals)
+                if home is not None and not (ins.op == "sincos" and j > 0):
+                    k, where = home, tuple(_lane(self.defs[home], v) for v in vals)
+                else:
+                    k, where = self.literal_register(vals)
                 remap = dict(zip(needed, where))
                 sw = tuple(remap.get(x, where[0]) for x in s.swizzle)
                 ins.srcs[j] = Src(ConstRef("$def", k), sw, s.neg, s.abs)
@@ -319,12 +326,21 @@ class _Gen:
 
     def line(self, ins, alloc) -> str:
         op = ins.op
+        if op == "rep":
+            return "rep i0"
+        if op == "endrep":
+            return "endrep"
+        if op == "break":
+            srcs = [self.source(ins, j, alloc) for j in range(len(ins.srcs))]
+            return f"break_{ins.extra} {', '.join(srcs)}" if srcs else "break"
         if op == "texld" and ins.extra == 1:
             op = "texldp"
         elif op == "texld" and ins.extra == 2:
             op = "texldb"
         if ins.sat:
             op += "_sat"
+        if self.ps and self.flags & 0x20 and op != "texkill":    # PARTIALPRECISION
+            op += "_pp"
         if op == "texkill":
             return f"texkill {self.name(ins.dst, alloc)}"
         d = self.name(ins.dst, alloc)
@@ -400,6 +416,7 @@ def fuse_mad(code) -> list:
                 uses[id(s.base)] = uses.get(id(s.base), 0) + 1
         if ins.op == "texkill":
             uses[id(ins.dst)] = uses.get(id(ins.dst), 0) + 1
+    where = {id(ins): k for k, ins in enumerate(code)}
     for ins in code:
         if ins.op != "add" or ins.sat:
             continue
@@ -413,6 +430,8 @@ def fuse_mad(code) -> list:
             m = d[0]
             if not all(s.swizzle[l] in m.mask for l in ins.mask):
                 continue
+            if any(code[k].keep for k in range(where[id(m)] + 1, where[id(ins)])):
+                continue                # a loop register may change in between
             a, b = m.srcs
             sw_a, sw_b = list(a.swizzle), list(b.swizzle)
             for l in ins.mask:
@@ -438,7 +457,6 @@ def write_outputs_directly(code) -> list:
             writers.setdefault(id(ins.dst), []).append(ins)
             if ins.op == "texkill":
                 uses[id(ins.dst)] = uses.get(id(ins.dst), 0) + 1
-    out = []
     moved = set()
     for ins in code:
         if ins.op == "mov" and isinstance(ins.dst, Reg) and not ins.sat:
@@ -463,6 +481,13 @@ def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
     code = remove_dead_code(g.legalize(code))
     if not g.ps:
         code = write_outputs_directly(code)
+    for ins in code:
+        op = ops.BY_NAME.get(ins.op)
+        if op is not None and not ops.available(op, profile.kind, profile.version):
+            kind = "pixel" if g.ps else "vertex"
+            raise CompileError(diag.error("X4532", f"cannot map expression to {kind} shader "
+                                          f"instruction set ('{ins.op}' is not in "
+                                          f"{profile.name})", entry_loc))
     alloc, temps = allocate(code)
     limit = _TEMPS.get(profile.version, 12)
     if temps > limit:
@@ -475,6 +500,8 @@ def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
     for k, reg in enumerate(g.defs):
         vals = list(reg) + [0.0] * (4 - len(reg))
         lines.append(f"def c{g.def_base + k}, " + ", ".join(_fmt(v) for v in vals))
+    if any(ins.op == "rep" for ins in code):
+        lines.append("defi i0, 255, 0, 0, 0")      # a rep loop's count: the SM3 maximum
     lines.extend(g.dcls)
     for name in sorted(g.sampler_reg, key=lambda n: g.sampler_reg[n]):
         lines.append(f"{_SAMPLER_DCL[low.samplers.get(name, '2d')]} s{g.sampler_reg[name]}")
@@ -482,12 +509,11 @@ def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
     lines.extend(body)
     text = "\n".join(lines) + "\n"
     constants = _ctab_entries(g, low)
-    from d3dx.shader.assemble import _assemble
-    from pyd3d9.errors import D3DError
     try:
         buf, _ = _assemble(text, "", None, None, None, 2, "D3DXCompileShader")
-    except D3DError as e:
-        raise AssertionError(f"the generated assembly does not assemble:\n{text}\n{e}") from None
+    except D3DError as e:         # a rule the generator missed: reported, not raised deep
+        raise CompileError(diag.error("X5000", f"internal error: the generated code does not "
+                                      f"assemble ({e})", entry_loc)) from None
     tokens = list(struct.unpack(f"<{len(buf.GetBufferPointer()) // 4}I",
                                 bytes(buf.GetBufferPointer())))
     ctab = build_ctab(constants, profile.name, flags)
@@ -495,22 +521,21 @@ def generate(low: Lowered, profile: Profile, diag: Diagnostics, flags: int,
                                                                       ctab))
     tokens = tokens[:1] + comment + tokens[1:]
     program = _validate(tokens, profile, diag, entry_loc)
-    return Generated(text, tokens, constants, program.slots if program is not None else
-                     len(body), temps)
+    return Generated(text, tokens, constants, ctab, program.slots if program is not None
+                     else len(body), temps)
 
 
 def _validate(tokens, profile, diag, loc):
-    from pyd3d9.shader import ShaderError
+    """The decoded program, None when only the instruction-slot limit is broken: D3DX
+    compiles such a shader (fxc 9.29 gives a ps_2_0 of 201 slots) and CreatePixelShader
+    refuses it; any other rule broken is the generator's error (X5000)."""
     try:
         return decode_program(tokens, profile.kind, "D3DXCompileShader")
     except ShaderError as e:
-        rule = e.rule
-        if "slot" in rule:
-            diag.error("X5608", f"Compiled shader code uses too many instruction slots. "
-                       f"Max. allowed by the target ({profile.name}): {rule}", loc)
-        else:
-            diag.error("X5000", rule, loc)
-        raise CompileError(diag.errors[-1]) from None
+        if "slot" in e.rule:
+            return None
+        raise CompileError(diag.error("X5000", f"internal error: the generated code breaks "
+                                      f"a rule: {e.rule}", loc)) from None
 
 
 def _ctab_entries(g: _Gen, low: Lowered) -> list:
@@ -527,7 +552,6 @@ def _ctab_entries(g: _Gen, low: Lowered) -> list:
 
 def _default(u, count) -> bytes | None:
     """A uniform's initial value as `count` float4 registers (fxc writes them)."""
-    from . import ast as A
     init = getattr(u.decl, "init", None)
     if init is None or isinstance(init, A.SamplerState):
         return None
@@ -535,8 +559,7 @@ def _default(u, count) -> bytes | None:
     if values is None:
         return None
     regs = np.zeros((registers(u.type), 4), np.float32)
-    from .lower import _layout
-    comps = _layout(u.type, u.name)
+    comps = uniform_layout(u.type, u.name)
     if len(values) == 1:
         values = values * len(comps)
     for (ref, lane, _), v in zip(comps, values):
@@ -546,7 +569,6 @@ def _default(u, count) -> bytes | None:
 
 
 def _literal_values(e):
-    from . import ast as A
     if isinstance(e, A.Literal):
         return [float(e.value)] if e.kind != "bool" else [1.0 if e.value else 0.0]
     if isinstance(e, A.Cast):

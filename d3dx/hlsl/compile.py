@@ -11,10 +11,12 @@ import os
 import struct
 from dataclasses import dataclass
 
-from pyd3d9.errors import FailError, InvalidCallError
+from pyd3d9.errors import FailError, InvalidCallError, NotImplementedD3DError
 
 from ..buffer import ID3DXBuffer
+from ..shader.constant_table import ID3DXConstantTable
 from . import ast as A
+from . import front_end
 from .codegen import Generated, generate
 from .diagnostics import MEMORY, CompileError, Diagnostics
 from .lower import lower, profile_info
@@ -45,12 +47,14 @@ class CompiledShader:
     generated: Generated
 
 
+class _BadTarget(CompileError):
+    """An unknown profile: D3DX fails with D3DERR_INVALIDCALL, not E_FAIL."""
+
+
 def _profile(name, diag):
     p = profile_info(name) if isinstance(name, str) else None
     if p is None:
-        diag.error("X3539", f"invalid target '{name}'" if isinstance(name, str) else
-                   "invalid target", None)
-        raise CompileError(diag.errors[-1])
+        raise _BadTarget(diag.error("X3506", f"unrecognized compiler target '{name}'", None))
     return p
 
 
@@ -71,8 +75,6 @@ def compile_function(program: A.Program, entry: str, profile: str, flags: int = 
 
 
 def _compile(text, file, pDefines, pInclude, pFunctionName, pProfile, Flags, where):
-    from . import front_end
-    from d3dx.shader.constant_table import D3DXGetShaderConstantTable
     diag = Diagnostics()
     try:
         if pFunctionName is None:
@@ -85,15 +87,17 @@ def _compile(text, file, pDefines, pInclude, pFunctionName, pProfile, Flags, whe
             raise CompileError(diag.errors[0])
         low = lower(result.program, pFunctionName, p, diag, Flags)
         gen = generate(low, p, diag, Flags)
-    except CompileError:
+    except CompileError as e:
         text = diag.text()
-        error = FailError(f"{where}: the shader does not compile:\n{text}")
+        kind = InvalidCallError if isinstance(e, _BadTarget) else \
+            NotImplementedD3DError if any(d.code == "X4532" for d in diag.errors) else FailError
+        error = kind(f"{where}: the shader does not compile:\n{text}")
         error.errors = ID3DXBuffer(text.encode("latin-1") + b"\0")
         raise error from None
     code = ID3DXBuffer(struct.pack(f"<{len(gen.tokens)}I", *gen.tokens))
     messages = diag.text()
     errors = ID3DXBuffer(messages.encode("latin-1") + b"\0") if messages else None
-    return code, errors, D3DXGetShaderConstantTable(code.GetBufferPointer())
+    return code, errors, ID3DXConstantTable(gen.ctab[4:], p.kind)
 
 
 def _majority(flags: int) -> str | None:
@@ -117,7 +121,9 @@ def D3DXCompileShader(pSrcData, pDefines, pInclude, pFunctionName, pProfile, Fla
     D3DXAssembleShader. Returns ``(shader, errors, constants)``: the token stream
     (ID3DXBuffer), the warnings (ID3DXBuffer) or None, and the ID3DXConstantTable. Failure
     raises FailError (E_FAIL) with the messages in its text and its ``errors`` attribute
-    (an ID3DXBuffer), as D3DX fills ppErrorMsgs.
+    (an ID3DXBuffer), as D3DX fills ppErrorMsgs; as D3DX does, an unknown pProfile is
+    InvalidCallError (D3DERR_INVALIDCALL, X3506) and an operation the profile lacks
+    (X4532) NotImplementedD3DError (E_NOTIMPL).
     """
     where = "D3DXCompileShader"
     if pSrcData is None:

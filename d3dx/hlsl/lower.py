@@ -30,9 +30,11 @@ import numpy as np
 from . import ast as A
 from . import types as T
 from .diagnostics import CompileError, Diagnostics
+from .intrinsic_lowering import lower_intrinsic, lower_method
 from .ir import ConstRef, Ins, Lit, Reg, Src, VReg
 
-__all__ = ["Lowered", "lower", "Profile", "profile_info", "UniformUse"]
+__all__ = ["Lowered", "lower", "Profile", "profile_info", "UniformUse", "uniform_layout",
+           "registers"]
 
 F32 = np.float32
 _MAX_UNROLL = 1024
@@ -124,12 +126,61 @@ class _Path:
         self.continued = 0.0
 
 
+class _Dynamic(Exception):
+    """The loop being unrolled has a run-time condition: lower it as a rep loop."""
+
+
+def _assigned(node) -> list:
+    """Keys of the variables a statement may assign (targets of assignments, ++/--, out
+    arguments, declarations are local to it and left out)."""
+    keys: list = []
+
+    def root(e):
+        while isinstance(e, (A.Member, A.Index)) or (isinstance(e, A.Cast) and e.implicit):
+            e = e.base if not isinstance(e, A.Cast) else e.operand
+        return id(e.decl) if isinstance(e, A.Name) and e.decl is not None else None
+
+    def visit(x):
+        if isinstance(x, A.Assign) or (isinstance(x, (A.Unary, A.Postfix)) and
+                                       x.op in ("++", "--")):
+            k = root(x.target if isinstance(x, A.Assign) else x.operand)
+            if k is not None and k not in keys:
+                keys.append(k)
+        if isinstance(x, A.Call) and isinstance(x.function, A.FunctionDecl):
+            for a, p in zip(x.args, x.function.params):
+                if "out" in p.modifiers or "inout" in p.modifiers:
+                    k = root(a)
+                    if k is not None and k not in keys:
+                        keys.append(k)
+        if isinstance(x, A.Call) and x.function in ("sincos", "modf", "frexp"):
+            for a in x.args[1:]:
+                k = root(a)
+                if k is not None and k not in keys:
+                    keys.append(k)
+        if isinstance(x, (tuple, list)):
+            for y in x:
+                visit(y)
+        elif hasattr(x, "__dataclass_fields__"):
+            for name in x.__dataclass_fields__:
+                if name not in ("type", "decl", "function", "loc", "vtype"):
+                    visit(getattr(x, name))
+
+    visit(node)
+    return keys
+
+
+def _path_key(c):
+    return ("lit", c) if _is_lit(c) else (id(c[0]), c[1], c[2])
+
+
 def _same(a, b) -> bool:
-    return a is b or (_is_lit(a) and _is_lit(b) and a == b)
+    if _is_lit(a) or _is_lit(b):
+        return _is_lit(a) and _is_lit(b) and a == b
+    return a[0] is b[0] and a[1] == b[1] and a[2] == b[2]
 
 
 _UNROLL = "unable to unroll loop, loop does not appear to terminate in a timely manner (1024 " \
-    "iterations)"
+    "iterations), use the [unroll(n)] attribute to force an exact higher number"
 
 
 class _Frame:
@@ -158,6 +209,13 @@ class Lowerer:
         self.inputs: dict = {}
         self.samplers: dict[str, str] = {}
         self.alive = 1.0            # the current path's condition (1.0: always)
+        self.overlay: dict = {}     # variable -> {component: (path, value on that path)}
+        self.parents: dict = {}     # path -> the path it branched from
+        self.returns = 0            # return statements lowered so far
+        self.signs: dict = {}       # a comparison's 0/1 component -> (t, t < 0 or t >= 0)
+        self.seen: dict = {}        # operation and sources -> the VReg that holds it
+        self.may_loop = False       # may the loop being unrolled run at run time instead?
+        self.stmt_loc = None
         self.loops: list[_Path] = []
         self.frames: list[_Frame] = []
         for d in self._decls(program.decls):
@@ -181,12 +239,21 @@ class Lowerer:
         return self.diag.error(code, message, loc)
 
     # ------------------------------------------------------------------ emission
-    def emit(self, op, srcs, width, sat=False, extra=None, lanes=None) -> list:
-        """Emit `op` on source component lists into a new register; its components."""
-        d = VReg()
-        mask = tuple(range(width)) if lanes is None else lanes
-        self.code.append(Ins(op, d, mask, [self.src(s, width) for s in srcs], sat, extra))
-        return [(d, k, False) for k in range(width)]
+    def emit(self, op, srcs, width, sat=False, extra=None) -> list:
+        """Emit `op` on source component lists into a new register; its components.  The
+        same operation on the same sources is emitted once (values never change)."""
+        srcs = [self.src(s, width) for s in srcs]
+        return self.once(op, srcs, tuple(range(width)), sat, extra)
+
+    def once(self, op, srcs, mask, sat=False, extra=None) -> list:
+        key = (op, tuple((s.base if not isinstance(s.base, VReg) else id(s.base),
+                          tuple(s.swizzle[k] for k in mask), s.neg, s.abs) for s in srcs),
+               mask, sat, extra)
+        d = self.seen.get(key)
+        if d is None:
+            d = self.seen[key] = VReg()
+            self.code.append(Ins(op, d, mask, srcs, sat, extra))
+        return [(d, k, False) for k in range(len(mask))]
 
     def src(self, comps, width) -> Src:
         """A source reading `comps` (broadcast when one) into lanes 0..width-1."""
@@ -209,20 +276,14 @@ class Lowerer:
             key = ("lit",) if _is_lit(c) else (c[0], c[2])
             groups.setdefault(key, []).append(k)
         for key, lanes in groups.items():
-            sw = [0, 0, 0, 0]
             if key == ("lit",):
-                vals = [comps[k] for k in lanes]
-                for k in lanes:
-                    sw[k] = k
                 full = [0.0] * 4
                 for k in lanes:
                     full[k] = comps[k]
-                src = Src(Lit(tuple(full)), tuple(sw))
-                del vals
+                src = Src(Lit(tuple(full)))
             else:
                 c0 = comps[lanes[0]]
-                for k in range(4):
-                    sw[k] = comps[lanes[0]][1]
+                sw = [c0[1]] * 4
                 for k in lanes:
                     sw[k] = comps[k][1]
                 src = Src(c0[0], tuple(sw), c0[2])
@@ -254,10 +315,16 @@ class Lowerer:
                         v = min(max(v, 0.0), 1.0)
                     out.append(_f(v))
                 return out
-        if name in SCALAR_OPS:
-            d = VReg()
-            for k in range(width):
-                self.code.append(Ins(name, d, (k,), [self.src([a[k]], 1) for a in args], sat))
+        if name in SCALAR_OPS:          # one instruction per component, into one register
+            per_lane = [[self.src([a[k]], 1) for a in args] for k in range(width)]
+            key = (name, tuple(tuple((s.base if not isinstance(s.base, VReg) else id(s.base),
+                                      s.swizzle[0], s.neg) for s in lane) for lane in per_lane),
+                   sat)
+            d = self.seen.get(key)
+            if d is None:
+                d = self.seen[key] = VReg()
+                for k, srcs in enumerate(per_lane):
+                    self.code.append(Ins(name, d, (k,), srcs, sat))
             return [(d, k, False) for k in range(width)]
         if name == "mov" and not sat:
             return list(args[0])
@@ -279,6 +346,11 @@ class Lowerer:
         return self.add(a, self.neg(b))
 
     def mul(self, a, b):
+        n = max(len(a), len(b))
+        strict = self.flags & 0x2000        # D3DXSHADER_IEEE_STRICTNESS keeps x * 0
+        if not strict and (all(_is_lit(c) and c == 0.0 for c in a) or
+                           all(_is_lit(c) and c == 0.0 for c in b)):
+            return [0.0] * n
         if all(_is_lit(c) and c == 1.0 for c in b) and len(b) <= len(a):
             return list(a)
         if all(_is_lit(c) and c == 1.0 for c in a) and len(a) <= len(b):
@@ -351,6 +423,11 @@ class Lowerer:
         if all(x == y for x, y in zip(a, b)):
             return a
         if self.ps:
+            signs = [self.signs.get(_path_key(c)) for c in self.bcast(cond, n)]
+            if all(x is not None for x in signs) and len({below for _, below in signs}) == 1:
+                # cond is a comparison's `t < 0` or `t >= 0`: one cmp on t selects
+                t = [x for x, _ in signs]
+                return self.op("cmp", [t, b, a] if signs[0][1] else [t, a, b], n)
             return self.op("cmp", [self.neg(cond), b, a], n)
         return self.mad(cond, self.sub(a, b), b)
 
@@ -366,7 +443,11 @@ class Lowerer:
         return self.mul([a], [b])[0]
 
     def logical_not(self, a):
-        return self.add([1.0], self.neg([a]))[0]
+        out = self.add([1.0], self.neg([a]))[0]
+        sign = None if _is_lit(a) else self.signs.get(_path_key(a))
+        if sign is not None and not _is_lit(out):
+            self.signs[_path_key(out)] = (sign[0], not sign[1])
+        return out
 
     # comparisons give 0/1 per component
     def compare(self, op, a, b):
@@ -386,14 +467,14 @@ class Lowerer:
             eq = self.mul(self.op("sge", [a, b]), self.op("sge", [b, a]))
             return eq if op == "==" else self.sub([1.0], eq)
         t = self.sub(a, b)
-        if op == "<":
-            return self.op("cmp", [t, [0.0], [1.0]])
-        if op == ">=":
-            return self.op("cmp", [t, [1.0], [0.0]])
-        sq = self.mul(t, t)
-        if op == "==":
-            return self.op("cmp", [self.neg(sq), [1.0], [0.0]])
-        return self.op("cmp", [self.neg(sq), [0.0], [1.0]])
+        if op in ("==", "!="):
+            t = self.neg(self.mul(t, t))            # -(a-b)^2 >= 0 exactly when a == b
+        below = op in ("<", "!=")                   # the result is t < 0 (else t >= 0)
+        out = self.op("cmp", [t, [0.0] if below else [1.0], [1.0] if below else [0.0]])
+        for c, x in zip(out, t):
+            if not _is_lit(c):
+                self.signs[_path_key(c)] = (x, below)
+        return out
 
     def to_bool(self, comps, base):
         if base == "bool":
@@ -435,12 +516,15 @@ class Lowerer:
         return self.trunc(comps)
 
     def convert_aggregate(self, comps, src, dst):
-        sl, dl = _leaf_types(src), _leaf_types(dst)
-        if len(sl) == 1 and isinstance(sl[0], T.NumericType) and len(dl) > 1:
-            comps = comps * len(dl)
-            sl = sl * len(dl)
+        return self.convert_leaves(comps, _leaf_types(src), _leaf_types(dst))
+
+    def convert_leaves(self, comps, src_leaves, dst_leaves):
+        """Components converted one by one from their leaf types to the target's (a single
+        source component is broadcast); objects are copied."""
+        if len(src_leaves) == 1 and len(dst_leaves) > 1:
+            comps, src_leaves = comps * len(dst_leaves), src_leaves * len(dst_leaves)
         out = []
-        for c, s, d in zip(comps, sl, dl):
+        for c, s, d in zip(comps, src_leaves, dst_leaves):
             if isinstance(s, T.NumericType) and isinstance(d, T.NumericType):
                 out.extend(self.convert([c], T.scalar(s.base), T.scalar(d.base)))
             else:
@@ -457,12 +541,12 @@ class Lowerer:
                                                      isinstance(_leaf_types(t)[0], T.ObjectType))
             use = self.uniforms[name] = UniformUse(name, t, d, self.order.get(id(d), 0),
                                                    sampler=sampler)
-        return _layout(t, name)
+        return uniform_layout(t, name)
 
     def read_var(self, decl, loc) -> list:
         key = id(decl)
         if key in self.env:
-            return self.env[key]
+            return self.on_path(key)
         if key in self.globals:
             d = self.globals[key]
             if "static" in d.modifiers:
@@ -481,20 +565,8 @@ class Lowerer:
             comps = []
             for item in d.init.items:
                 comps.extend(self.expr(item))
-            leaves = _leaf_types(d.vtype)
-            if len(comps) == 1 and n > 1:
-                comps = comps * n
-            srcs = [_leaf_types(i.type) for i in d.init.items]
-            src_leaves = [x for s in srcs for x in s]
-            if len(src_leaves) == 1 and n > 1:
-                src_leaves = src_leaves * n
-            out = []
-            for c, s, t in zip(comps, src_leaves, leaves):
-                if isinstance(s, T.NumericType) and isinstance(t, T.NumericType):
-                    out.extend(self.convert([c], T.scalar(s.base), T.scalar(t.base)))
-                else:
-                    out.append(c)
-            return out
+            src_leaves = [x for i in d.init.items for x in _leaf_types(i.type)]
+            return self.convert_leaves(comps, src_leaves, _leaf_types(d.vtype))
         return list(self.expr(d.init))
 
     # ------------------------------------------------------------------ l-values
@@ -538,18 +610,56 @@ class Lowerer:
         return int(k[0])
 
     def assign(self, key, idx, comps) -> None:
+        """Assign on the current path: elsewhere the variable keeps its value (a select);
+        on this path and the paths inside it the new value is also known as is (the
+        overlay), so that a loop counter stays a literal after a conditional break."""
         cur = self.env[key]
-        if not (_is_lit(self.alive) and self.alive == 1.0):
-            old = [cur[i] for i in idx]
-            comps = self.select([self.alive], comps, old)
-        for i, c in zip(idx, comps):
+        overlay = self.overlay.setdefault(key, {})
+        always = _is_lit(self.alive) and self.alive == 1.0
+        if not always:
+            new = list(comps)
+            comps = self.select([self.alive], comps, [cur[i] for i in idx])
+        for k, (i, c) in enumerate(zip(idx, comps)):
             cur[i] = c
+            if always:
+                overlay.pop(i, None)
+            else:
+                overlay[i] = (self.alive, new[k])
+
+    def on_path(self, key) -> list:
+        """A variable's components as seen on the current path."""
+        comps = self.env[key]
+        overlay = self.overlay.get(key)
+        if not overlay:
+            return comps
+        out = list(comps)
+        for i, (path, c) in overlay.items():
+            if self.inside(self.alive, path):
+                out[i] = c
+        return out
+
+    def inside(self, q, p) -> bool:
+        """Is path q path p or one of the paths its branches made?"""
+        while True:
+            if _same(q, p):
+                return True
+            q = self.parents.get(_path_key(q))
+            if q is None:
+                return False
+
+    def narrow(self, start, c):
+        """The path `start and c`, remembered as a branch of start."""
+        path = self.logical_and(start, c)
+        if not _same(path, start):
+            self.parents.setdefault(_path_key(path), start)
+        return path
 
     # ------------------------------------------------------------------ expressions
     def expr(self, e) -> list:
         m = getattr(self, "e_" + type(e).__name__, None)
         if m is None:
-            raise self.error("X3000", f"unsupported expression", e.loc)
+            raise self.error("X3000", f"{type(e).__name__} is not a value in "
+                             f"{self.profile.name}", e.loc)
         return m(e)
 
     def e_Literal(self, e):
@@ -568,7 +678,7 @@ class Lowerer:
         if e.op == "+":
             return v
         if e.op == "!":
-            return self.sub([1.0], self.to_bool(v, t.base))
+            return [self.logical_not(c) for c in self.to_bool(v, t.base)]
         if e.op in ("++", "--"):
             nv = self.add(v, [1.0 if e.op == "++" else -1.0])
             key, idx = self.target(e.operand)
@@ -586,8 +696,6 @@ class Lowerer:
     def binary(self, op, a, b, ta, tb, rt, loc):
         ta_base = ta.base if isinstance(ta, T.NumericType) else "float"
         if op in ("+", "-", "*", "/", "%"):
-            if rt.kind == "scalar" or len(a) == len(b) or min(len(a), len(b)) == 1:
-                pass
             n = rt.count
             a = self.bcast(a, n) if len(a) != 1 else a
             b = self.bcast(b, n) if len(b) != 1 else b
@@ -627,7 +735,7 @@ class Lowerer:
         v = self.expr(e.value)
         key, idx = self.target(e.target)
         if e.op != "=":
-            cur = [self.env[key][i] for i in idx]
+            cur = [self.on_path(key)[i] for i in idx]
             v = self.binary(e.op[:-1], cur, v, e.target.type, e.value.type, e.target.type, e.loc)
             v = self.convert(v, e.target.type.with_base(e.target.type.base) if isinstance(
                 e.target.type, T.NumericType) else e.target.type, e.target.type)
@@ -694,13 +802,11 @@ class Lowerer:
         return out
 
     def e_MethodCall(self, e):
-        raise self.error("X3000", f"'{e.name}': texture methods are not available in "
-                         f"{self.profile.name}", e.loc)
+        return lower_method(self, e)
 
     def e_Call(self, e):
         if isinstance(e.function, A.FunctionDecl):
             return self.call(e)
-        from .intrinsic_lowering import lower_intrinsic
         return lower_intrinsic(self, e)
 
     # ------------------------------------------------------------------ calls
@@ -731,6 +837,7 @@ class Lowerer:
         saved = {id(p): self.env.get(id(p)) for p in f.params}
         for p, a in zip(f.params, args):
             self.env[id(p)] = list(a)
+            self.overlay.pop(id(p), None)
         frame = _Frame()
         self.frames.append(frame)
         saved_alive, saved_loops = self.alive, self.loops
@@ -760,6 +867,8 @@ class Lowerer:
             self.stmt(s)
 
     def stmt(self, s) -> None:
+        if not isinstance(s, A.Block):
+            self.stmt_loc = s.loc       # where fxc reports what the profile cannot do
         m = getattr(self, "s_" + type(s).__name__, None)
         if m is None:
             raise self.error("X3000", "unsupported statement", s.loc)
@@ -778,14 +887,19 @@ class Lowerer:
         for d in s.decls:
             if isinstance(d, A.VarDecl):
                 self.env[id(d)] = self.initial(d)
+                self.overlay.pop(id(d), None)
 
     def s_Return(self, s):
+        if any(getattr(p, "homes", None) is not None for p in self.loops):
+            raise self.error("X3511", "return in a loop that runs at run time is not "
+                             "supported", s.loc)
         frame = self.frames[-1]
         if s.value is not None:
             v = self.expr(s.value)
             old = frame.ret if frame.ret is not None else [0.0] * len(v)
             frame.ret = self.select([self.alive], v, old)
         self.alive = 0.0
+        self.returns += 1
 
     def s_Discard(self, s):
         self.kill(self.alive)
@@ -823,8 +937,8 @@ class Lowerer:
     def s_If(self, s):
         c = self.to_bool(self.expr(s.cond), s.cond.type.base)[0]
         start = self.alive
-        then_in = self.logical_and(start, c)
-        else_in = self.logical_and(start, self.logical_not(c))
+        then_in = self.narrow(start, c)
+        else_in = self.narrow(start, self.logical_not(c))
         self.alive = then_in
         if not self.dead():
             self.stmt(s.then)
@@ -843,34 +957,59 @@ class Lowerer:
             self.s_DeclStmt(s.init)
         elif isinstance(s.init, A.ExprStmt):
             self.expr(s.init.expr)
-        self.run_loop(s.cond, s.body, s.step, None, s.loc)
+        where = s.init.loc if not isinstance(s.init, A.EmptyStmt) and s.init is not None \
+            else s.loc                  # fxc names the loop's first statement
+        self.run_loop(s.cond, s.body, s.step, None, where, s)
 
     def s_While(self, s):
-        self.run_loop(s.cond, s.body, None, None, s.loc)
+        self.run_loop(s.cond, s.body, None, None, s.loc, s)
 
     def s_DoWhile(self, s):
-        self.run_loop(None, s.body, None, s.cond, s.loc)
+        self.run_loop(None, s.body, None, s.cond, s.loc, s)
 
     def loop_test(self, cond, loc) -> bool:
         c = self.to_bool(self.expr(cond), cond.type.base)[0]
         if not _is_lit(c):
+            if self.may_loop:
+                raise _Dynamic()
             raise self.error("X3511", _UNROLL, loc)
         return c != 0.0
 
-    def run_loop(self, cond, body, step, do_cond, loc):
+    def run_loop(self, cond, body, step, do_cond, loc, stmt=None):
         """Unroll a loop: paths that leave by break rejoin after it, continue rejoins the
-        next iteration, return keeps a path off."""
+        next iteration, return keeps a path off.  A loop whose condition is known only at
+        run time is unrolled nowhere: in SM3 (without [unroll]) it becomes a `rep` loop
+        (:meth:`dynamic_loop`), elsewhere it is X3511."""
+        attributes = {a.name for a in getattr(stmt, "attributes", ())}
+        saved = self.snapshot()
+        outer = self.may_loop
+        self.may_loop = self.profile.version >= (3, 0) and "unroll" not in attributes
+        try:
+            self.unrolled_loop(cond, body, step, do_cond, loc)
+        except _Dynamic:
+            self.restore(saved)
+            self.dynamic_loop(cond, body, step, do_cond, stmt)
+        finally:
+            self.may_loop = outer
+
+    def unrolled_loop(self, cond, body, step, do_cond, loc):
         path = _Path("loop")
         self.loops.append(path)
         try:
             for n in range(_MAX_UNROLL + 1):
                 if n == _MAX_UNROLL:
+                    if self.may_loop:
+                        raise _Dynamic()
                     raise self.error("X3511", _UNROLL, loc)
                 if cond is not None and not self.loop_test(cond, loc):
                     break
                 path.continued = 0.0
+                start, broken, returns = self.alive, path.broken, self.returns
                 self.stmt(body)
-                self.alive = self.logical_or(self.alive, path.continued)
+                if path.broken is broken and self.returns == returns:
+                    self.alive = start      # every path finished the body or continued
+                else:
+                    self.alive = self.logical_or(self.alive, path.continued)
                 if self.dead():
                     break
                 if step is not None:
@@ -881,9 +1020,100 @@ class Lowerer:
             self.loops.pop()
         self.alive = self.logical_or(self.alive, path.broken)
 
+    def snapshot(self):
+        """What unrolling a loop changes, to start over when it must run dynamically."""
+        return (len(self.code), {k: list(v) for k, v in self.env.items()},
+                {k: dict(v) for k, v in self.overlay.items()}, dict(self.seen), self.alive,
+                self.returns, [f.ret for f in self.frames],
+                [(p.broken, p.continued) for p in self.loops], len(self.diag.items))
+
+    def restore(self, saved) -> None:
+        n, env, overlay, seen, alive, returns, rets, paths, ndiag = saved
+        del self.code[n:]
+        self.env, self.overlay, self.seen, self.alive, self.returns = env, overlay, seen, \
+            alive, returns
+        for f, r in zip(self.frames, rets):
+            f.ret = r
+        for p, (b, c) in zip(self.loops, paths):
+            p.broken, p.continued = b, c
+        del self.diag.items[ndiag:]
+
+    def dynamic_loop(self, cond, body, step, do_cond, stmt):
+        """A `rep` loop of SM3 (255 iterations at most, the `defi` count): the variables
+        the loop assigns live in home registers (copied in before, written back at the end
+        of each iteration and before each break); the condition breaks out with break_eq;
+        ifs in the body stay flattened and continue is a path switched off until the next
+        iteration."""
+        start = self.alive
+        homes = {}
+        for key in _assigned(stmt):
+            comps = self.on_path(key) if key in self.env else None
+            if comps is None:
+                continue
+            home = self.make_home(comps)
+            self.env[key] = list(home)
+            self.overlay.pop(key, None)
+            homes[key] = home
+        seen = dict(self.seen)
+        path = _Path("loop")
+        path.homes = homes
+        self.loops.append(path)
+        self.code.append(Ins("rep", None, (), [], keep=True))
+        try:
+            if cond is not None:
+                self.break_unless(cond)
+            self.stmt(body)
+            self.alive = start
+            if step is not None:
+                self.expr(step)
+            if do_cond is not None:
+                self.break_unless(do_cond)
+            self.write_back(homes)
+        finally:
+            self.loops.pop()
+        self.code.append(Ins("endrep", None, (), [], keep=True))
+        self.seen = seen
+        for key, home in homes.items():
+            self.env[key] = list(home)
+        self.alive = start
+
+    def make_home(self, comps) -> list:
+        """Fresh temps (four lanes each) holding `comps`, written on every iteration."""
+        out = []
+        for k in range(0, len(comps), 4):
+            part = comps[k:k + 4]
+            d = VReg()
+            self.code.append(Ins("mov", d, tuple(range(len(part))), [self.src(part, len(part))],
+                                 keep=True))
+            out.extend((d, j, False) for j in range(len(part)))
+        return out
+
+    def write_back(self, homes) -> None:
+        for key, home in homes.items():
+            cur = self.env[key]
+            for k in range(0, len(home), 4):
+                lanes = [j for j in range(k, min(k + 4, len(home))) if not _same(cur[j], home[j])]
+                if not lanes:
+                    continue
+                d = home[k][0]
+                comps = [cur[j] for j in range(k, min(k + 4, len(home)))]
+                src = self.src(comps, len(comps))
+                self.code.append(Ins("mov", d, tuple(j - k for j in lanes), [src], keep=True))
+
+    def break_unless(self, cond) -> None:
+        c = self.logical_and(self.alive, self.to_bool(self.expr(cond), cond.type.base)[0])
+        self.code.append(Ins("break", None, (), [self.src([c], 1), self.src([0.0], 1)],
+                             extra="eq", keep=True))
+
     def s_Break(self, s):
         path = self.loops[-1]
-        path.broken = self.logical_or(path.broken, self.alive)
+        homes = getattr(path, "homes", None)
+        if homes is not None:                   # a rep loop: write back, then leave
+            self.write_back(homes)
+            self.code.append(Ins("break", None, (), [self.src([self.alive], 1),
+                                                     self.src([0.0], 1)], extra="ne", keep=True))
+        else:
+            path.broken = self.logical_or(path.broken, self.alive)
         self.alive = 0.0
 
     def s_Continue(self, s):
@@ -895,6 +1125,9 @@ class Lowerer:
         """Cases run in order; a case is entered by its match or by falling through the one
         before; break leaves the switch."""
         v = self.expr(s.value)
+        if not all(_is_lit(c) for c in v):     # fxc switches on a uint it cannot prove >= 0
+            raise self.error("X3548", f"in {self.profile.name} uints can only be used with "
+                             "known-positive values, use int if possible", s.value.loc)
         path = _Path("switch")
         self.loops.append(path)
         start = self.alive
@@ -907,7 +1140,7 @@ class Lowerer:
         try:
             for c in s.cases:
                 hit = hits.get(id(c), none)
-                self.alive = self.logical_or(fall, self.logical_and(start, hit))
+                self.alive = self.logical_or(fall, self.narrow(start, hit))
                 self.block(c.stmts)
                 fall = self.alive
         finally:
@@ -943,17 +1176,17 @@ def registers(t) -> int:
     return 1
 
 
-def _layout(t, name, base=0) -> list:
+def uniform_layout(t, name, base=0) -> list:
     """The components of uniform `name` of type t at register offset `base`."""
     if isinstance(t, T.ArrayType):
         out, step = [], registers(t.element)
         for k in range(t.length):
-            out.extend(_layout(t.element, name, base + k * step))
+            out.extend(uniform_layout(t.element, name, base + k * step))
         return out
     if isinstance(t, T.StructType):
         out = []
         for f in t.fields:
-            out.extend(_layout(f.type, name, base))
+            out.extend(uniform_layout(f.type, name, base))
             base += registers(f.type)
         return out
     if isinstance(t, T.ObjectType):
