@@ -195,10 +195,16 @@ class VertexStage:
             de = np.sqrt((ex * ex + ey * ey) + ez * ez)
             denom = (self.scale_a + self.scale_b * de) + self.scale_c * (de * de)
             size = (self.viewport_height * size) * np.sqrt(_ONE / denom)
-        if size != size:
-            return size
-        if size > self.point_max:
-            size = self.point_max
-        if size < self.point_min:
-            size = self.point_min
+        return clamp_point_size(size, self.point_min, self.point_max)
+
+
+def clamp_point_size(size, lo, hi):
+    """Contract §6's clamp `max(lo, min(size, hi))` (lo = POINTSIZE_MIN, hi =
+    min(POINTSIZE_MAX, MaxPointSize)); a NaN size stays NaN (nothing is drawn for it)."""
+    if size != size:
         return size
+    if size > hi:
+        size = hi
+    if size < lo:
+        size = lo
+    return size

@@ -12,21 +12,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..caps import device_caps
-from ..constants import (D3DDEVTYPE_REF, D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX,
-                         D3DRS_POINTSIZE_MIN, D3DTSS_TEXCOORDINDEX)
+from ..constants import (D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN,
+                         D3DTSS_TEXCOORDINDEX)
 from ..shader.registers import ATTROUT, INPUT, RASTOUT, TEXCRDOUT
 from ..state import StateSnapshot, sampler_slot
-from ..varyings import (COLOR, FOG, POSITION, PSIZE, TEXCOORD, USAGE_SEMANTICS,
+from ..varyings import (COLOR, FOG, POSITION, PSIZE, USAGE_SEMANTICS,
                         VaryingLayout)
 from .arith import sat
-from .shader_vm import run_vertex
 from .shader_sampling import ShaderSampler
+from .shader_vm import run_vertex
+from .vertex import MAX_POINT_SIZE, clamp_point_size
 
 F32 = np.float32
 _ZERO4 = (F32(0), F32(0), F32(0), F32(0))
 _WHITE = (F32(1), F32(1), F32(1), F32(1))
-MAX_POINT_SIZE = F32(device_caps(D3DDEVTYPE_REF).MaxPointSize)
 #: D3DVERTEXTEXTURESAMPLER0: vs_3_0's s# is this sampler number + #.
 _VERTEX_SAMPLER0 = 257
 
@@ -96,13 +95,6 @@ class VertexShaderStage:
         return values
 
     def _point_size(self, reg):
-        """oPts.x (vs_3_0: the PSIZE output's x) or D3DRS_POINTSIZE, then contract §6's
-        clamp; a NaN size stays NaN (nothing is drawn)."""
-        size = reg[0] if reg is not None else self.point_size
-        if size != size:
-            return size
-        if size > self.point_max:
-            size = self.point_max
-        if size < self.point_min:
-            size = self.point_min
-        return size
+        """oPts.x (vs_3_0: the PSIZE output's x) or D3DRS_POINTSIZE, then contract §6's clamp."""
+        return clamp_point_size(reg[0] if reg is not None else self.point_size,
+                                self.point_min, self.point_max)

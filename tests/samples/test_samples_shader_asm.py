@@ -12,47 +12,13 @@ import pytest
 from pyd3d9.cli.gallery import DEFAULT_SAMPLES, load_sample
 from pyd3d9.constants import D3DDEVTYPE_REF
 from pyd3d9.testing import read_render_target
+from cylinder_rays import cylinder_hit, unit
 
 SIZE = 40
 
 
-def unit(v):
-    v = np.asarray(v, dtype=np.float64)
-    return v / np.linalg.norm(v)
-
-
-def camera_ray(eye, at, fovy, px, py):
-    """World-space direction through pixel (px, py)'s centre (integer coordinates)."""
-    forward = unit(np.subtract(at, eye))
-    right = unit(np.cross((0.0, 1.0, 0.0), forward))
-    up = np.cross(forward, right)
-    t = math.tan(fovy / 2)
-    return forward + right * (2.0 * px / SIZE - 1.0) * t + up * (1.0 - 2.0 * py / SIZE) * t
-
-
-def facet_hit(n, px, py):
-    """(segment i, s across it, y) of the nearest strip quad pixel (px, py) sees, or None."""
-    eye = np.array([0.0, 3.0, -5.0])
-    ray = camera_ray(eye, (0, 0, 0), math.pi / 4, px, py)
-    best = None
-    for i in range(n - 1):
-        a0, a1 = 2 * math.pi * i / (n - 1), 2 * math.pi * (i + 1) / (n - 1)
-        p0 = np.array([math.sin(a0), 0.0, math.cos(a0)])
-        edge = np.array([math.sin(a1), 0.0, math.cos(a1)]) - p0
-        normal = np.cross(edge, (0.0, 1.0, 0.0))
-        denom = ray @ normal
-        if abs(denom) < 1e-12:
-            continue
-        t = ((p0 - eye) @ normal) / denom
-        hit = eye + t * ray
-        s = ((hit - p0) @ edge) / (edge @ edge)
-        if t > 0 and 0 <= s <= 1 and -1 <= hit[1] <= 1 and (best is None or t < best[0]):
-            best = (t, i, s, hit[1])
-    return None if best is None else best[1:]
-
-
 def expected_pixel(module, px, py):
-    hit = facet_hit(module.SEGMENTS, px, py)
+    hit = cylinder_hit(module.SEGMENTS, SIZE, px, py)
     if hit is None:
         return None
     i, s, y = hit

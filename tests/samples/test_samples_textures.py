@@ -10,24 +10,9 @@ import pytest
 from PIL import Image
 
 from pyd3d9.cli.gallery import DEFAULT_SAMPLES, load_sample
+from cylinder_rays import camera_ray, cylinder_hit
 
 TUT05_SIZE = 96            # not the texture's 128: camera-projected texel edges fall between pixels
-
-
-def unit(v):
-    v = np.asarray(v, dtype=np.float64)
-    return v / np.linalg.norm(v)
-
-
-def camera_ray(eye, at, fovy, width, height, px, py):
-    """The world-space direction through the centre of pixel (px, py) (centres at integer
-    coordinates) of a D3DXMatrixLookAtLH / PerspectiveFovLH camera."""
-    forward = unit(np.subtract(at, eye))
-    right = unit(np.cross((0.0, 1.0, 0.0), forward))
-    up = np.cross(forward, right)
-    t = math.tan(fovy / 2)
-    ndc_x, ndc_y = 2.0 * px / width - 1.0, 1.0 - 2.0 * py / height
-    return forward + right * ndc_x * t * width / height + up * ndc_y * t
 
 
 # --- tut05_textures -----------------------------------------------------------------------------
@@ -55,35 +40,11 @@ def tut05(tmp_path_factory):
                     for device in ("HAL", "REF") for tci in (False, True)}
 
 
-def cylinder_hit(module, px, py):
-    """The nearest point where pixel (px, py)'s ray meets one of the cylinder's flat strip
-    quads, as (segment i, s across it in [0, 1], y), or None; float64."""
-    eye = np.array([0.0, 3.0, -5.0])
-    ray = camera_ray(eye, (0, 0, 0), math.pi / 4, TUT05_SIZE, TUT05_SIZE, px, py)
-    n = module.SEGMENTS
-    best = None
-    for i in range(n - 1):
-        a0, a1 = 2 * math.pi * i / (n - 1), 2 * math.pi * (i + 1) / (n - 1)
-        p0 = np.array([math.sin(a0), 0.0, math.cos(a0)])
-        p1 = np.array([math.sin(a1), 0.0, math.cos(a1)])
-        edge = p1 - p0
-        normal = np.cross(edge, (0.0, 1.0, 0.0))
-        denom = ray @ normal
-        if abs(denom) < 1e-12:
-            continue
-        t = ((p0 - eye) @ normal) / denom
-        hit = eye + t * ray
-        s = ((hit - p0) @ edge) / (edge @ edge)
-        if t > 0 and 0 <= s <= 1 and -1 <= hit[1] <= 1 and (best is None or t < best[0]):
-            best = (t, i, s, hit[1])
-    return None if best is None else best[1:]
-
-
 def expected_tut05(module, px, py, tci):
     """The colour of pixel (px, py) by D3D9's rules, or None where a texel boundary or the
     cylinder's outline is too near for one texel to be certain: the point-sampled texel at
     (tu, tv) (TCI: the camera-projected (px / W, py / H)) times the interpolated diffuse."""
-    hit = cylinder_hit(module, px, py)
+    hit = cylinder_hit(module.SEGMENTS, TUT05_SIZE, px, py)
     if hit is None:
         return None
     i, s, y = hit

@@ -6,7 +6,7 @@ import numpy as np
 
 from d3dx import D3DXAssembleShader
 from pyd3d9.constants import (D3DDEVTYPE_REF, D3DFMT_A8R8G8B8, D3DFMT_D24S8, D3DFVF_DIFFUSE, D3DFVF_TEX1,
-                              D3DFVF_XYZ, D3DFVF_XYZRHW, D3DPT_TRIANGLESTRIP, D3DRS_CULLMODE,
+                              D3DFVF_XYZ, D3DPT_TRIANGLESTRIP, D3DRS_CULLMODE,
                               D3DRS_LIGHTING, D3DCULL_NONE)
 from pyd3d9.testing import HeadlessDevice, vertices
 
