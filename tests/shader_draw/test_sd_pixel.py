@@ -188,3 +188,16 @@ def test_vs_3_0_texldl_reads_the_vertex_texture_sampler():
         draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
         dev.SetTexture(257, None)
     assert (render(scene)[0] == 0xFF336699).all()
+
+
+def test_derivatives_come_from_the_quad():
+    """t0 = (clip x, clip y, 0, 1): across a pixel clip x grows by 2/8 and clip y falls by
+    2/8, so dsx(t0).x = 0.25 and dsy(t0).y = -0.25 in every quad (contract §10)."""
+    vs = "vs_2_0\ndcl_position v0\nmov oPos, v0\nmov oT0, v0\n"
+    ps = ("ps_2_x\ndef c0, 0, 0, 0, 1\ndcl t0\ndsx r0, t0\ndsy r1, t0\nmov r2, c0\n"
+          "mov r2.x, r0.x\nmov r2.y, -r1.y\nmov oC0, r2\n")
+
+    def scene(dev, keep):
+        shaders(dev, keep, vs, ps)
+        draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
+    assert (render(scene)[0] == argb(0.25, 0.25, 0.0, 1.0)).all()
