@@ -86,4 +86,15 @@ def draw_strip(dev, data, fvf):
     dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, data, data.dtype.itemsize)
 
 
-__all__ = ["assemble", "unorm8", "argb", "clip_quad", "render", "draw_strip", "shaders", "W", "H"]
+def quad_pixels(vs, ps, setup=None, z=0.5, **render_kwargs):
+    """The pixels of `clip_quad(z=z)` (XYZ | DIFFUSE, red) drawn with the asm shaders `vs`,
+    `ps` (None: fixed function) after `setup(device)`, as `render` returns them."""
+    def scene(dev, keep):
+        shaders(dev, keep, vs, ps)
+        if setup is not None:
+            setup(dev)
+        draw_strip(dev, clip_quad(z=z), D3DFVF_XYZ | D3DFVF_DIFFUSE)
+    return render(scene, **render_kwargs)[0]
+
+
+__all__ = ["assemble", "unorm8", "argb", "clip_quad", "render", "draw_strip", "shaders", "quad_pixels", "W", "H"]

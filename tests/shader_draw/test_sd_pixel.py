@@ -11,7 +11,7 @@ from pyd3d9.constants import (D3DFMT_A8R8G8B8, D3DFVF_DIFFUSE, D3DFVF_TEX1, D3DF
                               D3DFVF_XYZ, D3DFVF_XYZRHW, D3DMULTISAMPLE_NONE, D3DPOOL_MANAGED,
                               D3DPT_TRIANGLELIST, D3DCLEAR_ZBUFFER)
 from pyd3d9.testing import read_render_target, vertices
-from sd_helpers import argb, clip_quad, draw_strip, render, shaders
+from sd_helpers import argb, clip_quad, draw_strip, quad_pixels, render, shaders
 
 BLACK = 0xFF000000
 XYZ_DIFFUSE = D3DFVF_XYZ | D3DFVF_DIFFUSE
@@ -36,21 +36,13 @@ def test_ps_3_0_inputs_link_by_usage_and_unfed_ones_read_zero():
     vs = ("vs_3_0\ndef c1, 0.25, 0.5, 0.75, 1\ndcl_position v0\ndcl_position o0\n"
           "dcl_texcoord3 o5\nmov o0, v0\nmov o5, c1\n")
     ps = "ps_3_0\ndcl_texcoord3 v2\ndcl_texcoord5 v3\nadd oC0, v2, v3\n"
-
-    def scene(dev, keep):
-        shaders(dev, keep, vs, ps)
-        draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
-    assert (render(scene)[0] == argb(0.25, 0.5, 0.75, 1.0)).all()
+    assert (quad_pixels(vs, ps) == argb(0.25, 0.5, 0.75, 1.0)).all()
 
 
 def test_vpos_is_the_integer_pixel_position():
     ps = ("ps_3_0\ndef c0, 0.125, 0.0625, 0, 1\ndcl vPos.xy\nmul r0.xy, vPos, c0\n"
           "mov r0.zw, c0\nmov oC0, r0\n")
-
-    def scene(dev, keep):
-        shaders(dev, keep, VS3_POS, ps)
-        draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
-    px = render(scene)[0]
+    px = quad_pixels(VS3_POS, ps)
     expected = np.array([[argb(np.float32(x) * np.float32(0.125), np.float32(y) * np.float32(0.0625),
                                0.0, 1.0) for x in range(8)] for y in range(8)], np.uint32)
     np.testing.assert_array_equal(px, expected)
@@ -105,11 +97,7 @@ def test_texkill_leaves_the_pixel_unwritten():
           "mov oT0.x, v0.x\n")
     ps = ("ps_2_0\ndef c0, 0.3, 0, 0, 0\ndef c1, 1, 1, 1, 1\ndcl t0\nsub r0, t0, c0\n"
           "texkill r0\nmov oC0, c1\n")
-
-    def scene(dev, keep):
-        shaders(dev, keep, vs, ps)
-        draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
-    px = render(scene)[0]
+    px = quad_pixels(vs, ps)
     assert (px[:, 6:] == 0xFFFFFFFF).all() and (px[:, :6] == BLACK).all()
 
 
@@ -150,11 +138,7 @@ def test_colour_inputs_of_ps_2_0_are_the_saturated_oD():
     2 · sat(-1) = 0."""
     vs = "vs_2_0\ndef c0, 0.75, -1, 0.25, 1\ndcl_position v0\nmov oPos, v0\nmov oD0, c0\n"
     ps = "ps_2_0\ndcl v0\nadd r0, v0, v0\nmov oC0, r0\n"
-
-    def scene(dev, keep):
-        shaders(dev, keep, vs, ps)
-        draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
-    assert (render(scene)[0] == argb(1.0, 0.0, 0.5, 1.0)).all()
+    assert (quad_pixels(vs, ps) == argb(1.0, 0.0, 0.5, 1.0)).all()
 
 
 def test_table_fog_blends_after_a_ps_2_0():
@@ -196,8 +180,4 @@ def test_derivatives_come_from_the_quad():
     vs = "vs_2_0\ndcl_position v0\nmov oPos, v0\nmov oT0, v0\n"
     ps = ("ps_2_x\ndef c0, 0, 0, 0, 1\ndcl t0\ndsx r0, t0\ndsy r1, t0\nmov r2, c0\n"
           "mov r2.x, r0.x\nmov r2.y, -r1.y\nmov oC0, r2\n")
-
-    def scene(dev, keep):
-        shaders(dev, keep, vs, ps)
-        draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
-    assert (render(scene)[0] == argb(0.25, 0.25, 0.0, 1.0)).all()
+    assert (quad_pixels(vs, ps) == argb(0.25, 0.25, 0.0, 1.0)).all()

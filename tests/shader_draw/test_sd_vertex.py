@@ -16,7 +16,7 @@ from pyd3d9.constants import (D3DCLIPPLANE0, D3DFOG_LINEAR, D3DFOG_NONE,
                               D3DSHADE_FLAT, D3DSHADE_GOURAUD, D3DTS_VIEW)
 from pyd3d9.testing import vertices
 from pyd3d9.testing.matrices import translation
-from sd_helpers import argb, clip_quad, draw_strip, render, shaders
+from sd_helpers import argb, clip_quad, draw_strip, quad_pixels, render, shaders
 
 BLACK = 0xFF000000
 XYZ_DIFFUSE = D3DFVF_XYZ | D3DFVF_DIFFUSE
@@ -78,11 +78,7 @@ def test_texture_coordinates_are_not_clamped():
     """oT0 = (2, -1, 0.5, 1) reaches t0 as it is: t0 · (0.25, -0.5, 1, 1) = (0.5, 0.5, 0.5, 1)."""
     vs = "vs_2_0\ndef c0, 2, -1, 0.5, 1\ndcl_position v0\nmov oPos, v0\nmov oT0, c0\n"
     ps = "ps_2_0\ndef c1, 0.25, -0.5, 1, 1\ndcl t0\nmul oC0, t0, c1\n"
-
-    def scene(dev, keep):
-        shaders(dev, keep, vs, ps)
-        draw_strip(dev, clip_quad(), XYZ_DIFFUSE)
-    assert (render(scene)[0] == argb(0.5, 0.5, 0.5, 1.0)).all()
+    assert (quad_pixels(vs, ps) == argb(0.5, 0.5, 0.5, 1.0)).all()
 
 
 def test_positiont_skips_the_vertex_shader():
