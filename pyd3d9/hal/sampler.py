@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidCallError
-from .sampler_layout import LINEAR_WEIGHTS, packed_texels
+from .sampler_layout import LINEAR_WEIGHT_ITEMS, LINEAR_WEIGHTS, packed_texels
 
 __all__ = ["SamplerKey", "sampler_key", "build_sampler", "log2_256", "cube_faces"]
 
@@ -155,27 +155,40 @@ def _round256(x) -> np.ndarray:
 
 # --- texel coordinates ------------------------------------------------------------------------
 
-_FAST_LIMIT = F(2.0 ** 30)
+_FAST_LIMIT = 2.0 ** 29
 
 
-def _snap(t: np.ndarray, scale, linear: bool) -> np.ndarray:
+def in_int32_range(c: np.ndarray, scales) -> bool:
+    """Whether every coordinate of `c` is finite and small enough for :func:`_snap`'s
+    int32 path at every level (`scales` the float32 256·size of the levels): ``|c|·2·256n``
+    stays within 2^30, so ``2·256·x`` and its floor fit an int32 with room to spare."""
+    if c.size == 0:
+        return True
+    bound = float(np.abs(c).max())                  # NaN when some coordinate is NaN
+    return bound * 2.0 * float(np.max(scales)) <= _FAST_LIMIT
+
+
+def _snap(t: np.ndarray, scale, linear: bool, in_range: bool | None = None) -> np.ndarray:
     """X = floor(float64(x)·256 + 0.5) of x = t·n (− 0.5 when linear), contract §12, for
     coordinates `t` ``(dims, n)`` and `scale` the float32 256·n (``(dims, 1)`` or per row).
 
-    When every 256·x lies within ±2^30 (so no NaN, no inf) the result is int32 and computed
-    in float32: y = t·(256n) − 128 equals 256·(float32(t·n) − 0.5) (scaling by 2^8 commutes
-    with float32 rounding; a subnormal t·n only occurs where both give y = −128 or |y| < 1/2
-    and X = 0), and floor(y + 1/2) = floor(y) + (y − floor(y) ≥ 1/2) with y − floor(y) exact
-    or rounded only above 1/2.  Otherwise the contract's formula in int64 (NaN → 0, clamp to
-    ±2^40)."""
-    y = t * scale
-    if linear:
-        y -= F(128)
-    if y.size == 0 or (-_FAST_LIMIT <= y.min() and y.max() <= _FAST_LIMIT):
-        fl = np.floor(y)
-        up = y - fl >= F(0.5)
-        x = fl.astype(np.int32)
-        x += up
+    When every 256·x lies within ±2^30 (`in_range`, see :func:`in_int32_range`; None:
+    checked here) the result is int32 and computed in float32 and int32:
+    z = t·(2·256n) − 256 equals 2·256·(float32(t·n) − 0.5) (scaling by a power of 2
+    commutes with float32 rounding; a subnormal t·n only occurs where both give z = −256 or
+    |z| < 1 and X = 0), and floor(y + 1/2) = floor(floor(2y + 1) / 2) =
+    (floor(z) + 1) >> 1 for z = 2y, with floor(z) exact.  Otherwise the contract's formula
+    in int64 (NaN → 0, clamp to ±2^40)."""
+    if in_range is None:
+        in_range = in_int32_range(t, scale)
+    if in_range:
+        z = t * (scale + scale)
+        if linear:
+            z -= F(256)
+        np.floor(z, out=z)
+        x = z.astype(np.int32)
+        x += 1
+        x >>= 1
         return x
     x = t * (scale * F(1 / 256))
     if linear:
@@ -222,6 +235,9 @@ class _Sampling:
         self.lerp = _lerp_fast if packed.clean else _lerp_exact
         self.uniform = not isinstance(slot, np.ndarray)
         p = packed
+        # One level of a clean 2D texture padded on both axes: every bilinear footprint is
+        # a pair of stored rows, read by `_bilinear_pairs`.
+        self.pairs = self.uniform and p.dims == 2 and all(p.padded) and p.clean
         if self.uniform:
             self.sizes = [int(s) for s in p.sizes[slot]]
             self.strides = [int(s) for s in p.strides[slot]]
@@ -257,17 +273,19 @@ class _Sampling:
             acc = acc + (pos if j == 0 else pos * self.strides[j])
         return acc.astype(np.intp, copy=False)
 
-    def point(self, t: np.ndarray) -> np.ndarray:
-        """Point samples at coordinates `t` ``(dims, n)``."""
+    def point(self, t: np.ndarray, in_range: bool | None = None) -> np.ndarray:
+        """Point samples at coordinates `t` ``(dims, n)`` (`in_range`: see :func:`_snap`)."""
         p = self.packed
-        i = _snap(t, self.scale, False) >> 8
+        i = _snap(t, self.scale, False, in_range) >> 8
         pos = [p.point(j, i[j], self.sizes[j]) for j in range(p.dims)]
         return np.take(p.rows, self._flat(pos), axis=0)
 
-    def linear(self, t: np.ndarray) -> np.ndarray:
+    def linear(self, t: np.ndarray, in_range: bool | None = None) -> np.ndarray:
         """Bilinear (volume: trilinear) samples at coordinates `t` ``(dims, n)``."""
         p = self.packed
-        x = _snap(t, self.scale, True)
+        x = _snap(t, self.scale, True, in_range)
+        if self.pairs and x.dtype == np.int32:
+            return self._bilinear_pairs(x)
         i0 = x >> 8
         weights = np.take(LINEAR_WEIGHTS, (x & 255).astype(np.intp), axis=0)
         u0, u1 = p.taps(0, i0[0], self.sizes[0])
@@ -312,6 +330,35 @@ class _Sampling:
             return lerp(r[0], r[1], wv)
         return lerp(lerp(r[0], r[1], wv), lerp(r[2], r[3], wv), weights[2])
 
+    def _bilinear_pairs(self, x: np.ndarray) -> np.ndarray:
+        """Bilinear samples of snapped coordinates `x` ``(2, n)`` int32 (`pairs` sites).
+
+        The footprint's top pair is (a, b − a) at stored row f of the texels and of their
+        differences to the next stored texel, the bottom pair the same one stride further
+        (padding makes both the addressed texels, contract §12 "Addressing"); texels are
+        clean, so §12's lerp is ``a + w·(b − a)`` (see :func:`_lerp_fast`)."""
+        p = self.packed
+        rows, diffs = p.row_items()
+        weights = LINEAR_WEIGHT_ITEMS
+        wu = np.take(weights, x[0] & 255).view(F).reshape(-1, 4)
+        wv = np.take(weights, x[1] & 255).view(F).reshape(-1, 4)
+        x >>= 8
+        f = p.taps(1, x[1], self.sizes[1])[0]
+        f *= self.strides[1]
+        f += p.taps(0, x[0], self.sizes[0])[0]
+        f += self.offset
+        below = self.strides[1]
+        top = np.take(diffs, f).view(F).reshape(-1, 4)
+        top *= wu
+        top += np.take(rows, f).view(F).reshape(-1, 4)
+        out = np.take(diffs[below:], f).view(F).reshape(-1, 4)
+        out *= wu
+        out += np.take(rows[below:], f).view(F).reshape(-1, 4)
+        out -= top
+        out *= wv
+        out += top
+        return out
+
 
 def _filtered(sites0, sites1, mip_w, c, linear: bool) -> np.ndarray:
     """Samples at level choice `sites0` (blended with `sites1` by weights `mip_w` when
@@ -319,25 +366,26 @@ def _filtered(sites0, sites1, mip_w, c, linear: bool) -> np.ndarray:
     chunks of `_CHUNK` fragments."""
     n = c.shape[1]
     out = np.empty((n, 4), dtype=np.float32)
+    in_range = in_int32_range(c, sites0.packed.scales)
+
+    def at(sites, t):
+        return sites.linear(t, in_range) if linear else sites.point(t, in_range)
+
     for start in range(0, n, _CHUNK):
         rows = slice(start, min(start + _CHUNK, n))
         t = c[:, rows]
         s0 = sites0.part(rows)
-        s = s0.linear(t) if linear else s0.point(t)
+        s = at(s0, t)
         if sites1 is not None and not isinstance(mip_w, np.ndarray):
-            s1 = sites1.part(rows)
-            s = s0.lerp(s, s1.linear(t) if linear else s1.point(t), mip_w)
+            s = s0.lerp(s, at(sites1.part(rows), t), mip_w)
         elif sites1 is not None:
             # Rows whose level weight is 0 are s0 (§12's lerp): only the others read l1.
             w = mip_w[rows]
             need = np.flatnonzero(w[:, 0])
             if len(need) == len(w):
-                s1 = sites1.part(rows)
-                s = s0.lerp(s, s1.linear(t) if linear else s1.point(t), w)
+                s = s0.lerp(s, at(sites1.part(rows), t), w)
             elif len(need):
-                s1 = sites1.part(rows).part(need)
-                tn = t[:, need]
-                s[need] = s0.lerp(s[need], s1.linear(tn) if linear else s1.point(tn), w[need])
+                s[need] = s0.lerp(s[need], at(sites1.part(rows).part(need), t[:, need]), w[need])
         out[rows] = s
     return out
 
@@ -389,12 +437,14 @@ _BUILT: dict = {}
 def build_sampler(kind: str, ss):
     """The sampling function for a texture of `kind` ("2d", "cube", "volume") and states `ss`.
 
-    Returns ``fn(image, coords, ddx=None, ddy=None, bias=None, lod=None) -> (n, 4) float32``:
-    `image` a :class:`pyd3d9.texels.TexelImage` of that kind, `coords` ``(n, 2|3)`` float32,
-    `ddx`/`ddy` the same shape (quad derivatives, contract §10) or None, `bias` ``(n,)`` shader
-    bias (texldb) or None, `lod` ``(n,)`` explicit LOD (texldl) or None.  Functions are built
-    once per :class:`SamplerKey`.  Rows that come four per 2×2 quad with equal derivatives
-    (the pixel stage's quad order) get their LOD computed once per quad.
+    Returns ``fn(image, coords, ddx=None, ddy=None, bias=None, lod=None, quads=None) ->
+    (n, 4) float32``: `image` a :class:`pyd3d9.texels.TexelImage` of that kind, `coords`
+    ``(n, 2|3)`` float32, `ddx`/`ddy` the same shape (quad derivatives, contract §10) or None,
+    `bias` ``(n,)`` shader bias (texldb) or None, `lod` ``(n,)`` explicit LOD (texldl) or
+    None.  Functions are built once per :class:`SamplerKey`.  Rows that come four per 2×2
+    quad with equal derivatives (the pixel stage's quad order) get their LOD computed once
+    per quad; a caller that has the derivatives per quad passes them as `quads` = (ddx,
+    ddy), each ``(n / 4, 2|3)``, instead of `ddx` and `ddy` repeated on the quad's rows.
     """
     key = sampler_key(kind, ss)
     fn = _BUILT.get(key)
@@ -411,11 +461,12 @@ def _one_nan(sampler):
     the sign and payload of a NaN are not part of a sample); it keeps `sampler`'s name,
     which says which specialised path it is."""
     @functools.wraps(sampler)
-    def fn(image, coords, ddx=None, ddy=None, bias=None, lod=None):
-        out = sampler(image, coords, ddx, ddy, bias, lod)
-        nan = np.isnan(out)
-        if nan.any():
-            out[nan] = _QNAN
+    def fn(image, coords, ddx=None, ddy=None, bias=None, lod=None, quads=None):
+        out, clean = sampler(image, coords, ddx, ddy, bias, lod, quads)
+        if not clean:                       # clean texels blend to finite results
+            nan = np.isnan(out)
+            if nan.any():
+                out[nan] = _QNAN
         return out
     return fn
 
@@ -442,19 +493,19 @@ def _build(key: SamplerKey):
         linear = key.mag == _LINEAR
         point_clamped = not linear and all(m == _CLAMP for m in modes)
 
-        def single_level(image, coords, ddx=None, ddy=None, bias=None, lod=None):
+        def single_level(image, coords, ddx=None, ddy=None, bias=None, lod=None, quads=None):
             c = _as_coords(coords, dims)
             packed = packed_texels(image, modes, border)
             sites = _Sampling(packed, _base_level(key, image))
             with np.errstate(all="ignore"):
-                return _filtered(sites, None, None, np.ascontiguousarray(c.T), linear)
+                return _filtered(sites, None, None, np.ascontiguousarray(c.T), linear), packed.clean
         # Point sampling with CLAMP everywhere: one snap, one clip and one gather per axis.
         single_level.__name__ = "clamped_point" if point_clamped else "single_level"
         return single_level
 
-    def general(image, coords, ddx=None, ddy=None, bias=None, lod=None):
+    def general(image, coords, ddx=None, ddy=None, bias=None, lod=None, quads=None):
         with np.errstate(all="ignore"):
-            return _general(key, modes, border, image, coords, ddx, ddy, bias, lod)
+            return _general(key, modes, border, image, coords, ddx, ddy, bias, lod, quads)
     return general
 
 
@@ -531,17 +582,29 @@ def _expand(a, per: int):
     return a if isinstance(a, int) or per == 1 else np.repeat(a, per, axis=0)
 
 
-def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
+def _general(key, modes, border, image, coords, ddx, ddy, bias, lod, quads):
     dims = 2 if key.kind == "2d" else 3
     c = _as_coords(coords, dims)
     count = len(c)
+    per_quad = False
+    if quads is not None:
+        if ddx is not None or ddy is not None:
+            raise InvalidCallError("pass the derivatives as ddx and ddy or as quads, not both")
+        ddx, ddy = (_as_coords(d, dims, "quads") for d in quads)
+        if count % 4 or len(ddx) != count // 4 or len(ddy) != count // 4:
+            raise InvalidCallError(f"quads needs {count // 4} rows of derivatives per axis for "
+                                   f"{count} coordinates in quads, got {len(ddx)} and {len(ddy)}")
+        per_quad = True
+        if bias is not None or key.kind == "cube":
+            # a per-row bias, or a cube face per row, needs per-row derivatives
+            per_quad, ddx, ddy = False, np.repeat(ddx, 4, axis=0), np.repeat(ddy, 4, axis=0)
     ddx = None if ddx is None else _as_coords(ddx, dims, "ddx")
     ddy = None if ddy is None else _as_coords(ddy, dims, "ddy")
     for what, d in (("ddx", ddx), ("ddy", ddy)):
-        if d is not None and len(d) != len(c):
+        if d is not None and not per_quad and len(d) != len(c):
             raise InvalidCallError(f"{what} has {len(d)} rows for {len(c)} coordinates")
     if count == 0:
-        return np.empty((0, 4), dtype=np.float32)
+        return np.empty((0, 4), dtype=np.float32), True
     face = 0
     if key.kind == "cube":
         face, c, ddx, ddy = _cube(c, ddx, ddy)
@@ -556,7 +619,9 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
     elif ddx is None or ddy is None:
         L = 0
     else:
-        if bias is None and _per_quad(ddx, ddy):
+        if per_quad:
+            per = 4
+        elif bias is None and _per_quad(ddx, ddy):
             per, ddx, ddy = 4, ddx[0::4], ddy[0::4]
         L, taps, major = _footprint(key, packed.sizes[b], ddx, ddy)
         taps = 1 if taps is None else _uniform(taps)
@@ -612,7 +677,7 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
             result = out
         else:
             result[rows] = out
-    return result
+    return result, packed.clean
 
 
 def _anisotropic(choice, sel, units, per, c, taps, major):

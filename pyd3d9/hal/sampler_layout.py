@@ -25,13 +25,15 @@ import weakref
 
 import numpy as np
 
-__all__ = ["PackedTexels", "packed_texels", "LINEAR_WEIGHTS"]
+__all__ = ["PackedTexels", "packed_texels", "LINEAR_WEIGHTS", "LINEAR_WEIGHT_ITEMS"]
 
 WRAP, MIRROR, CLAMP, BORDER, MIRRORONCE = 1, 2, 3, 4, 5
 _BORDER_INDEX = -1
 
 #: Row k is (k/256,) * 4: the LINEAR weight of 8 fractional bits, one per channel.
 LINEAR_WEIGHTS = np.repeat(np.arange(256, dtype=np.float32) / np.float32(256), 4).reshape(256, 4)
+#: The same rows as one 16-byte item each: a gather of rows is a 1-D take of these.
+LINEAR_WEIGHT_ITEMS = LINEAR_WEIGHTS.view(np.complex128).ravel()
 
 
 def _axis_map(n: int, mode: int):
@@ -93,6 +95,7 @@ class PackedTexels:
         negative_zero = (self.rows == 0) & np.signbit(self.rows)
         self.clean = bool(np.isfinite(self.rows).all() and not negative_zero.any())
         self._differences = None
+        self._items = None
 
     def differences(self) -> np.ndarray:
         """``rows[k + 1] − rows[k]`` per row (float32; the last row 0), built once: along a
@@ -102,6 +105,14 @@ class PackedTexels:
             np.subtract(self.rows[1:], self.rows[:-1], out=d[:-1])
             self._differences = d
         return self._differences
+
+    def row_items(self) -> tuple:
+        """(texels, differences) with each (4,) float32 row as one 16-byte item, so that
+        gathering rows is a 1-D take (views, built once)."""
+        if self._items is None:
+            self._items = (self.rows.view(np.complex128).ravel(),
+                           self.differences().view(np.complex128).ravel())
+        return self._items
 
     def taps(self, j: int, i, n):
         """Stored positions along axis `j` of integer indices `i` (level size `n`, an int or

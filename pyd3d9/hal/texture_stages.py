@@ -40,7 +40,6 @@ from ..constants import (D3DRS_TEXTUREFACTOR, D3DTA_ALPHAREPLICATE, D3DTA_COMPLE
 from ..texels import TexelCache
 from ..varyings import TEXCOORD, VaryingLayout
 from .arith import saturate
-from .quads import derivatives as quad_derivatives
 from .sampler import SamplerKey, build_sampler, sampler_key
 
 F = np.float32
@@ -235,14 +234,15 @@ class TextureStages:
         self.draw = d
 
     def _coordinate(self, st: StageKey, c: np.ndarray, n: int) -> np.ndarray:
-        """(n, dims) float32: (TEXCOORD, s), missing components 0, projective divide."""
+        """(dims, n) float32, channel-major: (TEXCOORD, s), missing components 0,
+        projective divide."""
         dims = 2 if st.sampler.kind == "2d" else 3
         rows = self.coords.get(st.index, ())
         comps = [c[rows[j]] if j < len(rows) else np.zeros(n, dtype=F) for j in range(4)]
         if st.divide_by is not None:
             q = comps[st.divide_by]
             comps = [comps[j] / q for j in range(dims)]
-        return np.stack(comps[:dims], axis=1)
+        return np.stack(comps[:dims])
 
     def __call__(self, c: np.ndarray, quads: bool) -> np.ndarray:
         """CURRENT ``(4, n)`` after the stages; `quads`: the rows come four per 2×2 quad
@@ -262,14 +262,15 @@ class TextureStages:
                 coord = self._coordinate(st, c, n)
                 if st.after_bump and bump is not None:
                     du, dv, (m00, m01, m10, m11), _k = bump
-                    coord = coord.copy()
-                    coord[:, 0] = coord[:, 0] + (m00 * du + m10 * dv)
-                    coord[:, 1] = coord[:, 1] + (m01 * du + m11 * dv)
-                ddx = ddy = None
-                if quads:
-                    dx, dy = quad_derivatives(coord.reshape(-1, 4, coord.shape[1]))
-                    ddx, ddy = np.repeat(dx, 4, axis=0), np.repeat(dy, 4, axis=0)
-                texel = np.ascontiguousarray(values["sample"](values["image"], coord, ddx, ddy).T)
+                    coord[0] = coord[0] + (m00 * du + m10 * dv)
+                    coord[1] = coord[1] + (m01 * du + m11 * dv)
+                per_quad = None
+                if quads:                 # the coarse derivatives of each quad (contract §10)
+                    q = coord.reshape(coord.shape[0], -1, 4)
+                    per_quad = ((q[:, :, 1] - q[:, :, 0]).T, (q[:, :, 2] - q[:, :, 0]).T)
+                # `coord.T` and the transposed result are views of channel-major arrays
+                texel = np.ascontiguousarray(
+                    values["sample"](values["image"], coord.T, quads=per_quad).T)
                 if st.after_bump and bump is not None and bump[3] is not None:
                     texel = texel * bump[3]
             bump = None
