@@ -51,10 +51,37 @@ from ..constants import (D3DBLENDOP_MAX, D3DBLENDOP_MIN, D3DBLENDOP_REVSUBTRACT,
                          D3DRS_BLENDFACTOR, D3DRS_STENCILMASK, D3DRS_STENCILREF,
                          D3DRS_STENCILWRITEMASK)
 from ..formats import d3dcolor_to_rgba, linear_to_srgb
+from .target import float_to_unorm_fast
 
 _F32 = np.float32
 _F0, _F1 = _F32(0.0), _F32(1.0)
 _SENTINEL = np.int64(1 << 33)
+
+
+def pack_words(target, rgba: np.ndarray) -> np.ndarray:
+    """`target.pack(rgba)`, the same words: for formats of 8-bit UNORM and X fields in one
+    32-bit word (A8R8G8B8, X8R8G8B8, A8B8G8R8, …) each field is packed in uint32 and the
+    word widened once, instead of widening every field to 64 bits."""
+    fields = target.fields
+    if target.nwords != 1 or target.bpp != 4 or not all(
+            word == 0 and bits == 8 and (comp is None or enc == "unorm")
+            for comp, word, _shift, bits, enc, _name in fields):
+        return target.pack(rgba)
+    ones = 0
+    word = None
+    for comp, _word, shift, _bits, _enc, _name in fields:
+        if comp is None:
+            ones |= 0xFF << shift
+            continue
+        v = float_to_unorm_fast(rgba[:, comp], 8)
+        if shift:
+            v <<= np.uint32(shift)
+        word = v if word is None else np.bitwise_or(word, v, out=word)
+    if word is None:
+        word = np.zeros(rgba.shape[0], dtype=np.uint32)
+    if ones:
+        word |= np.uint32(ones)
+    return word.astype(np.uint64).reshape(-1, 1)
 
 
 def compare(func: int, a, b) -> np.ndarray:
@@ -430,13 +457,13 @@ class OutputMerger:
             rgba = rgba.copy()
             rgba[:, 0:3] = linear_to_srgb(rgba[:, 0:3])
         if self.blender is None:
-            target.store(pix, target.pack(rgba), mask)
+            target.store(pix, pack_words(target, rgba), mask)
             return
         for layer in layers():
             p = pix[layer]
             dst = target.unpack(target.words[p])
             out = self.blender(rgba[layer], dst, values.blend_factor)
-            target.store(p, target.pack(out), mask)
+            target.store(p, pack_words(target, out), mask)
 
     # -- everything --------------------------------------------------------------------
     def run(self, frags, shade, colour_targets, ds, values) -> int:

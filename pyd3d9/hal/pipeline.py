@@ -338,7 +338,7 @@ class Pipeline:
         else:                                       # fragment f is quad pixel cov[f]
             def shade(sel):
                 rows = cov[sel]
-                return [None if c is None else c[rows] for c in colours]
+                return [None if c is None else np.take(c, rows, axis=0) for c in colours]
         return Batch(_pixel_index(q.px[cov], q.py[cov], rect), owner, z, w,
                      ccw[owner] if ccw is not None else None, shade)
 

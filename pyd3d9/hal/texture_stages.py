@@ -268,9 +268,19 @@ class TextureStages:
                 if quads:                 # the coarse derivatives of each quad (contract §10)
                     q = coord.reshape(coord.shape[0], -1, 4)
                     per_quad = ((q[:, :, 1] - q[:, :, 0]).T, (q[:, :, 2] - q[:, :, 0]).T)
-                # `coord.T` and the transposed result are views of channel-major arrays
-                texel = np.ascontiguousarray(
-                    values["sample"](values["image"], coord.T, quads=per_quad).T)
+                # `coord.T` is a view of the channel-major coordinates
+                sampled = values["sample"](values["image"], coord.T, quads=per_quad)
+                if _shows_texel(st) and not (st.after_bump and bump is not None):
+                    # the stage's result is sat(T) on all four channels: computed on the
+                    # sampler's (n, 4) rows, handed on as a (4, n) view of them
+                    rgba = saturate(sampled).T
+                    bump = None
+                    if st.to_temp:
+                        temp = rgba
+                    else:
+                        current = rgba
+                    continue
+                texel = np.ascontiguousarray(sampled.T)
                 if st.after_bump and bump is not None and bump[3] is not None:
                     texel = texel * bump[3]
             bump = None
@@ -286,6 +296,14 @@ class TextureStages:
             else:
                 current = rgba
         return current
+
+
+def _shows_texel(st: StageKey) -> bool:
+    """Whether stage `st` is SELECTARG1 of the plain TEXTURE for colour and alpha, so its
+    result is sat(T) (contract §13)."""
+    return (st.colour_op == D3DTOP_SELECTARG1 and st.colour_args[1] == D3DTA_TEXTURE
+            and st.alpha_op == D3DTOP_SELECTARG1 and st.alpha_args[1] == D3DTA_TEXTURE
+            and not st.bump)
 
 
 def _reads_diffuse(key: tuple) -> bool:
