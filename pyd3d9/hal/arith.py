@@ -15,11 +15,13 @@ _F1 = np.float32(1.0)
 def saturate(x: np.ndarray) -> np.ndarray:
     """Contract `sat`: NaN → 0, else clamp to [0, 1], −0 → +0 (float32).
 
-    `fmax` returns the number when one operand is NaN, so NaN becomes 0; adding +0 turns
-    the −0 that `fmax(−0, 0)` may return into +0 and changes nothing else."""
-    out = np.fmax(np.asarray(x, dtype=np.float32), _F0)
+    `clip` (the fastest clamp) keeps NaN, and may keep −0: adding +0 turns −0 into +0 and
+    changes nothing else, and the NaN that are left become 0."""
+    out = np.clip(np.asarray(x, dtype=np.float32), _F0, _F1)
     if not isinstance(out, np.ndarray):           # a 0-d input gives a numpy scalar
-        return np.asarray(np.fmin(out, _F1) + _F0, dtype=np.float32)
-    np.fmin(out, _F1, out=out)
+        return np.asarray(_F0 if np.isnan(out) else out + _F0, dtype=np.float32)
     out += _F0
+    nan = np.isnan(out)
+    if nan.any():
+        out[nan] = _F0
     return out

@@ -51,7 +51,6 @@ from ..constants import (D3DBLENDOP_MAX, D3DBLENDOP_MIN, D3DBLENDOP_REVSUBTRACT,
                          D3DRS_BLENDFACTOR, D3DRS_STENCILMASK, D3DRS_STENCILREF,
                          D3DRS_STENCILWRITEMASK)
 from ..formats import d3dcolor_to_rgba, linear_to_srgb
-from .target import float_to_unorm_fast
 
 _F32 = np.float32
 _F0, _F1 = _F32(0.0), _F32(1.0)
@@ -59,29 +58,26 @@ _SENTINEL = np.int64(1 << 33)
 
 
 def pack_words(target, rgba: np.ndarray) -> np.ndarray:
-    """`target.pack(rgba)`, the same words: for formats of 8-bit UNORM and X fields in one
-    32-bit word (A8R8G8B8, X8R8G8B8, A8B8G8R8, …) each field is packed in uint32 and the
-    word widened once, instead of widening every field to 64 bits."""
+    """`target.pack(rgba)`, the same words.  Formats whose fields are all 8-bit UNORM or X
+    in one 32-bit word (A8R8G8B8, X8R8G8B8, A8B8G8R8, …) are packed as bytes: the UNORM
+    rule (NaN → 0, clamp, ·255 + 0.5 exact in float64, truncate) on all channels at once,
+    each channel's byte put at its place in the word, X bytes 0xFF."""
     fields = target.fields
     if target.nwords != 1 or target.bpp != 4 or not all(
             word == 0 and bits == 8 and (comp is None or enc == "unorm")
             for comp, word, _shift, bits, enc, _name in fields):
         return target.pack(rgba)
-    ones = 0
-    word = None
+    x = np.clip(rgba, _F0, _F1)
+    nan = np.isnan(x)
+    if nan.any():
+        x[nan] = _F0
+    y = np.multiply(x, 255.0, dtype=np.float64)
+    y += 0.5
+    channel = y.astype(np.uint8)            # truncation: 0.5 ≤ y < 256
+    out = np.empty((rgba.shape[0], 4), dtype=np.uint8)
     for comp, _word, shift, _bits, _enc, _name in fields:
-        if comp is None:
-            ones |= 0xFF << shift
-            continue
-        v = float_to_unorm_fast(rgba[:, comp], 8)
-        if shift:
-            v <<= np.uint32(shift)
-        word = v if word is None else np.bitwise_or(word, v, out=word)
-    if word is None:
-        word = np.zeros(rgba.shape[0], dtype=np.uint32)
-    if ones:
-        word |= np.uint32(ones)
-    return word.astype(np.uint64).reshape(-1, 1)
+        out[:, shift // 8] = 0xFF if comp is None else channel[:, comp]
+    return out.view("<u4").astype(np.uint64)
 
 
 def compare(func: int, a, b) -> np.ndarray:

@@ -17,7 +17,7 @@ How it is fast (each step gives the bits contract §12 defines):
   (§10 coarse derivatives do, in the pixel stage's quad order; checked, never assumed),
   and a level that is the same for every fragment of a draw (or of a chunk) becomes a
   plain integer, so its sizes and strides are scalars.
-- Texel coordinates use int32 and float32 when every coordinate of the chunk is in a range
+- Texel coordinates use float32 and integer shifts when every coordinate is in a range
   where that is provably the same as the contract's float64 / int64 formula (see
   :func:`_snap`), the literal formula otherwise (NaN, ±inf, huge coordinates).
 - Rows whose mip weight is 0 take level l0 as it is (§12's lerp) and never read l1;
@@ -158,10 +158,11 @@ def _round256(x) -> np.ndarray:
 _FAST_LIMIT = 2.0 ** 29
 
 
-def in_int32_range(c: np.ndarray, scales) -> bool:
+def in_fast_range(c: np.ndarray, scales) -> bool:
     """Whether every coordinate of `c` is finite and small enough for :func:`_snap`'s
-    int32 path at every level (`scales` the float32 256·size of the levels): ``|c|·2·256n``
-    stays within 2^30, so ``2·256·x`` and its floor fit an int32 with room to spare."""
+    float32 path at every level (`scales` the float32 256·size of the levels):
+    ``|c|·2·256n`` stays within 2^29, far inside the range where float32 holds the
+    integers ``floor(2·256·x)`` exactly (2^24 · ulp) and the snapped value is the contract's."""
     if c.size == 0:
         return True
     bound = float(np.abs(c).max())                  # NaN when some coordinate is NaN
@@ -172,21 +173,21 @@ def _snap(t: np.ndarray, scale, linear: bool, in_range: bool | None = None) -> n
     """X = floor(float64(x)·256 + 0.5) of x = t·n (− 0.5 when linear), contract §12, for
     coordinates `t` ``(dims, n)`` and `scale` the float32 256·n (``(dims, 1)`` or per row).
 
-    When every 256·x lies within ±2^30 (`in_range`, see :func:`in_int32_range`; None:
-    checked here) the result is int32 and computed in float32 and int32:
+    When every 2·256·x lies within ±2^29 (`in_range`, see :func:`in_fast_range`; None:
+    checked here) it is computed in float32 and intp (the index type of a gather):
     z = t·(2·256n) − 256 equals 2·256·(float32(t·n) − 0.5) (scaling by a power of 2
     commutes with float32 rounding; a subnormal t·n only occurs where both give z = −256 or
     |z| < 1 and X = 0), and floor(y + 1/2) = floor(floor(2y + 1) / 2) =
     (floor(z) + 1) >> 1 for z = 2y, with floor(z) exact.  Otherwise the contract's formula
     in int64 (NaN → 0, clamp to ±2^40)."""
     if in_range is None:
-        in_range = in_int32_range(t, scale)
+        in_range = in_fast_range(t, scale)
     if in_range:
         z = t * (scale + scale)
         if linear:
             z -= F(256)
         np.floor(z, out=z)
-        x = z.astype(np.int32)
+        x = z.astype(np.intp)
         x += 1
         x >>= 1
         return x
@@ -284,7 +285,7 @@ class _Sampling:
         """Bilinear (volume: trilinear) samples at coordinates `t` ``(dims, n)``."""
         p = self.packed
         x = _snap(t, self.scale, True, in_range)
-        if self.pairs and x.dtype == np.int32:
+        if self.pairs:
             return self._bilinear_pairs(x)
         i0 = x >> 8
         weights = np.take(LINEAR_WEIGHTS, (x & 255).astype(np.intp), axis=0)
@@ -331,7 +332,7 @@ class _Sampling:
         return lerp(lerp(r[0], r[1], wv), lerp(r[2], r[3], wv), weights[2])
 
     def _bilinear_pairs(self, x: np.ndarray) -> np.ndarray:
-        """Bilinear samples of snapped coordinates `x` ``(2, n)`` int32 (`pairs` sites).
+        """Bilinear samples of snapped coordinates `x` ``(2, n)`` (`pairs` sites).
 
         The footprint's top pair is (a, b − a) at stored row f of the texels and of their
         differences to the next stored texel, the bottom pair the same one stride further
@@ -366,7 +367,7 @@ def _filtered(sites0, sites1, mip_w, c, linear: bool) -> np.ndarray:
     chunks of `_CHUNK` fragments."""
     n = c.shape[1]
     out = np.empty((n, 4), dtype=np.float32)
-    in_range = in_int32_range(c, sites0.packed.scales)
+    in_range = in_fast_range(c, sites0.packed.scales)
 
     def at(sites, t):
         return sites.linear(t, in_range) if linear else sites.point(t, in_range)
