@@ -26,7 +26,7 @@ import numpy as np
 
 from ..backend import DrawPacket, QuadRecord
 from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIREFRAME,
-                         D3DRS_SCISSORTESTENABLE)
+                         D3DRS_POINTSPRITEENABLE, D3DRS_SCISSORTESTENABLE)
 from ..varyings import PSIZE, wrap_columns
 from .arith import saturate
 from .clip import ClipResult, clip, clip_planes, clip_pretransformed, drop_unclippable
@@ -38,7 +38,7 @@ from .output_merger import OutputMerger, merge_values
 from .pixel import ShadingSource, build_pixel_stage
 from .quads import line_quads, point_quads, quad_records, triangle_quads
 from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points,
-                     rasterize_triangles, setup_triangles, to_screen)
+                     rasterize_triangles, setup_triangles, sprite_coordinates, to_screen)
 from .target import ColourTarget
 from .texcoord import build_texcoords, needs, wrap_primitives
 from .vertex import process_vertices
@@ -228,6 +228,7 @@ class Pipeline:
         self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage, key.fog,
                                              key.texture_stages)
         self.merger = OutputMerger(key, options.primitive_layer_min)
+        self._sprites = False                       # set per draw from its state
         self.two_sided = key.stencil is not None and key.stencil[4] is not None
         self.cull_first = (options.cull_before_batching and key.primitive == "triangles"
                            and key.cull != D3DCULL_NONE)
@@ -373,7 +374,7 @@ class Pipeline:
                            rect)
 
     def _point_list(self, dv, res, scr, flat, rect, ds):
-        return self._points(res.prims, scr, res.table, None, rect)
+        return self._points(res.prims, scr, res.table, None, rect, self._sprites)
 
     def _quad_lines(self, rows, scr, table, flat, rect, bias=None):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
@@ -410,21 +411,29 @@ class Pipeline:
         size = table[v, self.psize_column] if self.psize_column is not None else np.full(v.shape, np.nan)
         return np.where(ok, scr.xf[v], 0), np.where(ok, scr.yf[v], 0), np.where(ok, size, np.nan)
 
-    def _point_quads(self, rows, scr, table, flat, rect):
-        """The quads of points `rows` (contract §10) and the shading source of their pixels."""
-        q = point_quads(*self._point_squares(rows, scr, table), rect)
-        return q, self._source(q.pixel_owner, None, table, rows, scr.rhw[rows], flat)
+    def _point_quads(self, rows, scr, table, flat, rect, sprites: bool = False):
+        """The quads of points `rows` (contract §10) and the shading source of their pixels,
+        with their point-sprite coordinates when `sprites` (contract §6)."""
+        squares = self._point_squares(rows, scr, table)
+        q = point_quads(*squares, rect)
+        src = self._source(q.pixel_owner, None, table, rows, scr.rhw[rows], flat)
+        if sprites:
+            src.sprite = sprite_coordinates(*squares, q.pixel_owner, q.px, q.py)
+        return q, src
 
-    def _quad_points(self, rows, scr, table, flat, rect):
+    def _quad_points(self, rows, scr, table, flat, rect, sprites: bool = False):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
-        q, src = self._point_quads(rows, scr, table, flat, rect)
+        q, src = self._point_quads(rows, scr, table, flat, rect, sprites)
         return self._quad_batch(q, src, rect, zs, rhw, None,
                                 lambda l, o: self.depth.point_fragments(zs, rhw, o))
 
-    def _span_points(self, rows, scr, table, flat, rect):
+    def _span_points(self, rows, scr, table, flat, rect, sprites: bool = False):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
-        owner, x, y = rasterize_points(*self._point_squares(rows, scr, table), rect)
+        squares = self._point_squares(rows, scr, table)
+        owner, x, y = rasterize_points(*squares, rect)
         src = self._source(owner, None, table, rows, rhw, flat)
+        if sprites:
+            src.sprite = sprite_coordinates(*squares, owner, x, y)
         z, w = self.depth.point_fragments(zs, rhw, owner)
         pix = _pixel_index(x, y, rect)
         return Batch(pix, owner, z, w, None, self._shader(src, _positions(pix, rect, owner, None, zs, rhw)))
@@ -490,6 +499,8 @@ class Pipeline:
         colour = [(slot, ColourTarget(packet.render_targets[slot], rect), mask)
                   for slot, _fmt, mask in key.colour_slots]
         values = merge_values(st.rs)
+        # point lists under D3DRS_POINTSPRITEENABLE sample at sprite coordinates (§6)
+        self._sprites = key.primitive == POINTS and bool(st.rs[D3DRS_POINTSPRITEENABLE])
         self.pixel_stage.begin(st, packet.pretransformed)
         dv = DrawValues(allowed, self.depth.bias_values(st))
         if self.cull_first and res.prims.shape[0] > self.options.small_draw_triangles:

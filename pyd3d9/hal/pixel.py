@@ -41,7 +41,9 @@ class ShadingSource:
     and `flat` (P, len(flat_columns)) provoking values of the layout's flat columns when
     SHADEMODE is FLAT (else None).  Values are gathered channel-major, ``(channels,
     fragments)``, so the interpolation runs on contiguous rows (about twice as fast as on
-    (fragments, channels)).  `run_min` is `HalOptions.run_shading_min`.
+    (fragments, channels)).  `run_min` is `HalOptions.run_shading_min`.  `sprite` holds
+    the point-sprite coordinates ``(2, F)`` of the fragments of a point list drawn with
+    D3DRS_POINTSPRITEENABLE (contract §6), which every texture stage samples at, else None.
     """
 
     owner: np.ndarray
@@ -52,6 +54,7 @@ class ShadingSource:
     flat: np.ndarray | None
     flat_columns: tuple = ()
     run_min: int = 1024
+    sprite: np.ndarray | None = None
     _per_vertex: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self):
@@ -220,8 +223,9 @@ def build_pixel_stage(layout: VaryingLayout, specular: bool, override=None, fog:
     def ffp_stage(src: ShadingSource, sel, position, quads: bool = False):
         c = src.values(cols, sel)
         if cascade is not None:
+            sprite = None if src.sprite is None else src.sprite[:, sel]
             with np.errstate(all="ignore"):
-                rgba = cascade(c, quads)
+                rgba = cascade(c, quads, sprite)
         else:
             rgba = c[0:4]
         if specular:

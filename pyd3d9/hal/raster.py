@@ -479,10 +479,7 @@ def point_squares(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tuple)
     already covers every pixel of any render target, so the cap changes no pixel.
     """
     rx0, ry0, rx1, ry1 = rect
-    with np.errstate(invalid="ignore"):
-        ok = np.isfinite(size)
-        capped = np.minimum(np.where(ok, size, 0).astype(np.float64), POINT_SIZE_CAP)
-        h = np.where(ok, np.floor(capped * 128.0 + 0.5), 0).astype(np.int64)
+    ok, h = _half_sides(size)
     px0 = np.maximum(_ceil256(xf - h), rx0)
     px1 = np.minimum(_ceil256(xf + h) - 1, rx1 - 1)
     py0 = np.maximum(_ceil256(yf - h), ry0)
@@ -490,6 +487,30 @@ def point_squares(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tuple)
     nx = np.where(ok, np.maximum(px1 - px0 + 1, 0), 0)
     ny = np.where(ok, np.maximum(py1 - py0 + 1, 0), 0)
     return px0, py0, nx, ny
+
+
+def _half_sides(size: np.ndarray) -> tuple:
+    """(finite, h): the points whose size is finite, and the half side in fixed point
+    ``h = floor(float64(S)·128 + 0.5)`` (contract §6) of the size capped at
+    `POINT_SIZE_CAP` (0 where the size is not finite)."""
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(size)
+        capped = np.minimum(np.where(ok, size, 0).astype(np.float64), POINT_SIZE_CAP)
+        return ok, np.where(ok, np.floor(capped * 128.0 + 0.5), 0).astype(np.int64)
+
+
+def sprite_coordinates(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, owner: np.ndarray,
+                       px: np.ndarray, py: np.ndarray) -> np.ndarray:
+    """The point-sprite texture coordinate (u, v) of pixels (`px`, `py`) of points `owner`
+    (contract §6 "Point sprites"): ``u = float32(float64(px·256 − (xf − h)) / float64(2h))``
+    and the same for v with y, running from 0 at the square's left (top) edge to 1 at its
+    right (bottom) edge; helper pixels outside the square extrapolate.  ``(2, n)`` float32."""
+    _ok, h = _half_sides(size)
+    h = h[owner]
+    side = np.maximum(2 * h, 1).astype(np.float64)     # h = 0 covers no pixel
+    u = (px.astype(np.int64) * SUBPIXEL_SCALE - (xf[owner] - h)).astype(np.float64) / side
+    v = (py.astype(np.int64) * SUBPIXEL_SCALE - (yf[owner] - h)).astype(np.float64) / side
+    return np.stack([u, v]).astype(np.float32)
 
 
 def rasterize_points(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tuple):

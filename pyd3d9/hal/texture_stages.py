@@ -233,10 +233,13 @@ class TextureStages:
                 d[st.index]["sample"] = build_sampler(memory.kind, ss)
         self.draw = d
 
-    def _coordinate(self, st: StageKey, c: np.ndarray, n: int) -> np.ndarray:
+    def _coordinate(self, st: StageKey, c: np.ndarray, n: int, sprite=None) -> np.ndarray:
         """(dims, n) float32, channel-major: (TEXCOORD, s), missing components 0,
-        projective divide."""
+        projective divide; or the point-sprite coordinates `sprite` (2, n) with 0 for a
+        third component (contract §6)."""
         dims = 2 if st.sampler.kind == "2d" else 3
+        if sprite is not None:
+            return np.concatenate([sprite, np.zeros((dims - 2, n), dtype=F)])
         rows = self.coords.get(st.index, ())
         comps = [c[rows[j]] if j < len(rows) else np.zeros(n, dtype=F) for j in range(4)]
         if st.divide_by is not None:
@@ -244,9 +247,11 @@ class TextureStages:
             comps = [comps[j] / q for j in range(dims)]
         return np.stack(comps[:dims])
 
-    def __call__(self, c: np.ndarray, quads: bool) -> np.ndarray:
+    def __call__(self, c: np.ndarray, quads: bool, sprite: np.ndarray | None = None) -> np.ndarray:
         """CURRENT ``(4, n)`` after the stages; `quads`: the rows come four per 2×2 quad
-        (helpers included), so the samplers get the quads' derivatives (contract §10)."""
+        (helpers included), so the samplers get the quads' derivatives (contract §10);
+        `sprite`: the fragments' point-sprite coordinates (2, n), which replace every
+        stage's coordinate (contract §6), or None."""
         n = c.shape[1]
         unread = np.broadcast_to(_ZEROS, (4, n))
         diffuse = c[self.diffuse_rows] if self.diffuse_rows is not None else unread
@@ -259,7 +264,7 @@ class TextureStages:
             values = self.draw[st.index]
             texel = None
             if st.sampler is not None:
-                coord = self._coordinate(st, c, n)
+                coord = self._coordinate(st, c, n, sprite)
                 if st.after_bump and bump is not None:
                     du, dv, (m00, m01, m10, m11), _k = bump
                     coord[0] = coord[0] + (m00 * du + m10 * dv)

@@ -28,7 +28,7 @@ from ..caps import device_caps
 from ..constants import (D3DDEVTYPE_REF, D3DFILL_POINT, D3DPT_LINELIST, D3DPT_LINESTRIP,
                          D3DPT_POINTLIST, D3DRS_CLIPPING, D3DRS_CLIPPLANEENABLE,
                          D3DRS_CULLMODE, D3DRS_DEPTHBIAS, D3DRS_FILLMODE, D3DRS_LASTPIXEL,
-                         D3DRS_SCISSORTESTENABLE, D3DRS_SHADEMODE, D3DRS_SLOPESCALEDEPTHBIAS,
+                         D3DRS_POINTSPRITEENABLE, D3DRS_SCISSORTESTENABLE, D3DRS_SHADEMODE, D3DRS_SLOPESCALEDEPTHBIAS,
                          D3DRS_SPECULARENABLE, D3DSHADE_FLAT)
 from ..errors import NotAvailableError
 from ..memory import SurfaceMemory
@@ -102,7 +102,8 @@ class _Draw:
             layout, rect, int(rs[D3DRS_CULLMODE]), fill_mode, self.flat,
             bool(rs[D3DRS_LASTPIXEL]), F32(state.rsf(D3DRS_DEPTHBIAS)),
             F32(state.rsf(D3DRS_SLOPESCALEDEPTHBIAS)),
-            self._shade if records is None else self._record)
+            self._shade if records is None else self._record,
+            bool(rs[D3DRS_POINTSPRITEENABLE]))
 
     @staticmethod
     def _rect(state, rt: SurfaceMemory | None, ds: SurfaceMemory | None, uses_ds: bool):
@@ -119,16 +120,18 @@ class _Draw:
 
     # ---- quad sinks ------------------------------------------------------------------
 
-    def _shade(self, qx, qy, mask, values, depths, ccw):
+    def _shade(self, qx, qy, mask, values, depths, ccw, sprite=None):
         """Pixel stage on the quad, then the output merger for its covered pixels only
-        (helper pixels are never written, contract §10)."""
-        outputs = self.pixel.shade(values, mask, depths)
+        (helper pixels are never written, contract §10); `sprite`: the pixels' point-sprite
+        coordinates (contract §6) or None."""
+        outputs = (self.pixel.shade(values, mask, depths) if sprite is None
+                   else self.pixel.shade(values, mask, depths, sprite))
         fragment = self.om.fragment
         for i in range(4):
             if mask[i]:
                 fragment(qx + (i & 1), qy + (i >> 1), depths[i], values[i][3], outputs[i], ccw)
 
-    def _record(self, qx, qy, mask, values, depths, ccw):
+    def _record(self, qx, qy, mask, values, depths, ccw, sprite=None):
         primitive, piece = self.tag
         self.records.append(QuadRecord(primitive, piece, qx, qy, mask,
                                        np.array(values, dtype=F32)))

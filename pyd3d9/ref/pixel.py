@@ -60,13 +60,15 @@ class PixelStage:
                                  f"(pyd3d9.varyings.ffp_layout)")
             self.fog_offset = layout.offset(FOG)
 
-    def shade(self, values, mask, depths=None) -> list:
+    def shade(self, values, mask, depths=None, sprite=None) -> list:
         """One colour tuple per fragment of the quad, None for a helper pixel; `depths`
-        (the output merger's depths, None for helpers) is read by z-based table fog."""
+        (the output merger's depths, None for helpers) is read by z-based table fog;
+        `sprite` (a point sprite's (u, v) per quad pixel, contract §6) is where every
+        texture stage samples, or None."""
         if depths is None:
             depths = (None,) * len(values)
         if self.stages is not None:
-            bases = self.stages.quad(values, mask)
+            bases = self.stages.quad(values, mask, sprite)
         else:
             d = self.diffuse
             bases = [(v[d], v[d + 1], v[d + 2], v[d + 3]) for v in values]
@@ -111,7 +113,7 @@ class OverrideStage:
         self.stage = stage
         self.max_targets = max_targets
 
-    def shade(self, values, mask, depths=None) -> list:
+    def shade(self, values, mask, depths=None, sprite=None) -> list:
         n = len(values)
         ddx, ddy = derivatives(values)
         out = self.stage(self.layout, np.array(values, dtype=F32),

@@ -180,7 +180,7 @@ class Rasterizer:
     `sink` receives every quad."""
 
     def __init__(self, layout, rect, cull_mode, fill_mode, flat, last_pixel, depth_bias,
-                 slope_bias, sink):
+                 slope_bias, sink, point_sprites: bool = False):
         self.rect = rect                      # (x0, y0, x1, y1), half-open pixel rect
         self.cull_mode = cull_mode
         self.fill_mode = fill_mode
@@ -189,6 +189,7 @@ class Rasterizer:
         self.depth_bias = depth_bias
         self.slope_bias = slope_bias
         self.sink = sink
+        self.point_sprites = point_sprites    # D3DRS_POINTSPRITEENABLE (point lists, §6)
         self.interp = Interpolator(layout, flat)
         self.psize_col = layout.offset(PSIZE) if layout.has(PSIZE) else None
 
@@ -368,15 +369,18 @@ class Rasterizer:
     # ---- points ----------------------------------------------------------------------
 
     def point(self, v: ScreenVertex):
-        """A POINTLIST point: never culled (contract §6)."""
-        self._point(v, None, False)
+        """A POINTLIST point: never culled (contract §6); a point sprite under
+        D3DRS_POINTSPRITEENABLE."""
+        self._point(v, None, False, self.point_sprites)
 
-    def _point(self, v, flat_values, ccw):
+    def _point(self, v, flat_values, ccw, sprite: bool = False):
         """Contract §6: half side `h = floor(float64(S)·128 + 0.5)`; pixels with
         `xf − h ≤ px·256 < xf + h` (same in y); values and depth are the vertex's, so the
         derivatives of every varying are 0 (§10). Point fill of a FLAT-shaded triangle
         uses the triangle's provoking colours (`flat_values`), as its solid and wireframe
-        fills do (contract §9)."""
+        fills do (contract §9). A `sprite` hands the sink each quad pixel's sprite
+        coordinate (u, v): `u = float32(float64(px·256 − (xf − h)) / float64(2h))`, v the
+        same in y (§6 "Point sprites"; helper pixels extrapolate)."""
         size = v.values[self.psize_col]
         if not _finite(size):
             return
@@ -406,4 +410,11 @@ class Rasterizer:
                 if not any(mask):
                     continue
                 depths = [depth if m_ else None for m_ in mask]
-                self.sink(qx, qy, tuple(mask), values, depths, ccw)
+                if sprite:
+                    # int / int: the exact quotient rounded once to float64, then float32
+                    coords = [(F32(((qx + ox) * S - (v.xf - h)) / (2 * h)),
+                               F32(((qy + oy) * S - (v.yf - h)) / (2 * h)))
+                              for ox, oy in QUAD_OFFSETS]
+                    self.sink(qx, qy, tuple(mask), values, depths, ccw, sprite=coords)
+                else:
+                    self.sink(qx, qy, tuple(mask), values, depths, ccw)

@@ -174,12 +174,15 @@ class TextureStages:
 
     # ---- coordinates -----------------------------------------------------------------
 
-    def _coordinate(self, st: Stage, v) -> list:
+    def _coordinate(self, st: Stage, v, sprite=None) -> list:
         """The stage's coordinate at one pixel: (TEXCOORD, s) with missing components 0,
-        divided by component COUNT − 1 under D3DTTFF_PROJECTED."""
+        divided by component COUNT − 1 under D3DTTFF_PROJECTED; or the pixel's point-sprite
+        coordinate `sprite` (u, v), 0 as a third component (contract §6)."""
+        dims = 2 if st.image.kind == "2d" else 3
+        if sprite is not None:
+            return [sprite[0], sprite[1], _ZERO][:dims]
         start, count = self.coords.get(st.index, (0, 0))
         c = [F32(v[start + j]) if j < count else _ZERO for j in range(4)]
-        dims = 2 if st.image.kind == "2d" else 3
         if st.divide_by is not None:
             q = c[st.divide_by]
             return [c[j] / q for j in range(dims)]
@@ -196,8 +199,10 @@ class TextureStages:
 
     # ---- the cascade -----------------------------------------------------------------
 
-    def quad(self, values, mask) -> list:
-        """CURRENT after the last stage for each covered pixel of the quad (None: helper)."""
+    def quad(self, values, mask, sprite=None) -> list:
+        """CURRENT after the last stage for each covered pixel of the quad (None: helper);
+        `sprite`: the quad pixels' point-sprite coordinates, which replace every stage's
+        coordinate (contract §6), or None."""
         diffuse = [tuple(F32(v[self.diffuse + c]) for c in range(4)) for v in values]
         specular = [tuple(F32(v[self.specular + c]) for c in range(4)) for v in values]
         current = list(diffuse)
@@ -207,7 +212,8 @@ class TextureStages:
             after_bump = bump is not None and bump[0] == st.index - 1
             texel = [None] * 4
             if st.needs_texel():
-                coords = [self._coordinate(st, v) for v in values]
+                coords = [self._coordinate(st, v, None if sprite is None else sprite[i])
+                          for i, v in enumerate(values)]
                 if after_bump:
                     coords = [self._perturbed(c, b) for c, b in zip(coords, bump[1])]
                 ddx = [b - a for a, b in zip(coords[0], coords[1])]
