@@ -227,51 +227,28 @@ def _lerp_fast(a: np.ndarray, b: np.ndarray, f) -> np.ndarray:
 # --- sampling one level choice ----------------------------------------------------------------
 
 class _Sampling:
-    """Fragments' sampling at one level choice: for each fragment its slot in a
-    :class:`PackedTexels` (face·levels + level), either one int for all or an array."""
+    """Fragments' sampling at one level choice: one slot of a :class:`PackedTexels`
+    (face·levels + level) for all of them, so sizes, strides and offset are scalars
+    (callers group fragments by level: `_by_level`, `_anisotropic`)."""
 
-    def __init__(self, packed, slot):
+    def __init__(self, packed, slot: int):
         self.packed = packed
         self.fast = packed.clean
         self.lerp = _lerp_fast if packed.clean else _lerp_exact
-        self.uniform = not isinstance(slot, np.ndarray)
         p = packed
         # One level of a clean 2D texture padded on both axes: every bilinear footprint is
         # a pair of stored rows, read by `_bilinear_pairs`.
-        self.pairs = self.uniform and p.dims == 2 and all(p.padded) and p.clean
-        if self.uniform:
-            self.sizes = [int(s) for s in p.sizes[slot]]
-            self.strides = [int(s) for s in p.strides[slot]]
-            self.offset = int(p.offsets[slot])
-            self.scale = p.scales[slot][:, None]
-        else:
-            self.slot = slot
-            self.sizes = list(np.take(p.sizes, slot, axis=0).T)
-            self.strides = list(np.take(p.strides, slot, axis=0).T)
-            self.offset = np.take(p.offsets, slot)
-            self.scale = np.ascontiguousarray(np.take(p.scales, slot, axis=0).T)
-
-    def part(self, rows):
-        """The same sampling for fragments `rows` (a slice: views; or an index array)."""
-        if self.uniform:
-            return self
-        slot = self.slot[rows]
-        if len(slot) and slot.min() == slot.max():      # one level (and face) after all
-            return _Sampling(self.packed, int(slot[0]))
-        out = object.__new__(_Sampling)
-        out.__dict__.update(self.__dict__)
-        out.slot = slot
-        out.sizes = [a[rows] for a in self.sizes]
-        out.strides = [a[rows] for a in self.strides]
-        out.offset = self.offset[rows]
-        out.scale = self.scale[:, rows]
-        return out
+        self.pairs = p.dims == 2 and all(p.padded) and p.clean
+        self.sizes = [int(s) for s in p.sizes[slot]]
+        self.strides = [int(s) for s in p.strides[slot]]
+        self.offset = int(p.offsets[slot])
+        self.scale = p.scales[slot][:, None]
 
     def _flat(self, parts) -> np.ndarray:
         """Flat rows from stored positions per axis (offset included), as intp."""
-        acc = self.offset
-        for j, pos in enumerate(parts):
-            acc = acc + (pos if j == 0 else pos * self.strides[j])
+        acc = parts[0] + self.offset
+        for j in range(1, len(parts)):
+            acc += parts[j] * self.strides[j]
         return acc.astype(np.intp, copy=False)
 
     def point(self, t: np.ndarray, in_range: bool | None = None) -> np.ndarray:
@@ -298,7 +275,7 @@ class _Sampling:
             first, second = p.taps(j, i0[j], self.sizes[j])
             stride = self.strides[j]
             near = [(b + first * stride, shift) for b, shift in bases]
-            if second is None and self.uniform:
+            if second is None:
                 far = [(b, shift + stride) for b, shift in near]
             else:
                 second = first + 1 if second is None else second
@@ -372,21 +349,22 @@ def _filtered(sites0, sites1, mip_w, c, linear: bool) -> np.ndarray:
     def at(sites, t):
         return sites.linear(t, in_range) if linear else sites.point(t, in_range)
 
+    lerp = sites0.lerp
     for start in range(0, n, _CHUNK):
         rows = slice(start, min(start + _CHUNK, n))
         t = c[:, rows]
-        s0 = sites0.part(rows)
-        s = at(s0, t)
+        s = at(sites0, t)
         if sites1 is not None and not isinstance(mip_w, np.ndarray):
-            s = s0.lerp(s, at(sites1.part(rows), t), mip_w)
+            s = lerp(s, at(sites1, t), mip_w)
         elif sites1 is not None:
-            # Rows whose level weight is 0 are s0 (§12's lerp): only the others read l1.
+            # Rows whose level weight is 0 are s0 (§12's lerp): only the others read l1,
+            # unless the texels are clean, where a + 0·(b − a) is a anyway.
             w = mip_w[rows]
             need = np.flatnonzero(w[:, 0])
-            if len(need) == len(w):
-                s = s0.lerp(s, at(sites1.part(rows), t), w)
+            if len(need) == len(w) or (sites0.fast and 2 * len(need) > len(w)):
+                s = lerp(s, at(sites1, t), w)
             elif len(need):
-                s[need] = s0.lerp(s[need], at(sites1.part(rows).part(need), t[:, need]), w[need])
+                s[need] = lerp(s[need], at(sites1, t[:, need]), w[need])
         out[rows] = s
     return out
 
@@ -637,28 +615,29 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod, quads):
     levels = packed.levels
 
     def choice(sel):
-        """(sites0, sites1 or None, weight) of the mip rule for the rows of units `sel`
-        (None: all), in that order."""
+        """(slot0, slot1 or None, weight) of the mip rule per row of the units `sel` (None:
+        all), in that order: slots (face·levels + level) as ints or per-row arrays, the
+        weight None, a float32, or per row its 8-bit fraction (`_by_level`)."""
         Ls = L if (isinstance(L, int) or sel is None) else L[sel]
         fs = face if (isinstance(face, int) or sel is None) else face[_rows(sel, per)]
 
-        def sites(level):
-            return _Sampling(packed, fs * levels + _expand(_uniform(level), per))
+        def slot(level):
+            return fs * levels + _expand(_uniform(level), per)
 
         if key.mip == _MIP_NONE:
-            return sites(b), None, None
+            return slot(b), None, None
         if key.mip == _MIP_POINT:
-            return sites(b + np.clip((np.asarray(Ls) + 128) >> 8, 0, last - b)), None, None
+            return slot(b + np.clip((np.asarray(Ls) + 128) >> 8, 0, last - b)), None, None
         lc = np.clip(Ls, 0, 256 * (last - b))
         l0 = b + (lc >> 8)
         frac = _uniform(lc & 255)
         if isinstance(frac, int):
             if frac == 0:
-                return sites(l0), None, None
+                return slot(l0), None, None
             w = F(frac) / F(256)
         else:
-            w = np.take(LINEAR_WEIGHTS, _expand(frac, per).astype(np.intp), axis=0)
-        return sites(l0), sites(np.minimum(l0 + 1, last)), w
+            w = _expand(frac, per).astype(np.intp)
+        return slot(l0), slot(np.minimum(l0 + 1, last)), w
 
     if isinstance(kinds, int):
         groups = [(kinds, None)]
@@ -670,10 +649,10 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod, quads):
         if sel is not None and len(sel) == 0:
             continue
         if g == 2:
-            rows, out = _anisotropic(choice, sel, units, per, ct, taps, major)
+            rows, out = _anisotropic(packed, choice, sel, units, per, ct, taps, major)
         else:
             rows = None if sel is None else _rows(sel, per)
-            out = _filtered(*choice(sel), ct if rows is None else ct[:, rows], g == 1)
+            out = _by_level(packed, *choice(sel), ct if rows is None else ct[:, rows], g == 1)
         if rows is None:
             result = out
         else:
@@ -681,34 +660,104 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod, quads):
     return result, packed.clean
 
 
-def _anisotropic(choice, sel, units, per, c, taps, major):
+def _by_level(packed, slot0, slot1, mip_w, c, linear: bool) -> np.ndarray:
+    """Samples of coordinates `c` ``(dims, n)`` at slots `slot0` (blended with `slot1` by
+    `mip_w`: None, a float32, or per row the 8-bit fraction of the level weight): rows are
+    grouped by their slot0 (which decides slot1), so each group samples one level of one
+    face with scalar sizes and strides."""
+    if isinstance(mip_w, np.ndarray):
+        frac = _uniform(mip_w)
+        mip_w = frac if isinstance(frac, np.ndarray) else F(frac) / F(256)
+    if isinstance(slot0, int):
+        if isinstance(mip_w, np.ndarray):
+            mip_w = np.take(LINEAR_WEIGHTS, mip_w, axis=0)
+        return _filtered(_Sampling(packed, slot0),
+                         None if slot1 is None else _Sampling(packed, _uniform(slot1)),
+                         mip_w, c, linear)
+    n = c.shape[1]
+    order = np.argsort(slot0, kind="stable")
+    keys = slot0[order]
+    cuts = [0] + (np.flatnonzero(keys[1:] != keys[:-1]) + 1).tolist() + [n]
+    weights = mip_w[order] if isinstance(mip_w, np.ndarray) else mip_w
+    grouped = np.empty((n, 4), dtype=np.float32)
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        rows = order[lo:hi]
+        s1 = None if slot1 is None else _Sampling(packed, int(_uniform(slot1)
+                                                              if isinstance(slot1, int)
+                                                              else slot1[rows[0]]))
+        w = weights
+        if isinstance(w, np.ndarray):
+            frac = _uniform(weights[lo:hi])
+            if isinstance(frac, np.ndarray):
+                w = np.take(LINEAR_WEIGHTS, frac, axis=0)
+            elif frac:                                   # one level weight for the group
+                w = F(frac) / F(256)
+            else:
+                w, s1 = None, None
+        grouped[lo:hi] = _filtered(_Sampling(packed, int(keys[lo])), s1, w,
+                                   np.ascontiguousarray(c[:, rows]), linear)
+    inverse = np.empty(n, dtype=np.intp)
+    inverse[order] = np.arange(n)
+    return np.take(grouped, inverse, axis=0)
+
+
+def _anisotropic(packed, choice, sel, units, per, c, taps, major):
     """(rows, samples): the anisotropic filter for the rows of units `sel` (None: all) at
     coordinates `c` ``(dims, rows)``.
 
-    Units are ordered by tap count, most first, so that tap k is taken by a prefix of them;
-    the sum runs in tap order, as contract §12 writes it."""
+    Rows are grouped by their level choice (one level of one face per group, so every tap
+    of the group samples with scalar sizes and strides) and, in a group, ordered by tap
+    count, most first, so that tap k is taken by a prefix of them; the sum runs in tap
+    order, as contract §12 writes it."""
     sel = np.arange(units) if sel is None else sel
-    n = np.full(len(sel), taps) if isinstance(taps, int) else taps[sel]
-    order = np.argsort(-n, kind="stable")
-    sel, n = sel[order], n[order]
+    n_unit = np.full(len(sel), taps) if isinstance(taps, int) else taps[sel]
     rows = _rows(sel, per)
+    n = _expand(n_unit, per)
+    d = _expand(major[sel], per).T
     cc = c[:, rows]
-    d = np.ascontiguousarray(_expand(major[sel], per).T)
-    nf = _expand(n.astype(np.float32), per)
-    s0, s1, w = choice(sel)
-    acc = None
-    for k in range(int(n[0])):
-        m = int(np.searchsorted(-n, -k, side="left")) * per      # rows with n > k
-        head = slice(0, m)
-        t = F(2 * k + 1) - nf[head]
-        t /= F(2) * nf[head]
-        ck = d[:, head] * t
-        ck += cc[:, head]
-        s = _filtered(s0.part(head), None if s1 is None else s1.part(head),
-                      w[head] if isinstance(w, np.ndarray) else w, ck, True)
-        if acc is None:
-            acc = s
-        else:
-            acc[head] += s
-    acc /= np.repeat(nf, 4).reshape(-1, 4)
-    return rows, acc
+    slot0, slot1, frac = choice(sel)
+    if isinstance(slot0, np.ndarray):
+        order = np.argsort(slot0, kind="stable")
+        keys = slot0[order]
+        cuts = [0] + (np.flatnonzero(keys[1:] != keys[:-1]) + 1).tolist() + [len(order)]
+        groups = [order[lo:hi] for lo, hi in zip(cuts[:-1], cuts[1:])]
+    else:
+        groups = [np.arange(len(rows))]
+    out = np.empty((len(rows), 4), dtype=np.float32)
+    for idx in groups:
+        idx = idx[np.argsort(-n[idx], kind="stable")]
+        first = int(idx[0])
+        s0 = _Sampling(packed, int(_pick(slot0, first)))
+        s1 = None if slot1 is None else _Sampling(packed, int(_pick(slot1, first)))
+        w = frac
+        if isinstance(frac, np.ndarray):
+            g = _uniform(frac[idx])
+            if isinstance(g, np.ndarray):
+                w = np.take(LINEAR_WEIGHTS, g, axis=0)
+            elif g:
+                w = F(g) / F(256)
+            else:
+                w, s1 = None, None
+        ng = n[idx]
+        nf = ng.astype(np.float32)
+        dg, cg = np.ascontiguousarray(d[:, idx]), np.ascontiguousarray(cc[:, idx])
+        acc = None
+        for k in range(int(ng[0])):
+            m = int(np.searchsorted(-ng, -k, side="left"))      # rows with n > k
+            t = F(2 * k + 1) - nf[:m]
+            t /= F(2) * nf[:m]
+            ck = dg[:, :m] * t
+            ck += cg[:, :m]
+            s = _filtered(s0, s1, w[:m] if isinstance(w, np.ndarray) else w, ck, True)
+            if acc is None:
+                acc = s
+            else:
+                acc[:m] += s
+        acc /= np.repeat(nf, 4).reshape(-1, 4)
+        out[idx] = acc
+    return rows, out
+
+
+def _pick(a, rows):
+    """Rows `rows` of a per-row array; scalars as they are."""
+    return a[rows] if isinstance(a, np.ndarray) else a
