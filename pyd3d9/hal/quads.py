@@ -125,33 +125,43 @@ def triangle_quads(xf: np.ndarray, yf: np.ndarray, area: np.ndarray, bbox: np.nd
     e_quad = np.repeat(first, counts, axis=1) + np.repeat(step, counts, axis=1) * k.astype(wide)
     one = sx.shape[0] == 1                        # one triangle: its values broadcast
     owner_of = slice(None) if one else q_owner
-    e = e_quad[:, :, None] + offsets[:, owner_of]                         # (3, Q, 4)
-    inside = np.ones(e.shape[1:], dtype=bool)
-    if one and not huge:                          # sign·e − nb ≥ 0 as one comparison
-        for j in range(3):
-            if sign[0] > 0:
-                inside &= e[j] >= nb[j, 0]
+    # Per edge j and quad pixel i (one pixel column at a time: a broadcast over a last
+    # axis of 4 would run numpy's inner loop four elements at a time): the edge value,
+    # the coverage test sign·e − nb ≥ 0 and the barycentric e / A.
+    nq = e_quad.shape[1]
+    inside = np.ones((nq, 4), dtype=bool)
+    bary = np.empty((3, nq, 4), dtype=_F32)
+    af = np.asarray(area, dtype=np.float64)[owner_of]
+    e = np.empty(nq, dtype=e_quad.dtype)
+    for j in range(3):
+        per_owner = offsets[j] if one else offsets[j][q_owner]            # (1 or Q, 4)
+        nb_j = nb[j].astype(wide)[owner_of]
+        for i in range(4):
+            np.add(e_quad[j], per_owner[:, i], out=e)
+            if one and not huge:              # one comparison for the triangle's sign
+                inside[:, i] &= e >= nb_j[0] if sign[0] > 0 else e <= -nb_j[0]
             else:
-                inside &= e[j] <= -int(nb[j, 0])
-    else:
-        nb_q = nb.astype(wide)[:, owner_of][:, :, None]
-        sign_q = sign[owner_of][:, None]
-        for j in range(3):
-            inside &= np.asarray(sign_q * e[j] - nb_q[j] >= 0, dtype=bool)
+                inside[:, i] &= np.asarray(sign[owner_of] * e - nb_j >= 0, dtype=bool)
+            np.divide(np.asarray(e, dtype=np.float64), af, out=bary[j, :, i], casting="same_kind")
     if qx.shape[0] and not (qx.min() >= allowed[0] and qx.max() + 1 < allowed[2]
                             and qy.min() >= allowed[1] and qy.max() + 1 < allowed[3]):
-        in_x = (qx[:, None] + _DX[None, :2] >= allowed[0]) & (qx[:, None] + _DX[None, :2] < allowed[2])
-        in_y = (qy[:, None] + _DX[None, :2] >= allowed[1]) & (qy[:, None] + _DX[None, :2] < allowed[3])
-        inside[:, :2] &= in_x & in_y[:, :1]
-        inside[:, 2:] &= in_x & in_y[:, 1:]
-    ppx = (qx[:, None] + _DX[None, :]).reshape(-1)
-    ppy = (qy[:, None] + _DY[None, :]).reshape(-1)
-    af = np.asarray(area, dtype=np.float64)[owner_of][:, None]
-    bary = np.empty((3, ppx.shape[0]), dtype=_F32)
-    for j in range(3):
-        np.divide(np.asarray(e[j], dtype=np.float64), af, out=bary[j].reshape(-1, 4),
-                  casting="same_kind")
+        for i in range(4):
+            x, y = qx + _DX[i], qy + _DY[i]
+            inside[:, i] &= (x >= allowed[0]) & (x < allowed[2]) & (y >= allowed[1]) & (y < allowed[3])
+    ppx, ppy = _quad_pixels(qx, qy)
+    bary = bary.reshape(3, -1)
     return Quads(q_owner, qx, qy, ppx, ppy, inside.reshape(-1), bary)
+
+
+def _quad_pixels(qx: np.ndarray, qy: np.ndarray) -> tuple:
+    """(px, py) of the four pixels of each quad, quad-major in QuadRecord order, written a
+    pixel column at a time (see `triangle_quads`)."""
+    px = np.empty((qx.shape[0], 4), dtype=qx.dtype)
+    py = np.empty((qy.shape[0], 4), dtype=qy.dtype)
+    for i in range(4):
+        np.add(qx, _DX[i], out=px[:, i])
+        np.add(qy, _DY[i], out=py[:, i])
+    return px.reshape(-1), py.reshape(-1)
 
 
 def line_quads(x0: np.ndarray, y0: np.ndarray, x1: np.ndarray, y1: np.ndarray,
@@ -167,8 +177,7 @@ def line_quads(x0: np.ndarray, y0: np.ndarray, x1: np.ndarray, y1: np.ndarray,
     a0 = np.where(x_major, x0[o], y0[o])
     da = np.where(x_major, dx, dy).astype(np.float64)
     qx, qy = fr.x & ~1, fr.y & ~1
-    px = (qx[:, None] + _DX[None, :]).reshape(-1)
-    py = (qy[:, None] + _DY[None, :]).reshape(-1)
+    px, py = _quad_pixels(qx, qy)
     major = np.where(np.repeat(x_major, 4), px, py)
     t = ((major * SUBPIXEL_SCALE - np.repeat(a0, 4)).astype(np.float64)
          / np.repeat(da, 4)).astype(_F32)
@@ -190,8 +199,7 @@ def point_quads(xf: np.ndarray, yf: np.ndarray, size: np.ndarray, rect: tuple) -
     c = cols[owner]
     qx = qx0[owner] + 2 * (k % np.maximum(c, 1))
     qy = qy0[owner] + 2 * (k // np.maximum(c, 1))
-    px = (qx[:, None] + _DX[None, :]).reshape(-1)
-    py = (qy[:, None] + _DY[None, :]).reshape(-1)
+    px, py = _quad_pixels(qx, qy)
     o = np.repeat(owner, 4)
     covered = (px >= px0[o]) & (px <= px1[o]) & (py >= py0[o]) & (py <= py1[o])
     return Quads(owner, qx, qy, px, py, covered, None)

@@ -11,23 +11,25 @@ How it is fast (each step gives the bits contract §12 defines):
 
 - Texels are read from a :class:`~pyd3d9.hal.sampler_layout.PackedTexels`: every level of
   every face in one float32 ``(T, 4)`` array, each level padded per axis for the address
-  modes, so that one flat index per tap reads the addressed texel (or the border colour)
-  of any level: fragments at different mip levels or cube faces need one gather per tap.
+  modes, so that one flat index per tap reads the addressed texel (or the border colour).
 - The LOD is computed once per 2×2 quad when the derivatives repeat bit for bit per quad
-  (§10 coarse derivatives do, in the pixel stage's quad order; checked, never assumed),
-  and a level that is the same for every fragment of a draw (or of a chunk) becomes a
-  plain integer, so its sizes and strides are scalars.
+  (§10 coarse derivatives do, in the pixel stage's quad order; checked, never assumed, or
+  handed over per quad by the caller).  Fragments are grouped by their level choice
+  (`_by_level`): each group reads one level of one face, whose sizes and strides are
+  scalars; a draw whose LOD is uniform is one group.
 - Texel coordinates use float32 and integer shifts when every coordinate is in a range
   where that is provably the same as the contract's float64 / int64 formula (see
   :func:`_snap`), the literal formula otherwise (NaN, ±inf, huge coordinates).
-- Rows whose mip weight is 0 take level l0 as it is (§12's lerp) and never read l1;
-  anisotropic taps are ordered so that tap k is a prefix of the fragments.
+- Rows whose mip weight is 0 take level l0 as it is (§12's lerp); the anisotropic filter
+  orders each level group by tap count so that tap k is a prefix of its fragments.
 - Fragments are processed in chunks of `_CHUNK` rows that keep the intermediate arrays in
   the cache.
 - For textures without NaN, ±inf or −0 texels (and border colour) the contract's ``lerp``
-  special cases are dropped (see :func:`_lerp_fast`), and LINEAR's horizontal pairs read
-  ``a`` and ``b − a`` from the texels and a table of differences to the next stored texel
-  (the same float32 subtraction the blend would make).
+  special cases are dropped (see :func:`_lerp_fast`), results need no NaN pass, and
+  LINEAR's horizontal pairs read ``a`` and ``b − a`` from the texels and a table of
+  differences to the next stored texel (the same float32 subtraction the blend would
+  make): on a 2D level padded on both axes a footprint is two such pairs, one stride
+  apart, gathered as 16-byte items (`_Sampling._bilinear_pairs`).
 """
 
 from __future__ import annotations
