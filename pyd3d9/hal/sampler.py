@@ -709,8 +709,8 @@ def _anisotropic(packed, choice, sel, units, per, c, taps, major):
 
     Rows are grouped by their level choice (one level of one face per group, so every tap
     of the group samples with scalar sizes and strides) and, in a group, ordered by tap
-    count, most first, so that tap k is taken by a prefix of them; the sum runs in tap
-    order, as contract §12 writes it."""
+    count, most first, so that tap k is taken by a prefix of them; every tap of a group is
+    sampled in one pass, and the sum runs in tap order, as contract §12 writes it."""
     sel = np.arange(units) if sel is None else sel
     n_unit = np.full(len(sel), taps) if isinstance(taps, int) else taps[sel]
     rows = _rows(sel, per)
@@ -743,18 +743,25 @@ def _anisotropic(packed, choice, sel, units, per, c, taps, major):
         ng = n[idx]
         nf = ng.astype(np.float32)
         dg, cg = np.ascontiguousarray(d[:, idx]), np.ascontiguousarray(cc[:, idx])
-        acc = None
-        for k in range(int(ng[0])):
-            m = int(np.searchsorted(-ng, -k, side="left"))      # rows with n > k
+        # tap k of the rows with n > k (a prefix of m_k rows), all taps in one array
+        heads = np.searchsorted(-ng, -np.arange(int(ng[0])), side="left").tolist()
+        coords = np.empty((dg.shape[0], sum(heads)), dtype=np.float32)
+        at = 0
+        for k, m in enumerate(heads):
             t = F(2 * k + 1) - nf[:m]
             t /= F(2) * nf[:m]
-            ck = dg[:, :m] * t
+            ck = coords[:, at:at + m]
+            np.multiply(dg[:, :m], t, out=ck)
             ck += cg[:, :m]
-            s = _filtered(s0, s1, w[:m] if isinstance(w, np.ndarray) else w, ck, True)
-            if acc is None:
-                acc = s
-            else:
-                acc[:m] += s
+            at += m
+        if isinstance(w, np.ndarray):
+            w = np.concatenate([w[:m] for m in heads])
+        s = _filtered(s0, s1, w, coords, True)
+        acc = s[:heads[0]]
+        at = heads[0]
+        for m in heads[1:]:
+            acc[:m] += s[at:at + m]
+            at += m
         acc /= np.repeat(nf, 4).reshape(-1, 4)
         out[idx] = acc
     return rows, out
