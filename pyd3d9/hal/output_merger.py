@@ -71,7 +71,8 @@ def pack_words(target, rgba: np.ndarray) -> np.ndarray:
     nan = np.isnan(x)
     if nan.any():
         x[nan] = _F0
-    y = np.multiply(x, 255.0, dtype=np.float64)
+    y = x.astype(np.float64)
+    y *= 255.0
     y += 0.5
     channel = y.astype(np.uint8)            # truncation: 0.5 ≤ y < 256
     out = np.empty((rgba.shape[0], 4), dtype=np.uint8)
