@@ -57,6 +57,30 @@ _F0, _F1 = _F32(0.0), _F32(1.0)
 _SENTINEL = np.int64(1 << 33)
 
 
+def pack_words(target, rgba: np.ndarray) -> np.ndarray:
+    """`target.pack(rgba)`, the same words.  Formats whose fields are all 8-bit UNORM or X
+    in one 32-bit word (A8R8G8B8, X8R8G8B8, A8B8G8R8, …) are packed as bytes: the UNORM
+    rule (NaN → 0, clamp, ·255 + 0.5 exact in float64, truncate) on all channels at once,
+    each channel's byte put at its place in the word, X bytes 0xFF."""
+    fields = target.fields
+    if target.nwords != 1 or target.bpp != 4 or not all(
+            word == 0 and bits == 8 and (comp is None or enc == "unorm")
+            for comp, word, _shift, bits, enc, _name in fields):
+        return target.pack(rgba)
+    x = np.clip(rgba, _F0, _F1)
+    nan = np.isnan(x)
+    if nan.any():
+        x[nan] = _F0
+    y = x.astype(np.float64)
+    y *= 255.0
+    y += 0.5
+    channel = y.astype(np.uint8)            # truncation: 0.5 ≤ y < 256
+    out = np.empty((rgba.shape[0], 4), dtype=np.uint8)
+    for comp, _word, shift, _bits, _enc, _name in fields:
+        out[:, shift // 8] = 0xFF if comp is None else channel[:, comp]
+    return out.view("<u4").astype(np.uint64)
+
+
 def compare(func: int, a, b) -> np.ndarray:
     """D3DCMPFUNC: "incoming a op reference b"."""
     shape = np.broadcast_shapes(np.shape(a), np.shape(b))
@@ -430,13 +454,13 @@ class OutputMerger:
             rgba = rgba.copy()
             rgba[:, 0:3] = linear_to_srgb(rgba[:, 0:3])
         if self.blender is None:
-            target.store(pix, target.pack(rgba), mask)
+            target.store(pix, pack_words(target, rgba), mask)
             return
         for layer in layers():
             p = pix[layer]
             dst = target.unpack(target.words[p])
             out = self.blender(rgba[layer], dst, values.blend_factor)
-            target.store(p, target.pack(out), mask)
+            target.store(p, pack_words(target, out), mask)
 
     # -- everything --------------------------------------------------------------------
     def run(self, frags, shade, colour_targets, ds, values) -> int:

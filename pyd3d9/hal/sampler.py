@@ -11,23 +11,25 @@ How it is fast (each step gives the bits contract §12 defines):
 
 - Texels are read from a :class:`~pyd3d9.hal.sampler_layout.PackedTexels`: every level of
   every face in one float32 ``(T, 4)`` array, each level padded per axis for the address
-  modes, so that one flat index per tap reads the addressed texel (or the border colour)
-  of any level: fragments at different mip levels or cube faces need one gather per tap.
+  modes, so that one flat index per tap reads the addressed texel (or the border colour).
 - The LOD is computed once per 2×2 quad when the derivatives repeat bit for bit per quad
-  (§10 coarse derivatives do, in the pixel stage's quad order; checked, never assumed),
-  and a level that is the same for every fragment of a draw (or of a chunk) becomes a
-  plain integer, so its sizes and strides are scalars.
-- Texel coordinates use int32 and float32 when every coordinate of the chunk is in a range
+  (§10 coarse derivatives do, in the pixel stage's quad order; checked, never assumed, or
+  handed over per quad by the caller).  Fragments are grouped by their level choice
+  (`_by_level`): each group reads one level of one face, whose sizes and strides are
+  scalars; a draw whose LOD is uniform is one group.
+- Texel coordinates use float32 and integer shifts when every coordinate is in a range
   where that is provably the same as the contract's float64 / int64 formula (see
   :func:`_snap`), the literal formula otherwise (NaN, ±inf, huge coordinates).
-- Rows whose mip weight is 0 take level l0 as it is (§12's lerp) and never read l1;
-  anisotropic taps are ordered so that tap k is a prefix of the fragments.
+- Rows whose mip weight is 0 take level l0 as it is (§12's lerp); the anisotropic filter
+  orders each level group by tap count so that tap k is a prefix of its fragments.
 - Fragments are processed in chunks of `_CHUNK` rows that keep the intermediate arrays in
   the cache.
 - For textures without NaN, ±inf or −0 texels (and border colour) the contract's ``lerp``
-  special cases are dropped (see :func:`_lerp_fast`), and LINEAR's horizontal pairs read
-  ``a`` and ``b − a`` from the texels and a table of differences to the next stored texel
-  (the same float32 subtraction the blend would make).
+  special cases are dropped (see :func:`_lerp_fast`), results need no NaN pass, and
+  LINEAR's horizontal pairs read ``a`` and ``b − a`` from the texels and a table of
+  differences to the next stored texel (the same float32 subtraction the blend would
+  make): on a 2D level padded on both axes a footprint is two such pairs, one stride
+  apart, gathered as 16-byte items (`_Sampling._bilinear_pairs`).
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidCallError
-from .sampler_layout import LINEAR_WEIGHTS, packed_texels
+from .sampler_layout import LINEAR_WEIGHT_ITEMS, LINEAR_WEIGHTS, packed_texels
 
 __all__ = ["SamplerKey", "sampler_key", "build_sampler", "log2_256", "cube_faces"]
 
@@ -155,27 +157,41 @@ def _round256(x) -> np.ndarray:
 
 # --- texel coordinates ------------------------------------------------------------------------
 
-_FAST_LIMIT = F(2.0 ** 30)
+_FAST_LIMIT = 2.0 ** 29
 
 
-def _snap(t: np.ndarray, scale, linear: bool) -> np.ndarray:
+def in_fast_range(c: np.ndarray, scales) -> bool:
+    """Whether every coordinate of `c` is finite and small enough for :func:`_snap`'s
+    float32 path at every level (`scales` the float32 256·size of the levels):
+    ``|c|·2·256n`` stays within 2^29, far inside the range where float32 holds the
+    integers ``floor(2·256·x)`` exactly (2^24 · ulp) and the snapped value is the contract's."""
+    if c.size == 0:
+        return True
+    bound = float(np.abs(c).max())                  # NaN when some coordinate is NaN
+    return bound * 2.0 * float(np.max(scales)) <= _FAST_LIMIT
+
+
+def _snap(t: np.ndarray, scale, linear: bool, in_range: bool | None = None) -> np.ndarray:
     """X = floor(float64(x)·256 + 0.5) of x = t·n (− 0.5 when linear), contract §12, for
     coordinates `t` ``(dims, n)`` and `scale` the float32 256·n (``(dims, 1)`` or per row).
 
-    When every 256·x lies within ±2^30 (so no NaN, no inf) the result is int32 and computed
-    in float32: y = t·(256n) − 128 equals 256·(float32(t·n) − 0.5) (scaling by 2^8 commutes
-    with float32 rounding; a subnormal t·n only occurs where both give y = −128 or |y| < 1/2
-    and X = 0), and floor(y + 1/2) = floor(y) + (y − floor(y) ≥ 1/2) with y − floor(y) exact
-    or rounded only above 1/2.  Otherwise the contract's formula in int64 (NaN → 0, clamp to
-    ±2^40)."""
-    y = t * scale
-    if linear:
-        y -= F(128)
-    if y.size == 0 or (-_FAST_LIMIT <= y.min() and y.max() <= _FAST_LIMIT):
-        fl = np.floor(y)
-        up = y - fl >= F(0.5)
-        x = fl.astype(np.int32)
-        x += up
+    When every 2·256·x lies within ±2^29 (`in_range`, see :func:`in_fast_range`; None:
+    checked here) it is computed in float32 and intp (the index type of a gather):
+    z = t·(2·256n) − 256 equals 2·256·(float32(t·n) − 0.5) (scaling by a power of 2
+    commutes with float32 rounding; a subnormal t·n only occurs where both give z = −256 or
+    |z| < 1 and X = 0), and floor(y + 1/2) = floor(floor(2y + 1) / 2) =
+    (floor(z) + 1) >> 1 for z = 2y, with floor(z) exact.  Otherwise the contract's formula
+    in int64 (NaN → 0, clamp to ±2^40)."""
+    if in_range is None:
+        in_range = in_fast_range(t, scale)
+    if in_range:
+        z = t * (scale + scale)
+        if linear:
+            z -= F(256)
+        np.floor(z, out=z)
+        x = z.astype(np.intp)
+        x += 1
+        x >>= 1
         return x
     x = t * (scale * F(1 / 256))
     if linear:
@@ -213,61 +229,43 @@ def _lerp_fast(a: np.ndarray, b: np.ndarray, f) -> np.ndarray:
 # --- sampling one level choice ----------------------------------------------------------------
 
 class _Sampling:
-    """Fragments' sampling at one level choice: for each fragment its slot in a
-    :class:`PackedTexels` (face·levels + level), either one int for all or an array."""
+    """Fragments' sampling at one level choice: one slot of a :class:`PackedTexels`
+    (face·levels + level) for all of them, so sizes, strides and offset are scalars
+    (callers group fragments by level: `_by_level`, `_anisotropic`)."""
 
-    def __init__(self, packed, slot):
+    def __init__(self, packed, slot: int):
         self.packed = packed
         self.fast = packed.clean
         self.lerp = _lerp_fast if packed.clean else _lerp_exact
-        self.uniform = not isinstance(slot, np.ndarray)
         p = packed
-        if self.uniform:
-            self.sizes = [int(s) for s in p.sizes[slot]]
-            self.strides = [int(s) for s in p.strides[slot]]
-            self.offset = int(p.offsets[slot])
-            self.scale = p.scales[slot][:, None]
-        else:
-            self.slot = slot
-            self.sizes = list(np.take(p.sizes, slot, axis=0).T)
-            self.strides = list(np.take(p.strides, slot, axis=0).T)
-            self.offset = np.take(p.offsets, slot)
-            self.scale = np.ascontiguousarray(np.take(p.scales, slot, axis=0).T)
-
-    def part(self, rows):
-        """The same sampling for fragments `rows` (a slice: views; or an index array)."""
-        if self.uniform:
-            return self
-        slot = self.slot[rows]
-        if len(slot) and slot.min() == slot.max():      # one level (and face) after all
-            return _Sampling(self.packed, int(slot[0]))
-        out = object.__new__(_Sampling)
-        out.__dict__.update(self.__dict__)
-        out.slot = slot
-        out.sizes = [a[rows] for a in self.sizes]
-        out.strides = [a[rows] for a in self.strides]
-        out.offset = self.offset[rows]
-        out.scale = self.scale[:, rows]
-        return out
+        # One level of a clean 2D texture padded on both axes: every bilinear footprint is
+        # a pair of stored rows, read by `_bilinear_pairs`.
+        self.pairs = p.dims == 2 and all(p.padded) and p.clean
+        self.sizes = [int(s) for s in p.sizes[slot]]
+        self.strides = [int(s) for s in p.strides[slot]]
+        self.offset = int(p.offsets[slot])
+        self.scale = p.scales[slot][:, None]
 
     def _flat(self, parts) -> np.ndarray:
         """Flat rows from stored positions per axis (offset included), as intp."""
-        acc = self.offset
-        for j, pos in enumerate(parts):
-            acc = acc + (pos if j == 0 else pos * self.strides[j])
+        acc = parts[0] + self.offset
+        for j in range(1, len(parts)):
+            acc += parts[j] * self.strides[j]
         return acc.astype(np.intp, copy=False)
 
-    def point(self, t: np.ndarray) -> np.ndarray:
-        """Point samples at coordinates `t` ``(dims, n)``."""
+    def point(self, t: np.ndarray, in_range: bool | None = None) -> np.ndarray:
+        """Point samples at coordinates `t` ``(dims, n)`` (`in_range`: see :func:`_snap`)."""
         p = self.packed
-        i = _snap(t, self.scale, False) >> 8
+        i = _snap(t, self.scale, False, in_range) >> 8
         pos = [p.point(j, i[j], self.sizes[j]) for j in range(p.dims)]
         return np.take(p.rows, self._flat(pos), axis=0)
 
-    def linear(self, t: np.ndarray) -> np.ndarray:
+    def linear(self, t: np.ndarray, in_range: bool | None = None) -> np.ndarray:
         """Bilinear (volume: trilinear) samples at coordinates `t` ``(dims, n)``."""
         p = self.packed
-        x = _snap(t, self.scale, True)
+        x = _snap(t, self.scale, True, in_range)
+        if self.pairs:
+            return self._bilinear_pairs(x)
         i0 = x >> 8
         weights = np.take(LINEAR_WEIGHTS, (x & 255).astype(np.intp), axis=0)
         u0, u1 = p.taps(0, i0[0], self.sizes[0])
@@ -279,7 +277,7 @@ class _Sampling:
             first, second = p.taps(j, i0[j], self.sizes[j])
             stride = self.strides[j]
             near = [(b + first * stride, shift) for b, shift in bases]
-            if second is None and self.uniform:
+            if second is None:
                 far = [(b, shift + stride) for b, shift in near]
             else:
                 second = first + 1 if second is None else second
@@ -312,6 +310,35 @@ class _Sampling:
             return lerp(r[0], r[1], wv)
         return lerp(lerp(r[0], r[1], wv), lerp(r[2], r[3], wv), weights[2])
 
+    def _bilinear_pairs(self, x: np.ndarray) -> np.ndarray:
+        """Bilinear samples of snapped coordinates `x` ``(2, n)`` (`pairs` sites).
+
+        The footprint's top pair is (a, b − a) at stored row f of the texels and of their
+        differences to the next stored texel, the bottom pair the same one stride further
+        (padding makes both the addressed texels, contract §12 "Addressing"); texels are
+        clean, so §12's lerp is ``a + w·(b − a)`` (see :func:`_lerp_fast`)."""
+        p = self.packed
+        rows, diffs = p.row_items()
+        weights = LINEAR_WEIGHT_ITEMS
+        wu = np.take(weights, x[0] & 255).view(F).reshape(-1, 4)
+        wv = np.take(weights, x[1] & 255).view(F).reshape(-1, 4)
+        x >>= 8
+        f = p.taps(1, x[1], self.sizes[1])[0]
+        f *= self.strides[1]
+        f += p.taps(0, x[0], self.sizes[0])[0]
+        f += self.offset
+        below = self.strides[1]
+        top = np.take(diffs, f).view(F).reshape(-1, 4)
+        top *= wu
+        top += np.take(rows, f).view(F).reshape(-1, 4)
+        out = np.take(diffs[below:], f).view(F).reshape(-1, 4)
+        out *= wu
+        out += np.take(rows[below:], f).view(F).reshape(-1, 4)
+        out -= top
+        out *= wv
+        out += top
+        return out
+
 
 def _filtered(sites0, sites1, mip_w, c, linear: bool) -> np.ndarray:
     """Samples at level choice `sites0` (blended with `sites1` by weights `mip_w` when
@@ -319,25 +346,27 @@ def _filtered(sites0, sites1, mip_w, c, linear: bool) -> np.ndarray:
     chunks of `_CHUNK` fragments."""
     n = c.shape[1]
     out = np.empty((n, 4), dtype=np.float32)
+    in_range = in_fast_range(c, sites0.packed.scales)
+
+    def at(sites, t):
+        return sites.linear(t, in_range) if linear else sites.point(t, in_range)
+
+    lerp = sites0.lerp
     for start in range(0, n, _CHUNK):
         rows = slice(start, min(start + _CHUNK, n))
         t = c[:, rows]
-        s0 = sites0.part(rows)
-        s = s0.linear(t) if linear else s0.point(t)
+        s = at(sites0, t)
         if sites1 is not None and not isinstance(mip_w, np.ndarray):
-            s1 = sites1.part(rows)
-            s = s0.lerp(s, s1.linear(t) if linear else s1.point(t), mip_w)
+            s = lerp(s, at(sites1, t), mip_w)
         elif sites1 is not None:
-            # Rows whose level weight is 0 are s0 (§12's lerp): only the others read l1.
+            # Rows whose level weight is 0 are s0 (§12's lerp): only the others read l1,
+            # unless the texels are clean, where a + 0·(b − a) is a anyway.
             w = mip_w[rows]
             need = np.flatnonzero(w[:, 0])
-            if len(need) == len(w):
-                s1 = sites1.part(rows)
-                s = s0.lerp(s, s1.linear(t) if linear else s1.point(t), w)
+            if len(need) == len(w) or (sites0.fast and 2 * len(need) > len(w)):
+                s = lerp(s, at(sites1, t), w)
             elif len(need):
-                s1 = sites1.part(rows).part(need)
-                tn = t[:, need]
-                s[need] = s0.lerp(s[need], s1.linear(tn) if linear else s1.point(tn), w[need])
+                s[need] = lerp(s[need], at(sites1, t[:, need]), w[need])
         out[rows] = s
     return out
 
@@ -389,12 +418,14 @@ _BUILT: dict = {}
 def build_sampler(kind: str, ss):
     """The sampling function for a texture of `kind` ("2d", "cube", "volume") and states `ss`.
 
-    Returns ``fn(image, coords, ddx=None, ddy=None, bias=None, lod=None) -> (n, 4) float32``:
-    `image` a :class:`pyd3d9.texels.TexelImage` of that kind, `coords` ``(n, 2|3)`` float32,
-    `ddx`/`ddy` the same shape (quad derivatives, contract §10) or None, `bias` ``(n,)`` shader
-    bias (texldb) or None, `lod` ``(n,)`` explicit LOD (texldl) or None.  Functions are built
-    once per :class:`SamplerKey`.  Rows that come four per 2×2 quad with equal derivatives
-    (the pixel stage's quad order) get their LOD computed once per quad.
+    Returns ``fn(image, coords, ddx=None, ddy=None, bias=None, lod=None, quads=None) ->
+    (n, 4) float32``: `image` a :class:`pyd3d9.texels.TexelImage` of that kind, `coords`
+    ``(n, 2|3)`` float32, `ddx`/`ddy` the same shape (quad derivatives, contract §10) or None,
+    `bias` ``(n,)`` shader bias (texldb) or None, `lod` ``(n,)`` explicit LOD (texldl) or
+    None.  Functions are built once per :class:`SamplerKey`.  Rows that come four per 2×2
+    quad with equal derivatives (the pixel stage's quad order) get their LOD computed once
+    per quad; a caller that has the derivatives per quad passes them as `quads` = (ddx,
+    ddy), each ``(n / 4, 2|3)``, instead of `ddx` and `ddy` repeated on the quad's rows.
     """
     key = sampler_key(kind, ss)
     fn = _BUILT.get(key)
@@ -411,11 +442,12 @@ def _one_nan(sampler):
     the sign and payload of a NaN are not part of a sample); it keeps `sampler`'s name,
     which says which specialised path it is."""
     @functools.wraps(sampler)
-    def fn(image, coords, ddx=None, ddy=None, bias=None, lod=None):
-        out = sampler(image, coords, ddx, ddy, bias, lod)
-        nan = np.isnan(out)
-        if nan.any():
-            out[nan] = _QNAN
+    def fn(image, coords, ddx=None, ddy=None, bias=None, lod=None, quads=None):
+        out, clean = sampler(image, coords, ddx, ddy, bias, lod, quads)
+        if not clean:                       # clean texels blend to finite results
+            nan = np.isnan(out)
+            if nan.any():
+                out[nan] = _QNAN
         return out
     return fn
 
@@ -442,19 +474,19 @@ def _build(key: SamplerKey):
         linear = key.mag == _LINEAR
         point_clamped = not linear and all(m == _CLAMP for m in modes)
 
-        def single_level(image, coords, ddx=None, ddy=None, bias=None, lod=None):
+        def single_level(image, coords, ddx=None, ddy=None, bias=None, lod=None, quads=None):
             c = _as_coords(coords, dims)
             packed = packed_texels(image, modes, border)
             sites = _Sampling(packed, _base_level(key, image))
             with np.errstate(all="ignore"):
-                return _filtered(sites, None, None, np.ascontiguousarray(c.T), linear)
+                return _filtered(sites, None, None, np.ascontiguousarray(c.T), linear), packed.clean
         # Point sampling with CLAMP everywhere: one snap, one clip and one gather per axis.
         single_level.__name__ = "clamped_point" if point_clamped else "single_level"
         return single_level
 
-    def general(image, coords, ddx=None, ddy=None, bias=None, lod=None):
+    def general(image, coords, ddx=None, ddy=None, bias=None, lod=None, quads=None):
         with np.errstate(all="ignore"):
-            return _general(key, modes, border, image, coords, ddx, ddy, bias, lod)
+            return _general(key, modes, border, image, coords, ddx, ddy, bias, lod, quads)
     return general
 
 
@@ -531,17 +563,29 @@ def _expand(a, per: int):
     return a if isinstance(a, int) or per == 1 else np.repeat(a, per, axis=0)
 
 
-def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
+def _general(key, modes, border, image, coords, ddx, ddy, bias, lod, quads):
     dims = 2 if key.kind == "2d" else 3
     c = _as_coords(coords, dims)
     count = len(c)
+    per_quad = False
+    if quads is not None:
+        if ddx is not None or ddy is not None:
+            raise InvalidCallError("pass the derivatives as ddx and ddy or as quads, not both")
+        ddx, ddy = (_as_coords(d, dims, "quads") for d in quads)
+        if count % 4 or len(ddx) != count // 4 or len(ddy) != count // 4:
+            raise InvalidCallError(f"quads needs {count // 4} rows of derivatives per axis for "
+                                   f"{count} coordinates in quads, got {len(ddx)} and {len(ddy)}")
+        per_quad = True
+        if bias is not None or key.kind == "cube":
+            # a per-row bias, or a cube face per row, needs per-row derivatives
+            per_quad, ddx, ddy = False, np.repeat(ddx, 4, axis=0), np.repeat(ddy, 4, axis=0)
     ddx = None if ddx is None else _as_coords(ddx, dims, "ddx")
     ddy = None if ddy is None else _as_coords(ddy, dims, "ddy")
     for what, d in (("ddx", ddx), ("ddy", ddy)):
-        if d is not None and len(d) != len(c):
+        if d is not None and not per_quad and len(d) != len(c):
             raise InvalidCallError(f"{what} has {len(d)} rows for {len(c)} coordinates")
     if count == 0:
-        return np.empty((0, 4), dtype=np.float32)
+        return np.empty((0, 4), dtype=np.float32), True
     face = 0
     if key.kind == "cube":
         face, c, ddx, ddy = _cube(c, ddx, ddy)
@@ -556,7 +600,9 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
     elif ddx is None or ddy is None:
         L = 0
     else:
-        if bias is None and _per_quad(ddx, ddy):
+        if per_quad:
+            per = 4
+        elif bias is None and _per_quad(ddx, ddy):
             per, ddx, ddy = 4, ddx[0::4], ddy[0::4]
         L, taps, major = _footprint(key, packed.sizes[b], ddx, ddy)
         taps = 1 if taps is None else _uniform(taps)
@@ -571,28 +617,29 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
     levels = packed.levels
 
     def choice(sel):
-        """(sites0, sites1 or None, weight) of the mip rule for the rows of units `sel`
-        (None: all), in that order."""
+        """(slot0, slot1 or None, weight) of the mip rule per row of the units `sel` (None:
+        all), in that order: slots (face·levels + level) as ints or per-row arrays, the
+        weight None, a float32, or per row its 8-bit fraction (`_by_level`)."""
         Ls = L if (isinstance(L, int) or sel is None) else L[sel]
         fs = face if (isinstance(face, int) or sel is None) else face[_rows(sel, per)]
 
-        def sites(level):
-            return _Sampling(packed, fs * levels + _expand(_uniform(level), per))
+        def slot(level):
+            return fs * levels + _expand(_uniform(level), per)
 
         if key.mip == _MIP_NONE:
-            return sites(b), None, None
+            return slot(b), None, None
         if key.mip == _MIP_POINT:
-            return sites(b + np.clip((np.asarray(Ls) + 128) >> 8, 0, last - b)), None, None
+            return slot(b + np.clip((np.asarray(Ls) + 128) >> 8, 0, last - b)), None, None
         lc = np.clip(Ls, 0, 256 * (last - b))
         l0 = b + (lc >> 8)
         frac = _uniform(lc & 255)
         if isinstance(frac, int):
             if frac == 0:
-                return sites(l0), None, None
+                return slot(l0), None, None
             w = F(frac) / F(256)
         else:
-            w = np.take(LINEAR_WEIGHTS, _expand(frac, per).astype(np.intp), axis=0)
-        return sites(l0), sites(np.minimum(l0 + 1, last)), w
+            w = _expand(frac, per).astype(np.intp)
+        return slot(l0), slot(np.minimum(l0 + 1, last)), w
 
     if isinstance(kinds, int):
         groups = [(kinds, None)]
@@ -604,45 +651,122 @@ def _general(key, modes, border, image, coords, ddx, ddy, bias, lod):
         if sel is not None and len(sel) == 0:
             continue
         if g == 2:
-            rows, out = _anisotropic(choice, sel, units, per, ct, taps, major)
+            rows, out = _anisotropic(packed, choice, sel, units, per, ct, taps, major)
         else:
             rows = None if sel is None else _rows(sel, per)
-            out = _filtered(*choice(sel), ct if rows is None else ct[:, rows], g == 1)
+            out = _by_level(packed, *choice(sel), ct if rows is None else ct[:, rows], g == 1)
         if rows is None:
             result = out
         else:
             result[rows] = out
-    return result
+    return result, packed.clean
 
 
-def _anisotropic(choice, sel, units, per, c, taps, major):
+def _by_level(packed, slot0, slot1, mip_w, c, linear: bool) -> np.ndarray:
+    """Samples of coordinates `c` ``(dims, n)`` at slots `slot0` (blended with `slot1` by
+    `mip_w`: None, a float32, or per row the 8-bit fraction of the level weight): rows are
+    grouped by their slot0 (which decides slot1), so each group samples one level of one
+    face with scalar sizes and strides."""
+    if isinstance(mip_w, np.ndarray):
+        frac = _uniform(mip_w)
+        mip_w = frac if isinstance(frac, np.ndarray) else F(frac) / F(256)
+    if isinstance(slot0, int):
+        if isinstance(mip_w, np.ndarray):
+            mip_w = np.take(LINEAR_WEIGHTS, mip_w, axis=0)
+        return _filtered(_Sampling(packed, slot0),
+                         None if slot1 is None else _Sampling(packed, _uniform(slot1)),
+                         mip_w, c, linear)
+    n = c.shape[1]
+    order = np.argsort(slot0, kind="stable")
+    keys = slot0[order]
+    cuts = [0] + (np.flatnonzero(keys[1:] != keys[:-1]) + 1).tolist() + [n]
+    weights = mip_w[order] if isinstance(mip_w, np.ndarray) else mip_w
+    grouped = np.empty((n, 4), dtype=np.float32)
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        rows = order[lo:hi]
+        s1 = None if slot1 is None else _Sampling(packed, int(_uniform(slot1)
+                                                              if isinstance(slot1, int)
+                                                              else slot1[rows[0]]))
+        w = weights
+        if isinstance(w, np.ndarray):
+            frac = _uniform(weights[lo:hi])
+            if isinstance(frac, np.ndarray):
+                w = np.take(LINEAR_WEIGHTS, frac, axis=0)
+            elif frac:                                   # one level weight for the group
+                w = F(frac) / F(256)
+            else:
+                w, s1 = None, None
+        grouped[lo:hi] = _filtered(_Sampling(packed, int(keys[lo])), s1, w,
+                                   np.ascontiguousarray(c[:, rows]), linear)
+    inverse = np.empty(n, dtype=np.intp)
+    inverse[order] = np.arange(n)
+    return np.take(grouped, inverse, axis=0)
+
+
+def _anisotropic(packed, choice, sel, units, per, c, taps, major):
     """(rows, samples): the anisotropic filter for the rows of units `sel` (None: all) at
     coordinates `c` ``(dims, rows)``.
 
-    Units are ordered by tap count, most first, so that tap k is taken by a prefix of them;
-    the sum runs in tap order, as contract §12 writes it."""
+    Rows are grouped by their level choice (one level of one face per group, so every tap
+    of the group samples with scalar sizes and strides) and, in a group, ordered by tap
+    count, most first, so that tap k is taken by a prefix of them; every tap of a group is
+    sampled in one pass, and the sum runs in tap order, as contract §12 writes it."""
     sel = np.arange(units) if sel is None else sel
-    n = np.full(len(sel), taps) if isinstance(taps, int) else taps[sel]
-    order = np.argsort(-n, kind="stable")
-    sel, n = sel[order], n[order]
+    n_unit = np.full(len(sel), taps) if isinstance(taps, int) else taps[sel]
     rows = _rows(sel, per)
+    n = _expand(n_unit, per)
+    d = _expand(major[sel], per).T
     cc = c[:, rows]
-    d = np.ascontiguousarray(_expand(major[sel], per).T)
-    nf = _expand(n.astype(np.float32), per)
-    s0, s1, w = choice(sel)
-    acc = None
-    for k in range(int(n[0])):
-        m = int(np.searchsorted(-n, -k, side="left")) * per      # rows with n > k
-        head = slice(0, m)
-        t = F(2 * k + 1) - nf[head]
-        t /= F(2) * nf[head]
-        ck = d[:, head] * t
-        ck += cc[:, head]
-        s = _filtered(s0.part(head), None if s1 is None else s1.part(head),
-                      w[head] if isinstance(w, np.ndarray) else w, ck, True)
-        if acc is None:
-            acc = s
-        else:
-            acc[head] += s
-    acc /= np.repeat(nf, 4).reshape(-1, 4)
-    return rows, acc
+    slot0, slot1, frac = choice(sel)
+    if isinstance(slot0, np.ndarray):
+        order = np.argsort(slot0, kind="stable")
+        keys = slot0[order]
+        cuts = [0] + (np.flatnonzero(keys[1:] != keys[:-1]) + 1).tolist() + [len(order)]
+        groups = [order[lo:hi] for lo, hi in zip(cuts[:-1], cuts[1:])]
+    else:
+        groups = [np.arange(len(rows))]
+    out = np.empty((len(rows), 4), dtype=np.float32)
+    for idx in groups:
+        idx = idx[np.argsort(-n[idx], kind="stable")]
+        first = int(idx[0])
+        s0 = _Sampling(packed, int(_pick(slot0, first)))
+        s1 = None if slot1 is None else _Sampling(packed, int(_pick(slot1, first)))
+        w = frac
+        if isinstance(frac, np.ndarray):
+            g = _uniform(frac[idx])
+            if isinstance(g, np.ndarray):
+                w = np.take(LINEAR_WEIGHTS, g, axis=0)
+            elif g:
+                w = F(g) / F(256)
+            else:
+                w, s1 = None, None
+        ng = n[idx]
+        nf = ng.astype(np.float32)
+        dg, cg = np.ascontiguousarray(d[:, idx]), np.ascontiguousarray(cc[:, idx])
+        # tap k of the rows with n > k (a prefix of m_k rows), all taps in one array
+        heads = np.searchsorted(-ng, -np.arange(int(ng[0])), side="left").tolist()
+        coords = np.empty((dg.shape[0], sum(heads)), dtype=np.float32)
+        at = 0
+        for k, m in enumerate(heads):
+            t = F(2 * k + 1) - nf[:m]
+            t /= F(2) * nf[:m]
+            ck = coords[:, at:at + m]
+            np.multiply(dg[:, :m], t, out=ck)
+            ck += cg[:, :m]
+            at += m
+        if isinstance(w, np.ndarray):
+            w = np.concatenate([w[:m] for m in heads])
+        s = _filtered(s0, s1, w, coords, True)
+        acc = s[:heads[0]]
+        at = heads[0]
+        for m in heads[1:]:
+            acc[:m] += s[at:at + m]
+            at += m
+        acc /= np.repeat(nf, 4).reshape(-1, 4)
+        out[idx] = acc
+    return rows, out
+
+
+def _pick(a, rows):
+    """Rows `rows` of a per-row array; scalars as they are."""
+    return a[rows] if isinstance(a, np.ndarray) else a

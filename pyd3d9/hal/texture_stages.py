@@ -40,7 +40,6 @@ from ..constants import (D3DRS_TEXTUREFACTOR, D3DTA_ALPHAREPLICATE, D3DTA_COMPLE
 from ..texels import TexelCache
 from ..varyings import TEXCOORD, VaryingLayout
 from .arith import saturate
-from .quads import derivatives as quad_derivatives
 from .sampler import SamplerKey, build_sampler, sampler_key
 
 F = np.float32
@@ -234,19 +233,25 @@ class TextureStages:
                 d[st.index]["sample"] = build_sampler(memory.kind, ss)
         self.draw = d
 
-    def _coordinate(self, st: StageKey, c: np.ndarray, n: int) -> np.ndarray:
-        """(n, dims) float32: (TEXCOORD, s), missing components 0, projective divide."""
+    def _coordinate(self, st: StageKey, c: np.ndarray, n: int, sprite=None) -> np.ndarray:
+        """(dims, n) float32, channel-major: (TEXCOORD, s), missing components 0,
+        projective divide; or the point-sprite coordinates `sprite` (2, n) with 0 for a
+        third component (contract §6)."""
         dims = 2 if st.sampler.kind == "2d" else 3
+        if sprite is not None:
+            return np.concatenate([sprite, np.zeros((dims - 2, n), dtype=F)])
         rows = self.coords.get(st.index, ())
         comps = [c[rows[j]] if j < len(rows) else np.zeros(n, dtype=F) for j in range(4)]
         if st.divide_by is not None:
             q = comps[st.divide_by]
             comps = [comps[j] / q for j in range(dims)]
-        return np.stack(comps[:dims], axis=1)
+        return np.stack(comps[:dims])
 
-    def __call__(self, c: np.ndarray, quads: bool) -> np.ndarray:
+    def __call__(self, c: np.ndarray, quads: bool, sprite: np.ndarray | None = None) -> np.ndarray:
         """CURRENT ``(4, n)`` after the stages; `quads`: the rows come four per 2×2 quad
-        (helpers included), so the samplers get the quads' derivatives (contract §10)."""
+        (helpers included), so the samplers get the quads' derivatives (contract §10);
+        `sprite`: the fragments' point-sprite coordinates (2, n), which replace every
+        stage's coordinate (contract §6), or None."""
         n = c.shape[1]
         unread = np.broadcast_to(_ZEROS, (4, n))
         diffuse = c[self.diffuse_rows] if self.diffuse_rows is not None else unread
@@ -259,17 +264,28 @@ class TextureStages:
             values = self.draw[st.index]
             texel = None
             if st.sampler is not None:
-                coord = self._coordinate(st, c, n)
+                coord = self._coordinate(st, c, n, sprite)
                 if st.after_bump and bump is not None:
                     du, dv, (m00, m01, m10, m11), _k = bump
-                    coord = coord.copy()
-                    coord[:, 0] = coord[:, 0] + (m00 * du + m10 * dv)
-                    coord[:, 1] = coord[:, 1] + (m01 * du + m11 * dv)
-                ddx = ddy = None
-                if quads:
-                    dx, dy = quad_derivatives(coord.reshape(-1, 4, coord.shape[1]))
-                    ddx, ddy = np.repeat(dx, 4, axis=0), np.repeat(dy, 4, axis=0)
-                texel = np.ascontiguousarray(values["sample"](values["image"], coord, ddx, ddy).T)
+                    coord[0] = coord[0] + (m00 * du + m10 * dv)
+                    coord[1] = coord[1] + (m01 * du + m11 * dv)
+                per_quad = None
+                if quads:                 # the coarse derivatives of each quad (contract §10)
+                    q = coord.reshape(coord.shape[0], -1, 4)
+                    per_quad = ((q[:, :, 1] - q[:, :, 0]).T, (q[:, :, 2] - q[:, :, 0]).T)
+                # `coord.T` is a view of the channel-major coordinates
+                sampled = values["sample"](values["image"], coord.T, quads=per_quad)
+                if _shows_texel(st) and not (st.after_bump and bump is not None):
+                    # the stage's result is sat(T) on all four channels: computed on the
+                    # sampler's (n, 4) rows, handed on as a (4, n) view of them
+                    rgba = saturate(sampled).T
+                    bump = None
+                    if st.to_temp:
+                        temp = rgba
+                    else:
+                        current = rgba
+                    continue
+                texel = np.ascontiguousarray(sampled.T)
                 if st.after_bump and bump is not None and bump[3] is not None:
                     texel = texel * bump[3]
             bump = None
@@ -285,6 +301,14 @@ class TextureStages:
             else:
                 current = rgba
         return current
+
+
+def _shows_texel(st: StageKey) -> bool:
+    """Whether stage `st` is SELECTARG1 of the plain TEXTURE for colour and alpha, so its
+    result is sat(T) (contract §13)."""
+    return (st.colour_op == D3DTOP_SELECTARG1 and st.colour_args[1] == D3DTA_TEXTURE
+            and st.alpha_op == D3DTOP_SELECTARG1 and st.alpha_args[1] == D3DTA_TEXTURE
+            and not st.bump)
 
 
 def _reads_diffuse(key: tuple) -> bool:

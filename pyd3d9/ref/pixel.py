@@ -92,14 +92,15 @@ class PixelStage:
         self.specular = layout.offset(COLOR, 1) if specular_enable else None
         self.fog = PixelFog.of(layout, fog)
 
-    def shade(self, values, mask, depths=None, ccw=False) -> tuple:
+    def shade(self, values, mask, depths=None, ccw=False, sprite=None) -> tuple:
         """(colours, depths): one colour tuple per fragment of the quad, None for a helper
         pixel, and the depths unchanged; `depths` (the output merger's depths, None for
-        helpers) is read by z-based table fog."""
+        helpers) is read by z-based table fog; `sprite` (a point sprite's (u, v) per quad
+        pixel, contract §6) is where every texture stage samples, or None."""
         if depths is None:
             depths = (None,) * len(values)
         if self.stages is not None:
-            bases = self.stages.quad(values, mask)
+            bases = self.stages.quad(values, mask, sprite)
         else:
             d = self.diffuse
             bases = [(v[d], v[d + 1], v[d + 2], v[d + 3]) for v in values]
@@ -134,8 +135,9 @@ class OverrideStage:
         self.stage = stage
         self.max_targets = max_targets
 
-    def shade(self, values, mask, depths=None, ccw=False) -> tuple:
-        """(colours, depths) as `PixelStage.shade`, the colours from the callable."""
+    def shade(self, values, mask, depths=None, ccw=False, sprite=None) -> tuple:
+        """(colours, depths) as `PixelStage.shade`, the colours from the callable (which
+        sees no sprite coordinates)."""
         n = len(values)
         ddx, ddy = derivatives(values)
         out = self.stage(self.layout, np.array(values, dtype=F32),
