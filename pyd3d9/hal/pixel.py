@@ -26,7 +26,7 @@ from ..varyings import COLOR, FOG, VaryingLayout
 from .arith import saturate
 from .fog import fog_setup
 from .quads import derivatives as quad_derivatives
-from .runs import owner_runs
+from .runs import owner_runs, take_columns
 from .texture_stages import TextureStages
 
 _F32 = np.float32
@@ -94,8 +94,8 @@ class ShadingSource:
         owner = self.owner[sel]                 # `sel` may be slice(None): then a free view
         per_vertex = self.per_vertex(columns)
         if self.bary is None:
-            return np.take(per_vertex[0], owner, axis=1)
-        bary = self.bary[:, sel]
+            return take_columns(per_vertex[0], owner)
+        bary = self.bary[:, sel] if isinstance(sel, slice) else take_columns(self.bary, sel)
         plan = owner_runs(owner, self.run_min)
         if plan is not None and plan[0] == "long":
             runs = plan[1]
@@ -106,7 +106,7 @@ class ShadingSource:
                                           [v[:, p:p + 1] for v in per_vertex])
             return out
         if plan is None:
-            values = [np.take(v, owner, axis=1) for v in per_vertex]
+            values = [take_columns(v, owner) for v in per_vertex]
             rhw = [r[owner] for r in self.rhw_per_vertex]
         else:
             _, first, length = plan

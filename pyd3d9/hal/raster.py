@@ -30,7 +30,7 @@ import numpy as np
 from ..backend import SUBPIXEL_SCALE
 from ..constants import D3DCULL_CCW, D3DCULL_CW
 from .depth import COARSE_CHUNK
-from .runs import REPEAT_RUN_MIN
+from .runs import REPEAT_RUN_MIN, take_columns
 
 _F32 = np.float32
 _HUGE = 1 << 29           # snapped |coordinate| from which int64 edge products could overflow
@@ -227,7 +227,7 @@ def _row_bounds(params):
     triangle's parameter columns, the covered span ``[lo, hi]`` (offsets from the bbox's
     first column; empty when lo > hi) and the unoriented E0, E1 at the row's first sample."""
     tri, j = _repeat_ranges(np.asarray(params[_ROWS], dtype=np.int64))
-    per_row = np.take(params, tri, axis=1)
+    per_row = take_columns(params, tri)
     j = j.astype(params.dtype)
     lo = np.zeros(tri.shape[0], dtype=params.dtype)
     hi = per_row[_LAST]

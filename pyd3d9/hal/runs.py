@@ -9,6 +9,14 @@ from __future__ import annotations
 
 import numpy as np
 
+def take_columns(a: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """``a[:, index]`` for an integer `index` array: `np.take` along axis 1 in "wrap" mode,
+    which for every valid index (−n ≤ i < n) selects what indexing selects, and gathers
+    the short rows of a ``(channels, n)`` array several times faster than fancy indexing or
+    take's default mode (that one checks each index and buffers the result)."""
+    return np.take(a, index, axis=1, mode="wrap")
+
+
 #: Average run length from which ``np.repeat`` of per-run values beats a gather per element:
 #: about 2.5× faster at 16 per run and more beyond, but slower below ~10 (per-run overhead).
 REPEAT_RUN_MIN = 12
