@@ -281,3 +281,10 @@ class StateSnapshot:
     def rsf(self, state: int) -> float:
         """A float render state (its DWORD reinterpreted as IEEE float32)."""
         return float(self.rs[state:state + 1].view(np.float32)[0])
+
+    #: Shared by the snapshots one device's draw cache builds while only World matrices
+    #: change (`runtime.draw_cache`): two snapshots with the same `lineage` (not None) hold
+    #: the very same objects in every field but `world`, so a backend sees in one
+    #: comparison that two draws differ in World alone (`hal.deferred.same_state`).  None
+    #: in snapshots built otherwise; never part of the state itself.
+    lineage: object = field(default=None, repr=False)

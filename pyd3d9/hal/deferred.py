@@ -63,17 +63,21 @@ def _same_value(a, b) -> bool:
 
 def same_state(a, b, world_differs: bool) -> bool:
     """Whether snapshots `a` and `b` hold the same state, apart from `world` when
-    `world_differs`.  The runtime shares unchanged frozen parts between snapshots, so
-    almost every field compares by identity."""
+    `world_differs`.  Snapshots of one `lineage` differ at most in `world` (the draw cache
+    promises it); otherwise the runtime still shares unchanged frozen parts between
+    snapshots, so almost every field compares by identity.  `lineage` itself is no state."""
     if a is b:
         return True
+    if a.lineage is not None and a.lineage is b.lineage:
+        return world_differs or _same_value(a.world, b.world)
     mine, other = a.__dict__, b.__dict__
     if list(mine) == list(other):        # fields in the same order: find the differing ones in C
         differing = list(compress(mine, map(is_not, mine.values(), other.values())))
     else:
         differing = [name for name, value in mine.items() if value is not other[name]]
     for name in differing:
-        if not (world_differs and name == "world") and not _same_value(mine[name], other[name]):
+        if not ((world_differs and name == "world") or name == "lineage") \
+                and not _same_value(mine[name], other[name]):
             return False
     return True
 

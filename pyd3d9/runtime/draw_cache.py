@@ -9,7 +9,9 @@ one with the state on creation and Reset). Every change of device state goes thr
 
 - snapshot parts (`SNAPSHOT_PARTS`, one per group of StateSnapshot fields): the frozen
   copies; the StateSnapshot object itself is reused while no snapshot part changed, which
-  is exact because a snapshot is immutable;
+  is exact because a snapshot is immutable; the snapshots built while only the "world"
+  part changes share one `StateSnapshot.lineage` (a backend batching draws that differ in
+  World alone then compares one field, hal/deferred.py);
 - "vertex_input": the declaration's elements and the per-stream extents (SetFVF /
   SetVertexDeclaration);
 - "features": the not-implemented-feature check (shaders) passed for this state (made
@@ -80,10 +82,14 @@ class DrawCache:
         snap = self._snapshot
         if snap is None:
             parts, fields = self.parts, self._fields
+            world_only = "lineage" in fields
             for name in self._rebuild:
                 if name not in parts:
                     fields.update(SNAPSHOT_BUILDERS[name](state))
                     parts[name] = True
+                    world_only = world_only and name == "world"
+            if not world_only:              # another part is new: a new lineage begins
+                fields["lineage"] = object()
             self._rebuild = []
             snap = self._snapshot = frozen_record(StateSnapshot, fields)
         return snap
