@@ -232,9 +232,17 @@ def _row_bounds(params):
     lo = np.zeros(tri.shape[0], dtype=params.dtype)
     hi = per_row[_LAST]
     starts = []
+    # int32 rows divide in float64, several times faster than integer floor division and as
+    # exact: c0 and dabs are integers below 2³¹, so the float64 quotient is within half an
+    # ulp (|c0/dabs|·2⁻⁵³) of c0/dabs, while a quotient that is not an integer lies at least
+    # 1/dabs from every integer — further than that, as |c0| < 2⁵³ — so floor is c0 // dabs.
+    float_quotient = params.dtype == np.int32
     for k in range(3):
         c0 = per_row[_CORNER + k] + per_row[_RSTEP + k] * j     # c at each row's first sample
-        q = c0 // per_row[_DABS + k]
+        if float_quotient:
+            q = np.floor(np.true_divide(c0, per_row[_DABS + k])).astype(np.int32)
+        else:
+            q = c0 // per_row[_DABS + k]
         lo = np.maximum(lo, q * per_row[_MLO + k])
         hi = np.minimum(hi, q + per_row[_HOFF + k])
         if k < 2:
