@@ -49,19 +49,34 @@ _F0 = np.float32(0.0)
 _F1 = np.float32(1.0)
 #: Missing FFP colours (contract §1): diffuse opaque white, specular opaque black.
 _COLOUR_DEFAULTS = {0: (1.0, 1.0, 1.0, 1.0), 1: (0.0, 0.0, 0.0, 1.0)}
+#: Rows from which `row_times_matrix` works column by column (measured crossover ~200).
+_COLUMNS_MIN = 256
 
 
 def row_times_matrix(v: np.ndarray, m: np.ndarray) -> np.ndarray:
     """``v · M`` for float32 rows ``(n, 4)``, summed left to right as the contract writes it:
     element (i, c) is ``((v_i0·M0c + v_i1·M1c) + v_i2·M2c) + v_i3·M3c``, every column at once
     (a column of `v` broadcast against a row of `M`).  `m` is one ``(4, 4)`` matrix or one
-    per row, ``(n, 4, 4)`` (deferred draws): the same products and sums, element by element."""
+    per row, ``(n, 4, 4)`` (deferred draws): the same products and sums, element by element.
+    From `_COLUMNS_MIN` rows on, each output column is computed from contiguous columns of
+    `v` (and of the matrices), several times faster than broadcasting rows of four, which
+    costs fewer numpy calls and so wins for a few rows."""
     m = np.asarray(m, dtype=np.float32)
-    if m.ndim == 3:
-        r0, r1, r2, r3 = m[:, 0], m[:, 1], m[:, 2], m[:, 3]
+    if v.shape[0] < _COLUMNS_MIN:
+        if m.ndim == 3:
+            r0, r1, r2, r3 = m[:, 0], m[:, 1], m[:, 2], m[:, 3]
+        else:
+            r0, r1, r2, r3 = m[0], m[1], m[2], m[3]
+        return ((v[:, 0:1] * r0 + v[:, 1:2] * r1) + v[:, 2:3] * r2) + v[:, 3:4] * r3
+    v0, v1, v2, v3 = np.ascontiguousarray(v.T)
+    if m.ndim == 3:                     # row k·4 + c of `e` is M_kc of every row's matrix
+        e = np.ascontiguousarray(m.reshape(m.shape[0], 16).T)
     else:
-        r0, r1, r2, r3 = m[0], m[1], m[2], m[3]
-    return ((v[:, 0:1] * r0 + v[:, 1:2] * r1) + v[:, 2:3] * r2) + v[:, 3:4] * r3
+        e = m.reshape(16)
+    out = np.empty((v.shape[0], 4), dtype=np.float32)
+    for c in range(4):
+        out[:, c] = ((v0 * e[c] + v1 * e[4 + c]) + v2 * e[8 + c]) + v3 * e[12 + c]
+    return out
 
 
 def _colour(attrs: dict, unit_range: frozenset, key: tuple, default: tuple) -> np.ndarray:
