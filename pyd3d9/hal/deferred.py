@@ -102,6 +102,10 @@ class DrawQueue:
         self.key: PipelineKey | None = None
         self.world_differs = False
         self._watched: list = []
+        #: World 0 of each queued packet while `world_differs` (rows 0 … len(packets) − 1 of
+        #: a buffer that doubles when full): copied at `add`, one row write per draw, so a
+        #: pass does not gather it from a snapshot per draw.
+        self._worlds = np.empty((0, 4, 4), dtype=np.float32)
 
     def start(self, packet: DrawPacket, key: PipelineKey) -> bool:
         """Queue `packet` as the first of a pass, if it may be deferred at all: not with a
@@ -143,6 +147,13 @@ class DrawQueue:
         """Queue `packet` (accepted) and watch the vertex buffers it reads (already watched
         when it reads the streams of the packet queued before it)."""
         packets = self.packets
+        if self.world_differs:
+            n = len(packets)
+            if n == self._worlds.shape[0]:
+                grown = np.empty((max(64, 2 * n), 4, 4), dtype=np.float32)
+                grown[:n] = self._worlds[:n]
+                self._worlds = grown
+            self._worlds[n] = packet.state.world[0]
         if packets and packet.streams is packets[-1].streams:
             packets.append(packet)
             return
@@ -164,12 +175,14 @@ class DrawQueue:
         self._watched.append(mem)
 
     def take(self) -> tuple:
-        """(key, packets, world_differs) of the queue, which is left empty and watching
-        nothing (so that running the packets may touch the memory freely)."""
+        """(key, packets, worlds) of the queue — `worlds` the ``(len(packets), 4, 4)`` World 0
+        of the packets when they may differ in it, else None — which is left empty and
+        watching nothing (so that running the packets may touch the memory freely)."""
         for mem in self._watched:
             if mem.pending_draws is self.hook:
                 mem.pending_draws = None
-        out = (self.key, self.packets, self.world_differs)
+        worlds = self._worlds[:len(self.packets)].copy() if self.world_differs else None
+        out = (self.key, self.packets, worlds)
         self._watched = []
         self.packets = []
         self.key = None
@@ -194,20 +207,25 @@ def _same_input(p: DrawPacket, q: DrawPacket, streams: tuple) -> bool:
     return True
 
 
+def _tiled(first: Assembled, d: int) -> Assembled:
+    """`_combine` of `d` times the same input."""
+    if d == 1:
+        return first
+    v, npr = first.n_vertices, first.prims.shape[0]
+    vbase = np.arange(d, dtype=np.int64) * v
+    return Assembled({k: np.tile(a, (d, 1)) for k, a in first.attrs.items()},
+                     (first.prims[None] + vbase[:, None, None]).reshape(-1, first.prims.shape[1]),
+                     (first.provoking[None] + vbase[:, None]).reshape(-1),
+                     (first.prim_id[None] + (np.arange(d, dtype=np.int64) * npr)[:, None]).reshape(-1),
+                     d * v, first.unit_range)
+
+
 def _combine(pieces: list) -> Assembled:
     """One `Assembled` of the pieces in order: attributes stacked, primitive rows and
     numbers offset by the vertices and primitives before them."""
-    if len(pieces) == 1:
-        return pieces[0]
     first = pieces[0]
     if all(a is first for a in pieces):          # one input drawn again and again: tile it
-        d, v, npr = len(pieces), first.n_vertices, first.prims.shape[0]
-        vbase = np.arange(d, dtype=np.int64) * v
-        return Assembled({k: np.tile(a, (d, 1)) for k, a in first.attrs.items()},
-                         (first.prims[None] + vbase[:, None, None]).reshape(-1, first.prims.shape[1]),
-                         (first.provoking[None] + vbase[:, None]).reshape(-1),
-                         (first.prim_id[None] + (np.arange(d, dtype=np.int64) * npr)[:, None]).reshape(-1),
-                         d * v, first.unit_range)
+        return _tiled(first, len(pieces))
     nv = np.array([a.n_vertices for a in pieces], dtype=np.int64)
     npr = np.array([a.prims.shape[0] for a in pieces], dtype=np.int64)
     vbase = np.repeat(np.cumsum(nv) - nv, npr)
@@ -219,11 +237,12 @@ def _combine(pieces: list) -> Assembled:
                      int(nv.sum()), first.unit_range)
 
 
-def passes(packets: list, deduplicate: bool, world_differs: bool):
+def passes(packets: list, deduplicate: bool, worlds: np.ndarray | None):
     """The queued packets as passes ``(first packet, (Assembled, world))`` for
     `Pipeline.draw`: consecutive packets whose attributes have the same names and ranges
-    (a stream bound in one and not in another changes them) share a pass.  `world` is the
-    ``(n, 4, 4)`` World 0 of every stacked vertex when `world_differs`, else None."""
+    (a stream bound in one and not in another changes them) share a pass.  `worlds` is
+    World 0 per packet (`DrawQueue.take`) or None; `world` is then the ``(n, 4, 4)`` World 0
+    of every stacked vertex of the pass, else None."""
     streams = tuple(sorted({e.Stream for e in packets[0].elements}))
     pieces = []
     prev = asm = None
@@ -232,6 +251,10 @@ def passes(packets: list, deduplicate: bool, world_differs: bool):
             asm = assemble(p, deduplicate)
         pieces.append(asm)
         prev = p
+    if asm is pieces[0]:                 # one input drawn again and again: one pass
+        world = None if worlds is None else np.repeat(worlds, asm.n_vertices, axis=0)
+        yield packets[0], (_tiled(asm, len(pieces)), world)
+        return
     start = 0
     while start < len(packets):
         shape = (tuple(pieces[start].attrs), pieces[start].unit_range)
@@ -241,11 +264,7 @@ def passes(packets: list, deduplicate: bool, world_differs: bool):
             end += 1
         run = pieces[start:end]
         world = None
-        if world_differs:
-            worlds = np.concatenate([p.state.world[:1] for p in packets[start:end]])
-            if all(a is run[0] for a in run):        # one input: every draw as many vertices
-                world = np.repeat(worlds, run[0].n_vertices, axis=0)
-            else:
-                world = np.repeat(worlds, [a.n_vertices for a in run], axis=0)
+        if worlds is not None:
+            world = np.repeat(worlds[start:end], [a.n_vertices for a in run], axis=0)
         yield packets[start], (_combine(run), world)
         start = end

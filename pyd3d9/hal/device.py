@@ -129,14 +129,14 @@ class HalDevice:
 
     def flush(self) -> None:
         """Backend.flush: run the queued draws, in order, as passes of their pipeline."""
-        key, packets, world_differs = self._queue.take()
+        key, packets, worlds = self._queue.take()
         if not packets:
             return
         pipe = self.cache.get(key)
         if len(packets) == 1:
             pipe.draw(packets[0])
             return
-        for first, inputs in passes(packets, self._options.deduplicate_indexed, world_differs):
+        for first, inputs in passes(packets, self._options.deduplicate_indexed, worlds):
             pipe.draw(first, inputs)
 
     def quads(self, packet: DrawPacket) -> list:
