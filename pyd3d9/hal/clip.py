@@ -37,18 +37,25 @@ class ClipResult:
     `table` is the vertex table with clipped vertices appended; `prims` rows of it;
     `prim_id` the original primitive number (for flat-shading colours and ordering);
     `piece` the fan-piece number within the primitive (0 for an unclipped one; None when
-    nothing was clipped: all 0).
+    nothing was clipped: all 0).  `setup`, when not None, is ``(TriangleSetup, huge)`` of
+    exactly these triangles, every one kept, for the draw's rect (`Pipeline.draw` sets the
+    triangles up once before cutting them into batches; `raster.setup_triangles`).
     """
 
     table: np.ndarray
     prims: np.ndarray
     prim_id: np.ndarray
     piece: np.ndarray | None = None
+    setup: tuple | None = None
 
     def select(self, keep) -> ClipResult:
-        """The primitives `keep` (an index array or mask), in order."""
+        """The primitives `keep` (an index array, mask or slice), in order."""
+        setup = None
+        if self.setup is not None:
+            ts, huge = self.setup
+            setup = (ts.subset(keep), huge[keep])
         return ClipResult(self.table, self.prims[keep], self.prim_id[keep],
-                          None if self.piece is None else self.piece[keep])
+                          None if self.piece is None else self.piece[keep], setup)
 
     def pieces(self) -> np.ndarray:
         """`piece` as an array."""

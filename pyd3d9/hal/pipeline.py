@@ -20,7 +20,7 @@ sample still draws its edges (§9).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -282,8 +282,11 @@ class Pipeline:
     # -- rasterization per primitive class ---------------------------------------------
     def _setup(self, res, scr, rect, dv):
         rows = res.prims
-        ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], self.key.cull,
-                                   rect, solid=self.key.fill == D3DFILL_SOLID)
+        if res.setup is not None:                   # set up by `draw` before batching
+            ts, huge = res.setup
+        else:
+            ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], self.key.cull,
+                                       rect, solid=self.key.fill == D3DFILL_SOLID)
         rows = rows[ts.keep]
         ccw_tri = np.asarray(ts.area < 0, dtype=bool) if self.two_sided else None
         zs = scr.zs[rows]
@@ -494,10 +497,11 @@ class Pipeline:
         dv = DrawValues(allowed, self.depth.bias_values(st))
         if self.cull_first and res.prims.shape[0] > self.options.small_draw_triangles:
             rows = res.prims
-            ts, _ = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect,
-                                    solid=key.fill == D3DFILL_SOLID)
+            ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], key.cull, rect,
+                                       solid=key.fill == D3DFILL_SOLID)
             if ts.keep.shape[0] < rows.shape[0]:
                 res = res.select(ts.keep)
+            res = replace(res, setup=(ts.subset(slice(None)), huge))
         zfar = self.depth.far(st)
         count = 0
         for batch in self._batches(res, scr, rect):

@@ -95,6 +95,12 @@ class TriangleSetup:
     area: np.ndarray          # int64 or object (huge triangles)
     bbox: np.ndarray          # int64 (n, 4): px0, py0, px1, py1 inclusive
 
+    def subset(self, keep) -> TriangleSetup:
+        """The setup of the kept triangles `keep` (index array, mask or slice into them),
+        as the setup of those triangles alone (every one kept)."""
+        area = self.area[keep]
+        return TriangleSetup(np.arange(area.shape[0], dtype=np.int64), area, self.bbox[keep])
+
 
 def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int,
                     rect: tuple, solid: bool = True) -> tuple[TriangleSetup, np.ndarray]:
