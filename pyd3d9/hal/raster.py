@@ -30,7 +30,7 @@ import numpy as np
 from ..backend import SUBPIXEL_SCALE
 from ..constants import D3DCULL_CCW, D3DCULL_CW
 from .depth import COARSE_CHUNK
-from .runs import REPEAT_RUN_MIN
+from .runs import REPEAT_RUN_MIN, take_columns
 
 _F32 = np.float32
 _HUGE = 1 << 29           # snapped |coordinate| from which int64 edge products could overflow
@@ -94,6 +94,12 @@ class TriangleSetup:
     keep: np.ndarray          # indices into the candidate triangles
     area: np.ndarray          # int64 or object (huge triangles)
     bbox: np.ndarray          # int64 (n, 4): px0, py0, px1, py1 inclusive
+
+    def subset(self, keep) -> TriangleSetup:
+        """The setup of the kept triangles `keep` (index array, mask or slice into them),
+        as the setup of those triangles alone (every one kept)."""
+        area = self.area[keep]
+        return TriangleSetup(np.arange(area.shape[0], dtype=np.int64), area, self.bbox[keep])
 
 
 def setup_triangles(xf: np.ndarray, yf: np.ndarray, valid: np.ndarray, cull: int,
@@ -227,14 +233,22 @@ def _row_bounds(params):
     triangle's parameter columns, the covered span ``[lo, hi]`` (offsets from the bbox's
     first column; empty when lo > hi) and the unoriented E0, E1 at the row's first sample."""
     tri, j = _repeat_ranges(np.asarray(params[_ROWS], dtype=np.int64))
-    per_row = np.take(params, tri, axis=1)
+    per_row = take_columns(params, tri)
     j = j.astype(params.dtype)
     lo = np.zeros(tri.shape[0], dtype=params.dtype)
     hi = per_row[_LAST]
     starts = []
+    # int32 rows divide in float64, several times faster than integer floor division and as
+    # exact: c0 and dabs are integers below 2³¹, so the float64 quotient is within half an
+    # ulp (|c0/dabs|·2⁻⁵³) of c0/dabs, while a quotient that is not an integer lies at least
+    # 1/dabs from every integer — further than that, as |c0| < 2⁵³ — so floor is c0 // dabs.
+    float_quotient = params.dtype == np.int32
     for k in range(3):
         c0 = per_row[_CORNER + k] + per_row[_RSTEP + k] * j     # c at each row's first sample
-        q = c0 // per_row[_DABS + k]
+        if float_quotient:
+            q = np.floor(np.true_divide(c0, per_row[_DABS + k])).astype(np.int32)
+        else:
+            q = c0 // per_row[_DABS + k]
         lo = np.maximum(lo, q * per_row[_MLO + k])
         hi = np.minimum(hi, q + per_row[_HOFF + k])
         if k < 2:
