@@ -1,0 +1,209 @@
+"""The arithmetic of translated shaders: contract §16 on whole float32 arrays.
+
+The translated code (:mod:`.shader_translate`) keeps every register component as its own
+array over the batch's lanes (vertices, or quads × 4 pixels), or as a numpy scalar while
+its value is the same in every lane (constants, and what is computed from them only), and
+calls these functions on them. Each one is the vectorized twin of the REF rule in
+``ref/shader_ops.py``: the same float32 steps in the same order, the transcendental
+functions in float64 rounded once to float32, the same NaN and signed-zero outcomes of
+every comparison-based selection.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .arith import saturate
+
+__all__ = ["Z", "ONE", "INF", "sat", "sgn", "frc", "vmin", "vmax", "slt", "sge", "cmp",
+           "rcp", "rsq", "exp2", "log2", "power", "cos", "sin", "lit", "mova", "dsx", "dsy",
+           "const_gather", "list_gather", "list_scatter", "sample_lanes", "FAR"]
+
+F = np.float32
+Z = F(0.0)
+ONE = F(1.0)
+INF = F(np.inf)
+_MAXPOWER = F(127.9961)
+#: a0 after mova of NaN, ±inf or a value beyond int32: outside every register file.
+FAR = 1 << 31
+
+sat = saturate
+
+
+def _f64(fn, *xs):
+    """fn on the float64 values of the float32 inputs, rounded once to float32."""
+    return fn(*[np.asarray(x, np.float64) for x in xs]).astype(F)
+
+
+def sgn(x):
+    """−1 / 0 / +1; NaN and both zeros give +0."""
+    return np.where(x > Z, ONE, np.where(x < Z, -ONE, Z))
+
+
+def frc(x):
+    """x − floor(x) in float32 (a tiny negative gives 1.0)."""
+    return x - np.floor(x)
+
+
+def vmin(a, b):
+    """a < b ? a : b (a NaN in a gives b)."""
+    return np.where(a < b, a, b)
+
+
+def vmax(a, b):
+    """a >= b ? a : b."""
+    return np.where(a >= b, a, b)
+
+
+def slt(a, b):
+    return np.where(a < b, ONE, Z)
+
+
+def sge(a, b):
+    return np.where(a >= b, ONE, Z)
+
+
+def cmp(s, a, b):
+    """s >= 0 ? a : b (both zeros take a, NaN takes b)."""
+    return np.where(s >= Z, a, b)
+
+
+def rcp(x):
+    """+inf for ±0, else the float32 quotient 1 / x."""
+    return np.where(x == Z, INF, ONE / x)
+
+
+def _rsqrt64(v):
+    return 1.0 / np.sqrt(v)
+
+
+def rsq(x):
+    """+inf for ±0, else float32(1 / sqrt(float64 |x|))."""
+    a = np.abs(x)
+    return np.where(a == Z, INF, _f64(_rsqrt64, a))
+
+
+def exp2(x):
+    """exp / expp: float32(exp2(float64 x))."""
+    return _f64(np.exp2, x)
+
+
+def log2(x):
+    """log / logp: −inf for ±0, else float32(log2(float64 |x|))."""
+    a = np.abs(x)
+    return np.where(a == Z, -INF, _f64(np.log2, a))
+
+
+def power(a, b):
+    """pow: float32(np.power(float64 |a|, float64 b))."""
+    return _f64(np.power, np.abs(a), b)
+
+
+def cos(x):
+    return _f64(np.cos, x)
+
+
+def sin(x):
+    return _f64(np.sin, x)
+
+
+def lit(x, y, w):
+    """lit's four components from the source's x, y and w."""
+    p = np.where(w < -_MAXPOWER, -_MAXPOWER, np.where(w > _MAXPOWER, _MAXPOWER, w))
+    lit_y = np.where(x > Z, x, Z)
+    lit_z = np.where((x > Z) & (y > Z), power(y, p), Z)
+    return ONE, lit_y, lit_z, ONE
+
+
+def mova(x):
+    """a0 = floor(float64(x) + 0.5) as int64; NaN, ±inf, |x| ≥ 2³¹ give FAR."""
+    r = np.floor(np.asarray(x, np.float64) + 0.5)
+    ok = np.isfinite(r) & (np.abs(r) < FAR)
+    return np.where(ok, r, FAR).astype(np.int64)
+
+
+def _uniform_in_quad(a) -> bool:
+    return np.ndim(a) < 2 or a.shape[1] == 1
+
+
+def dsx(a):
+    """a(pixel 1) − a(pixel 0) of each quad (lanes (Q, 4)), shaped (Q, 1)."""
+    if _uniform_in_quad(a):
+        return a - a
+    return a[:, 1:2] - a[:, 0:1]
+
+
+def dsy(a):
+    """a(pixel 2) − a(pixel 0) of each quad, shaped (Q, 1)."""
+    if _uniform_in_quad(a):
+        return a - a
+    return a[:, 2:3] - a[:, 0:1]
+
+
+def const_gather(table, index, count: int):
+    """Rows `index` of a (count + 1, 4) constant table; indices outside [0, count) read the
+    zero row at the end (contract §16: out-of-range reads give 0)."""
+    index = np.asarray(index)
+    bad = (index < 0) | (index >= count)
+    return table[np.where(bad, count, index)]
+
+
+def list_gather(registers, index):
+    """The four components of register `index` of a list of registers (an input file
+    addressed relatively); out of range reads (0, 0, 0, 0). `index` is an int (aL) or an
+    int64 array (a0, one index per lane)."""
+    if np.ndim(index) == 0:
+        index = int(index)
+        return registers[index] if 0 <= index < len(registers) else [Z, Z, Z, Z]
+    out = [Z, Z, Z, Z]
+    for k, reg in enumerate(registers):
+        hit = index == k
+        out = [np.where(hit, reg[c], out[c]) for c in range(4)]
+    return out
+
+
+def list_scatter(registers, index, component: int, value, mask):
+    """Write one component of register `index` of an output list (mask None: every lane);
+    a write outside the file is dropped."""
+    if np.ndim(index) == 0:
+        index = int(index)
+        if 0 <= index < len(registers):
+            reg = registers[index]
+            reg[component] = value if mask is None else np.where(mask, value, reg[component])
+        return
+    for k, reg in enumerate(registers):
+        hit = index == k if mask is None else (index == k) & mask
+        reg[component] = np.where(hit, value, reg[component])
+
+
+def sample_lanes(sample, stage: int, active, shape, coord, ddx, ddy, bias, lod):
+    """Call the array sampler for the active lanes; the four result components over all
+    lanes (inactive ones 0, masked away by the write).
+
+    `coord`, `ddx`, `ddy` are four components each (arrays over the lanes or scalars;
+    ddx / ddy None for texldl), `bias` and `lod` one component or None.
+    """
+    lanes = int(np.prod(shape))
+
+    def flat(v):
+        return np.broadcast_to(np.asarray(v, F), shape).reshape(lanes)
+
+    select = None if active is None else np.broadcast_to(active, shape).reshape(lanes)
+
+    def rows(v):
+        a = np.stack([flat(x) for x in v], axis=1) if isinstance(v, tuple) else flat(v)
+        return a if select is None else a[select]
+
+    coords = rows(coord)
+    if len(coords) == 0:
+        return [Z, Z, Z, Z]
+    rgba = sample(stage, coords,
+                  None if ddx is None else rows(ddx), None if ddy is None else rows(ddy),
+                  np.zeros(len(coords), F) if bias is None else rows(bias),
+                  None if lod is None else rows(lod))
+    rgba = np.asarray(rgba, F)
+    if select is not None:
+        full = np.zeros((lanes, 4), F)
+        full[select] = rgba
+        rgba = full
+    return [rgba[:, k].reshape(shape) for k in range(4)]
