@@ -52,6 +52,8 @@ MAX_CALL_DEPTH = 4
 _COMPARE = {1: ">", 2: "==", 3: ">=", 4: "<", 5: "!=", 6: "<="}
 _MODIFIERS = {0: "{}", 1: "(-{})", 11: "np.abs({})", 12: "(-np.abs({}))"}
 _CACHE_SIZE = 256
+#: every NaN of an output register (contract §16).
+_QNAN = np.uint32(0x7FC00000).view(np.float32)
 
 
 @dataclass(frozen=True)
@@ -119,6 +121,9 @@ class ShaderFunction:
             a = np.empty(shape + (4,), np.float32)
             for c in range(4):
                 a[..., c] = comps[c]
+            nan = np.isnan(a)
+            if nan.any():
+                a[nan] = _QNAN
             out[key] = a
         return out, np.broadcast_to(killed, shape).copy()
 
@@ -390,7 +395,10 @@ class _Generator:
             inner = _Context(ctx.active, None, ctx.depth)
         self.emit(f"for _ in range({n}):")
         self.indent += 1
+        start = len(self.lines)
         end = self.block(node.body, inner)
+        if len(self.lines) == start:
+            self.emit("pass")
         if breaks and end.active != m:
             self.emit(f"{m} = {end.active}")
         if is_loop:
