@@ -73,14 +73,13 @@ def rcp(x):
     return np.where(x == Z, INF, ONE / x)
 
 
-def _rsqrt64(v):
-    return 1.0 / np.sqrt(v)
-
-
 def rsq(x):
-    """+inf for ±0, else float32(1 / sqrt(float64 |x|))."""
-    a = np.abs(x)
-    return np.where(a == Z, INF, _f64(_rsqrt64, a))
+    """float32(1 / sqrt(float64 |x|)): +inf for ±0 (1/sqrt(+0) is +inf), 0 for inf."""
+    v = np.array(x, np.float64)
+    np.abs(v, out=v)
+    np.sqrt(v, out=v)
+    np.divide(1.0, v, out=v)
+    return v.astype(F)
 
 
 def exp2(x):
@@ -89,9 +88,11 @@ def exp2(x):
 
 
 def log2(x):
-    """log / logp: −inf for ±0, else float32(log2(float64 |x|))."""
-    a = np.abs(x)
-    return np.where(a == Z, -INF, _f64(np.log2, a))
+    """log / logp: float32(log2(float64 |x|)), −inf for ±0 (log2(+0) is −inf)."""
+    v = np.array(x, np.float64)
+    np.abs(v, out=v)
+    np.log2(v, out=v)
+    return v.astype(F)
 
 
 def power(a, b):

@@ -52,6 +52,8 @@ MAX_CALL_DEPTH = 4
 _COMPARE = {1: ">", 2: "==", 3: ">=", 4: "<", 5: "!=", 6: "<="}
 _MODIFIERS = {0: "{}", 1: "(-{})", 11: "np.abs({})", 12: "(-np.abs({}))"}
 _CACHE_SIZE = 256
+#: lanes per call of the generated function: its arrays stay in the processor's cache.
+_BATCH_LANES = 8192
 #: every NaN of an output register (contract §16).
 _QNAN = np.uint32(0x7FC00000).view(np.float32)
 
@@ -103,8 +105,9 @@ class ShaderFunction:
         return self._tables
 
     def _run(self, inputs, constants, sample, shape):
-        table, ints, bools = self._constant_tables(constants)
-        bound = {}
+        """Run over `shape` lanes in batches of whole quads / vertices that stay in cache."""
+        tables = self._constant_tables(constants)
+        arrays = {}
         for key in self._layout.inputs:
             value = inputs.get(key)
             if value is not None:
@@ -113,19 +116,26 @@ class ShaderFunction:
                     raise InvalidCallError(f"{self.program.profile}: input "
                                            f"{self.program.register(*key)} has shape "
                                            f"{value.shape}, expected {shape + (4,)}")
-                bound[key] = [value[..., c] for c in range(4)]
-        with np.errstate(all="ignore"):
-            regs, killed = self._fn(bound, table, ints, bools, sample, shape)
-        out = {}
-        for key, comps in regs.items():
-            a = np.empty(shape + (4,), np.float32)
-            for c in range(4):
-                a[..., c] = comps[c]
+                arrays[key] = value
+        out = {key: np.empty(shape + (4,), np.float32) for key in self._layout.outputs}
+        killed = np.zeros(shape, bool)
+        step = max(1, _BATCH_LANES // int(np.prod(shape[1:], dtype=int)))
+        for start in range(0, shape[0], step):
+            rows = slice(start, min(start + step, shape[0]))
+            part = (rows.stop - rows.start,) + shape[1:]
+            bound = {key: [np.ascontiguousarray(a[rows, ..., c]) for c in range(4)]
+                     for key, a in arrays.items()}
+            with np.errstate(all="ignore"):
+                regs, kill = self._fn(bound, *tables, sample, part)
+            for key, comps in regs.items():
+                for c in range(4):
+                    out[key][rows, ..., c] = comps[c]
+            killed[rows] = kill
+        for a in out.values():
             nan = np.isnan(a)
             if nan.any():
                 a[nan] = _QNAN
-            out[key] = a
-        return out, np.broadcast_to(killed, shape).copy()
+        return out, killed
 
     def run_vertices(self, inputs: dict, constants: ShaderConstants, count: int,
                      sample=None) -> dict:
