@@ -74,7 +74,14 @@ def clip_planes(snapshot, width: int, height: int) -> list:
     """The enabled planes in contract order, each a function of a float32 ``(n, k)`` table."""
     planes = list(_view_planes(width, height))
     enabled = int(snapshot.rs[D3DRS_CLIPPLANEENABLE]) & 0x3F
-    if enabled:
+    if enabled and snapshot.vertex_program is not None:
+        # with a vertex shader the planes are in clip space already (contract §17)
+        for i in range(6):
+            if enabled >> i & 1:
+                a, b, c, d = (_F32(x) for x in snapshot.clip_planes[i])
+                planes.append(lambda v, a=a, b=b, c=c, d=d:
+                              ((a * v[:, X] + b * v[:, Y]) + c * v[:, Z]) + d * v[:, W])
+    elif enabled:
         vp = snapshot.view.astype(np.float64) @ snapshot.projection.astype(np.float64)
         try:
             with np.errstate(all="ignore"):

@@ -77,9 +77,11 @@ class HalDevice:
         override = self.pixel_stage_override
         rts = packet.render_targets
         ds = packet.depth_stencil
+        ps = packet.state.pixel_program
         inputs = (packet.primitive_type, packet.pretransformed, packet.varyings,
                   tuple(None if m is None else m.format for m in rts),
-                  None if ds is None else ds.format, derivatives, override)
+                  None if ds is None else ds.format, derivatives, override,
+                  None if ps is None else ps.version)
         snapshot = packet.state
         if snapshot is self._last_snapshot and inputs == self._last_inputs:
             return self._last_key
@@ -105,9 +107,9 @@ class HalDevice:
         self._pixel_stage_override = value
 
     def executes_shaders(self, program) -> bool:
-        """Backend.executes_shaders: HAL does not run shader programs in draws yet (the
-        runtime refuses such draws with E_NOTIMPL)."""
-        return False
+        """Backend.executes_shaders: HAL translates shader model 2.0 and later programs
+        (`shader_translate.py`); vs_1_1 / ps_1_x draws are refused with E_NOTIMPL."""
+        return program.version >= (2, 0)
 
     def draw(self, packet: DrawPacket, defer: bool = False) -> int:
         """Backend.draw: draw the packet into its targets; return the occlusion count.
@@ -116,6 +118,9 @@ class HalDevice:
         it is compatible with them, or starts a new queue after running them; a queued draw
         returns 0.  Otherwise the queue runs first and the packet is drawn now."""
         queue = self._queue
+        st = packet.state
+        if st.vertex_program is not None or st.pixel_program is not None:
+            defer = False                # shader constants are not part of a deferred pass
         if defer and self._options.coalesce_draws:
             if queue.packets:
                 if queue.accepts(packet):

@@ -37,6 +37,7 @@ from ..varyings import TEXCOORD_TSS, VaryingLayout, texcoord_plan
 from .fog import fog_setup, uses_w_fog
 from .lighting import MAX_ACTIVE_LIGHTS
 from .texture_stages import needs_derivatives, stage_key
+from .shader_stage import PIXEL_SHADER, pixel_shader_marker
 from .vertex import ffp_vertex_key
 
 POINTS, LINES, TRIANGLES = "points", "lines", "triangles"
@@ -152,6 +153,10 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
                    int(rs[D3DRS_CCW_STENCILZFAIL]), int(rs[D3DRS_CCW_STENCILPASS]))
         stencil = (int(rs[D3DRS_STENCILFUNC]), int(rs[D3DRS_STENCILFAIL]),
                    int(rs[D3DRS_STENCILZFAIL]), int(rs[D3DRS_STENCILPASS]), ccw)
+    program = packet.state.pixel_program
+    if pixel_stage is None and program is not None:
+        pixel_stage = pixel_shader_marker(program)       # contract §17: the PS replaces §7
+        derivatives = True
     targets = packet.render_targets[:slots] if pixel_stage is not None else packet.render_targets[:1]
     colour_slots = tuple((i, rt.format, int(rs[COLORWRITE_STATES[i]]) & 0xF)
                          for i, rt in enumerate(targets)
@@ -166,9 +171,10 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
             blend = (src, dst, op, src, dst, op)
     ffp = ffp_vertex_key(packet.state, packet.elements, packet.pretransformed)
     fog = stages = None
-    if pixel_stage is None:
-        stages = stage_key(packet.state)
-        derivatives = derivatives or needs_derivatives(stages)
+    if pixel_stage is None or pixel_stage == (PIXEL_SHADER, False):
+        if pixel_stage is None:
+            stages = stage_key(packet.state)
+            derivatives = derivatives or needs_derivatives(stages)
         fog_kind = fog_setup(packet.state, packet.pretransformed)
         if fog_kind.kind == "table":
             fog = "table_w" if fog_kind.table_uses_w else "table_z"

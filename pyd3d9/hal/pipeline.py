@@ -37,6 +37,7 @@ from .options import HalOptions
 from .output_merger import OutputMerger, merge_values
 from .pixel import ShadingSource, build_pixel_stage
 from .quads import line_quads, point_quads, quad_records, triangle_quads
+from .shader_stage import PIXEL_SHADER, ShaderPixelStage, shader_vertices
 from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points,
                      rasterize_triangles, setup_triangles, to_screen)
 from .target import ColourTarget
@@ -225,8 +226,13 @@ class Pipeline:
         self.flat_columns = layout.flat_columns() if key.flat else ()
         self.psize_column = layout.offset(PSIZE) if layout.has(PSIZE) else None
         self.depth = DepthStage(key, options)
-        self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage, key.fog,
-                                             key.texture_stages)
+        # a pixel shader (contract §17) or the fixed-function stage / the device's override
+        self.pixel_shader = isinstance(key.pixel_stage, tuple) and key.pixel_stage[0] == PIXEL_SHADER
+        if self.pixel_shader:
+            self.pixel_stage = ShaderPixelStage(layout, key.fog, key.pixel_stage[1])
+        else:
+            self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage, key.fog,
+                                                 key.texture_stages)
         self.merger = OutputMerger(key, options.primitive_layer_min)
         self.two_sided = key.stencil is not None and key.stencil[4] is not None
         self.cull_first = (options.cull_before_batching and key.primitive == "triangles"
@@ -257,10 +263,14 @@ class Pipeline:
             asm = assemble(packet, self.options.deduplicate_indexed)
         else:
             asm, world = inputs
-        table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
-                                 self.max_point_size, self.key.layout, asm.unit_range,
-                                 self.key.ffp_vertex, packet.elements, world, self.texcoords,
-                                 self.texcoord_needs)
+        if st.vertex_program is not None and not packet.pretransformed:
+            table = shader_vertices(st, asm.attrs, asm.n_vertices, self.key.layout,
+                                    not self.pixel_shader, self.max_point_size)
+        else:
+            table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
+                                     self.max_point_size, self.key.layout, asm.unit_range,
+                                     self.key.ffp_vertex, packet.elements, world,
+                                     self.texcoords, self.texcoord_needs)
         flat = table[asm.provoking][:, list(self.flat_columns)] if self.flat_columns else None
         prims = asm.prims
         if self.wrap:                               # D3DRS_WRAPn before clipping (contract §14)
@@ -285,7 +295,8 @@ class Pipeline:
         ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], self.key.cull,
                                    rect, solid=self.key.fill == D3DFILL_SOLID)
         rows = rows[ts.keep]
-        ccw_tri = np.asarray(ts.area < 0, dtype=bool) if self.two_sided else None
+        ccw_tri = np.asarray(ts.area < 0, dtype=bool) if self.two_sided or self.pixel_shader \
+            else None
         zs = scr.zs[rows]
         bias = self.depth.triangle_bias(scr.xf[rows], scr.yf[rows], zs, dv.bias)
         return ts, huge, rows, ccw_tri, zs, bias
@@ -317,21 +328,33 @@ class Pipeline:
         ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, dv, flat)
         return self._quad_batch(q, src, rect, zs, rhw, bias,
                                 lambda l, o: self.depth.triangle_fragments(l, zs, rhw, o, bias),
-                                ccw_tri)
+                                ccw_tri if self.two_sided else None, ccw_tri)
 
-    def _quad_batch(self, q, src, rect, zs, rhw, bias, depth, ccw=None):
+    def _quad_batch(self, q, src, rect, zs, rhw, bias, depth, ccw=None, face=None):
         """Quads through the pixel stage: every quad pixel is shaded (so derivatives exist
         for the whole quad), only the fragments reach the output merger.  `zs`, `rhw` and
         `bias` (or None) are per owner; `depth(bary, owner)` gives the fragments' (z, w);
-        `ccw` the facing per owner or None."""
+        `ccw` the facing per owner or None (two-sided stencil), `face` the same for a pixel
+        shader's vFace (None: front).  A pixel shader's texkilled pixels are no fragments,
+        and its oDepth replaces their depth (contract §17)."""
         owner = q.pixel_owner
         position = _positions(None, rect, owner, q.bary, zs, rhw, bias, (q.px, q.py))
-        colours = self.pixel_stage(src, slice(None), position, quads=True)
-        cov = np.flatnonzero(q.covered)
+        shader_depth = None
+        covered = q.covered
+        if self.pixel_shader:
+            colours, shader_depth, killed = self.pixel_stage.shade_quads(
+                src, position, None if face is None else face[owner])
+            if killed is not None:
+                covered = covered & ~killed
+        else:
+            colours = self.pixel_stage(src, slice(None), position, quads=True)
+        cov = np.flatnonzero(covered)
         if cov.shape[0] == owner.shape[0]:          # no helper pixels to drop
             cov = slice(None)
         owner = owner[cov]
         z, w = depth(None if q.bary is None else q.bary[:, cov], owner)
+        if shader_depth is not None and z is not None:
+            z = shader_depth[cov]
         if isinstance(cov, slice):
             def shade(sel):
                 return [None if c is None else c[sel] for c in colours]

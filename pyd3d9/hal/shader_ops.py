@@ -178,33 +178,27 @@ def list_scatter(registers, index, component: int, value, mask):
 
 
 def sample_lanes(sample, stage: int, active, shape, coord, ddx, ddy, bias, lod):
-    """Call the array sampler for the active lanes; the four result components over all
-    lanes (inactive ones 0, masked away by the write).
+    """Call the array sampler for every lane; the four result components.
 
-    `coord`, `ddx`, `ddy` are four components each (arrays over the lanes or scalars;
-    ddx / ddy None for texldl), `bias` and `lod` one component or None.
+    Every lane is sampled, active or not (the sampler is a pure function; an inactive
+    lane's result is masked away by the write), so the rows keep their four-per-quad order
+    and a sampler may share a LOD per quad. `coord`, `ddx`, `ddy` are four components each
+    (arrays over the lanes or scalars; ddx / ddy None for texldl), `bias` and `lod` one
+    component or None. No lane active: no call, zeros.
     """
+    if active is not None and not np.any(active):
+        return [Z, Z, Z, Z]
     lanes = int(np.prod(shape))
 
     def flat(v):
         return np.broadcast_to(np.asarray(v, F), shape).reshape(lanes)
 
-    select = None if active is None else np.broadcast_to(active, shape).reshape(lanes)
-
     def rows(v):
-        a = np.stack([flat(x) for x in v], axis=1) if isinstance(v, tuple) else flat(v)
-        return a if select is None else a[select]
+        return np.stack([flat(x) for x in v], axis=1)
 
-    coords = rows(coord)
-    if len(coords) == 0:
-        return [Z, Z, Z, Z]
-    rgba = sample(stage, coords,
+    rgba = sample(stage, rows(coord),
                   None if ddx is None else rows(ddx), None if ddy is None else rows(ddy),
-                  np.zeros(len(coords), F) if bias is None else rows(bias),
-                  None if lod is None else rows(lod))
+                  np.zeros(lanes, F) if bias is None else flat(bias),
+                  None if lod is None else flat(lod))
     rgba = np.asarray(rgba, F)
-    if select is not None:
-        full = np.zeros((lanes, 4), F)
-        full[select] = rgba
-        rgba = full
     return [rgba[:, k].reshape(shape) for k in range(4)]

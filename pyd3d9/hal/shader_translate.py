@@ -22,8 +22,8 @@ are contract §16, the same bits as REF's interpreter (``ref/shader_vm.py``):
 Pixel shaders run in quads: `dsx`/`dsy` and texld's implicit derivatives are the pixel 1 /
 pixel 2 minus pixel 0 differences of each quad, taken of all four pixels as they stand. The
 sampler is a callback on arrays, `sample(stage, coords (K, 4), ddx, ddy, bias (K,), lod)`
-→ (K, 4) float32, called with the active lanes only (ddx = ddy = None for texldl; lod None
-except for texldl), so a device hands its vectorized sampler to it.
+→ (K, 4) float32, called with every lane of the batch in order (ddx = ddy = None for
+texldl; lod None except for texldl), so a device hands its vectorized sampler to it.
 """
 
 from __future__ import annotations

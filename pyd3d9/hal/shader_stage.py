@@ -1,0 +1,235 @@
+"""HAL's shader stages: the translated programs in place of the fixed-function stages (§17).
+
+`shader_vertices` is the vertex stage when a vertex shader is bound: the program's v#
+registers from the declaration's elements by their dcl usage, run over the whole draw at
+once, the outputs written into the draw's varying layout by contract §17's linkage (before
+vs_3_0 by register, oD0/oD1 `sat`-ed, an unwritten oD0 white; vs_3_0 by the usage of each
+`dcl_<usage> o#`). `ShaderPixelStage` is the pixel stage when a pixel shader is bound: it
+runs the program on every pixel of every quad (helper pixels included, contract §10) and
+returns the oC# colours by render-target slot, sat(oDepth.x) when written and the texkill
+mask; before ps_3_0 the fixed-function fog blends oC0 afterwards. `ArraySamplers` hands the
+translated code HAL's vectorized samplers (`sampler.build_sampler`) on the bound textures.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..constants import (D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN,
+                         D3DTSS_TEXCOORDINDEX)
+from ..shader.registers import (ATTROUT, COLOROUT, DEPTHOUT, INPUT, MISCTYPE, RASTOUT,
+                                TEXCRDOUT, TEXTURE)
+from ..state import sampler_slot
+from ..varyings import COLOR, FOG, POSITION, PSIZE, TEXCOORD, USAGE_SEMANTICS, VaryingLayout
+from .arith import saturate
+from .fog import fog_setup
+from .shader_translate import translate
+from .texture_stages import TEXELS
+from .sampler import build_sampler
+
+__all__ = ["PIXEL_SHADER", "pixel_shader_marker", "ArraySamplers", "shader_vertices",
+           "ShaderPixelStage"]
+
+F32 = np.float32
+#: The `PipelineKey.pixel_stage` of a draw with a pixel shader: (PIXEL_SHADER, is ps_3_0).
+PIXEL_SHADER = "pixel shader"
+#: D3DVERTEXTEXTURESAMPLER0: vs_3_0's s# is this sampler number + #.
+_VERTEX_SAMPLER0 = 257
+_UNBOUND = np.array([0, 0, 0, 1], F32)
+
+
+def pixel_shader_marker(program) -> tuple:
+    """The key's pixel-stage entry for a bound pixel shader (fog depends on ps_3_0)."""
+    return (PIXEL_SHADER, program.version >= (3, 0))
+
+
+class ArraySamplers:
+    """The sampler callback of translated shaders: register k → the texture of sampler
+    number `slots[k][0]` with the states of row `slots[k][1]`, sampled by HAL's sampler on
+    its first 2 (2D) or 3 (cube, volume) coordinate components; unbound: (0, 0, 0, 1)."""
+
+    def __init__(self, state, slots: dict):
+        self.units = {}
+        palette = getattr(state, "palette", None)
+        for k, (number, slot) in slots.items():
+            memory = state.textures.get(number)
+            if memory is None:
+                continue
+            ss = state.ss[slot]
+            image = TEXELS.for_sampler(memory, ss, palette)
+            self.units[k] = (image, build_sampler(memory.kind, ss),
+                             2 if memory.kind == "2d" else 3)
+
+    def __call__(self, register, coords, ddx, ddy, bias, lod):
+        unit = self.units.get(register)
+        if unit is None:
+            return np.broadcast_to(_UNBOUND, (coords.shape[0], 4))
+        image, sample, n = unit
+        return sample(image, np.ascontiguousarray(coords[:, :n]),
+                      None if ddx is None else np.ascontiguousarray(ddx[:, :n]),
+                      None if ddy is None else np.ascontiguousarray(ddy[:, :n]),
+                      bias, lod)
+
+
+def _vertex_sources(program, layout: VaryingLayout, state, by_stage: bool):
+    """Per varying of the layout: the output register that feeds it (or None)."""
+    sm3 = program.version >= (3, 0)
+    outputs = {(usage, index): (type_, reg) for type_, reg, usage, index, _m in program.outputs}
+    sources = []
+    for v in layout:
+        if sm3:
+            usage = 0 if v.semantic == POSITION else USAGE_SEMANTICS.index(v.semantic)
+            key = outputs.get((usage, v.index))
+        elif v.semantic == POSITION:
+            key = (RASTOUT, 0)
+        elif v.semantic == COLOR:
+            key = (ATTROUT, v.index)
+        elif v.semantic == FOG:
+            key = (RASTOUT, 1)
+        elif v.semantic == PSIZE:
+            key = (RASTOUT, 2)
+        else:
+            n = v.index
+            if by_stage:
+                n = int(state.tss[v.index][D3DTSS_TEXCOORDINDEX]) & 0xFFFF
+            key = (TEXCRDOUT, n)
+        sources.append((v, key))
+    return sources
+
+
+def shader_vertices(state, attrs: dict, n: int, layout: VaryingLayout, by_stage: bool,
+                    max_point_size: float) -> np.ndarray:
+    """The vertex table ``(n, layout.width)`` of a draw with a vertex shader (module doc).
+
+    `attrs` maps (usage, usage index) to the decoded (n, 4) float32 elements; `by_stage`:
+    the fixed-function pixel stage reads (TEXCOORD, s) as oT[TEXCOORDINDEX(s)].
+    """
+    program = state.vertex_program
+    sm3 = program.version >= (3, 0)
+    sources = _vertex_sources(program, layout, state, by_stage)
+    wanted = {key for _v, key in sources if key is not None}
+    fn = translate(program, wanted)
+    inputs = {(INPUT, index): attrs[(usage, usage_index)]
+              for type_, index, usage, usage_index, _m in program.inputs
+              if type_ == INPUT and usage is not None and (usage, usage_index) in attrs}
+    sample = None
+    if sm3 and program.samplers:
+        sample = ArraySamplers(state, {k: (_VERTEX_SAMPLER0 + k,
+                                           sampler_slot(_VERTEX_SAMPLER0 + k))
+                                       for k, _t in program.samplers})
+    out = fn.run_vertices(inputs, state.vs_constants, n, sample)
+    table = np.empty((n, layout.width), F32)
+    for (v, key), at in zip(sources, layout.offsets):
+        reg = out.get(key)
+        if v.semantic == PSIZE:
+            table[:, at] = _point_size(state, reg, max_point_size)
+        elif v.semantic == FOG and not sm3:
+            table[:, at] = 0.0 if reg is None else reg[:, 0]
+        elif v.semantic == COLOR and not sm3:
+            if reg is None:
+                table[:, at:at + 4] = 1.0 if v.index == 0 else 0.0
+            else:
+                table[:, at:at + 4] = saturate(reg)
+        else:
+            cols = slice(at, at + v.components)
+            table[:, cols] = 0.0 if reg is None else reg[:, :v.components]
+    return table
+
+
+def _point_size(state, reg, max_point_size):
+    """oPts.x (vs_3_0: the PSIZE output's x) or D3DRS_POINTSIZE, then contract §6's clamp
+    (max then min, as REF orders them); NaN stays NaN."""
+    size = np.full(1, state.rsf(D3DRS_POINTSIZE), F32) if reg is None else reg[:, 0]
+    hi = min(F32(state.rsf(D3DRS_POINTSIZE_MAX)), F32(max_point_size))
+    lo = F32(state.rsf(D3DRS_POINTSIZE_MIN))
+    with np.errstate(invalid="ignore"):
+        size = np.where(size > hi, hi, size)
+        return np.where(size < lo, lo, size).astype(F32)
+
+
+class ShaderPixelStage:
+    """The pixel stage of a pixel shader (module docstring); `begin` once per draw."""
+
+    def __init__(self, layout: VaryingLayout, fog: str | None, sm3: bool):
+        self.layout = layout
+        self.fog = None if sm3 else fog
+        self.fog_cols = tuple(range(layout.slice(FOG, 0).start, layout.slice(FOG, 0).stop)) \
+            if self.fog == "varying" else ()
+        self.draw = {}
+
+    def begin(self, snapshot, pretransformed: bool):
+        """Take the draw's program, constants, textures and fog constants."""
+        program = snapshot.pixel_program
+        layout = self.layout
+        feeds = []
+        if program.version >= (3, 0):
+            for type_, index, usage, usage_index, _mask in program.inputs:
+                if type_ == INPUT and usage is not None \
+                        and layout.has(USAGE_SEMANTICS[usage], usage_index):
+                    sl = layout.slice(USAGE_SEMANTICS[usage], usage_index)
+                    feeds.append(((INPUT, index), tuple(range(sl.start, sl.stop))))
+        else:
+            for v, offset in zip(layout.varyings, layout.offsets):
+                if v.semantic == COLOR:
+                    feeds.append(((INPUT, v.index), tuple(range(offset, offset + v.components))))
+                elif v.semantic == TEXCOORD:
+                    feeds.append(((TEXTURE, v.index),
+                                  tuple(range(offset, offset + v.components))))
+        read = {(t, i) for t, i in program.reads}
+        self.draw = {
+            "program": program, "fn": translate(program),
+            "feeds": tuple(f for f in feeds if f[0] in read or program.version >= (3, 0)),
+            "constants": snapshot.ps_constants,
+            "sample": ArraySamplers(snapshot, {k: (k, sampler_slot(k))
+                                               for k, _t in program.samplers}),
+            "face": (MISCTYPE, 1) in read, "vpos": (MISCTYPE, 0) in read,
+            "fog": fog_setup(snapshot, pretransformed) if self.fog is not None else None,
+        }
+
+    def shade_quads(self, src, position, ccw):
+        """(colours per slot, depth or None, killed or None) of every quad pixel.
+
+        `src` is the quads' `ShadingSource` (four rows per quad), `position(sel)` their
+        (x, y, z, w) rows, `ccw` per pixel True for counter-clockwise triangles or None."""
+        d = self.draw
+        pos = position(slice(None))
+        n = pos.shape[0]
+        quads = n // 4
+        inputs = {}
+        for key, cols in d["feeds"]:
+            values = np.zeros((4, n), F32)
+            values[3] = 1.0                          # missing components: (0, 0, 0, 1)
+            values[:len(cols)] = src.values(cols, slice(None))
+            inputs[key] = values.T.reshape(quads, 4, 4)
+        if d["vpos"]:
+            vpos = np.zeros((n, 4), F32)
+            vpos[:, 0:2] = pos[:, 0:2]
+            inputs[(MISCTYPE, 0)] = vpos.reshape(quads, 4, 4)
+        if d["face"]:
+            face = np.ones((n, 4), F32)
+            if ccw is not None:
+                face[ccw] = -1.0
+            inputs[(MISCTYPE, 1)] = face.reshape(quads, 4, 4)
+        out, killed = d["fn"].run_quads(inputs, d["constants"], quads, d["sample"])
+        colours = [None] * 4
+        depth = None
+        for (type_, index), value in out.items():
+            if type_ == COLOROUT and index < 4:
+                colours[index] = value.reshape(n, 4)
+            elif type_ == DEPTHOUT:
+                depth = saturate(value.reshape(n, 4)[:, 0])
+        if self.fog is not None and colours[0] is not None:
+            colours[0] = self._fog(colours[0], src, position)
+        kill = killed.reshape(n) if killed.any() else None
+        return colours, depth, kill
+
+    def _fog(self, rgba, src, position):
+        setup = self.draw["fog"]
+        with np.errstate(all="ignore"):
+            if self.fog == "varying":
+                f = saturate(src.values(self.fog_cols, slice(None))[0])
+            elif self.fog == "table_w":
+                f = setup.table_factors(position(slice(None))[:, 3])
+            else:
+                f = setup.table_factors(position(slice(None), biased=True)[:, 2])
+            return setup.apply(rgba, f)
