@@ -55,15 +55,21 @@ def test_shader_model_3_pairs_only_with_itself(devtype, vs, ps, fvf, said):
     assert (px == 0xFF000000).all()
 
 
-def test_hal_refuses_shaders_until_it_runs_them():
+def test_hal_draws_sm2_shaders_and_refuses_sm1():
     def scene(dev, keep):
         shaders(dev, keep, VS2, PS2)
+        _draw_quad(dev)
+    px, _ = render(scene, D3DDEVTYPE_HAL)
+    assert (px == 0xFFFF0000).all()
+
+    def sm1(dev, keep):
+        shaders(dev, keep, "vs_1_1\ndcl_position v0\nmov oPos, v0\n")
         with pytest.raises(NotImplementedD3DError) as e:
             _draw_quad(dev)
         return e.value
-    _px, err = render(scene, D3DDEVTYPE_HAL)
+    _px, err = render(sm1, D3DDEVTYPE_HAL)
     assert err.hresult == E_NOTIMPL
-    assert "not implemented yet: vs_2_0 shaders on the HalDevice" in str(err)
+    assert "not implemented yet: vs_1_1 shaders on the HalDevice" in str(err)
 
 
 def test_ref_draws_the_same_pair():
