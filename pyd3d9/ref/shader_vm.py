@@ -42,6 +42,7 @@ MAX_LOOP_COUNT = 255
 MAX_CALL_DEPTH = 4
 #: a0 after mova of NaN, inf or a value beyond int32: outside every register file.
 _FAR = 1 << 31
+_QNAN = np.uint32(0x7FC00000).view(np.float32)
 
 _SETUP = frozenset(("nop", "dcl", "def", "defi", "defb", "label"))
 _MATRIX = {"m4x4": (4, 4), "m4x3": (4, 3), "m3x4": (3, 4), "m3x3": (3, 3), "m3x2": (3, 2)}
@@ -224,9 +225,11 @@ class _Machine:
                 reg[c] = value[c]
 
     def outputs(self):
-        """Per lane, every output register the program writes (relative writes included)."""
+        """Per lane, every output register the program writes (relative writes included);
+        a NaN component is the quiet NaN 0x7FC00000 (contract §16, NaN results)."""
         keys = sorted({k for regs in self.regs for k in regs if k[0] in self.out_types})
-        return [{k: tuple(regs.get(k, ZERO4)) for k in keys} for regs in self.regs]
+        return [{k: tuple(_QNAN if x != x else x for x in regs.get(k, ZERO4)) for k in keys}
+                for regs in self.regs]
 
     # -- execution ----------------------------------------------------------------------
 

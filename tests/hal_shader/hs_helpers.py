@@ -38,14 +38,6 @@ def bits(a):
     return np.asarray(a, F).view(np.uint32)
 
 
-def output_bits(a):
-    """Bit patterns of shader outputs, every NaN read as 0x7FC00000 (contract §16: which NaN
-    an operation yields is not shared between the devices; an output NaN is that one)."""
-    b = bits(a).copy()
-    b[np.isnan(np.asarray(a, F))] = 0x7FC00000
-    return b
-
-
 # -- a pure test sampler, in REF's scalar form and HAL's array form -------------------------
 
 def ref_sample(stage, coord, ddx, ddy, bias, lod):
@@ -97,8 +89,10 @@ def assert_same(ref_out, hal_out):
     for key, a in ref_out.items():
         assert key in hal_out, f"HAL lacks output {key}"
         b = hal_out[key]
-        assert (bits(b)[np.isnan(b)] == 0x7FC00000).all(), f"HAL output {key}: a NaN is not 0x7FC00000"
-        same = output_bits(a) == bits(b)
+        for device, v in (("REF", a), ("HAL", b)):
+            assert (bits(v)[np.isnan(v)] == 0x7FC00000).all(), \
+                f"{device} output {key}: a NaN is not 0x7FC00000 (contract §16)"
+        same = bits(a) == bits(b)
         assert same.all(), (f"output {key} differs at {np.argwhere(~same)[:5].tolist()}: "
                             f"REF {a[~same][:5]} HAL {b[~same][:5]}")
     for key in set(hal_out) - set(ref_out):
