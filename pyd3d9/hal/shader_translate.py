@@ -53,7 +53,7 @@ _COMPARE = {1: ">", 2: "==", 3: ">=", 4: "<", 5: "!=", 6: "<="}
 _MODIFIERS = {0: "{}", 1: "(-{})", 11: "np.abs({})", 12: "(-np.abs({}))"}
 _CACHE_SIZE = 256
 #: lanes per call of the generated function: its arrays stay in the processor's cache.
-_BATCH_LANES = 8192
+_BATCH_LANES = 32768
 #: every NaN of an output register (contract §16).
 _QNAN = np.uint32(0x7FC00000).view(np.float32)
 
