@@ -200,4 +200,5 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         colour_slots=colour_slots, layout=packet.varyings,
         derivatives=bool(derivatives),
         pixel_stage=pixel_stage, ffp_vertex=ffp, fog=fog, texture_stages=stages,
-        texcoord=texcoord_plan(packet.elements, rs, packet.state.tss, packet.pretransformed))
+        texcoord=texcoord_plan(packet.elements, rs, packet.state.tss, packet.pretransformed,
+                               all_stages=program is not None))
