@@ -29,12 +29,13 @@ from .constants import (D3DDECLTYPE_FLOAT1, D3DDECLTYPE_FLOAT2, D3DDECLTYPE_FLOA
                         D3DTSS_TCI_CAMERASPACEPOSITION, D3DTSS_TCI_CAMERASPACEREFLECTIONVECTOR,
                         D3DTSS_TCI_PASSTHRU, D3DTSS_TCI_SPHEREMAP, D3DTSS_TEXCOORDINDEX,
                         D3DTSS_TEXTURETRANSFORMFLAGS, D3DTTFF_PROJECTED)
+from .shader.registers import ATTROUT, RASTOUT, TEXCRDOUT
 from .state import default_stage_states
 
 __all__ = ["POSITION", "COLOR", "TEXCOORD", "FOG", "PSIZE", "Varying", "VaryingLayout",
            "ffp_layout", "TexcoordSource", "texcoord_plan", "cascade_length", "TEXCOORD_TSS",
            "wrap_columns", "USAGE_SEMANTICS", "shader_layout", "draw_layout",
-           "shader_wrap_columns"]
+           "shader_wrap_columns", "vertex_shader_sources"]
 
 POSITION = "POSITION"
 COLOR = "COLOR"
@@ -344,3 +345,33 @@ def shader_wrap_columns(layout: VaryingLayout, rs, tss=None, by_stage: bool = Fa
         bits = int(rs[state]) if state is not None else 0
         out += [offset + j for j in range(v.components) if bits >> j & 1]
     return tuple(out)
+
+
+def vertex_shader_sources(program, layout: VaryingLayout, tss=None, by_stage: bool = False):
+    """Per varying of a layout a vertex shader fills, the output register feeding it
+    ((type, index), or None for a vs_3_0 usage the program does not declare), by contract
+    §17's linkage: before vs_3_0 by register (oPos, oD#, oFog, oPts, oT#; with `by_stage` the
+    fixed-function stages read (`TEXCOORD`, s) from oT[TEXCOORDINDEX(s)]), in vs_3_0 by the
+    usage of each `dcl_<usage> o#`."""
+    if tss is None:
+        tss = _DEFAULT_TSS
+    sm3 = program.version >= (3, 0)
+    outputs = {(usage, index): (type_, reg) for type_, reg, usage, index, _m in program.outputs}
+    sources = []
+    for v in layout:
+        if sm3:
+            usage = 0 if v.semantic == POSITION else USAGE_SEMANTICS.index(v.semantic)
+            key = outputs.get((usage, v.index))
+        elif v.semantic == POSITION:
+            key = (RASTOUT, 0)
+        elif v.semantic == COLOR:
+            key = (ATTROUT, v.index)
+        elif v.semantic == FOG:
+            key = (RASTOUT, 1)
+        elif v.semantic == PSIZE:
+            key = (RASTOUT, 2)
+        else:
+            n = int(tss[v.index][D3DTSS_TEXCOORDINDEX]) & 0xFFFF if by_stage else v.index
+            key = (TEXCRDOUT, n)
+        sources.append((v, key))
+    return sources

@@ -27,7 +27,7 @@ import numpy as np
 from ..backend import DrawPacket, QuadRecord
 from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIREFRAME,
                          D3DRS_SCISSORTESTENABLE)
-from ..varyings import PSIZE, wrap_columns
+from ..varyings import PSIZE, shader_wrap_columns, wrap_columns
 from .arith import saturate
 from .clip import ClipResult, clip, clip_planes, clip_pretransformed, drop_unclippable
 from .depth import DepthStage, DepthStencilTarget
@@ -263,9 +263,12 @@ class Pipeline:
             asm = assemble(packet, self.options.deduplicate_indexed)
         else:
             asm, world = inputs
+        wrap = self.wrap
         if st.vertex_program is not None and not packet.pretransformed:
             table = shader_vertices(st, asm.attrs, asm.n_vertices, self.key.layout,
                                     not self.pixel_shader, self.max_point_size)
+            wrap = shader_wrap_columns(self.key.layout, st.rs, st.tss,
+                                       by_stage=not self.pixel_shader)
         else:
             table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
                                      self.max_point_size, self.key.layout, asm.unit_range,
@@ -273,8 +276,8 @@ class Pipeline:
                                      self.texcoords, self.texcoord_needs)
         flat = table[asm.provoking][:, list(self.flat_columns)] if self.flat_columns else None
         prims = asm.prims
-        if self.wrap:                               # D3DRS_WRAPn before clipping (contract §14)
-            table, prims = wrap_primitives(table, prims, self.wrap)
+        if wrap:                                    # D3DRS_WRAPn before clipping (contract §14)
+            table, prims = wrap_primitives(table, prims, wrap)
         res = self.clipper(table, prims, asm.prim_id, st)
         scr = to_screen(res.table, st.viewport, packet.pretransformed)
         if self.key.primitive not in (POINTS, LINES):

@@ -7,8 +7,8 @@ condition, a relative address, a predicate or texkill. It is order-insensitive â
 component is needed if any reader of its register component anywhere in the program is
 needed â€” so it may keep a little more than the exact liveness, never less.
 
-``reads`` (which swizzled source components a result component depends on) is the same
-table the code generator follows, so both agree on what an instruction reads.
+``reads`` says which swizzled source components each result component of an instruction
+depends on in the code :mod:`.shader_translate` generates for it.
 """
 
 from __future__ import annotations

@@ -15,12 +15,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..constants import (D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN,
-                         D3DTSS_TEXCOORDINDEX)
-from ..shader.registers import (ATTROUT, COLOROUT, DEPTHOUT, INPUT, MISCTYPE, RASTOUT,
-                                TEXCRDOUT, TEXTURE)
+from ..constants import D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN
+from ..shader.registers import COLOROUT, DEPTHOUT, INPUT, MISCTYPE, TEXTURE
 from ..state import sampler_slot
-from ..varyings import COLOR, FOG, POSITION, PSIZE, TEXCOORD, USAGE_SEMANTICS, VaryingLayout
+from ..varyings import (COLOR, FOG, PSIZE, TEXCOORD, USAGE_SEMANTICS, VaryingLayout,
+                        vertex_shader_sources)
 from .arith import saturate
 from .fog import fog_setup
 from .shader_translate import translate
@@ -71,32 +70,6 @@ class ArraySamplers:
                       bias, lod)
 
 
-def _vertex_sources(program, layout: VaryingLayout, state, by_stage: bool):
-    """Per varying of the layout: the output register that feeds it (or None)."""
-    sm3 = program.version >= (3, 0)
-    outputs = {(usage, index): (type_, reg) for type_, reg, usage, index, _m in program.outputs}
-    sources = []
-    for v in layout:
-        if sm3:
-            usage = 0 if v.semantic == POSITION else USAGE_SEMANTICS.index(v.semantic)
-            key = outputs.get((usage, v.index))
-        elif v.semantic == POSITION:
-            key = (RASTOUT, 0)
-        elif v.semantic == COLOR:
-            key = (ATTROUT, v.index)
-        elif v.semantic == FOG:
-            key = (RASTOUT, 1)
-        elif v.semantic == PSIZE:
-            key = (RASTOUT, 2)
-        else:
-            n = v.index
-            if by_stage:
-                n = int(state.tss[v.index][D3DTSS_TEXCOORDINDEX]) & 0xFFFF
-            key = (TEXCRDOUT, n)
-        sources.append((v, key))
-    return sources
-
-
 def shader_vertices(state, attrs: dict, n: int, layout: VaryingLayout, by_stage: bool,
                     max_point_size: float) -> np.ndarray:
     """The vertex table ``(n, layout.width)`` of a draw with a vertex shader (module doc).
@@ -106,7 +79,7 @@ def shader_vertices(state, attrs: dict, n: int, layout: VaryingLayout, by_stage:
     """
     program = state.vertex_program
     sm3 = program.version >= (3, 0)
-    sources = _vertex_sources(program, layout, state, by_stage)
+    sources = vertex_shader_sources(program, layout, state.tss, by_stage)
     wanted = {key for _v, key in sources if key is not None}
     fn = translate(program, wanted)
     inputs = {(INPUT, index): attrs[(usage, usage_index)]

@@ -40,7 +40,7 @@ from ..shader.registers import (ADDR, ATTROUT, COLOROUT, CONST, CONSTBOOL, DEPTH
                                 LOOP, MISCTYPE, OUTPUT, PREDICATE, RASTOUT, TEMP, TEXCRDOUT,
                                 TEXTURE, register_file)
 from . import shader_ops
-from .shader_liveness import COMPONENTWISE, MATRIX, SCALAR, live_components, reads
+from .shader_liveness import MATRIX, SCALAR, live_components
 from .shader_structure import Break, Call, If, Loop, Op, base_name, structure
 
 __all__ = ["ShaderFunction", "translate", "MAX_LOOP_COUNT", "MAX_CALL_DEPTH"]
@@ -255,7 +255,7 @@ class _Generator:
             self.inputs |= {(t, k) for k in range(count)}
         for t, i in sorted(k for k in self.inputs if k[0] not in self.listed_inputs):
             head.append(f"    _v = IN.get(({t}, {i}), [Z, Z, Z, Z])")
-            head.append(f"    " + ", ".join(f"V{t}_{i}_{c}" for c in range(4)) + " = _v")
+            head.append("    " + ", ".join(f"V{t}_{i}_{c}" for c in range(4)) + " = _v")
         for t in sorted(self.relative_out):
             head.append(f"    L{t} = [[Z, Z, Z, Z] for _ in range({self.files[t].count})]")
         outs = []
@@ -398,7 +398,7 @@ class _Generator:
         if breaks:
             brk, m = self.fresh("brk"), self.fresh("m")
             self.emit(f"{brk} = np.zeros(SHAPE, bool)")
-            self.emit(f"{m} = " + (f"np.ones(SHAPE, bool)" if ctx.active is None
+            self.emit(f"{m} = " + ("np.ones(SHAPE, bool)" if ctx.active is None
                                    else f"{ctx.active}"))
             inner = _Context(m, brk, ctx.depth)
         else:

@@ -12,12 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..constants import (D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN,
-                         D3DTSS_TEXCOORDINDEX)
-from ..shader.registers import ATTROUT, INPUT, RASTOUT, TEXCRDOUT
+from ..constants import D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN
+from ..shader.registers import INPUT
 from ..state import StateSnapshot, sampler_slot
-from ..varyings import (COLOR, FOG, POSITION, PSIZE, USAGE_SEMANTICS,
-                        VaryingLayout)
+from ..varyings import COLOR, FOG, PSIZE, VaryingLayout, vertex_shader_sources
 from .arith import sat
 from .shader_sampling import ShaderSampler
 from .shader_vm import run_vertex
@@ -53,26 +51,7 @@ class VertexShaderStage:
                      for k, _type in program.samplers}
             self.sample = ShaderSampler(state, slots)
         # Where each varying comes from: a register key, and for PSIZE / COLOR0 the rule.
-        self.sources = []
-        outputs = {(usage, index): (type_, reg) for type_, reg, usage, index, _m in program.outputs}
-        for v in layout:
-            if self.sm3:
-                usage = 0 if v.semantic == POSITION else USAGE_SEMANTICS.index(v.semantic)
-                key = outputs.get((usage, v.index))
-            elif v.semantic == POSITION:
-                key = (RASTOUT, 0)
-            elif v.semantic == COLOR:
-                key = (ATTROUT, v.index)
-            elif v.semantic == FOG:
-                key = (RASTOUT, 1)
-            elif v.semantic == PSIZE:
-                key = (RASTOUT, 2)
-            else:
-                n = v.index
-                if by_stage:
-                    n = int(state.tss[v.index][D3DTSS_TEXCOORDINDEX]) & 0xFFFF
-                key = (TEXCRDOUT, n)
-            self.sources.append((v, key))
+        self.sources = vertex_shader_sources(program, layout, state.tss, by_stage)
 
     def process(self, el: dict) -> list:
         """Run the program on one vertex; its outputs in layout order (module docstring)."""

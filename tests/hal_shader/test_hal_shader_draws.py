@@ -141,11 +141,13 @@ def test_vs2_ps2_perspective_texturing_with_mipmaps():
     match(scene(VS_PERSPECTIVE, PS_TEXTURE))
 
 
+def _depth_less(dev):
+    dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
+    dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_LESS)
+
+
 def test_depth_test_and_occlusion_count_with_shaders():
-    def depth(dev):
-        dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
-        dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_LESS)
-    match(scene(VS_PERSPECTIVE, PS_TEXTURE, verts=_triangles(6, 3), setup=depth))
+    match(scene(VS_PERSPECTIVE, PS_TEXTURE, verts=_triangles(6, 3), setup=_depth_less))
 
 
 VS3 = """vs_3_0
@@ -188,9 +190,7 @@ mul oDepth, v2_abs.x, c10.y
 
 
 def test_vs3_ps3_vface_vpos_derivatives_texkill_and_odepth():
-    def depth(dev):
-        dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
-        dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_LESS)
+    depth = _depth_less
     full = match(scene(VS3, PS3, verts=_triangles(5, 7), setup=depth))
     no_kill = match(scene(VS3, PS3.replace("texkill r0\n", ""), verts=_triangles(5, 7),
                           setup=depth))
