@@ -378,7 +378,7 @@ class Pipeline:
         ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect, dv)
         flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
         b = self._lines(edges, scr, res.table, flat_e, rect,
-                        bias[tri_of] if bias is not None else None)
+                        bias[tri_of] if bias is not None else None, self._face(ccw_tri, tri_of))
         if b.z is not None and bias is not None:
             with np.errstate(all="ignore"):
                 b.z = b.z + bias[tri_of[b.owner]]
@@ -389,10 +389,16 @@ class Pipeline:
     def _point_fill(self, dv, res, scr, flat, rect, ds):
         ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect, dv)
         flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
-        b = self._points(rows.reshape(-1, 1), scr, res.table, flat_e, rect)
+        b = self._points(rows.reshape(-1, 1), scr, res.table, flat_e, rect,
+                         self._face(ccw_tri, tri_of))
         if ccw_tri is not None:
             b.ccw = ccw_tri[tri_of[b.owner]]
         return b
+
+    def _face(self, ccw_tri, tri_of):
+        """Per edge / vertex of a wireframe or point-filled triangle its triangle's facing,
+        for a pixel shader's vFace (None without one)."""
+        return ccw_tri[tri_of] if self.pixel_shader and ccw_tri is not None else None
 
     def _line_list(self, dv, res, scr, flat, rect, ds):
         return self._lines(res.prims, scr, res.table, flat[res.prim_id] if flat is not None else None,
@@ -401,13 +407,13 @@ class Pipeline:
     def _point_list(self, dv, res, scr, flat, rect, ds):
         return self._points(res.prims, scr, res.table, None, rect)
 
-    def _quad_lines(self, rows, scr, table, flat, rect, bias=None):
+    def _quad_lines(self, rows, scr, table, flat, rect, bias=None, face=None):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         q, src = self._line_quads(rows, scr, table, flat, rect)
         return self._quad_batch(q, src, rect, zs, rhw, bias,
-                                lambda l, o: self.depth.line_fragments(l, zs, rhw, o))
+                                lambda l, o: self.depth.line_fragments(l, zs, rhw, o), None, face)
 
-    def _span_lines(self, rows, scr, table, flat, rect, bias=None):
+    def _span_lines(self, rows, scr, table, flat, rect, bias=None, face=None):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         _xf, _yf, fr = self._line_pixels(rows, scr, rect)
         owner = fr.owner
@@ -441,13 +447,13 @@ class Pipeline:
         q = point_quads(*self._point_squares(rows, scr, table), rect)
         return q, self._source(q.pixel_owner, None, table, rows, scr.rhw[rows], flat)
 
-    def _quad_points(self, rows, scr, table, flat, rect):
+    def _quad_points(self, rows, scr, table, flat, rect, face=None):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         q, src = self._point_quads(rows, scr, table, flat, rect)
         return self._quad_batch(q, src, rect, zs, rhw, None,
-                                lambda l, o: self.depth.point_fragments(zs, rhw, o))
+                                lambda l, o: self.depth.point_fragments(zs, rhw, o), None, face)
 
-    def _span_points(self, rows, scr, table, flat, rect):
+    def _span_points(self, rows, scr, table, flat, rect, face=None):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         owner, x, y = rasterize_points(*self._point_squares(rows, scr, table), rect)
         src = self._source(owner, None, table, rows, rhw, flat)

@@ -9,11 +9,11 @@ import pytest
 from d3dx import D3DXAssembleShader
 from pyd3d9.bench.scenes import PhongPs
 from pyd3d9.constants import (D3DCMP_LESS, D3DCULL_NONE, D3DFMT_A8R8G8B8, D3DFOG_LINEAR,
-                              D3DFVF_DIFFUSE, D3DFVF_TEX1, D3DFVF_XYZ, D3DFVF_XYZRHW,
+                              D3DFILL_POINT, D3DFILL_WIREFRAME, D3DFVF_DIFFUSE, D3DFVF_TEX1, D3DFVF_XYZ, D3DFVF_XYZRHW,
                               D3DPOOL_MANAGED, D3DPT_LINELIST, D3DPT_POINTLIST,
                               D3DPT_TRIANGLELIST, D3DRS_CULLMODE, D3DRS_FOGCOLOR,
                               D3DRS_FOGENABLE, D3DRS_FOGEND, D3DRS_FOGSTART, D3DRS_FOGTABLEMODE,
-                              D3DRS_FOGVERTEXMODE, D3DRS_LIGHTING, D3DRS_POINTSIZE,
+                              D3DRS_FILLMODE, D3DRS_FOGVERTEXMODE, D3DRS_LIGHTING, D3DRS_POINTSIZE,
                               D3DRS_ZENABLE, D3DRS_ZFUNC, D3DSAMP_MAGFILTER, D3DSAMP_MINFILTER,
                               D3DSAMP_MIPFILTER, D3DTA_DIFFUSE, D3DTA_TEXTURE, D3DTOP_MODULATE,
                               D3DTSS_COLORARG1, D3DTSS_COLORARG2, D3DTSS_COLOROP,
@@ -307,3 +307,11 @@ def test_the_phong_bench_scene():
         finally:
             prepared.release()
     match(draw)
+
+
+@pytest.mark.parametrize("fill", [D3DFILL_WIREFRAME, D3DFILL_POINT])
+def test_vface_of_wireframe_and_point_filled_triangles(fill):
+    def mode(dev):
+        dev.SetRenderState(D3DRS_FILLMODE, fill)
+    match(scene(VS3, PS3.replace("texkill r0\n", "").replace(
+        "mul oDepth, v2_abs.x, c10.y\n", ""), verts=_triangles(6, 9), setup=mode))
