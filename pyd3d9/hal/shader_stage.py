@@ -165,32 +165,35 @@ class ShaderPixelStage:
         `src` is the quads' `ShadingSource` (four rows per quad), `position(sel)` their
         (x, y, z, w) rows, `ccw` per pixel True for counter-clockwise triangles or None."""
         d = self.draw
-        pos = position(slice(None))
-        n = pos.shape[0]
+        n = src.owner.shape[0]
         quads = n // 4
-        inputs = {}
+        inputs = {}                                  # component-major (4, quads, 4)
         for key, cols in d["feeds"]:
-            values = np.zeros((4, n), F32)
-            values[3] = 1.0                          # missing components: (0, 0, 0, 1)
-            values[:len(cols)] = src.values(cols, slice(None))
-            inputs[key] = values.T.reshape(quads, 4, 4)
+            if len(cols) == 4:
+                values = src.values(cols, slice(None))
+            else:
+                values = np.zeros((4, n), F32)
+                values[3] = 1.0                      # missing components: (0, 0, 0, 1)
+                values[:len(cols)] = src.values(cols, slice(None))
+            inputs[key] = values.reshape(4, quads, 4)
         if d["vpos"]:
-            vpos = np.zeros((n, 4), F32)
-            vpos[:, 0:2] = pos[:, 0:2]
-            inputs[(MISCTYPE, 0)] = vpos.reshape(quads, 4, 4)
+            vpos = np.zeros((4, n), F32)
+            vpos[0:2] = position(slice(None))[:, 0:2].T
+            inputs[(MISCTYPE, 0)] = vpos.reshape(4, quads, 4)
         if d["face"]:
-            face = np.ones((n, 4), F32)
+            face = np.ones((4, n), F32)
             if ccw is not None:
-                face[ccw] = -1.0
-            inputs[(MISCTYPE, 1)] = face.reshape(quads, 4, 4)
-        out, killed = d["fn"].run_quads(inputs, d["constants"], quads, d["sample"])
+                face[:, ccw] = -1.0
+            inputs[(MISCTYPE, 1)] = face.reshape(4, quads, 4)
+        out, killed = d["fn"].run_quads(inputs, d["constants"], quads, d["sample"],
+                                        planar=True)
         colours = [None] * 4
         depth = None
         for (type_, index), value in out.items():
             if type_ == COLOROUT and index < 4:
-                colours[index] = value.reshape(n, 4)
+                colours[index] = value.reshape(4, n).T
             elif type_ == DEPTHOUT:
-                depth = saturate(value.reshape(n, 4)[:, 0])
+                depth = saturate(value[0].reshape(n))
         if self.fog is not None and colours[0] is not None:
             colours[0] = self._fog(colours[0], src, position)
         kill = killed.reshape(n) if killed.any() else None

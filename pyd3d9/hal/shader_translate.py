@@ -104,32 +104,40 @@ class ShaderFunction:
         self._tables_for, self._tables = constants, (table, ints, bools)
         return self._tables
 
-    def _run(self, inputs, constants, sample, shape):
-        """Run over `shape` lanes in batches of whole quads / vertices that stay in cache."""
+    def _run(self, inputs, constants, sample, shape, planar):
+        """Run over `shape` lanes in batches of whole quads / vertices that stay in cache.
+        Arrays are lane-major (shape + (4,)) or, `planar`, component-major ((4,) + shape)."""
         tables = self._constant_tables(constants)
+        full = (4,) + shape if planar else shape + (4,)
         arrays = {}
         for key in self._layout.inputs:
             value = inputs.get(key)
             if value is not None:
                 value = np.asarray(value, np.float32)
-                if value.shape != shape + (4,):
+                if value.shape != full:
                     raise InvalidCallError(f"{self.program.profile}: input "
                                            f"{self.program.register(*key)} has shape "
-                                           f"{value.shape}, expected {shape + (4,)}")
+                                           f"{value.shape}, expected {full}")
                 arrays[key] = value
-        out = {key: np.empty(shape + (4,), np.float32) for key in self._layout.outputs}
+        out = {key: np.empty(full, np.float32) for key in self._layout.outputs}
         killed = np.zeros(shape, bool)
         step = max(1, _BATCH_LANES // int(np.prod(shape[1:], dtype=int)))
         for start in range(0, shape[0], step):
             rows = slice(start, min(start + step, shape[0]))
             part = (rows.stop - rows.start,) + shape[1:]
-            bound = {key: [np.ascontiguousarray(a[rows, ..., c]) for c in range(4)]
-                     for key, a in arrays.items()}
+            if planar:
+                bound = {key: [a[c, rows] for c in range(4)] for key, a in arrays.items()}
+            else:
+                bound = {key: [np.ascontiguousarray(a[rows, ..., c]) for c in range(4)]
+                         for key, a in arrays.items()}
             with np.errstate(all="ignore"):
                 regs, kill = self._fn(bound, *tables, sample, part)
             for key, comps in regs.items():
                 for c in range(4):
-                    out[key][rows, ..., c] = comps[c]
+                    if planar:
+                        out[key][c, rows] = comps[c]
+                    else:
+                        out[key][rows, ..., c] = comps[c]
             killed[rows] = kill
         for a in out.values():
             nan = np.isnan(a)
@@ -138,29 +146,32 @@ class ShaderFunction:
         return out, killed
 
     def run_vertices(self, inputs: dict, constants: ShaderConstants, count: int,
-                     sample=None) -> dict:
+                     sample=None, planar: bool = False) -> dict:
         """Run a vertex shader over `count` vertices.
 
         `inputs` maps (type, index) (v# is (1, k)) to (count, 4) float32 arrays; a missing
         input reads 0. Returns (type, index) -> (count, 4) float32 for the translated outputs
         the program writes. `sample` serves vs_3_0's texldl (see the module docstring).
+        `planar`: inputs and outputs are component-major, (4, count).
         """
         if self.program.kind != "vs":
             raise InvalidCallError(f"run_vertices: {self.program.profile} is not a vertex "
                                    "shader")
-        return self._run(inputs, constants, sample, (int(count),))[0]
+        return self._run(inputs, constants, sample, (int(count),), planar)[0]
 
-    def run_quads(self, inputs: dict, constants: ShaderConstants, quads: int, sample=None):
+    def run_quads(self, inputs: dict, constants: ShaderConstants, quads: int, sample=None,
+                  planar: bool = False):
         """Run a pixel shader over `quads` 2×2 quads in lockstep.
 
         `inputs` maps (type, index) — v# (1, k), t# (3, k), vPos (17, 0), vFace (17, 1) — to
         (quads, 4, 4) float32 arrays: quad, pixel in the order (qx, qy), (qx+1, qy),
         (qx, qy+1), (qx+1, qy+1), component. Returns (outputs, killed): (type, index) ->
-        (quads, 4, 4) float32, and the (quads, 4) texkill mask.
+        (quads, 4, 4) float32, and the (quads, 4) texkill mask. `planar`: inputs and
+        outputs are component-major, (4, quads, 4) (no interleaving copies).
         """
         if self.program.kind != "ps":
             raise InvalidCallError(f"run_quads: {self.program.profile} is not a pixel shader")
-        return self._run(inputs, constants, sample, (int(quads), 4))
+        return self._run(inputs, constants, sample, (int(quads), 4), planar)
 
 
 _cache: OrderedDict = OrderedDict()

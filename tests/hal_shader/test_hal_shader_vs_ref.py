@@ -206,3 +206,22 @@ def test_translation_is_cached_by_program_bytes_and_outputs():
     assert a is not b and translate(a) is translate(b)
     assert translate(a, [(6, 1)]) is not translate(a)
     assert translate(a, [(6, 1)]).outputs == ((6, 1),)
+
+
+def test_planar_arrays_give_the_lane_major_results():
+    p = program(PS_HEAD + "dcl_2d s0\ntexld r0, v0, s0\nmul r1, r0, v1\ntexkill v2\n"
+                "mov oC0, r1\nmov oDepth, r0.y")
+    inputs = ps_inputs(4)
+    fn = translate(p)
+    out, killed = fn.run_quads(inputs, constants(4), Q, ArraySampler())
+    planar = {k: np.ascontiguousarray(np.moveaxis(v, -1, 0)) for k, v in inputs.items()}
+    out_p, killed_p = fn.run_quads(planar, constants(4), Q, ArraySampler(), planar=True)
+    assert (killed == killed_p).all() and killed.any() and not killed.all()
+    for key in out:
+        assert (np.moveaxis(out_p[key], 0, -1).view(np.uint32) == out[key].view(np.uint32)).all()
+    vs = translate(program(VS_HEAD + "mov o1, v0\nrsq o2, v1.x"))
+    v = vs_inputs(2)
+    lane = vs.run_vertices(v, constants(1), N)
+    plane = vs.run_vertices({k: np.ascontiguousarray(a.T) for k, a in v.items()}, constants(1),
+                            N, planar=True)
+    assert all((plane[k].T.view(np.uint32) == lane[k].view(np.uint32)).all() for k in lane)
