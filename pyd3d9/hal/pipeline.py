@@ -27,7 +27,7 @@ import numpy as np
 from ..backend import DrawPacket, QuadRecord
 from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIREFRAME,
                          D3DRS_POINTSPRITEENABLE, D3DRS_SCISSORTESTENABLE)
-from ..varyings import PSIZE, wrap_columns
+from ..varyings import PSIZE, shader_wrap_columns, wrap_columns
 from .arith import saturate
 from .clip import ClipResult, clip, clip_planes, clip_pretransformed, drop_unclippable
 from .depth import DepthStage, DepthStencilTarget
@@ -37,6 +37,7 @@ from .options import HalOptions
 from .output_merger import OutputMerger, merge_values
 from .pixel import ShadingSource, build_pixel_stage
 from .quads import line_quads, point_quads, quad_records, triangle_quads
+from .shader_stage import PIXEL_SHADER, ShaderPixelStage, shader_vertices
 from .raster import (max_columns, min_columns, rasterize_lines, rasterize_points,
                      rasterize_triangles, setup_triangles, sprite_coordinates, to_screen)
 from .target import ColourTarget
@@ -225,8 +226,13 @@ class Pipeline:
         self.flat_columns = layout.flat_columns() if key.flat else ()
         self.psize_column = layout.offset(PSIZE) if layout.has(PSIZE) else None
         self.depth = DepthStage(key, options)
-        self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage, key.fog,
-                                             key.texture_stages)
+        # a pixel shader (contract §17) or the fixed-function stage / the device's override
+        self.pixel_shader = isinstance(key.pixel_stage, tuple) and key.pixel_stage[0] == PIXEL_SHADER
+        if self.pixel_shader:
+            self.pixel_stage = ShaderPixelStage(layout, key.fog, key.pixel_stage[1])
+        else:
+            self.pixel_stage = build_pixel_stage(layout, key.specular, key.pixel_stage, key.fog,
+                                                 key.texture_stages)
         self.merger = OutputMerger(key, options.primitive_layer_min)
         self._sprites = False                       # set per draw from its state
         self.two_sided = key.stencil is not None and key.stencil[4] is not None
@@ -258,14 +264,21 @@ class Pipeline:
             asm = assemble(packet, self.options.deduplicate_indexed)
         else:
             asm, world = inputs
-        table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
-                                 self.max_point_size, self.key.layout, asm.unit_range,
-                                 self.key.ffp_vertex, packet.elements, world, self.texcoords,
-                                 self.texcoord_needs)
+        wrap = self.wrap
+        if st.vertex_program is not None and not packet.pretransformed:
+            table = shader_vertices(st, asm.attrs, asm.n_vertices, self.key.layout,
+                                    not self.pixel_shader, self.max_point_size)
+            wrap = shader_wrap_columns(self.key.layout, st.rs, st.tss,
+                                       by_stage=not self.pixel_shader)
+        else:
+            table = process_vertices(st, asm.attrs, asm.n_vertices, packet.pretransformed,
+                                     self.max_point_size, self.key.layout, asm.unit_range,
+                                     self.key.ffp_vertex, packet.elements, world,
+                                     self.texcoords, self.texcoord_needs)
         flat = table[asm.provoking][:, list(self.flat_columns)] if self.flat_columns else None
         prims = asm.prims
-        if self.wrap:                               # D3DRS_WRAPn before clipping (contract §14)
-            table, prims = wrap_primitives(table, prims, self.wrap)
+        if wrap:                                    # D3DRS_WRAPn before clipping (contract §14)
+            table, prims = wrap_primitives(table, prims, wrap)
         res = self.clipper(table, prims, asm.prim_id, st)
         scr = to_screen(res.table, st.viewport, packet.pretransformed)
         if self.key.primitive not in (POINTS, LINES):
@@ -289,7 +302,8 @@ class Pipeline:
             ts, huge = setup_triangles(scr.xf[rows], scr.yf[rows], scr.valid[rows], self.key.cull,
                                        rect, solid=self.key.fill == D3DFILL_SOLID)
         rows = rows[ts.keep]
-        ccw_tri = np.asarray(ts.area < 0, dtype=bool) if self.two_sided else None
+        ccw_tri = np.asarray(ts.area < 0, dtype=bool) if self.two_sided or self.pixel_shader \
+            else None
         zs = scr.zs[rows]
         bias = self.depth.triangle_bias(scr.xf[rows], scr.yf[rows], zs, dv.bias)
         return ts, huge, rows, ccw_tri, zs, bias
@@ -321,21 +335,33 @@ class Pipeline:
         ts, rows, ccw_tri, zs, bias, q, rhw, src = self._quads(res, scr, rect, dv, flat)
         return self._quad_batch(q, src, rect, zs, rhw, bias,
                                 lambda l, o: self.depth.triangle_fragments(l, zs, rhw, o, bias),
-                                ccw_tri)
+                                ccw_tri if self.two_sided else None, ccw_tri)
 
-    def _quad_batch(self, q, src, rect, zs, rhw, bias, depth, ccw=None):
+    def _quad_batch(self, q, src, rect, zs, rhw, bias, depth, ccw=None, face=None):
         """Quads through the pixel stage: every quad pixel is shaded (so derivatives exist
         for the whole quad), only the fragments reach the output merger.  `zs`, `rhw` and
         `bias` (or None) are per owner; `depth(bary, owner)` gives the fragments' (z, w);
-        `ccw` the facing per owner or None."""
+        `ccw` the facing per owner or None (two-sided stencil), `face` the same for a pixel
+        shader's vFace (None: front).  A pixel shader's texkilled pixels are no fragments,
+        and its oDepth replaces their depth (contract §17)."""
         owner = q.pixel_owner
         position = _positions(None, rect, owner, q.bary, zs, rhw, bias, (q.px, q.py))
-        colours = self.pixel_stage(src, slice(None), position, quads=True)
-        cov = np.flatnonzero(q.covered)
+        shader_depth = None
+        covered = q.covered
+        if self.pixel_shader:
+            colours, shader_depth, killed = self.pixel_stage.shade_quads(
+                src, position, None if face is None else face[owner])
+            if killed is not None:
+                covered = covered & ~killed
+        else:
+            colours = self.pixel_stage(src, slice(None), position, quads=True)
+        cov = np.flatnonzero(covered)
         if cov.shape[0] == owner.shape[0]:          # no helper pixels to drop
             cov = slice(None)
         owner = owner[cov]
         z, w = depth(None if q.bary is None else q.bary[:, cov], owner)
+        if shader_depth is not None and z is not None:
+            z = shader_depth[cov]
         if isinstance(cov, slice):
             def shade(sel):
                 return [None if c is None else c[sel] for c in colours]
@@ -356,7 +382,7 @@ class Pipeline:
         ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect, dv)
         flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
         b = self._lines(edges, scr, res.table, flat_e, rect,
-                        bias[tri_of] if bias is not None else None)
+                        bias[tri_of] if bias is not None else None, self._face(ccw_tri, tri_of))
         if b.z is not None and bias is not None:
             with np.errstate(all="ignore"):
                 b.z = b.z + bias[tri_of[b.owner]]
@@ -367,25 +393,31 @@ class Pipeline:
     def _point_fill(self, dv, res, scr, flat, rect, ds):
         ts, rows, ccw_tri, bias, edges, tri_of = self._edges(res, scr, rect, dv)
         flat_e = flat[res.prim_id[ts.keep]][tri_of] if flat is not None else None
-        b = self._points(rows.reshape(-1, 1), scr, res.table, flat_e, rect)
+        b = self._points(rows.reshape(-1, 1), scr, res.table, flat_e, rect,
+                         self._face(ccw_tri, tri_of))
         if ccw_tri is not None:
             b.ccw = ccw_tri[tri_of[b.owner]]
         return b
+
+    def _face(self, ccw_tri, tri_of):
+        """Per edge / vertex of a wireframe or point-filled triangle its triangle's facing,
+        for a pixel shader's vFace (None without one)."""
+        return ccw_tri[tri_of] if self.pixel_shader and ccw_tri is not None else None
 
     def _line_list(self, dv, res, scr, flat, rect, ds):
         return self._lines(res.prims, scr, res.table, flat[res.prim_id] if flat is not None else None,
                            rect)
 
     def _point_list(self, dv, res, scr, flat, rect, ds):
-        return self._points(res.prims, scr, res.table, None, rect, self._sprites)
+        return self._points(res.prims, scr, res.table, None, rect, sprites=self._sprites)
 
-    def _quad_lines(self, rows, scr, table, flat, rect, bias=None):
+    def _quad_lines(self, rows, scr, table, flat, rect, bias=None, face=None):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         q, src = self._line_quads(rows, scr, table, flat, rect)
         return self._quad_batch(q, src, rect, zs, rhw, bias,
-                                lambda l, o: self.depth.line_fragments(l, zs, rhw, o))
+                                lambda l, o: self.depth.line_fragments(l, zs, rhw, o), None, face)
 
-    def _span_lines(self, rows, scr, table, flat, rect, bias=None):
+    def _span_lines(self, rows, scr, table, flat, rect, bias=None, face=None):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         _xf, _yf, fr = self._line_pixels(rows, scr, rect)
         owner = fr.owner
@@ -424,13 +456,13 @@ class Pipeline:
             src.sprite = sprite_coordinates(*squares, q.pixel_owner, q.px, q.py)
         return q, src
 
-    def _quad_points(self, rows, scr, table, flat, rect, sprites: bool = False):
+    def _quad_points(self, rows, scr, table, flat, rect, face=None, sprites: bool = False):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         q, src = self._point_quads(rows, scr, table, flat, rect, sprites)
         return self._quad_batch(q, src, rect, zs, rhw, None,
-                                lambda l, o: self.depth.point_fragments(zs, rhw, o))
+                                lambda l, o: self.depth.point_fragments(zs, rhw, o), None, face)
 
-    def _span_points(self, rows, scr, table, flat, rect, sprites: bool = False):
+    def _span_points(self, rows, scr, table, flat, rect, face=None, sprites: bool = False):
         rhw, zs = scr.rhw[rows], scr.zs[rows]
         squares = self._point_squares(rows, scr, table)
         owner, x, y = rasterize_points(*squares, rect)
@@ -503,7 +535,9 @@ class Pipeline:
                   for slot, _fmt, mask in key.colour_slots]
         values = merge_values(st.rs)
         # point lists under D3DRS_POINTSPRITEENABLE sample at sprite coordinates (§6)
-        self._sprites = key.primitive == POINTS and bool(st.rs[D3DRS_POINTSPRITEENABLE])
+        # (fixed-function texture stages only: a pixel shader reads its own inputs)
+        self._sprites = (key.primitive == POINTS and bool(st.rs[D3DRS_POINTSPRITEENABLE])
+                         and st.pixel_program is None)
         self.pixel_stage.begin(st, packet.pretransformed)
         dv = DrawValues(allowed, self.depth.bias_values(st))
         if self.cull_first and res.prims.shape[0] > self.options.small_draw_triangles:
