@@ -107,9 +107,9 @@ class HalDevice:
         self._pixel_stage_override = value
 
     def executes_shaders(self, program) -> bool:
-        """Backend.executes_shaders: HAL translates shader model 2.0 and later programs
-        (`shader_translate.py`); vs_1_1 / ps_1_x draws are refused with E_NOTIMPL."""
-        return program.version >= (2, 0)
+        """Backend.executes_shaders: HAL runs every D3D9 version (`shader_translate.py`,
+        ps_1_x in `shader_ps1x.py`)."""
+        return True
 
     def draw(self, packet: DrawPacket, defer: bool = False) -> int:
         """Backend.draw: draw the packet into its targets; return the occlusion count.

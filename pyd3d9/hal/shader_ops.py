@@ -16,7 +16,7 @@ import numpy as np
 from .arith import saturate
 
 __all__ = ["Z", "ONE", "INF", "sat", "sgn", "frc", "vmin", "vmax", "slt", "sge", "cmp",
-           "rcp", "rsq", "exp2", "log2", "power", "cos", "sin", "lit", "mova", "dsx", "dsy",
+           "rcp", "rsq", "exp2", "log2", "power", "expp_vs11", "cos", "sin", "lit", "mova", "dsx", "dsy",
            "const_gather", "list_gather", "list_scatter", "sample_lanes", "FAR"]
 
 F = np.float32
@@ -100,6 +100,12 @@ def power(a, b):
     return _f64(np.power, np.abs(a), b)
 
 
+def expp_vs11(x):
+    """vs_1_1 expp: (2^floor(x), x − floor(x), 2^x, 1), the fraction a float32 subtraction."""
+    whole = np.floor(x)
+    return exp2(whole), x - whole, exp2(x), ONE
+
+
 def cos(x):
     return _f64(np.cos, x)
 
@@ -116,9 +122,10 @@ def lit(x, y, w):
     return ONE, lit_y, lit_z, ONE
 
 
-def mova(x):
-    """a0 = floor(float64(x) + 0.5) as int64; NaN, ±inf, |x| ≥ 2³¹ give FAR."""
-    r = np.floor(np.asarray(x, np.float64) + 0.5)
+def mova(x, offset=0.5):
+    """a0 = floor(float64(x) + offset) as int64; NaN, ±inf, |x| ≥ 2³¹ give FAR. The offset
+    is 0.5 for mova (round half up) and 0 for vs_1_1's `mov a0.x` (floor)."""
+    r = np.floor(np.asarray(x, np.float64) + offset)
     ok = np.isfinite(r) & (np.abs(r) < FAR)
     return np.where(ok, r, FAR).astype(np.int64)
 

@@ -5,7 +5,7 @@ registers from the declaration's elements by their dcl usage, run over the whole
 once, the outputs written into the draw's varying layout by contract §17's linkage (before
 vs_3_0 by register, oD0/oD1 `sat`-ed, an unwritten oD0 white; vs_3_0 by the usage of each
 `dcl_<usage> o#`). `ShaderPixelStage` is the pixel stage when a pixel shader is bound: it
-runs the program on every pixel of every quad (helper pixels included, contract §10) and
+runs the program (a ps_1_x one with the texture-stage states it reads, contract §16.1) on every pixel of every quad (helper pixels included, contract §10) and
 returns the oC# colours by render-target slot, sat(oDepth.x) when written and the texkill
 mask; before ps_3_0 the fixed-function fog blends oC0 afterwards. `ArraySamplers` hands the
 translated code HAL's vectorized samplers (`sampler.build_sampler`) on the bound textures.
@@ -17,6 +17,7 @@ import numpy as np
 
 from ..constants import D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN
 from ..shader.registers import COLOROUT, DEPTHOUT, INPUT, MISCTYPE, TEXTURE
+from ..shader.ps1x import stage_inputs
 from ..state import sampler_slot
 from ..varyings import (COLOR, FOG, PSIZE, TEXCOORD, USAGE_SEMANTICS, VaryingLayout,
                         vertex_shader_sources)
@@ -149,8 +150,12 @@ class ShaderPixelStage:
                     feeds.append(((TEXTURE, v.index),
                                   tuple(range(offset, offset + v.components))))
         read = {(t, i) for t, i in program.reads}
+        ps1x = program.version < (2, 0)
+        if ps1x:                         # coordinate sets that tex-like instructions address
+            read |= {(t, i) for t, i, *_rest in program.inputs}
         self.draw = {
             "program": program, "fn": translate(program),
+            "stages": {"stages": stage_inputs(snapshot.tss)} if ps1x else {},
             "feeds": tuple(f for f in feeds if f[0] in read or program.version >= (3, 0)),
             "constants": snapshot.ps_constants,
             "sample": ArraySamplers(snapshot, {k: (k, sampler_slot(k))
@@ -186,7 +191,7 @@ class ShaderPixelStage:
                 face[:, ccw] = -1.0
             inputs[(MISCTYPE, 1)] = face.reshape(4, quads, 4)
         out, killed = d["fn"].run_quads(inputs, d["constants"], quads, d["sample"],
-                                        planar=True)
+                                        planar=True, **d["stages"])
         colours = [None] * 4
         depth = None
         for (type_, index), value in out.items():

@@ -40,6 +40,7 @@ from ..shader.registers import (ADDR, ATTROUT, COLOROUT, CONST, CONSTBOOL, DEPTH
                                 LOOP, MISCTYPE, OUTPUT, PREDICATE, RASTOUT, TEMP, TEXCRDOUT,
                                 TEXTURE, register_file)
 from . import shader_ops
+from .shader_ps1x import Ps1xFunction
 from .shader_liveness import MATRIX, SCALAR, live_components
 from .shader_structure import Break, Call, If, Loop, Op, base_name, structure
 
@@ -188,7 +189,8 @@ def output_types(program: Program) -> frozenset:
 
 def translate(program: Program, outputs=None) -> ShaderFunction:
     """The translated function of `program` computing the output registers `outputs`
-    (an iterable of (type, index); None: every output the program writes). Cached."""
+    (an iterable of (type, index); None: every output the program writes). Cached.
+    A ps_1_x program gets a `shader_ps1x.Ps1xFunction` (same `run_quads`, plus `stages`)."""
     types = output_types(program)
     if outputs is None:
         wanted = _writable(program, types)
@@ -199,11 +201,11 @@ def translate(program: Program, outputs=None) -> ShaderFunction:
     if fn is not None:
         _cache.move_to_end(key)
         return fn
-    if program.version < (2, 0):
-        raise InvalidCallError(f"{program.profile}: HAL translates shader model 2.0 and "
-                               "later programs only")
-    source, layout = _Generator(program, wanted).generate()
-    fn = ShaderFunction(program, tuple(sorted(wanted)), source, layout)
+    if program.kind == "ps" and program.version < (2, 0):
+        fn = Ps1xFunction(program)
+    else:
+        source, layout = _Generator(program, wanted).generate()
+        fn = ShaderFunction(program, tuple(sorted(wanted)), source, layout)
     _cache[key] = fn
     if len(_cache) > _CACHE_SIZE:
         _cache.popitem(last=False)
@@ -229,6 +231,8 @@ class _Generator:
 
     def __init__(self, program: Program, wanted: frozenset):
         self.p = program
+        #: vs_1_1's own forms (contract §16.1): mov to a0 floors, expp has four parts.
+        self.vs11 = program.kind == "vs" and program.version == (1, 1)
         self.files = register_file(program.kind, program.version)
         self.wanted = wanted
         self.tree = structure(program)
@@ -496,7 +500,13 @@ class _Generator:
         if name in binary:
             return {k: binary[name].format(g(0, 0, k), g(1, 0, k)) for k in comps}
         if name == "mov":
+            if self.vs11 and ins.dst.type == ADDR:
+                return {k: f"O.mova({g(0, 0, k)}, 0.0)" for k in comps}
             return {k: g(0, 0, k) for k in comps}
+        if name == "expp" and self.vs11:
+            e = self.fresh("_e")
+            self.emit(f"{e} = O.expp_vs11({g(0, 0, 0)})")
+            return {k: f"{e}[{k}]" for k in comps}
         if name == "mad":
             return {k: f"{g(0, 0, k)} * {g(1, 0, k)} + {g(2, 0, k)}" for k in comps}
         if name == "lrp":

@@ -30,7 +30,6 @@ from ..constants import (D3DDEVTYPE_REF, D3DFILL_POINT, D3DPT_LINELIST, D3DPT_LI
                          D3DRS_CULLMODE, D3DRS_DEPTHBIAS, D3DRS_FILLMODE, D3DRS_LASTPIXEL,
                          D3DRS_SCISSORTESTENABLE, D3DRS_SHADEMODE, D3DRS_SLOPESCALEDEPTHBIAS,
                          D3DRS_SPECULARENABLE, D3DSHADE_FLAT)
-from ..errors import NotAvailableError
 from ..memory import SurfaceMemory
 from ..varyings import PSIZE, shader_wrap_columns, wrap_columns
 from .clip import Clipper, PretransformedClipper, user_planes_to_clip
@@ -246,27 +245,16 @@ class RefDevice:
 
     @staticmethod
     def executes_shaders(program) -> bool:
-        """Backend.executes_shaders: REF interprets shader model 2.0 and later programs
-        (`shader_vm`, contract §16)."""
-        return program.version >= (2, 0)
-
-    @classmethod
-    def _check(cls, packet: DrawPacket) -> None:
-        state = packet.state
-        for program in (state.vertex_program, state.pixel_program):
-            if program is not None and not cls.executes_shaders(program):
-                raise NotAvailableError(f"REF device: {program.profile} programs are not "
-                                        "interpreted (D3DERR_NOTAVAILABLE instead of drawing "
-                                        "something else)")
+        """Backend.executes_shaders: REF interprets every D3D9 version (`shader_vm`,
+        ps_1_x in `shader_ps1x`, contract §16)."""
+        return True
 
     def draw(self, packet: DrawPacket, defer: bool = False) -> int:
         """Draw `packet` into its render targets and depth-stencil surface; return the
         number of samples that passed the depth and stencil tests (contract §8.4).
 
-        REF always draws at once (`defer` is ignored). A packet with a vertex or pixel
-        shader raises NotAvailableError.
+        REF always draws at once (`defer` is ignored).
         """
-        self._check(packet)
         with np.errstate(all="ignore"):
             return _Draw(packet, self.pixel_stage_override).run()
 
@@ -279,7 +267,6 @@ class RefDevice:
         piece, then as the rasterizer hands them over: a solid triangle's and a point's by
         (qy, qx), a line's (and each wireframe edge's, edge by edge) in its pixel order;
         nothing is drawn."""
-        self._check(packet)
         records = []
         with np.errstate(all="ignore"):
             _Draw(packet, None, records).run()

@@ -3,8 +3,9 @@
 `PixelShaderStage` has the shape of the fixed-function `pixel.PixelStage`: `shade(values,
 mask, depths, ccw)` takes one quad from the rasterizer and returns (colours, depths). The
 inputs are read from the varying layout by the linkage rules: ps_2_x v0/v1 from `COLOR` 0/1
-and t#n from (`TEXCOORD`, n); ps_3_0 v# by the usage of its dcl, plus vPos (the pixel's
-integer position) and vFace (±1 by winding). The four pixels run in lockstep, helper pixels
+and t#n from (`TEXCOORD`, n) (ps_1_x too, with the texture-stage states its instructions
+read and r0 as oC0, contract §16.1); ps_3_0 v# by the usage of its dcl, plus vPos (the
+pixel's integer position) and vFace (±1 by winding). The four pixels run in lockstep, helper pixels
 included, so derivatives and texld's implicit LOD come from the quad (contract §10, §16).
 The outputs: oC# are the colours of render-target slot #, a `texkill`ed pixel is not
 written, oDepth.x (`sat`-ed) replaces the depth, and before ps_3_0 the fixed-function fog
@@ -16,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..shader.registers import COLOROUT, DEPTHOUT, INPUT, MISCTYPE, TEXTURE
+from ..shader.ps1x import stage_inputs
 from ..state import StateSnapshot, sampler_slot
 from ..varyings import COLOR, TEXCOORD, USAGE_SEMANTICS, VaryingLayout
 from .arith import sat
@@ -58,6 +60,7 @@ class PixelShaderStage:
                     feeds.append(((TEXTURE, v.index), offset, v.components))
         self.feeds = tuple(feeds)
         self.sample = ShaderSampler(state, {k: (k, sampler_slot(k)) for k, _t in program.samplers})
+        self.stages = stage_inputs(state.tss) if program.version < (2, 0) else ()
         self.fog = None if self.sm3 else PixelFog.of(layout, fog)
 
     def _inputs(self, v, face) -> dict:
@@ -74,7 +77,7 @@ class PixelShaderStage:
             depths = (None,) * len(values)
         face = _BACK if ccw else _FRONT
         result = run_quad(self.program, [self._inputs(v, face) for v in values],
-                          self.constants, self.sample)
+                          self.constants, self.sample, self.stages)
         colours, out_depths = [], list(depths)
         for i, outputs in enumerate(result.outputs):
             if not mask[i] or result.killed[i]:

@@ -1,6 +1,5 @@
 """Shader linkage at the draw (contract §17): the SM3 pairing rules (INVALIDCALL on both
-devices, a runtime rule), HAL's refusal of programs it does not run yet (E_NOTIMPL), and
-what the packet carries: programs, constants, the layout built from VS outputs / PS inputs."""
+devices, a runtime rule), HAL drawing every shader model, and what the packet carries: programs, constants, the layout built from VS outputs / PS inputs."""
 
 from __future__ import annotations
 
@@ -10,7 +9,7 @@ import pytest
 from pyd3d9.constants import (D3DDEVTYPE_HAL, D3DDEVTYPE_REF, D3DERR_INVALIDCALL, D3DFVF_DIFFUSE,
                               D3DFVF_TEX2, D3DFVF_XYZ, D3DFVF_XYZRHW, D3DPT_POINTLIST,
                               D3DPT_TRIANGLESTRIP, D3DRS_FOGENABLE)
-from pyd3d9.errors import E_NOTIMPL, InvalidCallError, NotImplementedD3DError
+from pyd3d9.errors import InvalidCallError
 from pyd3d9.varyings import COLOR, FOG, POSITION, PSIZE, TEXCOORD, VaryingLayout, shader_layout
 from pyd3d9.shader import decode_program
 from sd_helpers import assemble, clip_quad, render, shaders
@@ -55,7 +54,7 @@ def test_shader_model_3_pairs_only_with_itself(devtype, vs, ps, fvf, said):
     assert (px == 0xFF000000).all()
 
 
-def test_hal_draws_sm2_shaders_and_refuses_sm1():
+def test_hal_draws_sm2_shaders_and_sm1_ones():
     def scene(dev, keep):
         shaders(dev, keep, VS2, PS2)
         _draw_quad(dev)
@@ -63,13 +62,11 @@ def test_hal_draws_sm2_shaders_and_refuses_sm1():
     assert (px == 0xFFFF0000).all()
 
     def sm1(dev, keep):
-        shaders(dev, keep, "vs_1_1\ndcl_position v0\nmov oPos, v0\n")
-        with pytest.raises(NotImplementedD3DError) as e:
-            _draw_quad(dev)
-        return e.value
-    _px, err = render(sm1, D3DDEVTYPE_HAL)
-    assert err.hresult == E_NOTIMPL
-    assert "not implemented yet: vs_1_1 shaders on the HalDevice" in str(err)
+        shaders(dev, keep, "vs_1_1\ndcl_position v0\nmov oPos, v0\n",
+                "ps_1_1\ndef c0, 0, 1, 0, 1\nmov r0, c0\n")
+        _draw_quad(dev)
+    px, _ = render(sm1, D3DDEVTYPE_HAL)
+    assert (px == 0xFF00FF00).all()
 
 
 def test_ref_draws_the_same_pair():
