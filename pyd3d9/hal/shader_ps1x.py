@@ -6,9 +6,9 @@ instead of generating code for it as `shader_translate` does for SM2/SM3: the co
 grows with the instruction count, not with the pixel count. The rules are contract §16.1,
 the same float32 steps in the same order as REF's ``ref/shader_ps1x.py``: constants read
 clamp(x, 1), v# `sat`, every result × 2^shift then `sat` or clamp(x, 8), co-issued pairs
-read before either writes, the quad differences of each computed coordinate as the
-sampler's derivatives, the texture-stage states (`shader.ps1x.StageInputs`, data shared with REF) read by
-texbem/texbeml/bem and ps_1_1-1_3's tex.
+read before either writes, the quad differences of each computed coordinate as the sampler's
+derivatives, the texture-stage states (`shader.ps1x.StageInputs`, data shared with REF) read
+by texbem/texbeml/bem and ps_1_1-1_3's tex.
 
 `Ps1xFunction` has the interface of `ShaderFunction.run_quads` plus `stages`;
 `shader_translate.translate` returns one for a ps_1_x program.

@@ -5,10 +5,11 @@ registers from the declaration's elements by their dcl usage, run over the whole
 once, the outputs written into the draw's varying layout by contract §17's linkage (before
 vs_3_0 by register, oD0/oD1 `sat`-ed, an unwritten oD0 white; vs_3_0 by the usage of each
 `dcl_<usage> o#`). `ShaderPixelStage` is the pixel stage when a pixel shader is bound: it
-runs the program (a ps_1_x one with the texture-stage states it reads, contract §16.1) on every pixel of every quad (helper pixels included, contract §10) and
-returns the oC# colours by render-target slot, sat(oDepth.x) when written and the texkill
-mask; before ps_3_0 the fixed-function fog blends oC0 afterwards. `ArraySamplers` hands the
-translated code HAL's vectorized samplers (`sampler.build_sampler`) on the bound textures.
+runs the program (a ps_1_x one with the texture-stage states it reads, contract §16.1) on
+every pixel of every quad (helper pixels included, contract §10) and returns the oC# colours
+by render-target slot, sat(oDepth.x) when written and the texkill mask; before ps_3_0 the
+fixed-function fog blends oC0 afterwards. `ArraySamplers` hands the translated code HAL's
+vectorized samplers (`sampler.build_sampler`) on the bound textures.
 """
 
 from __future__ import annotations

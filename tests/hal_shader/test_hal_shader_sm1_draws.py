@@ -2,11 +2,11 @@
 
 The scenes of test_hal_shader_draws.py: three overlapping random triangles, mip-mapped
 textures on stages 0-3 (trilinear), a vs_1_1 program feeding colours and four texture
-coordinate sets, and ps_1_x programs over the texture-address instructions (tex, texbem/texbeml with the stages' bump states,
-texreg2*, texm3x2*/texm3x3* including the reflections, texkill, texm3x2depth / texdepth
-with the depth test and an occlusion count) and the combiners (cnd, co-issue, phase,
-bem, modifiers, shifts). Each scene must draw something on REF, and the pictures and the
-sample counts must be equal.
+coordinate sets, and ps_1_x programs over the texture-address instructions (tex,
+texbem/texbeml with the stages' bump states, texreg2*, texm3x2*/texm3x3* including the
+reflections, texkill, texm3x2depth / texdepth with the depth test and an occlusion count)
+and the combiners (cnd, co-issue, phase, bem, modifiers, shifts). Each scene must draw
+something on REF, and the pictures and the sample counts must be equal.
 """
 
 from __future__ import annotations
@@ -87,13 +87,26 @@ texm3x3pad t2, t0
 texm3x3spec t3, t0, c4
 mov r0, t3
 """,
-    "ps_1_2-texm3x3tex-texm3x2tex": """ps_1_2
+    "ps_1_2-texm3x2tex": """ps_1_2
 tex t0
 texm3x2pad t1, t0_bx2
 texm3x2tex t2, t0_bx2
 mov r0, t2
 """,
-    "ps_1_3-texm3x3-texdp3": """ps_1_3
+    "ps_1_2-texm3x3tex": """ps_1_2
+tex t0
+texm3x3pad t1, t0
+texm3x3pad t2, t0
+texm3x3tex t3, t0
+mul r0, t3, v0
+""",
+    "ps_1_2-texdp3tex-texdp3": """ps_1_2
+tex t0
+texdp3tex t1, t0
+texdp3 t2, t0
+mad r0, t1, t2, v0
+""",
+    "ps_1_3-texm3x3": """ps_1_3
 tex t0
 texm3x3pad t1, t0
 texm3x3pad t2, t0
