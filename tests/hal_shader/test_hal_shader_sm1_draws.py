@@ -24,7 +24,7 @@ CONSTANTS = ((0.5, 0, 0, 0), (1, 0.5, 0.25, 1), (2, 3, 1, 1), (0.1, -0.2, 0, 0),
              (0.3, 0.6, -0.4, 0.9))
 
 #: vs_1_1: perspective w from z, four coordinate sets with w components, a0 by mov
-#: (floored: 3.7 → c[3 + 5] … c8 is beyond the array: reads 0), expp's four parts.
+#: (floored: c4.x = 3.7 gives a0.x = 3, so c[a0.x + 2] is c5), expp's four parts.
 VS11 = """vs_1_1
 dcl_position v0
 dcl_color v1
