@@ -15,7 +15,9 @@ Choices where the table left room, and why:
   reports PUREDEVICE and HWRASTERIZATION (REF is a software rasterizer, as d3dref9 is).
 - Multisampling: only D3DMULTISAMPLE_NONE exists, so no MULTISAMPLE_TOGGLE raster cap.
 - No patches (RTPATCHES/NPATCHES clear, MaxNpatchTessellationLevel 0).
-- MaxUserClipPlanes is 6 on both (the table's HAL range is 6-8).
+- MaxUserClipPlanes is 8 on both: the top of the table's HAL range 6-8, as SM3 GPUs report
+  it (spec §11.7: HAL a typical SM3 GPU, REF the highest limits; the caps must agree).
+  D3DCLIPSTATUS9 has bits for planes 0-5 only, so planes 6 and 7 clip but leave no status.
 - Shader versions are 3.0: shader *objects* and their constants are implemented and
   validated by the runtime; a draw that would execute a shader raises NotImplementedD3DError
   (see `runtime/draw_validation.py`), so nothing renders wrongly.
@@ -70,7 +72,7 @@ _COMMON = dict(
     MaxSimultaneousTextures=8,
     VertexProcessingCaps=0x17B,
     MaxActiveLights=8,
-    MaxUserClipPlanes=6,
+    MaxUserClipPlanes=8,
     MaxVertexBlendMatrices=4,
     MaxVertexBlendMatrixIndex=255,
     MaxPointSize=256.0,

@@ -25,6 +25,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..constants import D3DRS_CLIPPLANEENABLE
+from ..state import MAX_CLIP_PLANES
 from .vertex import W, X, Y, Z
 
 _F32 = np.float32
@@ -73,10 +74,10 @@ def _view_planes(width: int, height: int) -> tuple:
 def clip_planes(snapshot, width: int, height: int) -> list:
     """The enabled planes in contract order, each a function of a float32 ``(n, k)`` table."""
     planes = list(_view_planes(width, height))
-    enabled = int(snapshot.rs[D3DRS_CLIPPLANEENABLE]) & 0x3F
+    enabled = int(snapshot.rs[D3DRS_CLIPPLANEENABLE]) & ((1 << MAX_CLIP_PLANES) - 1)
     if enabled and snapshot.vertex_program is not None:
         # with a vertex shader the planes are in clip space already (contract §17)
-        for i in range(6):
+        for i in range(MAX_CLIP_PLANES):
             if enabled >> i & 1:
                 a, b, c, d = (_F32(x) for x in snapshot.clip_planes[i])
                 planes.append(lambda v, a=a, b=b, c=c, d=d:
@@ -90,7 +91,7 @@ def clip_planes(snapshot, width: int, height: int) -> list:
             return planes
         if not np.all(np.isfinite(inv)):          # contract §3: disables the user planes
             return planes
-        for i in range(6):
+        for i in range(MAX_CLIP_PLANES):
             if enabled >> i & 1:
                 p = np.asarray(snapshot.clip_planes[i], dtype=np.float64)
                 # plane · inverse(VP)ᵀ: component c = ((p0·inv[c][0] + p1·inv[c][1]) + …) in

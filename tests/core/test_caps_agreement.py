@@ -88,7 +88,7 @@ def test_the_agreement_check_catches_a_difference():
 # -- the spec §2 table ---------------------------------------------------------------------------
 
 #: d3d9-spec.md §2 "Suggested caps", the values both devices share ("same" in the HAL column,
-#: MaxUserClipPlanes 6 of the HAL's 6-8).
+#: MaxUserClipPlanes 8, the top of the HAL's 6-8).
 SPEC_TABLE = {
     "PrimitiveMiscCaps": 0x1FCFF2, "RasterCaps": 0x7772191,
     "ZCmpCaps": 0xFF, "AlphaCmpCaps": 0xFF, "SrcBlendCaps": 0x3FFF, "DestBlendCaps": 0x3FFF,
@@ -101,7 +101,7 @@ SPEC_TABLE = {
     "MaxVertexW": 1e10, "GuardBandLeft": -32768.0, "GuardBandTop": -32768.0,
     "GuardBandRight": 32768.0, "GuardBandBottom": 32768.0,
     "FVFCaps": 0x100008, "MaxTextureBlendStages": 8, "MaxSimultaneousTextures": 8,
-    "VertexProcessingCaps": 0x17B, "MaxActiveLights": 8, "MaxUserClipPlanes": 6,
+    "VertexProcessingCaps": 0x17B, "MaxActiveLights": 8, "MaxUserClipPlanes": 8,
     "MaxVertexBlendMatrices": 4, "MaxVertexBlendMatrixIndex": 255, "MaxPointSize": 256.0,
     "MaxPrimitiveCount": 0x555555, "MaxVertexIndex": 0xFFFFFF,
     "MaxStreams": 16, "MaxStreamStride": 508,

@@ -43,6 +43,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pyd3d9.errors import InvalidCallError
+from pyd3d9.state import MAX_CLIP_PLANES
 from pyd3d9.structs import (D3DCOLORVALUE, D3DLIGHT9, D3DMATERIAL9, D3DVECTOR,
                             D3DVERTEXELEMENT9, D3DVIEWPORT9, RECT)
 from pyd3d9.testing import HeadlessDevice
@@ -145,7 +146,7 @@ class Model:
             s["xform", t] = IDENTITY
         s["viewport", 0] = (0, 0, W, H, 0.0, 1.0)
         s["scissor", 0] = (0, 0, W, H)
-        for i in range(6):
+        for i in range(MAX_CLIP_PLANES):
             s["clip", i] = (0.0,) * 4
         s["material", 0] = ((0.0,) * 4,) * 4 + (0.0,)
         for sampler in SAMPLERS:
@@ -303,7 +304,7 @@ ops = st.one_of(
               st.integers(0, 100), unit, unit),
     st.tuples(st.just("scissor"), st.integers(-50, 50), st.integers(-50, 50),
               st.integers(-50, 50), st.integers(-50, 50)),
-    st.tuples(st.just("clip"), st.integers(0, 5), st.tuples(anyf32, anyf32, anyf32, anyf32)),
+    st.tuples(st.just("clip"), st.integers(0, MAX_CLIP_PLANES - 1), st.tuples(anyf32, anyf32, anyf32, anyf32)),
     st.tuples(st.just("material"), colour, colour, colour, colour, anyf32),
     st.tuples(st.just("light"), st.integers(0, 9), light),
     st.tuples(st.just("enable"), st.integers(0, 9), st.booleans()),
@@ -541,7 +542,7 @@ def check_snapshot(snap, model: Model, objs: Objects, max_point_size: float) -> 
     assert tuple(snap.viewport) == s["viewport", 0]
     assert tuple(snap.scissor) == s["scissor", 0]
     np.testing.assert_array_equal(snap.clip_planes,
-                                  np.array([s["clip", i] for i in range(6)], np.float32))
+                                  np.array([s["clip", i] for i in range(MAX_CLIP_PLANES)], np.float32))
     d, a, sp, e, p = s["material", 0]
     assert snap.material == (tuple(map(f32, d)), tuple(map(f32, a)), tuple(map(f32, sp)),
                              tuple(map(f32, e)), f32(p))

@@ -79,7 +79,7 @@ def test_caps_profiles(d3d):
     assert (ref.MaxPointSize, hal.MaxPointSize) == (256.0, 256.0)
     for caps in (ref, hal):
         assert caps.MaxStreams == 16 and caps.MaxStreamStride == 508
-        assert caps.NumSimultaneousRTs == 4 and caps.MaxUserClipPlanes == 6
+        assert caps.NumSimultaneousRTs == 4 and caps.MaxUserClipPlanes == 8
         assert caps.VertexShaderVersion == 0xFFFE0300 and caps.PixelShaderVersion == 0xFFFF0300
         assert caps.MaxTextureWidth == 8192 and caps.MaxActiveLights == 8
     with pytest.raises(NotAvailableError):

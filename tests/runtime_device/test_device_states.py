@@ -142,13 +142,13 @@ def test_scissor_and_clip_planes(device, devtype):
     device.SetScissorRect(RECT(1, 2, 30, 40))
     r = device.GetScissorRect()
     assert (r.left, r.top, r.right, r.bottom) == (1, 2, 30, 40)
-    assert device.GetClipPlane(5) == [0.0, 0.0, 0.0, 0.0]
+    assert device.GetClipPlane(7) == [0.0, 0.0, 0.0, 0.0]
     device.SetClipPlane(2, (1.0, -2.0, 0.5, 3.0))
     assert device.GetClipPlane(2) == [1.0, -2.0, 0.5, 3.0]
     with pytest.raises(InvalidCallError):
-        device.SetClipPlane(6, (0, 0, 0, 0))
+        device.SetClipPlane(8, (0, 0, 0, 0))
     with pytest.raises(InvalidCallError):
-        device.GetClipPlane(6)
+        device.GetClipPlane(8)
 
 
 def _light(**kw):

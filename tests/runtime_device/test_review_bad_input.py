@@ -52,7 +52,7 @@ def test_failing_state_calls_change_nothing(device):
     _refused(device.SetViewport, None, words=("pViewport",))
     _refused(device.SetTransform, 1, np.eye(4), words=("State 1",))
     _refused(device.SetTransform, D3DTS_WORLD, [1, 2, 3], words=("SetTransform", "pMatrix"))
-    _refused(device.SetClipPlane, 6, [0, 0, 0, 0], words=("Index 6", "MaxUserClipPlanes"))
+    _refused(device.SetClipPlane, 8, [0, 0, 0, 0], words=("Index 8", "MaxUserClipPlanes"))
     _refused(device.SetLight, 7, D3DLIGHT9(Type=9), words=("pLight.Type",))
     _refused(device.SetLight, 7, D3DLIGHT9(Type=D3DLIGHT_POINT, Range=-1.0), words=("Range",))
     _refused(device.SetLight, 7, D3DLIGHT9(Type=D3DLIGHT_POINT, Diffuse=(1, 2)),
