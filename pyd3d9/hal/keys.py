@@ -32,6 +32,7 @@ from ..constants import (D3DCULL_NONE, D3DFILL_POINT, D3DFILL_SOLID, D3DFILL_WIR
                          D3DRS_STENCILPASS, D3DRS_STENCILZFAIL, D3DRS_TWOSIDEDSTENCILMODE,
                          D3DRS_ZENABLE, D3DRS_ZFUNC, D3DRS_ZWRITEENABLE, D3DCMP_ALWAYS,
                          D3DSHADE_FLAT, D3DZB_TRUE, D3DZB_USEW)
+from ..alpha_test import float_alpha_test
 from ..formats import format_info
 from ..varyings import TEXCOORD_TSS, VaryingLayout, texcoord_plan
 from .fog import fog_setup, uses_w_fog
@@ -76,6 +77,7 @@ class PipelineKey(NamedTuple):
     fog: str | None = None    # pixel fog: "varying" (FOG), "table_z", "table_w" or None
     texture_stages: tuple | None = None  # texture_stages.stage_key: the running stages
     texcoord: tuple = ()      # the draw's texcoord_plan: stage coordinates and WRAPn (§14)
+    alpha_float: bool = False  # render target 0 is a float format: float alpha test (§8.1)
 
     # -- sub-keys: what each stage is built from ----------------------------------------
     def vertex_key(self) -> tuple:
@@ -89,7 +91,7 @@ class PipelineKey(NamedTuple):
         return (self.specular, self.layout, self.pixel_stage, self.fog, self.texture_stages)
 
     def merger_key(self) -> tuple:
-        return (self.alpha_func, self.depth, self.zfunc, self.zwrite, self.stencil,
+        return (self.alpha_func, self.alpha_float, self.depth, self.zfunc, self.zwrite, self.stencil,
                 self.blend, self.srgb, self.colour_slots)
 
 
@@ -193,6 +195,7 @@ def make_key(packet: DrawPacket, slots: int, derivatives: bool = False,
         lastpixel=bool(rs[D3DRS_LASTPIXEL]), specular=bool(rs[D3DRS_SPECULARENABLE]),
         depth_bias=bool(bias and (depth is not None or fog == "table_z")),
         alpha_func=int(rs[D3DRS_ALPHAFUNC]) if rs[D3DRS_ALPHATESTENABLE] else None,
+        alpha_float=bool(rs[D3DRS_ALPHATESTENABLE]) and float_alpha_test(packet.render_targets),
         depth=depth, zfunc=int(rs[D3DRS_ZFUNC]) if depth else D3DCMP_ALWAYS,
         zwrite=bool(rs[D3DRS_ZWRITEENABLE]) and depth is not None,
         depth_format=ds.format if ds is not None else 0,

@@ -50,6 +50,7 @@ from ..constants import (D3DBLENDOP_MAX, D3DBLENDOP_MIN, D3DBLENDOP_REVSUBTRACT,
                          D3DSTENCILOP_REPLACE, D3DSTENCILOP_ZERO, D3DRS_ALPHAREF,
                          D3DRS_BLENDFACTOR, D3DRS_STENCILMASK, D3DRS_STENCILREF,
                          D3DRS_STENCILWRITEMASK)
+from ..alpha_test import float_alpha_ref
 from ..formats import d3dcolor_to_rgba, linear_to_srgb
 
 _F32 = np.float32
@@ -455,8 +456,10 @@ class OutputMerger:
         if key.alpha_func is not None:
             rgba = shade(order)
             if rgba[0] is not None:                # the alpha test reads colour 0 (§8.1)
-                a8 = alpha_byte(rgba[0][:, 3])
-                keep = compare(key.alpha_func, a8, values.alpha_ref)
+                if key.alpha_float:
+                    keep = compare(key.alpha_func, rgba[0][:, 3], float_alpha_ref(values.alpha_ref))
+                else:
+                    keep = compare(key.alpha_func, alpha_byte(rgba[0][:, 3]), values.alpha_ref)
                 order = _select(order, keep)
                 rgba = [None if c is None else c[keep] for c in rgba]
         pix = frags.pix[order]

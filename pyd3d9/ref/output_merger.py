@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..alpha_test import float_alpha_ref, float_alpha_test
 from ..caps import device_caps
 from ..constants import (D3DBLEND_BLENDFACTOR, D3DBLEND_BOTHINVSRCALPHA, D3DBLEND_BOTHSRCALPHA,
                          D3DBLEND_DESTALPHA, D3DBLEND_DESTCOLOR, D3DBLEND_INVBLENDFACTOR,
@@ -310,6 +311,8 @@ class OutputMerger:
         self.alpha_test = bool(rs[D3DRS_ALPHATESTENABLE])
         self.alpha_func = int(rs[D3DRS_ALPHAFUNC])
         self.alpha_ref = int(rs[D3DRS_ALPHAREF]) & 0xFF          # spec §12.10
+        self.alpha_float = float_alpha_test(render_targets)
+        self.alpha_ref_float = float_alpha_ref(self.alpha_ref)
 
         zenable = int(rs[D3DRS_ZENABLE])
         self.depth = zenable != D3DZB_FALSE and self.ds is not None and self.ds.d is not None
@@ -359,11 +362,13 @@ class OutputMerger:
         """Contract §8 steps 1–6 for one fragment; `colours[i]` is the RGBA for render
         target i (None or absent: the pixel stage gave target i no colour)."""
         colour0 = colours[0] if colours else None
-        # 1. Alpha test on the 8-bit scale, with colour 0's alpha (a pixel stage that gives
-        #    no colour 0 has nothing to test).
+        # 1. Alpha test on the 8-bit scale (float on a float target 0), with colour 0's
+        #    alpha (a pixel stage that gives no colour 0 has nothing to test).
         if self.alpha_test and colour0 is not None:
-            a8 = int(sat(colour0[3]) * _255 + _HALF)
-            if not compare(self.alpha_func, a8, self.alpha_ref):
+            if self.alpha_float:
+                if not compare(self.alpha_func, F32(colour0[3]), self.alpha_ref_float):
+                    return
+            elif not compare(self.alpha_func, int(sat(colour0[3]) * _255 + _HALF), self.alpha_ref):
                 return
         # 2./3. Depth test, then stencil with its ops (contract §8 steps 2-3).
         word = new_word = zq = None
