@@ -35,7 +35,7 @@ from .state import default_stage_states
 __all__ = ["POSITION", "COLOR", "TEXCOORD", "FOG", "PSIZE", "Varying", "VaryingLayout",
            "ffp_layout", "TexcoordSource", "texcoord_plan", "cascade_length", "TEXCOORD_TSS",
            "wrap_columns", "USAGE_SEMANTICS", "shader_layout", "draw_layout",
-           "shader_wrap_columns", "vertex_shader_sources"]
+           "shader_wrap_columns", "vertex_shader_sources", "SPECULAR_FOG_SOURCE"]
 
 POSITION = "POSITION"
 COLOR = "COLOR"
@@ -347,6 +347,11 @@ def shader_wrap_columns(layout: VaryingLayout, rs, tss=None, by_stage: bool = Fa
     return tuple(out)
 
 
+#: The register feeding `FOG` before vs_3_0 when the program does not write oFog: oD1, whose
+#: saturated w (specular alpha) is the fog factor.
+SPECULAR_FOG_SOURCE = (ATTROUT, 1)
+
+
 def vertex_shader_sources(program, layout: VaryingLayout, tss=None, by_stage: bool = False):
     """Per varying of a layout a vertex shader fills, the output register feeding it
     ((type, index), or None for a vs_3_0 usage the program does not declare), by contract
@@ -367,7 +372,9 @@ def vertex_shader_sources(program, layout: VaryingLayout, tss=None, by_stage: bo
         elif v.semantic == COLOR:
             key = (ATTROUT, v.index)
         elif v.semantic == FOG:
-            key = (RASTOUT, 1)
+            # a program that leaves oFog unwritten fogs by its specular alpha, oD1.w, as the
+            # fixed-function vertex stage does (contract §17, SPECULAR_FOG_SOURCE)
+            key = (RASTOUT, 1) if (RASTOUT, 1) in program.writes else SPECULAR_FOG_SOURCE
         elif v.semantic == PSIZE:
             key = (RASTOUT, 2)
         else:

@@ -18,8 +18,8 @@ import numpy as np
 from ..constants import D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN
 from ..shader.registers import COLOROUT, DEPTHOUT, INPUT, MISCTYPE, TEXTURE
 from ..state import sampler_slot
-from ..varyings import (COLOR, FOG, PSIZE, TEXCOORD, USAGE_SEMANTICS, VaryingLayout,
-                        vertex_shader_sources)
+from ..varyings import (COLOR, FOG, PSIZE, SPECULAR_FOG_SOURCE, TEXCOORD, USAGE_SEMANTICS,
+                        VaryingLayout, vertex_shader_sources)
 from .arith import saturate
 from .fog import fog_setup
 from .shader_translate import translate
@@ -97,7 +97,10 @@ def shader_vertices(state, attrs: dict, n: int, layout: VaryingLayout, by_stage:
         if v.semantic == PSIZE:
             table[:, at] = _point_size(state, reg, max_point_size)
         elif v.semantic == FOG and not sm3:
-            table[:, at] = 0.0 if reg is None else reg[:, 0]
+            if reg is None:
+                table[:, at] = 0.0
+            else:
+                table[:, at] = saturate(reg[:, 3]) if key == SPECULAR_FOG_SOURCE else reg[:, 0]
         elif v.semantic == COLOR and not sm3:
             if reg is None:
                 table[:, at:at + 4] = 1.0 if v.index == 0 else 0.0

@@ -15,7 +15,8 @@ import numpy as np
 from ..constants import D3DRS_POINTSIZE, D3DRS_POINTSIZE_MAX, D3DRS_POINTSIZE_MIN
 from ..shader.registers import INPUT
 from ..state import StateSnapshot, sampler_slot
-from ..varyings import COLOR, FOG, PSIZE, VaryingLayout, vertex_shader_sources
+from ..varyings import (COLOR, FOG, PSIZE, SPECULAR_FOG_SOURCE, VaryingLayout,
+                        vertex_shader_sources)
 from .arith import sat
 from .shader_sampling import ShaderSampler
 from .shader_vm import run_vertex
@@ -63,7 +64,10 @@ class VertexShaderStage:
             if v.semantic == PSIZE:
                 values.append(self._point_size(reg))
             elif v.semantic == FOG and not self.sm3:
-                values.append(reg[0] if reg is not None else F32(0))
+                if reg is None:
+                    values.append(F32(0))
+                else:
+                    values.append(sat(reg[3]) if key == SPECULAR_FOG_SOURCE else reg[0])
             elif v.semantic == COLOR and not self.sm3:
                 if reg is None:
                     values.extend(_WHITE if v.index == 0 else _ZERO4)
