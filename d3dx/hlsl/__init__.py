@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from . import ast
 from .checker import check
 from .diagnostics import CompileError, Diagnostics, MEMORY
+from .limits import deep_recursion
 from .parser import parse
 from .preprocessor import D3DXPreprocessShader, Preprocessor, _as_text
 
@@ -34,14 +35,19 @@ class FrontEndResult:
 def front_end(source, pDefines=None, pInclude=None, entry: str | None = None,
               profile: str | None = None, file: str = MEMORY) -> FrontEndResult:
     """Preprocess, parse and check `source` (str or bytes).  A stage that records an error
-    stops the run there, as fxc does; the messages are in the result's diagnostics."""
+    stops the run there, as fxc does; the messages are in the result's diagnostics.  Nesting
+    deeper than the stages can follow is fxc's `memory exhausted` (d3dx/hlsl/limits.py)."""
     diag = Diagnostics()
     pp = Preprocessor(diag, pDefines, pInclude)
     try:
-        tokens = pp.run(_as_text(source), file)
-        if diag.errors:
-            return FrontEndResult(None, diag)
-        program = parse(tokens, diag, pp.eof)
-        return FrontEndResult(check(program, diag, profile, entry), diag)
+        with deep_recursion():
+            tokens = pp.run(_as_text(source), file)
+            if diag.errors:
+                return FrontEndResult(None, diag)
+            program = parse(tokens, diag, pp.eof)
+            return FrontEndResult(check(program, diag, profile, entry), diag)
     except CompileError:
+        return FrontEndResult(None, diag)
+    except RecursionError:                  # nesting beyond what the stages can follow
+        diag.error(None, "memory exhausted", None)
         return FrontEndResult(None, diag)

@@ -34,7 +34,8 @@ class SourceLocation:
 
 @dataclass(frozen=True)
 class Diagnostic:
-    """One message: severity 'error' or 'warning', fxc's code ('X3004', or '' for #error)."""
+    """One message: severity 'error' or 'warning', fxc's code ('X3004', or '' for #error;
+    None for a line printed without severity, as fxc's parser prints `memory exhausted`)."""
 
     severity: str
     code: str
@@ -43,6 +44,8 @@ class Diagnostic:
 
     def __str__(self) -> str:
         head = f"{self.location}: " if self.location is not None else ""
+        if self.code is None:                   # fxc's parser's own words: no severity
+            return f"{head}{self.message}"
         code = f" {self.code}" if self.code else ""
         return f"{head}{self.severity}{code}: {self.message}"
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 from .diagnostics import Diagnostics, SourceLocation
 
-__all__ = ["Token", "tokenize", "KEYWORDS", "IDENT", "KEYWORD", "INT", "FLOAT", "STRING",
+__all__ = ["Token", "tokenize", "int_value", "KEYWORDS", "IDENT", "KEYWORD", "INT", "FLOAT", "STRING",
            "PUNCT", "OTHER", "EOF"]
 
 IDENT, KEYWORD, INT, FLOAT, STRING, PUNCT, OTHER, EOF = (
@@ -63,12 +63,25 @@ _TOKEN = re.compile(r"""
   | (?P<lc>//[^\n]*)
   | (?P<bc>/\*.*?(?:\*/|\Z))
   | (?P<float>(?:\d+\.\d*|\.\d+)(?:[eE][+-]?\d+)?[hHfFlL]?|\d+[eE][+-]?\d+[hHfFlL]?)
-  | (?P<int>0[xX][0-9a-fA-F]+[uUlL]*|\d+[uUlL]*)
+  | (?P<int>0[xX][0-9a-fA-F]+[uUlL]*|0[0-7]*[uUlL]*|[1-9]\d*[uUlL]*)
   | (?P<ident>[A-Za-z_]\w*)
   | (?P<string>"(?:[^"\\\n]|\\.)*")
   | (?P<punct>""" + "|".join(re.escape(p) for p in _PUNCTS) + r""")
   | (?P<other>.)
 """, re.S | re.X)
+
+
+def int_value(text: str) -> int:
+    """The value of an INT token: hex after `0x`, octal after a leading 0, else decimal.
+
+    An octal literal ends at its first digit that is not octal (`08` is the tokens `0` and
+    `8`, `0779` is `077` and `9`), as in fxc, so the token's digits always fit its base."""
+    digits = text.rstrip("uUlL")
+    if digits[:2] in ("0x", "0X"):
+        return int(digits[2:], 16)
+    if len(digits) > 1 and digits[0] == "0":
+        return int(digits, 8)
+    return int(digits)
 
 
 class _Splices:

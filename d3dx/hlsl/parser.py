@@ -10,6 +10,12 @@ that is the checker's job.
 Like fxc, the parser stops at the first syntax error (`X3000: syntax error: unexpected token
 '}'`, or `unexpected end of file` at the end).  Expression precedence and associativity are
 C's; assignment and `?:` group to the right.
+
+fxc's parser is an LR parser with a stack of 200 entries that cannot grow: nesting deeper than
+that (about 190 parentheses, 97 blocks, 48 nested `if`s) fails with `memory exhausted` at the
+token that overflowed it.  `Parser.depth` counts the entries fxc's stack would hold (see
+`Parser.push`, d3dx/hlsl/limits.py and docs/hlsl-compiler.md "Limits"), which also bounds
+the recursion of this parser and of the stages after it.
 """
 
 from __future__ import annotations
@@ -18,7 +24,8 @@ import re
 
 from . import ast as A
 from .diagnostics import Diagnostics, SourceLocation
-from .lexer import EOF, FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token
+from .lexer import EOF, FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token, int_value
+from .limits import PARSER_STACK
 from .preprocessor import PRAGMA
 
 __all__ = ["Parser", "parse", "BUILTIN_TYPE_NAMES", "is_builtin_type_name"]
@@ -68,6 +75,7 @@ class Parser:
         self.eof = Token(EOF, "", eof)
         self.types: list[set[str]] = [set()]
         self.expr_stop_gt = 0          # >0 inside `<...>` where `>` closes, not compares
+        self.depth = 1                 # fxc's parser stack: its start state
 
     # ------------------------------------------------------------------ token helpers
     def peek(self, k: int = 0) -> Token:
@@ -108,6 +116,19 @@ class Parser:
         else:
             what = f"token '{t.text}'"
         return self.diag.error("X3000", f"syntax error: unexpected {what}", t.loc)
+
+    def push(self, n: int) -> None:
+        """Account for `n` more entries on fxc's parser stack while a construct is open (the
+        caller gives them back with `pop`); a full stack is fxc's `memory exhausted`, reported
+        at the next token.  The counts per construct were measured against fxc: `(` 1, prefix
+        operator 1, binary or assignment operator 2, `{` 1 and 1 (2 after the first statement)
+        per statement in it, `return` 1, `if`/`while` 4, a function body 3."""
+        self.depth += n
+        if self.depth >= PARSER_STACK:
+            raise self.diag.error(None, "memory exhausted", self.peek().loc)
+
+    def pop(self, n: int) -> None:
+        self.depth -= n
 
     def ident(self) -> Token:
         t = self.peek()
@@ -293,6 +314,7 @@ class Parser:
             raise self.unexpected()
         self.next()
         if t.text in ("vector", "matrix") and self.at("<"):
+            self.push(2)
             self.next()
             self.expr_stop_gt += 1
             elem = self.type_ref()
@@ -301,9 +323,10 @@ class Parser:
                 n = self.next()
                 if n.kind != INT:
                     raise self.unexpected(n)
-                sizes.append(int(n.text.rstrip("uUlL"), 0))
+                sizes.append(int_value(n.text))
             self.expr_stop_gt -= 1
             self.expect(">")
+            self.pop(2)
             return A.TypeRef(t.loc, t.text, (elem, *sizes))
         return A.TypeRef(t.loc, t.text)
 
@@ -315,6 +338,7 @@ class Parser:
             self.types[-1].add(name)
             if not self.at("{"):
                 return A.TypeRef(t.loc, name)
+        self.push(2)
         self.expect("{")
         fields = []
         while not self.accept("}"):
@@ -330,6 +354,7 @@ class Parser:
                 if not self.accept(","):
                     break
             self.expect(";")
+        self.pop(2)
         return A.StructDecl(t.loc, name, tuple(fields))
 
     def ident_like(self) -> Token:
@@ -400,7 +425,9 @@ class Parser:
                 elif self.at("{"):
                     init = self.init_list()
                 else:
+                    self.push(3)
                     init = self.assignment()
+                    self.pop(3)
             elif self.at("{"):
                 init = self.state_blocks()
             out.append(A.VarDecl(start.loc, n.text, mods, vtype, dims, sem, reg, ann, init,
@@ -485,32 +512,44 @@ class Parser:
         if self.accept(";"):
             body = None
         else:
+            self.push(3)
             body = self.block()
+            self.pop(3)
         return A.FunctionDecl(start.loc, name.text, mods, rtype, tuple(params), sem, body,
                               attrs, name.loc)
 
     def init_list(self) -> A.InitList:
+        self.push(1)
         t = self.expect("{")
         items = []
         while not self.accept("}"):
+            cost = 2 if items else 0
+            self.push(cost)
             items.append(self.init_list() if self.at("{") else self.assignment())
+            self.pop(cost)
             if not self.accept(","):
                 self.expect("}")
                 break
+        self.pop(1)
         return A.InitList(t.loc, tuple(items))
 
     # ------------------------------------------------------------------ statements
     def block(self) -> A.Block:
+        self.push(1)
         t = self.expect("{")
         self.types.append(set())
         stmts = []
         while not self.accept("}"):
             if self.peek().kind == EOF:
                 raise self.unexpected()
+            cost = 2 if stmts else 1
+            self.push(cost)
             s = self.statement()
+            self.pop(cost)
             if s is not None:
                 stmts.append(s)
         self.types.pop()
+        self.pop(1)
         return A.Block(t.loc, tuple(stmts))
 
     def starts_declaration(self) -> bool:
@@ -541,14 +580,17 @@ class Parser:
             self.next()
             return A.EmptyStmt(t.loc)
         if t.is_("if"):
+            self.push(4)
             self.next()
             self.expect("(")
             cond = self.expression()
             self.expect(")")
             then = self.sub_statement()
             other = self.sub_statement() if self.accept("else") else None
+            self.pop(4)
             return A.If(t.loc, cond, then, other, attrs)
         if t.is_("for"):
+            self.push(4)
             self.next()
             self.expect("(")
             self.types.append(set())
@@ -566,14 +608,19 @@ class Parser:
             self.expect(")")
             body = self.sub_statement()
             self.types.pop()
+            self.pop(4)
             return A.For(t.loc, init, cond, step, body, attrs)
         if t.is_("while"):
+            self.push(4)
             self.next()
             self.expect("(")
             cond = self.expression()
             self.expect(")")
-            return A.While(t.loc, cond, self.sub_statement(), attrs)
+            body = self.sub_statement()
+            self.pop(4)
+            return A.While(t.loc, cond, body, attrs)
         if t.is_("do"):
+            self.push(4)
             self.next()
             body = self.sub_statement()
             self.expect("while")
@@ -581,6 +628,7 @@ class Parser:
             cond = self.expression()
             self.expect(")")
             self.expect(";")
+            self.pop(4)
             return A.DoWhile(t.loc, body, cond, attrs)
         if t.is_("switch"):
             return self.switch(attrs)
@@ -590,7 +638,9 @@ class Parser:
             return {"break": A.Break, "continue": A.Continue, "discard": A.Discard}[t.text](t.loc)
         if t.is_("return"):
             self.next()
+            self.push(1)
             value = None if self.at(";") else self.expression()
+            self.pop(1)
             self.expect(";")
             return A.Return(t.loc, value)
         if self.starts_declaration():
@@ -606,6 +656,7 @@ class Parser:
         return s if s is not None else A.EmptyStmt(t.loc)
 
     def switch(self, attrs) -> A.Switch:
+        self.push(4)
         t = self.next()
         self.expect("(")
         value = self.expression()
@@ -629,6 +680,7 @@ class Parser:
                 if s is not None:
                     stmts.append(s)
             cases.append(A.Case(c.loc, v, tuple(stmts)))
+        self.pop(4)
         return A.Switch(t.loc, value, tuple(cases), attrs)
 
     # ------------------------------------------------------------------ expressions
@@ -646,18 +698,25 @@ class Parser:
         left = self.conditional()
         t = self.peek()
         if t.kind == PUNCT and t.text in _ASSIGN_OPS:
+            self.push(2)
             self.next()
-            return A.Assign(t.loc, t.text, left, self.assignment())
+            right = self.assignment()
+            self.pop(2)
+            return A.Assign(t.loc, t.text, left, right)
         return left
 
     def conditional(self):
         cond = self.binary(0)
         t = self.peek()
         if t.is_("?"):
+            self.push(2)
             self.next()
             then = self.assignment()
             self.expect(":")
-            return A.Conditional(cond.loc, cond, then, self.assignment())
+            self.push(2)
+            other = self.assignment()
+            self.pop(4)
+            return A.Conditional(cond.loc, cond, then, other)
         return cond
 
     def binary(self, level: int):
@@ -671,20 +730,28 @@ class Parser:
                 return left
             if self.expr_stop_gt and t.text == ">":
                 return left
+            self.push(2)
             self.next()
             left = A.Binary(t.loc, t.text, left, self.binary(level + 1))
+            self.pop(2)
 
     def unary(self):
         t = self.peek()
         if t.kind == PUNCT and t.text in ("-", "+", "!", "~", "++", "--"):
+            self.push(1)
             self.next()
-            return A.Unary(t.loc, t.text, self.unary())
+            operand = self.unary()
+            self.pop(1)
+            return A.Unary(t.loc, t.text, operand)
         if t.is_("(") and self.is_cast():
+            self.push(3)
             self.next()
             target = self.type_ref()
             dims = self.dims()
             self.expect(")")
-            return A.Cast(t.loc, target, dims, self.unary())
+            operand = self.unary()
+            self.pop(3)
+            return A.Cast(t.loc, target, dims, operand)
         return self.postfix(self.primary())
 
     def is_cast(self) -> bool:
@@ -717,9 +784,11 @@ class Parser:
                 else:
                     e = A.Member(n.loc, e, n.text)
             elif t.is_("["):
+                self.push(2)
                 self.next()
                 idx = self.expression()
                 self.expect("]")
+                self.pop(2)
                 e = A.Index(t.loc, e, idx)
             elif t.is_("++") or t.is_("--"):
                 self.next()
@@ -728,28 +797,26 @@ class Parser:
                 return e
 
     def arguments(self) -> tuple:
+        self.push(2)
         self.expect("(")
         args = []
         while not self.accept(")"):
             if args:
                 self.expect(",")
+            cost = 2 if args else 0
+            self.push(cost)
             args.append(self.assignment())
+            self.pop(cost)
+        self.pop(2)
         return tuple(args)
 
     def primary(self):
         t = self.peek()
         if t.kind == INT:
             self.next()
-            text = t.text
-            digits = text.rstrip("uUlL")
-            if digits[:2] in ("0x", "0X"):
-                value = int(digits, 16)
-            elif len(digits) > 1 and digits.startswith("0"):
-                value = int(digits, 8)
-            else:
-                value = int(digits)
-            kind = "uint" if "u" in text[len(digits):].lower() else "int"
-            return A.Literal(t.loc, kind, value)
+            suffix = t.text[len(t.text.rstrip("uUlL")):]
+            kind = "uint" if "u" in suffix.lower() else "int"
+            return A.Literal(t.loc, kind, int_value(t.text))
         if t.kind == FLOAT:
             self.next()
             suffix = t.text[-1].lower()
@@ -766,11 +833,13 @@ class Parser:
             self.next()
             return A.Literal(t.loc, "bool", t.text == "true")
         if t.is_("("):
+            self.push(1)
             self.next()
             self.expr_stop_gt, saved = 0, self.expr_stop_gt
             e = self.expression()
             self.expr_stop_gt = saved
             self.expect(")")
+            self.pop(1)
             return e
         if t.is_("compile"):
             return self.state_value()

@@ -24,7 +24,8 @@ from dataclasses import dataclass, replace
 from pyd3d9.errors import InvalidCallError
 
 from .diagnostics import CompileError, Diagnostics, HLSLError, SourceLocation, MEMORY
-from .lexer import FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token, tokenize
+from .lexer import FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token, int_value, tokenize
+from .limits import deep_recursion
 
 __all__ = ["Preprocessor", "FileInclude", "D3DXPreprocessShader", "PRAGMA", "tokens_to_text",
            "D3DXINC_LOCAL", "D3DXINC_SYSTEM"]
@@ -37,10 +38,10 @@ D3DXINC_SYSTEM = 1
 
 _MAX_INCLUDE_DEPTH = 64
 
-#: The errors that make D3DXPreprocessShader itself fail: `#error` (no code) and an include
-#: that cannot be opened.  After the others (X1500, X1504, X1516, ...) it returns the text
+#: The errors that make D3DXPreprocessShader itself fail: `#error` (no code), an include
+#: that cannot be opened and `memory exhausted` (code None, d3dx/hlsl/limits.py).  After the others (X1500, X1504, X1516, ...) it returns the text
 #: and the messages, as Microsoft's does; a compile fails on any error.
-FATAL = frozenset(("", "X1507"))
+FATAL = frozenset(("", "X1507", None))
 
 
 @dataclass(frozen=True)
@@ -307,7 +308,7 @@ class Preprocessor:
         if not args or args[0].kind != INT:
             raise self.diag.error("X1500", "syntax error : unexpected end of line",
                                   _end_of_line(line))
-        number = _int_value(args[0].text)
+        number = int_value(args[0].text)
         file = args[1].text[1:-1] if len(args) > 1 and args[1].kind == STRING else None
         here = line[0].loc.line
         # retarget the following lines of this file: line here+1 becomes `number`
@@ -372,26 +373,29 @@ class Preprocessor:
             return                  # reported when raised; the line's tokens are dropped
 
     def _expand(self, toks: list[Token]) -> list[Token]:
-        """Prosser's algorithm: each token carries the set of macros it must not expand."""
-        work = [(t, frozenset()) for t in toks]
+        """Prosser's algorithm: each token carries the set of macros it must not expand.
+
+        The tokens still to read are a stack with the next one on top (`work[-1]`), so that
+        a replacement costs the length of the macro's body, not of the text after it."""
+        work = [(t, frozenset()) for t in reversed(toks)]
         out: list[Token] = []
-        i = 0
-        while i < len(work):
-            t, hide = work[i]
+        while work:
+            t, hide = work[-1]
             m = self.macros.get(t.text) if t.kind in (IDENT, KEYWORD) else None
             if m is None or t.text in hide:
                 out.append(t)
-                i += 1
+                work.pop()
                 continue
             if m.params is None:
                 body = self._substitute(m, {}, t.loc, t.space)
-                work[i:i + 1] = [(b, hide | {m.name}) for b in body]
+                work.pop()
+                work.extend((b, hide | {m.name}) for b in reversed(body))
                 continue
-            if i + 1 >= len(work) or not work[i + 1][0].is_("(") or work[i + 1][0].bol:
+            if len(work) < 2 or not work[-2][0].is_("(") or work[-2][0].bol:
                 out.append(t)
-                i += 1
+                work.pop()
                 continue
-            found = self._collect_args(work, i + 1)
+            found = self._collect_args(work, len(work) - 2)
             if found is None:            # fxc keeps the name and drops the rest of the text
                 self.diag.error("X1515", "unexpected end of file in macro expansion", t.loc)
                 out.append(t)
@@ -402,21 +406,22 @@ class Preprocessor:
                 self.diag.error("X1516", f"not enough actual parameters for macro "
                                 f"'{m.name}'", t.loc)
                 out.append(t)
-                i = end + 1
+                del work[end:]
                 continue
-            close = work[end][0]
+            close, close_hide = work[end]
             amap = {p: [a for a, _ in arg] for p, arg in zip(m.params, args)}
             body = self._substitute(m, amap, close.loc, t.space)
-            work[i:end + 1] = [(b, (hide & work[end][1]) | {m.name}) for b in body]
+            del work[end:]
+            work.extend((b, (hide & close_hide) | {m.name}) for b in reversed(body))
         return out
 
     def _collect_args(self, work, start):
-        """The arguments of the call whose `(` is at `start` and the index of its `)`;
-        None when the text ends first."""
+        """The arguments of the call whose `(` is at `work[start]` (the stack of `_expand`,
+        read downwards) and the index of its `)`; None when the text ends first."""
         args, cur, depth, j = [], [], 0, start
         while True:
-            j += 1
-            if j >= len(work):
+            j -= 1
+            if j < 0:
                 return None
             t = work[j][0]
             if t.is_("("):
@@ -471,15 +476,6 @@ class Preprocessor:
 
 def _spell(toks) -> str:
     return "".join((" " if t.space else "") + t.text for t in toks)
-
-
-def _int_value(text: str) -> int:
-    t = text.rstrip("uUlL")
-    if t[:2] in ("0x", "0X"):
-        return int(t[2:], 16)
-    if len(t) > 1 and t[0] == "0":
-        return int(t, 8)
-    return int(t)
 
 
 class _Expr:
@@ -563,7 +559,7 @@ class _Expr:
             self.i += 1
             return v
         if t.kind == INT:
-            return _int_value(t.text)
+            return int_value(t.text)
         if t.kind in (IDENT, KEYWORD):
             return 0                                        # undefined names are 0, as in C
         raise self._unexpected(t)
@@ -619,7 +615,11 @@ def D3DXPreprocessShader(pSrcData, pDefines=None, pInclude=None):
         raise InvalidCallError("D3DXPreprocessShader: pSrcData is NULL")
     diag = Diagnostics()
     pp = Preprocessor(diag, pDefines, pInclude)
-    tokens = pp.run(_as_text(pSrcData), MEMORY)
+    try:
+        with deep_recursion():
+            tokens = pp.run(_as_text(pSrcData), MEMORY)
+    except RecursionError:                  # macro calls nested beyond what it can follow
+        diag.error(None, "memory exhausted", None)
     messages = diag.text()
     if any(d.code in FATAL for d in diag.errors):
         raise HLSLError(f"D3DXPreprocessShader failed:\n{messages}", messages)
