@@ -478,6 +478,17 @@ def _spell(toks) -> str:
     return "".join((" " if t.space else "") + t.text for t in toks)
 
 
+def _spell_integer(text: str) -> str:
+    """An integer as fxc's #if messages print it: its value with `l`, or `ul` when it is
+    unsigned (a `u` suffix, hex, octal); a signed decimal past 2**31 - 1 prints as nothing."""
+    value = int_value(text)
+    digits = text.rstrip("uUlL")
+    unsigned = "u" in text[len(digits):].lower() or (len(digits) > 1 and digits[0] == "0")
+    if not unsigned and value > 0x7FFFFFFF:
+        return ""
+    return f"{value}{'ul' if unsigned else 'l'}"
+
+
 class _Expr:
     """A #if expression over integers (C's precedence, 64-bit arithmetic)."""
 
@@ -494,12 +505,15 @@ class _Expr:
         if t is None:
             return self.diag.error("X1500", "syntax error : unexpected end of line", self.eol)
         what = {FLOAT: "float", INT: "integer"}.get(t.kind, "token")
-        return self.diag.error("X1500", f"syntax error : unexpected {what} '{t.text}'", t.loc)
+        text = _spell_integer(t.text) if t.kind == INT else t.text
+        return self.diag.error("X1500", f"syntax error : unexpected {what} '{text}'", t.loc)
 
     def evaluate(self) -> int:
+        """The value; tokens after a complete expression are an error that fxc reports and
+        then ignores (`#if 1 2` is true, its #endif closes it)."""
         v = self._ternary()
         if self._peek() is not None:
-            raise self._unexpected(self._peek())
+            self._unexpected(self._peek())
         return v
 
     def _ternary(self) -> int:

@@ -25,6 +25,7 @@ from __future__ import annotations
 import os
 import re
 import struct
+from dataclasses import replace
 
 from pyd3d9.errors import D3DError, D3DXERR_INVALIDDATA, InvalidCallError
 from pyd3d9.shader import ShaderError, decode_program
@@ -410,7 +411,7 @@ def _assemble(source: str, file: str, folder, pDefines, pInclude, Flags, where: 
     lines = preprocess(source, file, _defines(pDefines), pInclude, diag, folder)
     tokens = None
     if not diag.errors:
-        tokens = _tokens(lines, diag, file, Flags)
+        tokens = _tokens(lines, diag, file, Flags, _eof(source))
     if diag.errors or tokens is None:
         text = diag.text()
         error = D3DError(D3DXERR_INVALIDDATA, f"{where}: the source does not assemble:\n{text}")
@@ -420,7 +421,17 @@ def _assemble(source: str, file: str, folder, pDefines, pInclude, Flags, where: 
     return ID3DXBuffer(struct.pack(f"<{len(tokens)}I", *tokens)), warnings
 
 
-def _tokens(lines: list[Line], diag: Diagnostics, file: str, Flags: int):
+#: A line holding only an instruction's co-issue `+` and/or predicate: the instruction
+#: goes on on the next line, as in Microsoft's assembler.
+_PREFIX_ONLY = re.compile(r"\s*(\+\s*)?(\([^()]*\)\s*)?$")
+
+
+def _eof(source: str) -> tuple[int, int]:
+    """Line and column of the end of `source`, where "unexpected end of file" is reported."""
+    return source.count("\n") + 1, len(source) - source.rfind("\n")
+
+
+def _tokens(lines: list[Line], diag: Diagnostics, file: str, Flags: int, eof):
     if not lines:
         diag.error(file, 1, 1, "X2001", "shader version expected")
         return None
@@ -435,11 +446,19 @@ def _tokens(lines: list[Line], diag: Diagnostics, file: str, Flags: int):
         diag.error(first.file, first.number, 1, "X2001", "shader version expected")
         return None
     asm = _Assembler(kind, version)
+    held = None
     for index, line in enumerate(lines[1:], start=1):
+        if held is not None:                # a co-issue `+` or predicate on its own line
+            line, held = replace(line, text=f"{held.text} {line.text}"), None
+        if line.text.strip() and _PREFIX_ONLY.match(line.text):
+            held = line
+            continue
         try:
             asm.instruction(line.text, index)
         except _AsmError as e:
             diag.error(line.file, line.number, e.col, e.code, e.text)
+    if held is not None:
+        diag.error(held.file, *eof, "X2000", "syntax error : unexpected end of file")
     if diag.errors:
         return None
     asm.tokens.append(0x0000FFFF)

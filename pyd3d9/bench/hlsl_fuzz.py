@@ -180,7 +180,7 @@ _DIRECTIVES = ("#define", "#define F(x)", "#define F(x, y) x ## y", "#define S(x
                "#define A", "#define A A", "#define B A B", "#foo", "defined")
 _TEXT_BITS = ("\n", "\n", "\n", " ", "\t", "\\\n", "/*", "*/", "//", "/* c */", "\r\n",
               "\x00", "\x7f", "\xff", "\xe9")
-_ASM_WORDS = ("ps_1_1", "ps_1_4", "ps_2_0", "ps_2_x", "ps_3_0", "vs_1_1", "vs_2_0", "vs_3_0",
+ASM_VOCABULARY = ("ps_1_1", "ps_1_4", "ps_2_0", "ps_2_x", "ps_3_0", "vs_1_1", "vs_2_0", "vs_3_0",
               "mov", "add", "mad", "mul", "dp3", "dp4", "rcp", "rsq", "texld", "texldp",
               "texkill", "tex", "texcoord", "phase", "cmp", "cnd", "lrp", "nrm", "pow", "exp",
               "log", "sincos", "if", "else", "endif", "loop", "endloop", "rep", "endrep",
@@ -412,7 +412,7 @@ def mutate(text: str, rng: random.Random, vocabulary) -> str:
     return text
 
 
-_HLSL_VOCABULARY = (_TYPES + _OBJECTS + _INTRINSICS + _SEMANTICS + _NAMES + _PUNCTS
+HLSL_VOCABULARY = (_TYPES + _OBJECTS + _INTRINSICS + _SEMANTICS + _NAMES + _PUNCTS
                     + _LITERALS + _KEYWORDS + _DIRECTIVES + _TEXT_BITS)
 
 
@@ -425,12 +425,12 @@ def make_input(seed: int, index: int, corpus: Corpus) -> tuple[str, str]:
         return gen, token_soup(rng)
     if gen == "grammar":
         text = grammar_program(rng)
-        return gen, mutate(text, rng, _HLSL_VOCABULARY) if rng.random() < 0.2 else text
+        return gen, mutate(text, rng, HLSL_VOCABULARY) if rng.random() < 0.2 else text
     if gen == "asm":
-        return gen, mutate(rng.choice(corpus.asm), rng, _ASM_WORDS)
+        return gen, mutate(rng.choice(corpus.asm), rng, ASM_VOCABULARY)
     if gen == "stress":
         return gen, stress(rng)
-    return gen, mutate(rng.choice(corpus.hlsl), rng, _HLSL_VOCABULARY)
+    return gen, mutate(rng.choice(corpus.hlsl), rng, HLSL_VOCABULARY)
 
 
 # =========================================================================== one input
