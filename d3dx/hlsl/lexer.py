@@ -6,6 +6,9 @@ and column it came from.  Backslash-newline splices are removed first (a token m
 them) while positions stay those of the original text.  Comments count as white space; a
 block comment that spans lines does not end a directive line, as in C.
 
+An identifier may hold `::` between its parts or before it (`a::b`, `::a`, `k::1x`): fxc's
+preprocessor and compiler read that as one name (`undeclared identifier 'a::b'`).
+
 A token records whether it starts a line (`bol`, for directives) and whether white space came
 before it (`space`, for the text D3DXPreprocessShader writes and for function-like macros).
 """
@@ -64,7 +67,7 @@ _TOKEN = re.compile(r"""
   | (?P<bc>/\*.*?(?:\*/|\Z))
   | (?P<float>(?:\d+\.\d*|\.\d+)(?:[eE][+-]?\d+)?[hHfFlL]?|\d+[eE][+-]?\d+[hHfFlL]?)
   | (?P<int>0[xX][0-9a-fA-F]+[uUlL]*|0[0-7]*[uUlL]*|[1-9]\d*[uUlL]*)
-  | (?P<ident>[A-Za-z_]\w*)
+  | (?P<ident>(?:::)?[A-Za-z_]\w*(?:::\w+)*)
   | (?P<string>"(?:[^"\\\n]|\\.)*")
   | (?P<punct>""" + "|".join(re.escape(p) for p in _PUNCTS) + r""")
   | (?P<other>.)

@@ -448,7 +448,8 @@ class Parser:
                 self.next()
                 self.expect("(")
                 while not self.accept(")"):
-                    self.next()
+                    if self.next().kind == EOF:
+                        raise self.unexpected(self.eof)
             else:
                 sem = self.ident_like().text
         if self.at("<"):

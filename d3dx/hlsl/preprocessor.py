@@ -157,9 +157,7 @@ class Preprocessor:
         for line in src.lines:
             active = all(c[0] and c[1] == "on" for c in conds)
             if line[0].is_("#"):
-                if pending:
-                    self._expand_into(pending, out)
-                    pending = []
+                # inside an open macro call too: its arguments are expanded when it closes
                 self._directive(line, conds, active, out, depth, src)
                 continue
             if active:
@@ -262,6 +260,9 @@ class Preprocessor:
             params, i = [], 1
             while i < len(rest) and not rest[i].is_(")"):
                 if rest[i].kind in (IDENT, KEYWORD):
+                    if rest[i].text in params:
+                        self.diag.error("X1511", f"duplicate macro parameter '{rest[i].text}'",
+                                        rest[i].loc)
                     params.append(rest[i].text)
                 elif not rest[i].is_(","):
                     raise self.diag.error("X1500", f"syntax error : unexpected token "
@@ -409,7 +410,9 @@ class Preprocessor:
                 del work[end:]
                 continue
             close, close_hide = work[end]
-            amap = {p: [a for a, _ in arg] for p, arg in zip(m.params, args)}
+            amap = {}
+            for p, arg in zip(m.params, args):      # of duplicate names the first binds
+                amap.setdefault(p, [a for a, _ in arg])
             body = self._substitute(m, amap, close.loc, t.space)
             del work[end:]
             work.extend((b, (hide & close_hide) | {m.name}) for b in reversed(body))
@@ -417,19 +420,20 @@ class Preprocessor:
 
     def _collect_args(self, work, start):
         """The arguments of the call whose `(` is at `work[start]` (the stack of `_expand`,
-        read downwards) and the index of its `)`; None when the text ends first."""
+        read downwards) and the index of its `)`; None when the text ends first.  Commas
+        inside (), [] and {} do not separate arguments, as in fxc."""
         args, cur, depth, j = [], [], 0, start
         while True:
             j -= 1
             if j < 0:
                 return None
             t = work[j][0]
-            if t.is_("("):
+            if t.is_("(") or t.is_("[") or t.is_("{"):
                 depth += 1
-            elif t.is_(")"):
-                if depth == 0:
-                    args.append(cur)
-                    return args, j
+            elif t.is_(")") and depth == 0:
+                args.append(cur)
+                return args, j
+            elif t.is_(")") or t.is_("]") or t.is_("}"):
                 depth -= 1
             elif t.is_(",") and depth == 0:
                 args.append(cur)
@@ -438,6 +442,12 @@ class Preprocessor:
             cur.append(work[j])
 
     def _substitute(self, m: _Macro, amap, loc, space) -> list[Token]:
+        """The body of `m` with its parameters replaced by the arguments in `amap`.
+
+        In a function-like macro `#p` makes a string of the argument and `##` pastes the
+        tokens on its two sides after the parameters were replaced, so a `##` that came in
+        an argument pastes too (`KEY(pa ## ss)` is `pass`); an argument next to `##` is
+        not expanded first.  An object-like macro's `##` stays as it is, as in fxc."""
         body = list(m.body)
         res: list[Token] = []
         i = 0
@@ -450,18 +460,9 @@ class Preprocessor:
                                  + '"', loc, False, b.space))
                 i += 2
                 continue
-            if b.is_("##") and res and i + 1 < len(body):
-                nxt = body[i + 1]
-                right = amap.get(nxt.text, [nxt]) if nxt.kind in (IDENT, KEYWORD) else [nxt]
-                left = res.pop()
-                glued = left.text + (right[0].text if right else "")
-                new = tokenize(glued, loc.file) or []
-                res.extend(replace(n, loc=loc, bol=False, space=left.space) for n in new)
-                res.extend(replace(r, loc=loc, bol=False) for r in right[1:])
-                i += 2
-                continue
             if b.kind in (IDENT, KEYWORD) and b.text in amap:
-                pasting = i + 1 < len(body) and body[i + 1].is_("##")
+                pasting = (i + 1 < len(body) and body[i + 1].is_("##")) or \
+                    (i > 0 and body[i - 1].is_("##"))
                 arg = amap[b.text] if pasting else self._expand(amap[b.text])
                 for k, a in enumerate(arg):
                     res.append(replace(a, loc=loc, bol=False, space=b.space if k == 0 else a.space))
@@ -469,9 +470,33 @@ class Preprocessor:
                 continue
             res.append(replace(b, loc=loc, bol=False))
             i += 1
+        if m.params is not None:
+            res = _paste(res, loc)
         if res:
             res[0] = replace(res[0], space=space)
         return res
+
+
+def _paste(toks: list[Token], loc) -> list[Token]:
+    """Carry out the `##` of a replaced macro body: the texts on both sides become one text,
+    lexed again; a side that is empty (an empty argument) leaves the other one."""
+    out: list[Token] = []
+    k = 0
+    while k < len(toks):
+        t = toks[k]
+        if not t.is_("##"):
+            out.append(t)
+            k += 1
+            continue
+        right = toks[k + 1] if k + 1 < len(toks) and not toks[k + 1].is_("##") else None
+        if out and right is not None:
+            left = out.pop()
+            out.extend(replace(n, loc=loc, bol=False, space=left.space)
+                       for n in tokenize(left.text + right.text, loc.file))
+        elif right is not None:
+            out.append(right)
+        k += 2 if right is not None else 1
+    return out
 
 
 def _spell(toks) -> str:

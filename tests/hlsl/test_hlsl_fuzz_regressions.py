@@ -146,3 +146,11 @@ def test_if_with_trailing_tokens_keeps_its_value_and_frame():
 def test_if_prints_an_unexpected_integer_as_fxc(literal, shown):
     _, errors = preprocess(f"#if 1 {literal}\n#endif\n")
     assert errors == f"memory(1,7): error X1500: syntax error : unexpected integer '{shown}'\n"
+
+
+# ---------------------------------------------------------------- endless loops
+
+def test_packoffset_cut_off_by_the_end_of_file_is_a_syntax_error():
+    # the parser skipped tokens to the `)` forever
+    assert messages("cbuffer bu{\n    float4 a : packoffset(c") == (False, [
+        "memory(2,28): error X3000: syntax error: unexpected end of file"])

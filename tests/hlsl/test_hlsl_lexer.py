@@ -21,9 +21,17 @@ def test_keywords_identifiers_and_type_names():
 
 
 def test_operators_longest_match_first():
-    assert [t for _, t in kinds("a<<=b>>=c<=d==e!=f&&g||h++ --i+=j::k##l")] == [
+    assert [t for _, t in kinds("a<<=b>>=c<=d==e!=f&&g||h++ --i+=j :: k##l")] == [
         "a", "<<=", "b", ">>=", "c", "<=", "d", "==", "e", "!=", "f", "&&", "g", "||", "h",
         "++", "--", "i", "+=", "j", "::", "k", "##", "l"]
+
+
+def test_names_may_hold_double_colons():
+    # fxc: `return a::b;` is "undeclared identifier 'a::b'"; `a :: b` a syntax error at `::`
+    assert kinds("a::b ::c d::1x e:: ::f g::::h i:j") == [
+        ("ident", "a::b"), ("ident", "::c"), ("ident", "d::1x"), ("ident", "e"), ("punct", "::"),
+        ("ident", "::f"), ("ident", "g"), ("punct", "::"), ("ident", "::h"), ("ident", "i"),
+        ("punct", ":"), ("ident", "j")]
 
 
 def test_strings_keep_escapes_and_comments_are_space():
