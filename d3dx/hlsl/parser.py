@@ -155,20 +155,32 @@ class Parser:
                 continue
             elif t.is_("technique"):
                 decls.append(self.technique())
-            elif t.kind == IDENT and t.text in ("cbuffer", "tbuffer") and \
-                    self.peek(1).kind == IDENT and (self.at("{", 2) or self.at(":", 2)):
+            elif self.starts_buffer(0):
+                decls.append(self.buffer())
+            elif t.kind == IDENT and t.text == "single" and not self.is_type(t) \
+                    and self.starts_buffer(1):
+                self.next()                 # fx_5_0's buffer modifier, unless a type's name
                 decls.append(self.buffer())
             else:
                 decls.extend(self.declaration(top=True))
         return A.Program(tuple(decls))
 
+    def starts_buffer(self, k: int) -> bool:
+        """True when `cbuffer name {`, `cbuffer name :` or `cbuffer name <` starts at token k."""
+        t = self.peek(k)
+        return t.kind == IDENT and t.text in ("cbuffer", "tbuffer") and \
+            self.peek(k + 1).kind == IDENT and any(self.at(c, k + 2) for c in "{:<")
+
     def buffer(self) -> A.Buffer:
-        """`cbuffer name : register(b0) { declarations }`: its variables are globals."""
+        """`cbuffer name : register(b0) <annotations> { declarations }`: its variables are
+        globals (annotations are read and dropped)."""
         t = self.next()
         name = self.next().text
         reg = None
         while self.accept(":"):
             reg = self.register()
+        if self.at("<"):
+            self.annotations()
         self.expect("{")
         decls = []
         while not self.accept("}"):
@@ -409,6 +421,9 @@ class Parser:
         first = True
         while True:
             n = self.peek()
+            if n.kind == IDENT and n.text in ("cbuffer", "tbuffer"):    # reserved in fxc
+                raise self.diag.error("X3000", f"syntax error: unexpected token '{n.text}'",
+                                      n.loc)
             if n.kind != IDENT:
                 raise self.unexpected()
             self.next()
@@ -757,7 +772,9 @@ class Parser:
 
     def is_cast(self) -> bool:
         t = self.peek(1)
-        if not self.is_type(t) and not t.is_("const") or t.is_("struct"):
+        if t.is_("struct"):                 # `(struct S)x`
+            return self.peek(2).kind == IDENT and self.is_type(self.peek(2)) and self.at(")", 3)
+        if not self.is_type(t) and not t.is_("const"):
             return False
         k = 2
         if t.text in ("vector", "matrix") and self.peek(2).is_("<"):

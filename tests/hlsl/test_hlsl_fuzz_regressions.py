@@ -154,3 +154,26 @@ def test_packoffset_cut_off_by_the_end_of_file_is_a_syntax_error():
     # the parser skipped tokens to the `)` forever
     assert messages("cbuffer bu{\n    float4 a : packoffset(c") == (False, [
         "memory(2,28): error X3000: syntax error: unexpected end of file"])
+
+
+# ---------------------------------------------------------------- vkd3d blocks fxc compiles
+
+def test_a_cast_may_name_its_struct_with_the_keyword():
+    src = ("struct apple { float3 aa; float4 bb; };\nfloat4 main() : SV_TARGET\n"
+           "{ struct apple p = (struct apple)42; return p.bb; }\n")
+    assert messages(src) == (True, [])
+
+
+def test_a_cbuffer_may_have_annotations():
+    src = ("cbuffer cb : register(b1) < int i = 1; > { float4 m1; };\n"
+           "cbuffer cb2 < int i = 2; > { float4 m2; };\n"
+           "float4 main() : sv_target { return m1 + m2; }\n")
+    assert messages(src) == (True, [])
+
+
+def test_single_before_a_cbuffer_is_a_modifier_unless_it_names_a_type():
+    src = "single cbuffer cb { float4 single; };\nfloat4 main() : sv_target { return single; }\n"
+    assert messages(src) == (True, [])
+    assert messages("typedef float4 single;\nsingle cbuffer cb { float4 var; };\n"
+                    "float4 main() : sv_target { return var; }\n") == (False, [
+        "memory(2,8): error X3000: syntax error: unexpected token 'cbuffer'"])

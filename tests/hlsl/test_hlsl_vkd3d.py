@@ -72,7 +72,7 @@ def _share(outcomes, kind, expect):
 
 def test_shaders_that_fxc_compiles_pass_the_front_end(outcomes):
     ok, total = _share(outcomes, "compile", "success")
-    assert total > 700 and ok / total >= 781 / 808, (ok, total)
+    assert total > 700 and ok / total >= 789 / 808, (ok, total)
 
 
 def test_shaders_marked_fail_are_refused(outcomes):
@@ -87,4 +87,4 @@ def test_effects(outcomes):
 
 def test_preprocessor_blocks(outcomes):
     ok, total = _share(outcomes, "preproc", "success")
-    assert total > 80 and ok / total >= 73 / 86, (ok, total)
+    assert total > 80 and ok / total >= 86 / 86, (ok, total)
