@@ -673,8 +673,10 @@ class Checker:
             value = self.expr(s.value)
             value = self.coerce(value, rtype, s.loc)
         except CompileError as err:
-            if err.diagnostic.code in _NULL_EXPRESSION and err.diagnostic.message.startswith(
-                    _NULL_EXPRESSION[err.diagnostic.code]):
+            d = err.diagnostic
+            if d.code in _NULL_EXPRESSION and d.message.startswith(_NULL_EXPRESSION[d.code]) \
+                    or d.code == "X3004" and isinstance(s.value, A.Name):
+                # an undeclared name is empty only as the whole value (`return b;`, not b + 1)
                 self.diag.error("X3080", f"'{name}': function must return a value", s.loc)
             raise
         return replace(s, value=value)

@@ -177,3 +177,14 @@ def test_single_before_a_cbuffer_is_a_modifier_unless_it_names_a_type():
     assert messages("typedef float4 single;\nsingle cbuffer cb { float4 var; };\n"
                     "float4 main() : sv_target { return var; }\n") == (False, [
         "memory(2,8): error X3000: syntax error: unexpected token 'cbuffer'"])
+
+
+@pytest.mark.parametrize("body, more", [
+    ("return b;", ["memory(1,25): error X3080: 'main': function must return a value"]),
+    ("return b + 1;", []),
+    ("return foo(1);", []),
+])
+def test_an_undeclared_name_as_the_whole_return_value_leaves_it_empty(body, more):
+    name = "foo" if "foo" in body else "b"
+    assert messages(HEAD + body + " }\n") == (False, [
+        f"memory(1,32): error X3004: undeclared identifier '{name}'"] + more)

@@ -79,6 +79,6 @@ def test_directives_inside_macro_arguments_are_carried_out(src):
 def test_a_name_with_colons_is_one_identifier_to_the_compiler():
     result = front_end("float4 main() : COLOR { float a = 1; return a::b; }\n", entry="main",
                        profile="ps_2_0")
-    # fxc goes on with `memory(1,38): error X3080: 'main': function must return a value`
-    assert [str(d) for d in result.diagnostics.items][:1] == [
-        "memory(1,45): error X3004: undeclared identifier 'a::b'"]
+    assert [str(d) for d in result.diagnostics.items] == [
+        "memory(1,45): error X3004: undeclared identifier 'a::b'",
+        "memory(1,38): error X3080: 'main': function must return a value"]
