@@ -24,7 +24,8 @@ from dataclasses import dataclass, replace
 from pyd3d9.errors import InvalidCallError
 
 from .diagnostics import CompileError, Diagnostics, HLSLError, SourceLocation, MEMORY
-from .lexer import FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token, tokenize
+from .lexer import FLOAT, IDENT, INT, KEYWORD, PUNCT, STRING, Token, int_value, tokenize
+from .limits import deep_recursion
 
 __all__ = ["Preprocessor", "FileInclude", "D3DXPreprocessShader", "PRAGMA", "tokens_to_text",
            "D3DXINC_LOCAL", "D3DXINC_SYSTEM"]
@@ -37,10 +38,10 @@ D3DXINC_SYSTEM = 1
 
 _MAX_INCLUDE_DEPTH = 64
 
-#: The errors that make D3DXPreprocessShader itself fail: `#error` (no code) and an include
-#: that cannot be opened.  After the others (X1500, X1504, X1516, ...) it returns the text
+#: The errors that make D3DXPreprocessShader itself fail: `#error` (no code), an include
+#: that cannot be opened and `memory exhausted` (code None, d3dx/hlsl/limits.py).  After the others (X1500, X1504, X1516, ...) it returns the text
 #: and the messages, as Microsoft's does; a compile fails on any error.
-FATAL = frozenset(("", "X1507"))
+FATAL = frozenset(("", "X1507", None))
 
 
 @dataclass(frozen=True)
@@ -156,9 +157,7 @@ class Preprocessor:
         for line in src.lines:
             active = all(c[0] and c[1] == "on" for c in conds)
             if line[0].is_("#"):
-                if pending:
-                    self._expand_into(pending, out)
-                    pending = []
+                # inside an open macro call too: its arguments are expanded when it closes
                 self._directive(line, conds, active, out, depth, src)
                 continue
             if active:
@@ -261,6 +260,9 @@ class Preprocessor:
             params, i = [], 1
             while i < len(rest) and not rest[i].is_(")"):
                 if rest[i].kind in (IDENT, KEYWORD):
+                    if rest[i].text in params:
+                        self.diag.error("X1511", f"duplicate macro parameter '{rest[i].text}'",
+                                        rest[i].loc)
                     params.append(rest[i].text)
                 elif not rest[i].is_(","):
                     raise self.diag.error("X1500", f"syntax error : unexpected token "
@@ -307,7 +309,7 @@ class Preprocessor:
         if not args or args[0].kind != INT:
             raise self.diag.error("X1500", "syntax error : unexpected end of line",
                                   _end_of_line(line))
-        number = _int_value(args[0].text)
+        number = int_value(args[0].text)
         file = args[1].text[1:-1] if len(args) > 1 and args[1].kind == STRING else None
         here = line[0].loc.line
         # retarget the following lines of this file: line here+1 becomes `number`
@@ -372,26 +374,29 @@ class Preprocessor:
             return                  # reported when raised; the line's tokens are dropped
 
     def _expand(self, toks: list[Token]) -> list[Token]:
-        """Prosser's algorithm: each token carries the set of macros it must not expand."""
-        work = [(t, frozenset()) for t in toks]
+        """Prosser's algorithm: each token carries the set of macros it must not expand.
+
+        The tokens still to read are a stack with the next one on top (`work[-1]`), so that
+        a replacement costs the length of the macro's body, not of the text after it."""
+        work = [(t, frozenset()) for t in reversed(toks)]
         out: list[Token] = []
-        i = 0
-        while i < len(work):
-            t, hide = work[i]
+        while work:
+            t, hide = work[-1]
             m = self.macros.get(t.text) if t.kind in (IDENT, KEYWORD) else None
             if m is None or t.text in hide:
                 out.append(t)
-                i += 1
+                work.pop()
                 continue
             if m.params is None:
                 body = self._substitute(m, {}, t.loc, t.space)
-                work[i:i + 1] = [(b, hide | {m.name}) for b in body]
+                work.pop()
+                work.extend((b, hide | {m.name}) for b in reversed(body))
                 continue
-            if i + 1 >= len(work) or not work[i + 1][0].is_("(") or work[i + 1][0].bol:
+            if len(work) < 2 or not work[-2][0].is_("(") or work[-2][0].bol:
                 out.append(t)
-                i += 1
+                work.pop()
                 continue
-            found = self._collect_args(work, i + 1)
+            found = self._collect_args(work, len(work) - 2)
             if found is None:            # fxc keeps the name and drops the rest of the text
                 self.diag.error("X1515", "unexpected end of file in macro expansion", t.loc)
                 out.append(t)
@@ -402,29 +407,33 @@ class Preprocessor:
                 self.diag.error("X1516", f"not enough actual parameters for macro "
                                 f"'{m.name}'", t.loc)
                 out.append(t)
-                i = end + 1
+                del work[end:]
                 continue
-            close = work[end][0]
-            amap = {p: [a for a, _ in arg] for p, arg in zip(m.params, args)}
+            close, close_hide = work[end]
+            amap = {}
+            for p, arg in zip(m.params, args):      # of duplicate names the first binds
+                amap.setdefault(p, [a for a, _ in arg])
             body = self._substitute(m, amap, close.loc, t.space)
-            work[i:end + 1] = [(b, (hide & work[end][1]) | {m.name}) for b in body]
+            del work[end:]
+            work.extend((b, (hide & close_hide) | {m.name}) for b in reversed(body))
         return out
 
     def _collect_args(self, work, start):
-        """The arguments of the call whose `(` is at `start` and the index of its `)`;
-        None when the text ends first."""
+        """The arguments of the call whose `(` is at `work[start]` (the stack of `_expand`,
+        read downwards) and the index of its `)`; None when the text ends first.  Commas
+        inside (), [] and {} do not separate arguments, as in fxc."""
         args, cur, depth, j = [], [], 0, start
         while True:
-            j += 1
-            if j >= len(work):
+            j -= 1
+            if j < 0:
                 return None
             t = work[j][0]
-            if t.is_("("):
+            if t.is_("(") or t.is_("[") or t.is_("{"):
                 depth += 1
-            elif t.is_(")"):
-                if depth == 0:
-                    args.append(cur)
-                    return args, j
+            elif t.is_(")") and depth == 0:
+                args.append(cur)
+                return args, j
+            elif t.is_(")") or t.is_("]") or t.is_("}"):
                 depth -= 1
             elif t.is_(",") and depth == 0:
                 args.append(cur)
@@ -433,6 +442,12 @@ class Preprocessor:
             cur.append(work[j])
 
     def _substitute(self, m: _Macro, amap, loc, space) -> list[Token]:
+        """The body of `m` with its parameters replaced by the arguments in `amap`.
+
+        In a function-like macro `#p` makes a string of the argument and `##` pastes the
+        tokens on its two sides after the parameters were replaced, so a `##` that came in
+        an argument pastes too (`KEY(pa ## ss)` is `pass`); an argument next to `##` is
+        not expanded first.  An object-like macro's `##` stays as it is, as in fxc."""
         body = list(m.body)
         res: list[Token] = []
         i = 0
@@ -445,18 +460,9 @@ class Preprocessor:
                                  + '"', loc, False, b.space))
                 i += 2
                 continue
-            if b.is_("##") and res and i + 1 < len(body):
-                nxt = body[i + 1]
-                right = amap.get(nxt.text, [nxt]) if nxt.kind in (IDENT, KEYWORD) else [nxt]
-                left = res.pop()
-                glued = left.text + (right[0].text if right else "")
-                new = tokenize(glued, loc.file) or []
-                res.extend(replace(n, loc=loc, bol=False, space=left.space) for n in new)
-                res.extend(replace(r, loc=loc, bol=False) for r in right[1:])
-                i += 2
-                continue
             if b.kind in (IDENT, KEYWORD) and b.text in amap:
-                pasting = i + 1 < len(body) and body[i + 1].is_("##")
+                pasting = (i + 1 < len(body) and body[i + 1].is_("##")) or \
+                    (i > 0 and body[i - 1].is_("##"))
                 arg = amap[b.text] if pasting else self._expand(amap[b.text])
                 for k, a in enumerate(arg):
                     res.append(replace(a, loc=loc, bol=False, space=b.space if k == 0 else a.space))
@@ -464,22 +470,48 @@ class Preprocessor:
                 continue
             res.append(replace(b, loc=loc, bol=False))
             i += 1
+        if m.params is not None:
+            res = _paste(res, loc)
         if res:
             res[0] = replace(res[0], space=space)
         return res
+
+
+def _paste(toks: list[Token], loc) -> list[Token]:
+    """Carry out the `##` of a replaced macro body: the texts on both sides become one text,
+    lexed again; a side that is empty (an empty argument) leaves the other one."""
+    out: list[Token] = []
+    k = 0
+    while k < len(toks):
+        t = toks[k]
+        if not t.is_("##"):
+            out.append(t)
+            k += 1
+            continue
+        right = toks[k + 1] if k + 1 < len(toks) and not toks[k + 1].is_("##") else None
+        if out and right is not None:
+            left = out.pop()
+            out.extend(replace(n, loc=loc, bol=False, space=left.space)
+                       for n in tokenize(left.text + right.text, loc.file))
+        elif right is not None:
+            out.append(right)
+        k += 2 if right is not None else 1
+    return out
 
 
 def _spell(toks) -> str:
     return "".join((" " if t.space else "") + t.text for t in toks)
 
 
-def _int_value(text: str) -> int:
-    t = text.rstrip("uUlL")
-    if t[:2] in ("0x", "0X"):
-        return int(t[2:], 16)
-    if len(t) > 1 and t[0] == "0":
-        return int(t, 8)
-    return int(t)
+def _spell_integer(text: str) -> str:
+    """An integer as fxc's #if messages print it: its value with `l`, or `ul` when it is
+    unsigned (a `u` suffix, hex, octal); a signed decimal past 2**31 - 1 prints as nothing."""
+    value = int_value(text)
+    digits = text.rstrip("uUlL")
+    unsigned = "u" in text[len(digits):].lower() or (len(digits) > 1 and digits[0] == "0")
+    if not unsigned and value > 0x7FFFFFFF:
+        return ""
+    return f"{value}{'ul' if unsigned else 'l'}"
 
 
 class _Expr:
@@ -498,12 +530,15 @@ class _Expr:
         if t is None:
             return self.diag.error("X1500", "syntax error : unexpected end of line", self.eol)
         what = {FLOAT: "float", INT: "integer"}.get(t.kind, "token")
-        return self.diag.error("X1500", f"syntax error : unexpected {what} '{t.text}'", t.loc)
+        text = _spell_integer(t.text) if t.kind == INT else t.text
+        return self.diag.error("X1500", f"syntax error : unexpected {what} '{text}'", t.loc)
 
     def evaluate(self) -> int:
+        """The value; tokens after a complete expression are an error that fxc reports and
+        then ignores (`#if 1 2` is true, its #endif closes it)."""
         v = self._ternary()
         if self._peek() is not None:
-            raise self._unexpected(self._peek())
+            self._unexpected(self._peek())
         return v
 
     def _ternary(self) -> int:
@@ -563,7 +598,7 @@ class _Expr:
             self.i += 1
             return v
         if t.kind == INT:
-            return _int_value(t.text)
+            return int_value(t.text)
         if t.kind in (IDENT, KEYWORD):
             return 0                                        # undefined names are 0, as in C
         raise self._unexpected(t)
@@ -619,7 +654,11 @@ def D3DXPreprocessShader(pSrcData, pDefines=None, pInclude=None):
         raise InvalidCallError("D3DXPreprocessShader: pSrcData is NULL")
     diag = Diagnostics()
     pp = Preprocessor(diag, pDefines, pInclude)
-    tokens = pp.run(_as_text(pSrcData), MEMORY)
+    try:
+        with deep_recursion():
+            tokens = pp.run(_as_text(pSrcData), MEMORY)
+    except RecursionError:                  # macro calls nested beyond what it can follow
+        diag.error(None, "memory exhausted", None)
     messages = diag.text()
     if any(d.code in FATAL for d in diag.errors):
         raise HLSLError(f"D3DXPreprocessShader failed:\n{messages}", messages)
