@@ -75,6 +75,7 @@ class Checker:
         self.function_type: T.Type | None = None
         self.loops = 0
         self.switches = 0
+        self.in_switch = False         # the innermost loop-or-switch is a switch
         self.calls: dict[int, set[int]] = {}
         self.functions: dict[int, A.FunctionDecl] = {}
         self.current_key = None          # the function being checked (its call-graph key)
@@ -611,7 +612,16 @@ class Checker:
                 if k in seen:
                     raise self.error("X3532", f"error, duplicate case {k}", seen[k])
                 seen[k] = c.value.loc
+            defaults = [c for c in s.cases if c.value is None]
+            if len(defaults) > 1:
+                raise self.error("X3532", "error, duplicate default", defaults[1].loc)
+            for i, c in enumerate(s.cases):
+                # a case falls through only when it is empty; the last one must end too
+                if (c.stmts or i == len(s.cases) - 1) and not _ends_case(c.stmts):
+                    raise self.error("X3533", "non-empty case statements must have break or "
+                                     "return", c.loc)
             self.switches += 1
+            outer, self.in_switch = self.in_switch, True
             try:
                 for c in s.cases:
                     v = self.expr(c.value) if c.value is not None else None
@@ -622,6 +632,7 @@ class Checker:
                         self.scopes.pop()
             finally:
                 self.switches -= 1
+                self.in_switch = outer
             return replace(s, value=self.coerce(value, T.INT, s.value.loc), cases=tuple(cases))
         if isinstance(s, A.Break):
             if not self.loops and not self.switches:
@@ -630,6 +641,8 @@ class Checker:
         if isinstance(s, A.Continue):
             if not self.loops:
                 raise self.error("X3519", "continue must be inside loop", s.loc)
+            if self.in_switch:
+                raise self.error("X3708", "continue cannot be used in a switch", s.loc)
             return s
         if isinstance(s, A.Discard):
             return s
@@ -648,10 +661,12 @@ class Checker:
 
     def loop_body(self, s):
         self.loops += 1
+        outer, self.in_switch = self.in_switch, False
         try:
             return self.sub(s)
         finally:
             self.loops -= 1
+            self.in_switch = outer
 
     def condition(self, e, what: str):
         c = self.expr(e)
@@ -1223,3 +1238,17 @@ def check(program: A.Program, diagnostics: Diagnostics, profile: str | None = No
     """The typed program (see Checker); raises CompileError when there were errors.
     `majority` is the default packing of matrices (column_major unless given)."""
     return Checker(diagnostics, profile, entry, majority).check(program)
+
+
+def _ends_case(stmts) -> bool:
+    """Whether a case's statements can leave the switch: a break or return in them, also
+    inside an if or a block, but not one of a nested loop or switch (its own break)."""
+    for st in stmts:
+        if isinstance(st, (A.Break, A.Return)):
+            return True
+        if isinstance(st, A.Block) and _ends_case(st.stmts):
+            return True
+        if isinstance(st, A.If) and (_ends_case((st.then,)) or
+                                     (st.otherwise is not None and _ends_case((st.otherwise,)))):
+            return True
+    return False

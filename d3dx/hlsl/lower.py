@@ -1125,9 +1125,12 @@ class Lowerer:
         """Cases run in order; a case is entered by its match or by falling through the one
         before; break leaves the switch."""
         v = self.expr(s.value)
-        if not all(_is_lit(c) for c in v):     # fxc switches on a uint it cannot prove >= 0
-            raise self.error("X3548", f"in {self.profile.name} uints can only be used with "
-                             "known-positive values, use int if possible", s.value.loc)
+        # A run-time selector compiles when it is an integer (D3DCompiler's SM2/3 result,
+        # which the vkd3d suite records); a run-time float selector is refused as it is there.
+        selector = s.value.operand if isinstance(s.value, A.Cast) and s.value.implicit else s.value
+        if not all(_is_lit(c) for c in v) and selector.type.base not in ("int", "uint"):
+            raise self.error("X3548", f"in {self.profile.name} a switch on a run-time value "
+                             "needs an integer selector", s.value.loc)
         path = _Path("switch")
         self.loops.append(path)
         start = self.alive
@@ -1146,6 +1149,8 @@ class Lowerer:
         finally:
             self.loops.pop()
         self.alive = self.logical_or(fall, path.broken)
+        if all(c.value is not None for c in s.cases):   # no default: nothing matched goes on
+            self.alive = self.logical_or(self.alive, self.narrow(start, none))
 
     # ------------------------------------------------------------------ fmod helper
     def fmod(self, a, b):

@@ -105,6 +105,7 @@ def test_fxc_command_line(tmp_path):
     out, err = io.StringIO(), io.StringIO()
     assert fxc.main(["/T", "ps_2_0", str(bad)], out, err) == 1
     assert err.getvalue() == (f"{bad}(1,32): error X3004: undeclared identifier 'pos'\n"
+                              f"{bad}(1,25): error X3080: 'main': function must return a value\n"
                               "compilation failed; no code produced\n")
     assert fxc.main(["/E", "main", str(bad)], out, io.StringIO()) == 1     # no /T
 

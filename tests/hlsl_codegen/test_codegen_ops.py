@@ -129,8 +129,8 @@ FLOW = [
      "else r[i] = -1; } return r;", np.array([1.0, -1, 1, -1])),
     ("float4 r = 0; for (int i = 0; i < 4; i++) { if (a[i] < 0) break; r += a[i]; } return r;",
      np.full(4, 0.75)),
-    ("float4 r = 0; switch (2) { case 1: r += 1; case 2: r += 2; case 3: r += 3; break; "
-     "case 4: r += 4; } return r;", np.full(4, 5.0)),
+    ("float4 r = 0; switch (2) { case 1: r += 1; break; case 2: case 3: r += 3; break; "
+     "case 4: r += 4; break; } return r;", np.full(4, 3.0)),
     ("float4 v[3] = { a, b, c }; return v[1] + v[2];", B + C),
     ("float4 v[3] = { a, b, c }; int k = b.y * 4; return v[k];", C),
     ("float4 x = a; x.yw = b.xz; x.x += 1; return x;", np.array([A[0] + 1, B[0], A[2], B[2]])),
@@ -279,15 +279,53 @@ def test_modf_splits_toward_zero(profile):
     assert list(got) == [0.5 * 10 + 2, -0.25 * 10 - 1, 0.75 * 10, -3.0]
 
 
-def test_switch_on_a_runtime_value_is_refused_as_fxc_does():
+def test_switch_on_a_runtime_integer_runs_its_cases():
     src = ("int v;\nfloat4 main() : COLOR\n{\n    float4 c = 1;\n    switch (v)\n    {\n"
+           "    case 2: c += 0.5f; break;\n    case 3: default: c += 1; break;\n    }\n"
+           "    c.w += 4;\n    return c;\n}\n")
+    # case 2 adds 0.5; case 3 is empty and runs default's statements, as any other value
+    for v, want in ((2, [1.5, 1.5, 1.5, 5.5]), (3, [2, 2, 2, 6]), (7, [2, 2, 2, 6])):
+        got = run_ps(src, "ps_3_0", {}, {"v": [v, 0, 0, 0]})["COLOR0"]
+        assert list(got) == want
+
+
+def test_switch_without_default_goes_on_when_nothing_matches():
+    src = ("int v;\nfloat4 main() : COLOR\n{\n    float4 c = 1;\n    switch (v)\n    {\n"
+           "    case 0: case 1: c.x += 0.5f; break;\n    }\n    return c;\n}\n")
+    for v, want in ((1, [1.5, 1, 1, 1]), (2, [1, 1, 1, 1])):
+        got = run_ps(src, "ps_2_0", {}, {"v": [v, 0, 0, 0]})["COLOR0"]
+        assert list(got) == want
+
+
+@pytest.mark.parametrize("body, code", [
+    ("case 0: c += 1; case 1: c += 2; break;", "X3533"),      # falls out of a non-empty case
+    ("case 0: c += 1; break; case 1:", "X3533"),             # the last case has no end
+    ("default: break; case 1: break; default: break;", "X3532"),
+])
+def test_switch_case_rules(body, code):
+    src = "int v;\nfloat4 main() : COLOR\n{\n    float4 c = 1;\n    switch (v) { " + body + " }\n    return c;\n}\n"
+    with pytest.raises(FailError) as info:
+        compile_hlsl(src, "ps_3_0")
+    assert f"error {code}:".encode() in info.value.errors.GetBufferPointer()
+
+
+def test_continue_in_a_switch_is_refused():
+    src = ("int v;\nfloat4 main() : COLOR\n{\n    float4 c = 1;\n    for (int i = 0; i < 2; i++)\n"
+           "    {\n        switch (v) { case 0: c += 1; continue; break; default: break; }\n    }\n"
+           "    return c;\n}\n")
+    with pytest.raises(FailError) as info:
+        compile_hlsl(src, "ps_3_0")
+    assert b"error X3708: continue cannot be used in a switch" in info.value.errors.GetBufferPointer()
+
+
+def test_switch_on_a_runtime_float_is_refused():
+    src = ("float v;\nfloat4 main() : COLOR\n{\n    float4 c = 1;\n    switch (v)\n    {\n"
            "    case 2: c += 0.1f; break;\n    }\n    return c;\n}\n")
     with pytest.raises(FailError) as info:
         compile_hlsl(src, "ps_3_0")
-    # fxc 9.29.952.3111: the same message at the same place
     assert info.value.errors.GetBufferPointer().rstrip(b"\0") == (
-        b"memory(5,13): error X3548: in ps_3_0 uints can only be used with known-positive "
-        b"values, use int if possible\n")
+        b"memory(5,13): error X3548: in ps_3_0 a switch on a run-time value needs an integer "
+        b"selector\n")
 
 
 def test_texture_methods_pass_bias_and_level():
