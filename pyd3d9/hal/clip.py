@@ -103,7 +103,9 @@ def clip_planes(snapshot, width: int, height: int) -> list:
                 p = np.asarray(snapshot.clip_planes[i], dtype=np.float64)
                 # plane · inverse(VP)ᵀ: component c = ((p0·inv[c][0] + p1·inv[c][1]) + …) in
                 # float64, left to right (contract §3)
-                a, b, c, d = (_F32(sum(p[r] * inv[col, r] for r in range(4))) for col in range(4))
+                with np.errstate(all="ignore"):     # an infinite plane gives NaN (§3)
+                    a, b, c, d = (_F32(sum(p[r] * inv[col, r] for r in range(4)))
+                                  for col in range(4))
                 planes.append(lambda v, a=a, b=b, c=c, d=d:
                               ((a * v[:, X] + b * v[:, Y]) + c * v[:, Z]) + d * v[:, W])
     return planes

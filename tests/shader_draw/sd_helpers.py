@@ -11,6 +11,8 @@ from pyd3d9.constants import (D3DDEVTYPE_REF, D3DFMT_A8R8G8B8, D3DFMT_D24S8, D3D
 from pyd3d9.testing import HeadlessDevice, vertices
 
 W = H = 8
+#: The device `render` uses when its caller names none (conftest.py runs each test on both).
+DEFAULT_DEVICE = D3DDEVTYPE_REF
 
 
 def assemble(source: str) -> bytes:
@@ -44,13 +46,14 @@ def clip_quad(fvf=D3DFVF_XYZ | D3DFVF_DIFFUSE, z=0.5, colours=(0xFFFF0000,) * 4,
     return vertices(fvf, rows)
 
 
-def render(scene, devtype=D3DDEVTYPE_REF, width=W, height=H, clear=0xFF000000,
+def render(scene, devtype=None, width=W, height=H, clear=0xFF000000,
            depth=D3DFMT_D24S8, fmt=D3DFMT_A8R8G8B8):
     """(A8R8G8B8 pixels as a (h, w) uint32 array, scene value) of `scene(device, keep)`
     drawn with culling and lighting off on a cleared target. Objects the scene appends to
     `keep` (shaders, textures: binding does not AddRef) are released after the scene."""
     keep = []
-    with HeadlessDevice(devtype, width, height, fmt, depth) as target:
+    with HeadlessDevice(DEFAULT_DEVICE if devtype is None else devtype, width, height, fmt,
+                        depth) as target:
         target.clear(clear)
         dev = target.device
         dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
