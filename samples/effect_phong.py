@@ -8,9 +8,6 @@ for line (§6: SetTechnique, Begin, BeginPass per pass, the objects with their p
 applied by CommitChanges, EndPass, End) and draws the sphere with DrawIndexedPrimitiveUP
 from the position + normal vertices of §3's declaration.
 
-HAL does not run shaders yet: headless on HAL the sample says so and renders with the REF
-device instead, at no more than 48×48 (REF interprets the programs one vertex and one 2×2
-quad at a time); the files are named after the device that drew them.
 
     python samples/effect_phong.py [--out gallery] [--device HAL|REF] [--size 300x300] [--frames 1] [--window]
 """
@@ -53,7 +50,6 @@ AMBIENT = (0.15, 0.15, 0.2, 1.0)
 MATERIAL = (0.9, 0.3, 0.2, 1.0)
 SPECULAR_LEVEL, SPECULAR_POWER = 0.6, 24.0
 EYE = (0.0, 0.0, -3.0)
-REF_FALLBACK_SIZE = 48
 HEADLESS_SPAN_MS = 2000
 g_vertices = None
 g_indices = None
@@ -209,20 +205,7 @@ def main(argv=None):
             while hWnd.pump():
                 Render(timeGetTime(), args.width / args.height)
             return []
-        try:
-            return frames(args, args.device, args.width, args.height)
-        except NotImplementedD3DError:      # the first draw: this device runs no shaders yet
-            pass
-    print(f"effect_phong: the {args.device} device does not run shaders yet; rendering on REF "
-          f"at no more than {REF_FALLBACK_SIZE}x{REF_FALLBACK_SIZE}", flush=True)
-    width, height = min(args.width, REF_FALLBACK_SIZE), min(args.height, REF_FALLBACK_SIZE)
-    ref = parse_args(["--out", args.out, "--device", "REF", "--size", f"{width}x{height}",
-                      "--frames", str(args.frames)], __doc__, frames=1)
-    with startup(ref, "effect_phong", "Effects: Lambert + Phong", CreateWindow, InitD3D,
-                 Cleanup):
-        if FAILED(InitEffect()):
-            raise SystemExit("effect_phong: could not create the effect")
-        return frames(ref, "REF", width, height)
+        return frames(args, args.device, args.width, args.height)
 
 
 def frames(args, device, width, height):

@@ -10,9 +10,6 @@ coordinate through; the pixel shader samples a checker texture (s0) and multipli
 the lit colour. The geometry is tutorial 5's cylinder (50 segments, XYZ|NORMAL|TEX1), turning
 about x with the clock.
 
-HAL does not run shaders yet: headless on HAL the sample says so and renders with the REF
-device instead, at no more than 64×64 (REF interprets the programs one vertex and one 2×2
-quad at a time); the files are named after the device that drew them.
 
     python samples/shader_asm.py [--out gallery] [--device HAL|REF] [--size 300x300] [--frames 2] [--window]
 """
@@ -70,7 +67,6 @@ CHECKER = 8                   # the texture is CHECKER × CHECKER squares of 8 t
 LIGHT_DIRECTION = (0.0, 0.6, -0.8)
 LIGHT_COLOUR = (1.0, 0.95, 0.8, 1.0)
 AMBIENT = (0.2, 0.2, 0.3, 0.0)   # .w = 0 is the shader's clamp constant
-REF_FALLBACK_SIZE = 64
 HEADLESS_SPAN_MS = 2000
 
 
@@ -210,19 +206,7 @@ def main(argv=None):
             while hWnd.pump():
                 Render(timeGetTime(), args.width / args.height)
             return []
-        try:
-            return frames(args, args.device, args.width, args.height)
-        except NotImplementedD3DError:      # the first draw: this device runs no shaders yet
-            pass
-    print(f"shader_asm: the {args.device} device does not run shaders yet; rendering on REF "
-          f"at no more than {REF_FALLBACK_SIZE}x{REF_FALLBACK_SIZE}", flush=True)
-    width, height = min(args.width, REF_FALLBACK_SIZE), min(args.height, REF_FALLBACK_SIZE)
-    ref = parse_args(["--out", args.out, "--device", "REF", "--size", f"{width}x{height}",
-                      "--frames", str(args.frames)], __doc__, frames=2)
-    with startup(ref, "shader_asm", "Shaders in assembly", CreateWindow, InitD3D, Cleanup):
-        if FAILED(InitGeometry()):
-            raise SystemExit("shader_asm: could not create the shaders, texture or vertex buffer")
-        return frames(ref, "REF", width, height)
+        return frames(args, args.device, args.width, args.height)
 
 
 def frames(args, device, width, height):

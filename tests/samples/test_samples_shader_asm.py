@@ -71,16 +71,9 @@ def test_shader_asm_pixels_follow_the_shaders(ref_image):
     assert checked > 40
 
 
-def test_shader_asm_on_hal_falls_back_to_ref_until_hal_runs_shaders(tmp_path, capsys):
+def test_shader_asm_renders_on_hal_at_the_asked_size(tmp_path):
     module = load_sample(DEFAULT_SAMPLES / "shader_asm.py")
     paths = module.main(["--out", str(tmp_path), "--size", "72x24", "--frames", "1"])
-    out = capsys.readouterr().out
-    names = sorted(p.rsplit("/", 1)[-1] for p in paths)
-    if "does not run shaders yet" in out:
-        assert "rendering on REF at no more than 64x64" in out
-        assert names == ["shader_asm_ref_t1000.png"]
-    else:
-        assert names == ["shader_asm_hal_t1000.png"]
+    assert sorted(p.rsplit("/", 1)[-1] for p in paths) == ["shader_asm_hal_t1000.png"]
     from PIL import Image
-    sizes = {Image.open(p).size for p in paths}
-    assert sizes == ({(64, 24)} if "does not run" in out else {(72, 24)})
+    assert {Image.open(p).size for p in paths} == {(72, 24)}
