@@ -90,7 +90,8 @@ def clip_planes(snapshot, width: int, height: int) -> list:
                 planes.append(lambda v, a=a, b=b, c=c, d=d:
                               ((a * v[:, X] + b * v[:, Y]) + c * v[:, Z]) + d * v[:, W])
     elif enabled:
-        vp = snapshot.view.astype(np.float64) @ snapshot.projection.astype(np.float64)
+        with np.errstate(all="ignore"):             # infinite matrices give NaN (§3)
+            vp = snapshot.view.astype(np.float64) @ snapshot.projection.astype(np.float64)
         try:
             with np.errstate(all="ignore"):
                 inv = np.linalg.inv(vp)
