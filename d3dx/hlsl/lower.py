@@ -878,7 +878,7 @@ class Lowerer:
         self.block(s.stmts)
 
     def s_EmptyStmt(self, s):
-        pass
+        """`;` lowers to no instruction."""
 
     def s_ExprStmt(self, s):
         self.expr(s.expr)

@@ -545,6 +545,9 @@ class Aniso16(Trilinear):
         return Prepared(draw, [vb, texture])
 
 
+# The phong_ps programs as D3DXAssembleShader turns PHONG_VS / PHONG_PS into tokens (pyd3d9
+# does not import d3dx; tests/testing/test_bench_smoke.py assembles the sources and checks
+# these words against them).
 PHONG_VS = """
 vs_2_0
 dcl_position v0
@@ -575,6 +578,27 @@ mov oC0, r5
 """
 
 
+PHONG_VS_TOKENS = (
+    0xFFFE0200, 0x0200001F, 0x80000000, 0x900F0000, 0x0200001F, 0x80000003,
+    0x900F0001, 0x03000014, 0xC00F0000, 0x90E40000, 0xA0E40000, 0x02000001,
+    0xE0070000, 0x90E40001, 0x03000003, 0xE0070001, 0xA0E40004, 0x90E40000,
+    0x0000FFFF,
+)
+
+PHONG_PS_TOKENS = (
+    0xFFFF0200, 0x05000051, 0xA00F0005, 0x00000000, 0x00000000, 0x00000000,
+    0x00000000, 0x0200001F, 0x80000000, 0xB0070000, 0x0200001F, 0x80000000,
+    0xB0070001, 0x02000024, 0x80070000, 0xB0E40000, 0x02000024, 0x80070001,
+    0xB0E40001, 0x03000002, 0x80070002, 0x80E40001, 0xA0E40000, 0x02000024,
+    0x80070003, 0x80E40002, 0x03000008, 0x80010004, 0x80E40000, 0xA0E40000,
+    0x0300000B, 0x80010004, 0x80000004, 0xA0000005, 0x03000008, 0x80020004,
+    0x80E40000, 0x80E40003, 0x0300000B, 0x80020004, 0x80550004, 0xA0000005,
+    0x03000020, 0x80040004, 0x80550004, 0xA0FF0002, 0x04000004, 0x800F0005,
+    0xA0E40001, 0x80000004, 0xA0E40003, 0x04000004, 0x800F0005, 0xA0E40002,
+    0x80AA0004, 0x80E40005, 0x02000001, 0x80080005, 0xA0FF0001, 0x02000001,
+    0x800F0800, 0x80E40005, 0x0000FFFF,
+)
+
 class PhongPs(BenchScene):
     name = "phong_ps"
     description = "target-filling quad, vs_2_0 + ps_2_0 per-pixel Blinn-Phong (asm), one light"
@@ -599,10 +623,9 @@ class PhongPs(BenchScene):
         self.light_dir = tuple(float(c) for c in light / np.linalg.norm(light)) + (0.0,)
 
     def prepare(self, device) -> Prepared:
-        from d3dx import D3DXAssembleShader
         vb = _vertex_buffer(device, self.vertices, XYZ_NORMAL)
-        vs = device.CreateVertexShader(D3DXAssembleShader(PHONG_VS, None, None, 0)[0])
-        ps = device.CreatePixelShader(D3DXAssembleShader(PHONG_PS, None, None, 0)[0])
+        vs = device.CreateVertexShader(np.array(PHONG_VS_TOKENS, "<u4").tobytes())
+        ps = device.CreatePixelShader(np.array(PHONG_PS_TOKENS, "<u4").tobytes())
         specular = self.specular[:3] + (self.power,)
 
         def draw(dev):

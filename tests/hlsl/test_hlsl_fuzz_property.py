@@ -1,6 +1,6 @@
 """The front ends answer every input with a result or a D3DError that carries its messages.
 
-A small, derandomized (CI=1) sample of what python3 -m pyd3d9.bench.hlsl_fuzz runs at scale:
+A small, derandomized (CI=1) sample of what python3 -m d3dx.hlsl_fuzz runs at scale:
 token soups, random programs of a small grammar, and mutations of real shaders, with the
 randomness drawn by hypothesis so that a failure shrinks to a small input.
 """
@@ -14,7 +14,7 @@ from hypothesis import given, settings, strategies as st
 from d3dx import D3DXAssembleShader, D3DXPreprocessShader
 from d3dx.hlsl import front_end
 from d3dx.hlsl.diagnostics import HLSLError
-from pyd3d9.bench.hlsl_fuzz import (ASM_VOCABULARY, HLSL_VOCABULARY, MemoryInclude,
+from d3dx.hlsl_fuzz import (ASM_VOCABULARY, HLSL_VOCABULARY, MemoryInclude,
                                     grammar_program, mutate, token_soup)
 from pyd3d9.errors import D3DError
 

@@ -1,4 +1,4 @@
-"""Inputs the fuzz runner (python3 -m pyd3d9.bench.hlsl_fuzz) found, each with what fxc does.
+"""Inputs the fuzz runner (python3 -m d3dx.hlsl_fuzz) found, each with what fxc does.
 
 Expected messages were measured with Microsoft's compiler (d3dx9_43 / D3DCompiler_43
 9.29.952.3111, D3DXCompileShader and D3DXPreprocessShader, file name replaced by `memory`).

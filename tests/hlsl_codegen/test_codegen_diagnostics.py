@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from d3dx import D3DXCompileShader
-from pyd3d9.cli import fxc
+from d3dx import fxc
 from pyd3d9.errors import FailError, InvalidCallError, NotImplementedD3DError
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "hlsl"))
@@ -149,3 +149,12 @@ def test_vs_1_1_compiles_what_its_instructions_express():
     assert errors_of(src, "vs_1_1", kind=NotImplementedD3DError) == [
         "error X4532: cannot map expression to vertex shader instruction set ('abs' is not in "
         "vs_1_1)"]
+
+
+def test_python_m_pyd3d9_fxc_reaches_d3dx_through_the_entry_point(tmp_path, capsys):
+    from pyd3d9.cli import main as pyd3d9_main
+    src = tmp_path / "s.hlsl"
+    src.write_text("float4 main(float4 c : COLOR0) : COLOR { return c * 2; }\n")
+    assert pyd3d9_main(["fxc", "/T", "ps_2_0", str(src)]) == 0
+    listing = capsys.readouterr().out
+    assert "ps_2_0" in listing and ("add" in listing or "mul" in listing)

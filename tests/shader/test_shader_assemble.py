@@ -290,7 +290,7 @@ def test_function_macros_and_include_interface():
             return {"lib.inc": b"#define MADD(d, a, b, c) mad d, a, b, c\n"}.get(pFileName)
 
         def Close(self, pData):
-            pass
+            """Nothing to free: Open returned bytes Python owns."""
 
     inc = Include()
     code, _ = D3DXAssembleShader(b'vs_2_0\n#include <lib.inc>\ndcl_position v0\n'

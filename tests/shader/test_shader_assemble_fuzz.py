@@ -1,4 +1,4 @@
-"""Assembler inputs the fuzz runner (python3 -m pyd3d9.bench.hlsl_fuzz) found.
+"""Assembler inputs the fuzz runner (python3 -m d3dx.hlsl_fuzz) found.
 
 Expected behaviour measured with Microsoft's assembler (d3dx9_43 D3DXAssembleShader): a line
 holding only the co-issue `+` or a predicate continues on the next line.

@@ -127,3 +127,12 @@ def test_phong_ps_row(tmp_path, capsys):
     written = sorted(p.name for p in tmp_path.glob("phong_ps-*.png"))
     assert written == (["phong_ps-diff.png", "phong_ps-hal.png", "phong_ps-ref.png"] if hal_runs
                        else ["phong_ps-ref.png"])
+
+
+def test_phong_ps_tokens_are_the_assembled_sources():
+    import numpy as np
+    from d3dx import D3DXAssembleShader
+    from pyd3d9.bench.scenes import PHONG_PS, PHONG_PS_TOKENS, PHONG_VS, PHONG_VS_TOKENS
+    for source, tokens in ((PHONG_VS, PHONG_VS_TOKENS), (PHONG_PS, PHONG_PS_TOKENS)):
+        code = D3DXAssembleShader(source, None, None, 0)[0].GetBufferPointer()
+        assert tuple(int(w) for w in np.frombuffer(code, "<u4")) == tokens

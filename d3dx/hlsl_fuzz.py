@@ -2,9 +2,9 @@
 checker (`D3DXPreprocessShader`, `d3dx.hlsl.front_end`) and the shader assembler
 (`D3DXAssembleShader`).
 
-    python3 -m pyd3d9.bench.hlsl_fuzz [--inputs N] [--seed S] [--timeout 2] [--workers 2]
+    python3 -m d3dx.hlsl_fuzz [--inputs N] [--seed S] [--timeout 2] [--workers 2]
 
-Like the rest of `pyd3d9.bench` this is measured and printed, not run by the test suite
+Like the benchmarks of `pyd3d9.bench` this is measured and printed, not run by the test suite
 (tests/hlsl/test_hlsl_fuzz.py keeps a small hypothesis check in CI). Every input is made
 from (seed, index) alone, so any input can be made again (`--show INDEX`) and the workers
 get only index ranges. The inputs come from five generators:
@@ -50,7 +50,7 @@ import traceback
 from multiprocessing.connection import wait
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[1]
 SHADER_DATA = ROOT / "tests" / "shader_data"
 FXC_CASES = ROOT / "tests" / "hlsl" / "hlsl_fxc_cases.py"
 VKD3D_TESTS = Path("/work/shared/conformance/vkd3d/tests")
@@ -670,8 +670,8 @@ def shrink_isolated(gen, text, index, sig, timeout, budget) -> str:
     if parent.poll(budget + timeout * 3 + 5):
         try:
             got = parent.recv()
-        except EOFError:
-            pass
+        except EOFError:            # the child died before answering: keep the input as it is
+            got = text
     p.kill()
     p.join()
     return got
@@ -723,7 +723,7 @@ def report(args, corpus, elapsed, times, counts, findings) -> dict:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python3 -m pyd3d9.bench.hlsl_fuzz",
+    ap = argparse.ArgumentParser(prog="python3 -m d3dx.hlsl_fuzz",
                                  description="Fuzz the HLSL front end and the shader assembler.")
     ap.add_argument("--inputs", type=int, default=100_000)
     ap.add_argument("--seed", type=int, default=1)

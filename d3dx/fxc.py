@@ -1,5 +1,6 @@
-"""``python -m pyd3d9 fxc /T ps_2_0 /E main /Fo out.bin /Fc out.asm file.hlsl``: fxc's
-command line over D3DXCompileShaderFromFile.
+"""``python -m pyd3d9 fxc /T ps_2_0 /E main /Fo out.bin /Fc out.asm file.hlsl`` (or
+``python -m d3dx.fxc ...``): fxc's command line over D3DXCompileShaderFromFile. pyd3d9 finds
+it through the ``pyd3d9.commands`` entry point (pyproject.toml), so pyd3d9 never imports d3dx.
 
 Options are fxc's (``/`` or ``-``): ``/T profile``, ``/E entry`` (default main), ``/Fo file``
 (token stream), ``/Fc file`` (assembly listing; without /Fo and /Fc the listing goes to
@@ -13,6 +14,11 @@ compatibility).  Messages are printed as fxc prints them (``file(line,col): erro
 from __future__ import annotations
 
 import sys
+
+from pyd3d9.errors import D3DError
+
+from .hlsl.compile import D3DXCompileShaderFromFile
+from .shader.disassemble import D3DXDisassembleShader
 
 HELP = "compile an HLSL file as Microsoft's fxc does (/T profile /E entry /Fo /Fc /D ...)"
 
@@ -68,7 +74,6 @@ def parse(argv: list[str]) -> dict:
 
 def listing(code: bytes) -> str:
     """fxc's /Fc text: the disassembly with the constant table's comment."""
-    from d3dx import D3DXDisassembleShader
     return D3DXDisassembleShader(code, False, None).GetBufferPointer().decode("latin-1")
 
 
@@ -81,8 +86,6 @@ def main(argv: list[str], out=None, err=None) -> int:
     except UsageError as e:
         print(f"fxc: {e}", file=err)
         return 1
-    from d3dx import D3DXCompileShaderFromFile
-    from pyd3d9.errors import D3DError
     try:
         code, warnings, _ = D3DXCompileShaderFromFile(opts["file"], opts["D"] or None, None,
                                                       opts["E"], opts["T"], opts["flags"])
@@ -106,3 +109,7 @@ def main(argv: list[str], out=None, err=None) -> int:
     else:
         print(f"compilation succeeded; see {opts['Fo'] or opts['Fc']}", file=out)
     return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
